@@ -1,0 +1,7 @@
+"""Scripts that measure SoccerZoo: throughput benchmarks and the command-line entry point.
+
+* ``python -m soccerzoo.benchmark.throughput vsss``: steps per second of the environments;
+* ``python -m soccerzoo.benchmark.scripted_returns``: returns and goal rates of the scripted
+  attacker per difficulty (the basis of the curriculum's default lambda);
+* ``soccerzoo demo``: the short VSSS demo of the README.
+"""

@@ -1,0 +1,20 @@
+"""SoccerZoo's environments.
+
+Each environment is a module with PettingZoo's conventions (``parallel_env``, ``env``,
+``raw_env``) and, where it has one, a batched torch API (``batched_env``):
+
+* :mod:`soccerzoo.envs.vsss_v0`: IEEE Very Small Size Soccer attacker with curriculum difficulty.
+
+Importing this package registers the environments in PettingZoo's registry, e.g.
+``pettingzoo.make("parallel", "soccerzoo/vsss-v0")``.
+
+Shared parts live in :mod:`soccerzoo.envs.core` (array backend, pitch geometry, 2-D
+physics, rendering, input validation); each environment's own parts in its folder.
+"""
+
+from . import vsss_v0
+from .registration import register_all
+
+register_all()
+
+__all__ = ["vsss_v0"]

@@ -1,0 +1,92 @@
+"""Pitch geometry shared by every SoccerZoo environment.
+
+Coordinates: the centre spot is the origin, x runs along the pitch toward the goal the
+"blue" (left, home) team attacks, y to the left of it; metres and radians. A team's *frame*
+is the world rotated so that the goal it attacks lies at +x (a rotation by pi for the
+team that attacks -x, which keeps left and right wheels where they were).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+__all__ = ["Pitch", "VSSS_3V3"]
+
+
+@dataclass(frozen=True)
+class Pitch:
+    """A rectangular pitch with a goal at each end.
+
+    Attributes:
+        length: goal line to goal line (along x).
+        width: touch line to touch line (along y).
+        goal_width: distance between the posts.
+        goal_depth: how far the goal box reaches behind the goal line.
+        penalty_depth, penalty_width: the penalty (goal) area in front of each goal.
+        centre_radius: radius of the centre circle.
+        corner_leg: leg length of the 45-degree triangles that cut the corners of a
+            walled arena (0 for an open pitch).
+        walled: whether walls surround the pitch (VSSS) or the ball can leave it (RoboCup).
+    """
+
+    length: float
+    width: float
+    goal_width: float
+    goal_depth: float
+    penalty_depth: float
+    penalty_width: float
+    centre_radius: float
+    corner_leg: float = 0.0
+    walled: bool = False
+
+    def __post_init__(self) -> None:
+        for name in ("length", "width", "goal_width", "goal_depth", "penalty_depth", "penalty_width"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"Pitch.{name} must be positive, got {getattr(self, name)!r}")
+        if self.goal_width >= self.width:
+            raise ValueError("Pitch.goal_width must be smaller than the pitch width")
+        if not 0 <= self.corner_leg < min(self.width, self.length) / 2 - self.goal_width / 2:
+            raise ValueError(f"Pitch.corner_leg {self.corner_leg!r} does not fit the pitch")
+
+    @property
+    def half_length(self) -> float:
+        return self.length / 2
+
+    @property
+    def half_width(self) -> float:
+        return self.width / 2
+
+    @property
+    def half_goal(self) -> float:
+        return self.goal_width / 2
+
+    @property
+    def diagonal(self) -> float:
+        """Longest distance between two points of the playing space, goal boxes included."""
+        return math.hypot(self.length + 2 * self.goal_depth, self.width)
+
+    @property
+    def corner_line(self) -> float:
+        """``|x| + |y|`` on the corner walls: the chamfer joins (L/2 - c, W/2) and (L/2, W/2 - c)."""
+        return self.half_length + self.half_width - self.corner_leg
+
+    def goal_centre(self, attacking_positive_x: bool = True) -> tuple[float, float]:
+        """Centre of the goal mouth a team attacks."""
+        return (self.half_length if attacking_positive_x else -self.half_length, 0.0)
+
+
+# IEEE Very Small Size Soccer 3v3 arena as built by rSim (``vssconfig.h``): 1.50 x 1.30 m
+# inside the walls, 0.40 m goals 0.10 m deep, a 0.70 x 0.15 m goal area, corner triangles
+# with 0.07 m legs (IEEE VSSS rules).
+VSSS_3V3 = Pitch(
+    length=1.50,
+    width=1.30,
+    goal_width=0.40,
+    goal_depth=0.10,
+    penalty_depth=0.15,
+    penalty_width=0.70,
+    centre_radius=0.20,
+    corner_leg=0.07,
+    walled=True,
+)

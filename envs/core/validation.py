@@ -1,0 +1,97 @@
+"""Checks of user input with errors that name the problem.
+
+Actions: a wrong shape, NaN or infinity, or an unknown agent raises ``ValueError`` naming
+the agent; finite values outside the action box are clipped, as Gymnasium users expect.
+Parameters: a wrong type or value raises at construction, naming the parameter.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from collections.abc import Iterable, Mapping
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "check_finite_number",
+    "check_choice",
+    "box_action",
+    "dict_actions",
+    "batched_actions",
+]
+
+
+def check_finite_number(name: str, value: Any) -> float:
+    """``value`` as a float; ``ValueError`` unless it is a finite real number (not a bool)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ValueError(f"{name} must be a number, got {value!r}")
+    if not math.isfinite(value):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    return float(value)
+
+
+def check_choice(name: str, value: Any, choices: Iterable[Any]) -> Any:
+    """``value`` if it is one of ``choices``, else ``ValueError`` listing them."""
+    choices = tuple(choices)
+    if value not in choices:
+        raise ValueError(f"{name} must be one of {list(choices)}, got {value!r}")
+    return value
+
+
+def box_action(agent: str, action: Any, shape: tuple[int, ...], low: float = -1.0, high: float = 1.0) -> np.ndarray:
+    """One agent's action as a float32 array clipped into ``[low, high]``."""
+    try:
+        arr = np.asarray(action, dtype=np.float32)
+    except (TypeError, ValueError) as err:
+        raise ValueError(f"action for agent {agent!r} is not numeric: {action!r}") from err
+    if arr.shape != shape:
+        raise ValueError(f"action for agent {agent!r} has shape {arr.shape}, expected {shape}")
+    if not np.isfinite(arr).all():
+        raise ValueError(f"action for agent {agent!r} contains NaN or infinite values: {arr.tolist()}")
+    return np.minimum(np.maximum(arr, low), high)
+
+
+def dict_actions(actions: Any, agents: list[str], shape: tuple[int, ...]) -> np.ndarray:
+    """Stack a PettingZoo action dict into ``(len(agents), *shape)``, in ``agents`` order.
+
+    Every live agent must have an action and no other key may appear.
+    """
+    if not isinstance(actions, Mapping):
+        raise ValueError(f"actions must be a dict from agent name to action, got {type(actions).__name__}")
+    if len(actions) != len(agents) or any(a not in actions for a in agents):
+        unknown = [a for a in actions if a not in agents]
+        if unknown:
+            raise ValueError(f"actions given for unknown or finished agents {unknown}; live agents are {agents}")
+        missing = [a for a in agents if a not in actions]
+        raise ValueError(f"no action given for agents {missing}")
+    out = np.empty((len(agents), *shape), dtype=np.float32)
+    for i, agent in enumerate(agents):
+        out[i] = box_action(agent, actions[agent], shape)
+    return out
+
+
+def batched_actions(ops: Any, actions: Any, shape: tuple[int, ...], agents: list[str]) -> Any:
+    """Check a batched action array of ``shape`` and clip it into ``[-1, 1]``.
+
+    ``ops`` is the :class:`ArrayOps` of the simulation: its type and device are enforced.
+    """
+    xp = ops.xp
+    if ops.name == "torch":
+        if not isinstance(actions, xp.Tensor):
+            actions = xp.as_tensor(np.asarray(actions), dtype=ops.dtype, device=ops.device)
+        elif actions.device != ops.device or actions.dtype != ops.dtype:
+            actions = actions.to(device=ops.device, dtype=ops.dtype)
+    else:
+        actions = np.asarray(actions, dtype=ops.dtype)
+    if tuple(actions.shape) != shape:
+        raise ValueError(
+            f"actions have shape {tuple(actions.shape)}, expected {shape} (num_envs, agents {agents}, wheels)"
+        )
+    finite = xp.isfinite(actions)
+    if not bool(finite.all()):
+        bad = finite.reshape(shape[0], shape[1], -1).all(-1)
+        bad_agents = sorted({agents[j] for j in range(shape[1]) if not bool(bad[:, j].all())})
+        raise ValueError(f"actions for agents {bad_agents} contain NaN or infinite values")
+    return ops.clip(actions, -1.0, 1.0)

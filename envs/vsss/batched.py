@@ -1,0 +1,160 @@
+"""Many VSSS worlds at once, on torch tensors: the fast path for massively parallel training.
+
+:class:`VSSSBatchedEnv` steps ``num_envs`` worlds with one call. It follows Gymnasium's
+vector-environment conventions: ``reset(seed) -> (obs, info)``, ``step(actions) -> (obs,
+reward, terminated, truncated, info)``, and finished worlds reset automatically in the same
+step (``info["final_obs"]`` keeps the observation they ended on, for bootstrapping).
+
+Shapes, with A learning agents (``controlled``): observations ``(num_envs, A, D)``, actions
+``(num_envs, A, 2)``, rewards ``(num_envs, A)``, terminated/truncated ``(num_envs,)``.
+Everything returned is a torch tensor on ``device``.
+
+The simulation is :class:`~soccerzoo.envs.vsss.simulation.VSSSSimulation`, the same code the
+PettingZoo environment runs. On a CPU it runs on NumPy float32 arrays by default (measured
+faster there than torch eager for this workload) and hands out tensors that share their
+memory; on CUDA it runs on torch. ``backend="torch"`` forces torch on a CPU too.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ..core.backend import numpy_ops, torch_ops
+from ..core.validation import batched_actions, check_choice
+from .config import check_difficulty
+from .observations import STATE_SIZE
+from .simulation import VSSSSimulation
+from .vsss import check_arguments, make_config, observation_box
+
+__all__ = ["VSSSBatchedEnv", "batched_env"]
+
+
+class VSSSBatchedEnv:
+    """``num_envs`` VSSS worlds stepped together (see the module docs)."""
+
+    metadata = {"name": "vsss_v0", "render_modes": ["rgb_array"], "autoreset_mode": "same_step"}
+
+    def __init__(self, num_envs: int, device: Any = "cpu", *, backend: str = "auto", **kwargs: Any):
+        import torch
+
+        check_arguments(kwargs, extra=("backend",))
+        self.config = make_config(**kwargs)
+        self.device = torch.device(device)
+        check_choice("backend", backend, ("auto", "numpy", "torch"))
+        if backend == "auto":
+            backend = "numpy" if self.device.type == "cpu" else "torch"
+        if backend == "numpy" and self.device.type != "cpu":
+            raise ValueError(f"backend='numpy' runs on the CPU only, not on {self.device}")
+        self.backend = backend
+        self._ops = numpy_ops(np.float32) if backend == "numpy" else torch_ops(self.device)
+        self._torch = torch
+        self._sim = VSSSSimulation(self._ops, self.config, num_envs)
+        self.num_envs = num_envs
+        self.agents = list(self.config.controlled)
+        self.num_agents = len(self.agents)
+        self.single_observation_space = observation_box(self.config)
+        self.observation_size = self.single_observation_space.shape[0]
+        self.state_size = STATE_SIZE
+        self._rng = None
+        self._difficulty = self._ops.full((num_envs,), self.config.difficulty)
+        self._episode_return = self._ops.zeros((self.num_agents, num_envs))
+        self._renderer = None
+
+    # -- Gymnasium-style vector API ---------------------------------------------------------
+    def reset(self, seed: int | None = None) -> tuple[Any, dict[str, Any]]:
+        """Start new episodes in every world; returns ``(obs, info)``."""
+        if seed is not None or self._rng is None:
+            self._rng = self._ops.make_rng(seed)
+        self._sim.reset(self._rng, None, self._difficulty)
+        self._episode_return = self._ops.zeros((self.num_agents, self.num_envs))
+        return self._batch_first(self._sim.observe()), {}
+
+    def step(self, actions: Any) -> tuple[Any, Any, Any, Any, dict[str, Any]]:
+        """Step every world; finished worlds start their next episode (see module docs)."""
+        if self._rng is None:
+            raise RuntimeError("step() called before reset()")
+        ops, sim = self._ops, self._sim
+        if self.backend == "numpy" and isinstance(actions, self._torch.Tensor):
+            actions = actions.detach().cpu().numpy()
+        act = batched_actions(ops, actions, (self.num_envs, self.num_agents, 2), self.agents)
+        res = sim.step(act[..., 0].T, act[..., 1].T)
+        final_obs = sim.observe()  # (A, D, B)
+        done = res.terminated | res.truncated
+        self._episode_return = self._episode_return + res.reward
+        info = {
+            "final_obs": final_obs,
+            "goal": res.goal,
+            "reward_terms": {k: v.T for k, v in res.terms.items()},
+            "episode_return": self._episode_return.T,
+            "episode_length": ops.copy(sim.state.steps),  # a reset below rewrites the state in place
+        }
+        obs = final_obs
+        if ops.any_positive(done):
+            worlds = done.nonzero()[0] if ops.name == "numpy" else done.nonzero().flatten()
+            if worlds.shape[0]:
+                sim.reset(self._rng, worlds, self._difficulty[worlds])
+                obs = ops.copy(final_obs)
+                obs[..., worlds] = sim.observe(worlds)
+                self._episode_return = self._episode_return * (1.0 - ops.to_float(done))
+        info["final_obs"] = self._batch_first(final_obs)
+        info["reward_terms"] = {k: self._tensor(v) for k, v in info["reward_terms"].items()}
+        return (
+            self._batch_first(obs),
+            self._tensor(res.reward.T),
+            self._tensor(res.terminated),
+            self._tensor(res.truncated),
+            {k: v if k in ("reward_terms", "final_obs") else self._tensor(v) for k, v in info.items()},
+        )
+
+    def state(self) -> Any:
+        """Global state of every world, ``(num_envs, 47)`` (see the vsss_v0 docs)."""
+        return self._tensor(self._sim.global_state().T)
+
+    def render(self, world: int = 0) -> np.ndarray:
+        """An RGB image of world ``world``."""
+        if not 0 <= world < self.num_envs:
+            raise ValueError(f"world must be in [0, {self.num_envs}), got {world!r}")
+        if self._renderer is None:
+            from .rendering import FieldRenderer
+
+            self._renderer = FieldRenderer(self.config)
+        return self._renderer.frame(self._sim.state, world)
+
+    def close(self) -> None:
+        self._renderer = None
+
+    # -- curriculum -------------------------------------------------------------------------
+    @property
+    def difficulty(self) -> Any:
+        """Difficulty each world's next episode starts with, ``(num_envs,)``."""
+        return self._tensor(self._difficulty)
+
+    def set_difficulty(self, difficulty: Any) -> None:
+        """Difficulty for episodes that start from now on: a number, or one per world."""
+        if isinstance(difficulty, (int, float)) and not isinstance(difficulty, bool):
+            self._difficulty = self._ops.full((self.num_envs,), check_difficulty(difficulty))
+            return
+        values = np.asarray(difficulty.detach().cpu() if hasattr(difficulty, "detach") else difficulty, dtype=np.float64)
+        if values.shape != (self.num_envs,):
+            raise ValueError(f"difficulty must be a number or have shape ({self.num_envs},), got {values.shape}")
+        if not np.isfinite(values).all() or values.min() < 0 or values.max() > 1:
+            raise ValueError("difficulty must be finite and in [0, 1] for every world")
+        self._difficulty = self._ops.asarray(values)
+
+    # -- helpers ------------------------------------------------------------------------------
+    def _batch_first(self, obs: Any) -> Any:
+        """``(A, D, B)`` simulation layout to the API's ``(B, A, D)`` tensor."""
+        return self._tensor(obs.permute(2, 0, 1) if self.backend == "torch" else obs.transpose(2, 0, 1))
+
+    def _tensor(self, x: Any) -> Any:
+        torch = self._torch
+        if isinstance(x, np.ndarray):
+            return torch.from_numpy(np.ascontiguousarray(x))
+        return x.contiguous()
+
+
+def batched_env(num_envs: int, device: Any = "cpu", **kwargs: Any) -> VSSSBatchedEnv:
+    """``num_envs`` VSSS worlds on ``device`` (takes ``backend`` and the vsss_v0 arguments)."""
+    return VSSSBatchedEnv(num_envs, device, **kwargs)

@@ -1,0 +1,79 @@
+"""Top-down frames of a VSSS world (NumPy only; see :mod:`soccerzoo.envs.core.render`)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..core.render import Canvas
+from .config import N_ROBOTS, VSSSConfig
+
+__all__ = ["FieldRenderer"]
+
+FIELD = (24, 24, 24)
+LINES = (225, 225, 225)
+TEAM = {"blue": (40, 110, 255), "yellow": (245, 215, 40)}
+BODY = (60, 60, 60)
+BALL = (255, 130, 0)
+ID_INK = (10, 10, 10)
+
+
+class FieldRenderer:
+    """Draws world ``b`` of a :class:`~soccerzoo.envs.vsss.world.VSSSState` as an RGB image."""
+
+    def __init__(self, cfg: VSSSConfig, pixels_per_metre: int = 400):
+        self.cfg = cfg
+        p = cfg.pitch
+        margin = p.goal_depth + 0.05
+        width = int(round((p.length + 2 * margin) * pixels_per_metre))
+        height = int(round((p.width + 0.1) * pixels_per_metre))
+        self._background = Canvas(width, height, (-p.half_length - margin, p.half_length + margin),
+                                  (-p.half_width - 0.05, p.half_width + 0.05))
+        self._draw_field(self._background)
+
+    def _draw_field(self, c: Canvas) -> None:
+        p = self.cfg.pitch
+        c.fill((10, 10, 10))
+        hl, hw, hg, k = p.half_length, p.half_width, p.half_goal, p.corner_leg
+        arena = [(-hl, -hw + k), (-hl + k, -hw), (hl - k, -hw), (hl, -hw + k),
+                 (hl, hw - k), (hl - k, hw), (-hl + k, hw), (-hl, hw - k)]  # fmt: skip
+        c.polygon(arena, FIELD)
+        for sign in (1.0, -1.0):
+            box = [(sign * hl, -hg), (sign * (hl + p.goal_depth), -hg), (sign * (hl + p.goal_depth), hg), (sign * hl, hg)]
+            c.polygon(box, FIELD)
+        w = 0.006
+        for a, b in zip(arena, arena[1:] + arena[:1]):
+            c.line(*a, *b, w, LINES)
+        c.line(0.0, -hw, 0.0, hw, w, LINES)
+        c.ring(0.0, 0.0, p.centre_radius, w, LINES)
+        for sign in (1.0, -1.0):
+            gx = sign * (hl + p.goal_depth)
+            c.line(sign * hl, hg, gx, hg, w, LINES)
+            c.line(gx, hg, gx, -hg, w, LINES)
+            c.line(gx, -hg, sign * hl, -hg, w, LINES)
+            px = sign * (hl - p.penalty_depth)
+            pw = p.penalty_width / 2
+            c.line(sign * hl, pw, px, pw, w, LINES)
+            c.line(px, pw, px, -pw, w, LINES)
+            c.line(px, -pw, sign * hl, -pw, w, LINES)
+
+    def frame(self, s, world: int = 0) -> np.ndarray:
+        """An ``(H, W, 3)`` uint8 image of world ``world``."""
+        c = self._background.copy()
+        r = self.cfg.robot.radius
+        rx, ry = _to_numpy(s.rx)[:, world], _to_numpy(s.ry)[:, world]
+        hc, hs = _to_numpy(s.hc)[:, world], _to_numpy(s.hs)[:, world]
+        for i in range(N_ROBOTS):
+            team = TEAM["blue" if i < 3 else "yellow"]
+            x, y = float(rx[i]), float(ry[i])
+            c.circle(x, y, r, BODY)
+            c.circle(x, y, r * 0.72, team)
+            c.circle(x + hc[i] * r * 0.8, y + hs[i] * r * 0.8, r * 0.18, LINES)  # the front
+            c.text(x, y, str(i % 3), r * 0.9, ID_INK)
+        c.circle(float(_to_numpy(s.bx)[world]), float(_to_numpy(s.by)[world]), self.cfg.ball.radius, BALL)
+        return c.image
+
+
+def _to_numpy(a) -> np.ndarray:
+    if isinstance(a, np.ndarray):
+        return a
+    return a.detach().cpu().numpy()

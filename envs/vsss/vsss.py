@@ -1,0 +1,347 @@
+"""
+# VSSS attacker
+
+| Import | `from soccerzoo.envs import vsss_v0` |
+|---|---|
+| Creation | `make("parallel", "soccerzoo/vsss-v0")` (after `import soccerzoo.envs`) |
+| Actions | Continuous |
+| Parallel API | Yes |
+| Manual Control | No |
+| Agents | `agents= ['blue_0']` (any subset of the six robots, parameter `controlled`) |
+| Agents | 1 (1 to 6) |
+| Action Shape | (2,) |
+| Action Values | [-1, 1] |
+| Observation Shape | (21,) (`obs="egocentric"`), (40,) (`obs="rsoccer"`) |
+| Observation Values | [-1, 1] (egocentric), [-1.2, 1.2] (rsoccer) |
+| State Shape | (47,) |
+| State Values | [-1.2, 1.2] |
+| Batched API | `vsss_v0.batched_env(num_envs, device)`: torch tensors, CPU or CUDA |
+
+An IEEE Very Small Size Soccer match on rSoccer's 3v3 field, set up as the attacker task
+of *A comparison between deep reinforcement learning methods applied to the control of a
+mobile robot in a Very Small Size Soccer environment* (SAC vs DDPG with curriculum
+difficulty): a learning robot must score against built-in opponents whose strength grows
+with a difficulty in [0, 1].
+
+The arena is 1.50 x 1.30 m inside walls, with 45-degree corner walls, goals 0.40 m wide and
+0.10 m deep, and 0.70 x 0.15 m goal areas. Six differential-drive robots (three blue,
+attacking +x; three yellow, attacking -x) and a golf ball move in 2-D: robots are discs of
+0.075 m diameter driven by two wheels (rim speed capped at 1.198 m/s by rSoccer's 440 rpm,
+commands under 0.05 m/s ignored, traction-limited acceleration of 7.85 m/s^2); the ball
+(radius 0.0215 m, 0.043 kg) rolls with viscous damping and rolling friction and bounces off
+walls, posts and robots with restitution 0.5. A control step lasts 25 ms (two 12.5 ms
+physics sub-steps). Robots and ball collide with each other and with the walls; nothing
+leaves the arena except the ball into a goal. The episode *terminates* when the ball's centre
+crosses a goal line between the posts and is *truncated* after `max_cycles` (1200) steps.
+
+Robots that are not learning agents are driven by the built-in team
+(:mod:`soccerzoo.envs.vsss.control`): per team, robot 0 chases the ball toward the goal it
+attacks, robot 1 keeps goal, robot 2 defends its half; their speed is the difficulty times a
+role speed (chaser 0.55, goalkeeper 0.8, defender 0.55 of full speed).
+
+### Observations
+
+`obs="egocentric"` (default), the seed's Table I, 21 floats in the agent's own frame (x
+along its heading): for the ball, the goal the agent attacks, its two teammates (by index)
+and the three opponents (by index), the distance divided by the arena diagonal (2.14 m,
+goal boxes included) and the bearing divided by pi (both in the order distance, angle);
+then sine and cosine of the agent's heading, the ball's velocity x/y divided by 2.396 m/s,
+the agent's velocity x/y divided by 1.198 m/s and its angular velocity divided by 31.9 rad/s
+(spinning in place at full speed), clipped to [-1, 1]. Velocities and the heading are in
+the team's frame: yellow sees the world turned by pi, so every agent attacks +x.
+
+`obs="rsoccer"`: rSoccer VSS-v0's 40 floats, in the team's frame: ball x, y, vx, vy; the
+agent then its teammates x, y, sin, cos, vx, vy, angular velocity; the opponents x, y, vx,
+vy, angular velocity; positions / 0.9 m, velocities / 1.198 m/s, angular velocities /
+1716 deg/s, clipped to [-1.2, 1.2].
+
+`state()`: the world in absolute coordinates for centralised critics: ball x, y, vx, vy;
+each robot (blue 0-2, yellow 0-2) x, y, sin, cos, vx, vy, angular velocity (scaled as
+`rsoccer`); the fraction of `max_cycles` elapsed.
+
+### Actions
+
+`Box(-1, 1, (2,), float32)`: left and right wheel speed as a fraction of the maximum.
+Finite values outside [-1, 1] are clipped; NaN, infinities, a wrong shape, or an action
+for an unknown or finished agent raise `ValueError`.
+
+### Rewards
+
+Per agent, the seed's Eqs. 1-4 with rSoccer's constants
+(:mod:`soccerzoo.envs.vsss.rewards`): `W_b` x ball-potential gradient (team frame) + `W_m` x
+move-to-ball + `W_e` x energy, + `G_p` on a goal of the agent's team and - `G_p` on a goal
+against it. Defaults (0.8, 0.2, 2e-4, 10) are rSoccer's. `infos[agent]` holds the four
+weighted terms of the step (`ball_potential`, `move`, `energy`, `goal`; they sum to the
+reward) and `scored` (+1 the agent's team scored this step, -1 it conceded, 0 otherwise).
+
+### Difficulty
+
+`difficulty` in [0, 1]; `set_difficulty(d)` or `reset(options={"difficulty": d})` changes it
+for the next episode. The ball and the learning robots always start uniformly in
+|x| <= 0.65, |y| <= 0.55 (rSoccer's start), facing anywhere. Every other robot starts at
+`fixed + d * (uniform - fixed)` from a fixed layout (chasers at -0.20, 0; keepers on the goal
+line at -0.68, 0; defenders at -0.40, 0.20, in each team's frame) and moves at d times its
+role speed:
+
+| d | other robots start | other robots move |
+|---|---|---|
+| 0 | fixed layout | not at all (the seed's difficulty 0) |
+| 0.1 | 10% of the way to a random start | at 10% of their role speed |
+| 0.25 | 25% | 25% |
+| 0.55 | 55% | 55% |
+| 1 | rSoccer's random start | at full role speed |
+
+All bodies start at least 0.1 m apart. :class:`soccerzoo.envs.vsss.Curriculum` implements
+the seed's Eq. 5 schedule over these levels.
+
+### Arguments
+
+``` python
+vsss_v0.parallel_env(controlled=("blue_0",), difficulty=1.0, obs="egocentric",
+                     max_cycles=1200, reward_weights=None, render_mode=None,
+                     substeps=2, robot=None, ball=None)
+```
+
+`controlled`: names of the learning robots (any non-empty subset of `blue_0..2`,
+`yellow_0..2`; the others are built-in).
+
+`difficulty`: curriculum difficulty in [0, 1] (see above).
+
+`obs`: `"egocentric"` or `"rsoccer"`.
+
+`max_cycles`: steps after which an episode is truncated.
+
+`reward_weights`: dict with any of `ball_potential`, `move`, `energy`, `goal` (non-negative).
+
+`render_mode`: `None`, `"rgb_array"` (an image of the field) or `"human"` (a window; needs
+pygame).
+
+`substeps`: physics sub-steps per 25 ms control step.
+
+`robot`, `ball`: a :class:`~soccerzoo.envs.vsss.config.RobotSpec` or
+:class:`~soccerzoo.envs.vsss.config.BallSpec` to change physical constants.
+
+### Version History
+
+* v0: Initial release (SoccerZoo 0.1.0).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium
+import numpy as np
+from gymnasium import spaces
+from pettingzoo import ParallelEnv
+from pettingzoo.utils.conversions import parallel_to_aec_wrapper
+from pettingzoo.utils.wrappers import OrderEnforcingWrapper
+
+from ..core.backend import numpy_ops
+from ..core.validation import check_choice, dict_actions
+from .config import BallSpec, RewardWeights, RobotSpec, VSSSConfig, check_difficulty
+from .observations import EGO, RSOCCER_BOUND, RSOCCER_SIZE, STATE_SIZE
+from .simulation import VSSSSimulation
+
+__all__ = ["VSSSParallelEnv", "parallel_env", "raw_env", "env", "make_config", "check_arguments", "RENDER_FPS"]
+
+RENDER_FPS = 40  # one frame per 25 ms control step
+_RENDER_MODES = (None, "human", "rgb_array")
+
+
+def make_config(
+    *,
+    controlled: Any = ("blue_0",),
+    difficulty: float = 1.0,
+    obs: str = "egocentric",
+    max_cycles: int = 1200,
+    reward_weights: dict[str, float] | RewardWeights | None = None,
+    substeps: int = 2,
+    robot: RobotSpec | None = None,
+    ball: BallSpec | None = None,
+) -> VSSSConfig:
+    """Validated :class:`VSSSConfig` from the environment's keyword arguments."""
+    if isinstance(controlled, str):
+        controlled = (controlled,)
+    try:
+        controlled = tuple(controlled)
+    except TypeError as err:
+        raise ValueError(f"controlled must be a sequence of robot names, got {controlled!r}") from err
+    if reward_weights is None:
+        weights = RewardWeights()
+    elif isinstance(reward_weights, RewardWeights):
+        weights = reward_weights
+    elif isinstance(reward_weights, dict):
+        valid = RewardWeights.__dataclass_fields__
+        unknown = [k for k in reward_weights if k not in valid]
+        if unknown:
+            raise ValueError(f"unknown reward weights {unknown}; weights are {list(valid)}")
+        weights = RewardWeights(**reward_weights)
+    else:
+        raise ValueError(f"reward_weights must be a dict or RewardWeights, got {type(reward_weights).__name__}")
+    for name, value, kind in (("robot", robot, RobotSpec), ("ball", ball, BallSpec)):
+        if value is not None and not isinstance(value, kind):
+            raise ValueError(f"{name} must be a {kind.__name__}, got {type(value).__name__}")
+    return VSSSConfig(
+        controlled=controlled,
+        difficulty=difficulty,
+        obs=obs,
+        max_cycles=max_cycles,
+        rewards=weights,
+        robot=robot or RobotSpec(),
+        ball=ball or BallSpec(),
+        substeps=substeps,
+    )
+
+
+ARGUMENTS = tuple(make_config.__kwdefaults__)
+
+
+def check_arguments(kwargs: dict[str, Any], extra: tuple[str, ...] = ("render_mode",)) -> None:
+    """``TypeError`` naming any keyword that is not an argument of the environment."""
+    unknown = [k for k in kwargs if k not in ARGUMENTS]
+    if unknown:
+        raise TypeError(f"unknown argument(s) {unknown} for vsss_v0; valid arguments are {[*extra, *ARGUMENTS]}")
+
+
+def observation_box(cfg: VSSSConfig) -> spaces.Box:
+    if cfg.obs == "egocentric":
+        return spaces.Box(-1.0, 1.0, (EGO.size,), np.float32)
+    return spaces.Box(-RSOCCER_BOUND, RSOCCER_BOUND, (RSOCCER_SIZE,), np.float32)
+
+
+class VSSSParallelEnv(ParallelEnv):
+    """The VSSS attacker environment (PettingZoo Parallel API); see the module docs."""
+
+    metadata = {
+        "name": "vsss_v0",
+        "render_modes": ["human", "rgb_array"],
+        "render_fps": RENDER_FPS,
+        "is_parallelizable": True,
+    }
+
+    def __init__(self, render_mode: str | None = None, **kwargs: Any):
+        check_choice("render_mode", render_mode, _RENDER_MODES)
+        check_arguments(kwargs)
+        self.config = make_config(**kwargs)
+        self.render_mode = render_mode
+        self._ops = numpy_ops()
+        self._sim = VSSSSimulation(self._ops, self.config, 1)
+        self._difficulty = self.config.difficulty
+        self._rng = None
+        self.possible_agents = list(self.config.controlled)
+        self.agents: list[str] = []
+        box = observation_box(self.config)
+        self.observation_spaces = {a: box for a in self.possible_agents}
+        self.action_spaces = {a: spaces.Box(-1.0, 1.0, (2,), np.float32) for a in self.possible_agents}
+        self.state_space = spaces.Box(-RSOCCER_BOUND, RSOCCER_BOUND, (STATE_SIZE,), np.float32)
+        self._team_sign = [1.0 if a.startswith("blue") else -1.0 for a in self.possible_agents]
+        self._renderer = None
+        self._window = None
+
+    # -- PettingZoo API -----------------------------------------------------------------------
+    def observation_space(self, agent: str) -> spaces.Box:
+        return self.observation_spaces[agent]
+
+    def action_space(self, agent: str) -> spaces.Box:
+        return self.action_spaces[agent]
+
+    def reset(self, seed: int | None = None, options: dict | None = None):
+        if options:
+            unknown = [k for k in options if k != "difficulty"]
+            if unknown:  # PettingZoo's API test passes arbitrary options: warn, do not fail
+                gymnasium.logger.warn(f"vsss_v0 ignores reset options {unknown}; its only option is 'difficulty'")
+            if "difficulty" in options:
+                self.set_difficulty(options["difficulty"])
+        if seed is not None or self._rng is None:
+            self._rng = self._ops.make_rng(seed)
+        self._sim.reset(self._rng, None, self._difficulty)
+        self.agents = list(self.possible_agents)
+        obs = self._sim.observe()[:, :, 0].astype(np.float32)
+        infos = {a: {"difficulty": self._difficulty} for a in self.agents}
+        if self.render_mode == "human":
+            self.render()
+        return {a: obs[i] for i, a in enumerate(self.agents)}, infos
+
+    def step(self, actions: dict[str, Any]):
+        if not self.agents:
+            raise RuntimeError("step() called on a finished episode (or before reset()); call reset() first")
+        act = dict_actions(actions, self.agents, (2,))
+        res = self._sim.step(act[:, 0:1], act[:, 1:2])
+        obs = self._sim.observe()[:, :, 0].astype(np.float32)
+        agents = self.agents
+        terminated = bool(res.terminated[0])
+        truncated = bool(res.truncated[0])
+        goal = float(res.goal[0])
+        terms = {k: v[:, 0].tolist() for k, v in res.terms.items()}
+        reward = res.reward[:, 0].tolist()
+        observations, rewards, infos = {}, {}, {}
+        for i, a in enumerate(agents):
+            observations[a] = obs[i]
+            rewards[a] = reward[i]
+            infos[a] = {
+                "ball_potential": terms["ball_potential"][i],
+                "move": terms["move"][i],
+                "energy": terms["energy"][i],
+                "goal": terms["goal"][i],
+                "scored": goal * self._team_sign[i],
+            }
+        terminations = dict.fromkeys(agents, terminated)
+        truncations = dict.fromkeys(agents, truncated)
+        if terminated or truncated:
+            self.agents = []
+        if self.render_mode == "human":
+            self.render()
+        return observations, rewards, terminations, truncations, infos
+
+    def state(self) -> np.ndarray:
+        return self._sim.global_state()[:, 0].astype(np.float32)
+
+    def render(self):
+        if self.render_mode is None:
+            gymnasium.logger.warn("render() called without a render_mode; pass render_mode='rgb_array' or 'human'")
+            return None
+        if self._renderer is None:
+            from .rendering import FieldRenderer
+
+            self._renderer = FieldRenderer(self.config)
+        frame = self._renderer.frame(self._sim.state, 0)
+        if self.render_mode == "rgb_array":
+            return frame
+        if self._window is None:
+            from ..core.render import Window
+
+            self._window = Window("SoccerZoo vsss_v0", RENDER_FPS)
+        self._window.show(frame)
+        return None
+
+    def close(self) -> None:
+        if self._window is not None:
+            self._window.close()
+            self._window = None
+
+    # -- curriculum -------------------------------------------------------------------------
+    @property
+    def difficulty(self) -> float:
+        """Difficulty the next episode starts with."""
+        return self._difficulty
+
+    def set_difficulty(self, difficulty: float) -> None:
+        """Set the difficulty in [0, 1] of the episodes that start from now on."""
+        self._difficulty = check_difficulty(difficulty)
+
+
+
+def parallel_env(**kwargs: Any) -> VSSSParallelEnv:
+    """The PettingZoo Parallel environment (see the module docs for the arguments)."""
+    return VSSSParallelEnv(**kwargs)
+
+
+def raw_env(**kwargs: Any):
+    """The AEC environment without the order-enforcing wrapper."""
+    return parallel_to_aec_wrapper(parallel_env(**kwargs))
+
+
+def env(**kwargs: Any):
+    """The AEC environment (PettingZoo's conversion of the Parallel one)."""
+    return OrderEnforcingWrapper(raw_env(**kwargs))
