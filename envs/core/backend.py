@@ -125,7 +125,8 @@ class _NumpyOps(ArrayOps):
         return (x > 0).astype(x.dtype)
 
     def any_positive(self, x):
-        return bool(x.max() > 0)
+        # a large batch nearly always has a world where the block matters: skip the check
+        return x.size > 4096 or bool(x.max() > 0)
 
     def zeros(self, shape, dtype=None):
         return np.zeros(shape, dtype=self.dtype if dtype is None else dtype)

@@ -38,6 +38,8 @@ __all__ = [
     "pair_difference_matrix",
     "separate_equal_discs",
     "push_ball",
+    "unpin_from_ball",
+    "stall_wheels",
     "confine_discs",
     "confine_ball",
 ]
@@ -105,17 +107,22 @@ def roll_ball(
     return vx * scale, vy * scale
 
 
-def pair_difference_matrix(ops: ArrayOps, n: int) -> Array:
-    """``(n (n - 1) / 2, n)`` matrix ``D`` with ``(D @ x)[p] = x[i] - x[j]`` for each pair ``p = (i < j)``.
+def pair_difference_matrix(ops: ArrayOps, n: int) -> tuple[Array, Array, Array]:
+    """Pair bookkeeping for ``n`` bodies: ``(D, D.T, tie)``.
 
-    Pairwise differences and the scatter of pair forces back onto bodies (``D.T @ f``) then
-    cost one matrix product each, on every backend.
+    ``D`` is ``(n (n - 1) / 2, n)`` with ``(D @ x)[p] = x[i] - x[j]`` for each pair
+    ``p = (i < j)``, so pairwise differences and the scatter of pair corrections back onto
+    bodies (``D.T @ f``) cost one matrix product each on every backend. ``tie`` ``(P, 1)``
+    holds distinct sub-micrometre offsets that give two bodies on the same spot a direction
+    to separate in.
     """
     rows = []
     for i in range(n):
         for j in range(i + 1, n):
             rows.append([1.0 if k == i else -1.0 if k == j else 0.0 for k in range(n)])
-    return ops.asarray(rows)
+    d = ops.asarray(rows)
+    tie = ops.asarray([[1e-7 * (p + 1)] for p in range(len(rows))])
+    return d, ops.copy(d.T), tie
 
 
 def separate_equal_discs(
@@ -125,26 +132,22 @@ def separate_equal_discs(
     radius: float,
     pairs: Array,
     pairs_t: Array,
+    tie: Array,
 ) -> tuple[Array, Array]:
     """Push apart overlapping discs of equal radius and mass, half the overlap each.
 
-    ``x``, ``y``: ``(N, B)``; ``pairs`` is :func:`pair_difference_matrix` for N bodies and
-    ``pairs_t`` its transpose. Two discs at the same spot separate along x. One Jacobi
-    pass: with several simultaneous contacts a residual overlap of a fraction of one
-    sub-step's motion may remain.
+    ``x``, ``y``: ``(N, B)``; ``pairs, pairs_t, tie`` come from :func:`pair_difference_matrix`.
+    One Jacobi pass: with several simultaneous contacts part of an overlap may remain, so
+    callers iterate.
     """
-    dx = pairs @ x  # (P, B): x_i - x_j for every pair i < j
+    dx = pairs @ x + tie  # (P, B): x_i - x_j for every pair i < j
     dy = pairs @ y
-    dist = ops.sqrt(dx * dx + dy * dy)
-    overlap = ops.clamp_min(2.0 * radius - dist, 0.0)
-    if not ops.any_positive(overlap):
+    inv_dist = 1.0 / ops.sqrt(dx * dx + dy * dy)
+    # each disc of an overlapping pair moves half the overlap: (2 r / d - 1) / 2 of the gap
+    share = ops.clamp_min(inv_dist * radius - 0.5, 0.0)
+    if not ops.any_positive(share):
         return x, y
-    # coincident discs (dist = 0) are pushed along +x: share * dx would be 0 there
-    share = overlap * (0.5 / ops.clamp_min(dist, _EPS))
-    coincident = ops.positive(_EPS - dist)
-    push_x = share * dx + coincident * overlap * 0.5
-    push_y = share * dy
-    return x + pairs_t @ push_x, y + pairs_t @ push_y
+    return x + pairs_t @ (share * dx), y + pairs_t @ (share * dy)
 
 
 def push_ball(
@@ -193,6 +196,33 @@ def push_ball(
         bvx - (impulse * nx).sum(0),
         bvy - (impulse * ny).sum(0),
     )
+
+
+def unpin_from_ball(ops: ArrayOps, rx: Array, ry: Array, bx: Array, by: Array, contact_distance: float):
+    """Move discs ``(N, B)`` fully off a ball that cannot move (it was already placed against
+    walls and other bodies): what is left of an overlap after :func:`push_ball`."""
+    dx = rx - bx
+    dy = ry - by
+    dist = ops.sqrt(dx * dx + dy * dy)
+    overlap = ops.clamp_min(contact_distance - dist, 0.0)
+    if not ops.any_positive(overlap):
+        return rx, ry
+    share = overlap / ops.clamp_min(dist, _EPS)
+    return rx + share * dx, ry + share * dy
+
+
+def stall_wheels(ops: ArrayOps, left: Array, right: Array, moved: Array, dt: float) -> tuple[Array, Array]:
+    """Slow a differential drive's wheels to the forward distance ``moved`` it actually covered.
+
+    Where contacts let a robot advance less than its wheels' mean rim speed says (in the
+    same direction), both wheels lose the difference, keeping their turn; a robot pushed
+    along keeps its wheel speeds (its motors hold them).
+    """
+    mean = (left + right) * 0.5
+    direction = ops.unit_sign(mean)
+    achieved = ops.minimum(ops.clamp_min(moved * (direction / dt), 0.0), ops.abs(mean)) * direction
+    slip = achieved - mean
+    return left + slip, right + slip
 
 
 def confine_discs(ops: ArrayOps, x: Array, y: Array, radius: float, pitch: Pitch) -> tuple[Array, Array]:

@@ -7,7 +7,8 @@ step (``info["final_obs"]`` keeps the observation they ended on, for bootstrappi
 
 Shapes, with A learning agents (``controlled``): observations ``(num_envs, A, D)``, actions
 ``(num_envs, A, 2)``, rewards ``(num_envs, A)``, terminated/truncated ``(num_envs,)``.
-Everything returned is a torch tensor on ``device``.
+Everything returned is a torch tensor on ``device``; tensors may be non-contiguous views
+(call ``.contiguous()`` where a kernel needs it) and are never written to afterwards.
 
 The simulation is :class:`~soccerzoo.envs.vsss.simulation.VSSSSimulation`, the same code the
 PettingZoo environment runs. On a CPU it runs on NumPy float32 arrays by default (measured
@@ -86,8 +87,8 @@ class VSSSBatchedEnv:
         info = {
             "final_obs": final_obs,
             "goal": res.goal,
-            "reward_terms": {k: v.T for k, v in res.terms.items()},
-            "episode_return": self._episode_return.T,
+            "reward_terms": res.terms,
+            "episode_return": self._episode_return,
             "episode_length": ops.copy(sim.state.steps),  # a reset below rewrites the state in place
         }
         obs = final_obs
@@ -99,18 +100,21 @@ class VSSSBatchedEnv:
                 obs[..., worlds] = sim.observe(worlds)
                 self._episode_return = self._episode_return * (1.0 - ops.to_float(done))
         info["final_obs"] = self._batch_first(final_obs)
-        info["reward_terms"] = {k: self._tensor(v) for k, v in info["reward_terms"].items()}
+        info["reward_terms"] = {k: self._tensor(v).T for k, v in res.terms.items()}
+        info["episode_return"] = self._tensor(info["episode_return"]).T
+        for key in ("goal", "episode_length"):
+            info[key] = self._tensor(info[key])
         return (
             self._batch_first(obs),
-            self._tensor(res.reward.T),
+            self._tensor(res.reward).T,
             self._tensor(res.terminated),
             self._tensor(res.truncated),
-            {k: v if k in ("reward_terms", "final_obs") else self._tensor(v) for k, v in info.items()},
+            info,
         )
 
     def state(self) -> Any:
         """Global state of every world, ``(num_envs, 47)`` (see the vsss_v0 docs)."""
-        return self._tensor(self._sim.global_state().T)
+        return self._tensor(self._sim.global_state()).T
 
     def render(self, world: int = 0) -> np.ndarray:
         """An RGB image of world ``world``."""
@@ -145,14 +149,12 @@ class VSSSBatchedEnv:
 
     # -- helpers ------------------------------------------------------------------------------
     def _batch_first(self, obs: Any) -> Any:
-        """``(A, D, B)`` simulation layout to the API's ``(B, A, D)`` tensor."""
-        return self._tensor(obs.permute(2, 0, 1) if self.backend == "torch" else obs.transpose(2, 0, 1))
+        """``(A, D, B)`` simulation layout to the API's ``(B, A, D)`` (a view: no copy)."""
+        return self._tensor(obs).permute(2, 0, 1)
 
     def _tensor(self, x: Any) -> Any:
-        torch = self._torch
-        if isinstance(x, np.ndarray):
-            return torch.from_numpy(np.ascontiguousarray(x))
-        return x.contiguous()
+        """A torch tensor sharing ``x``'s memory (the simulation never writes into its outputs)."""
+        return self._torch.from_numpy(x) if isinstance(x, np.ndarray) else x
 
 
 def batched_env(num_envs: int, device: Any = "cpu", **kwargs: Any) -> VSSSBatchedEnv:

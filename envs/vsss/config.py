@@ -101,6 +101,7 @@ class VSSSConfig:
     pitch: Pitch = VSSS_3V3
     control_dt: float = 0.025  # 40 Hz, as rSoccer
     substeps: int = 2  # 12.5 ms physics steps: no ball-robot pass-through below 4.7 m/s
+    contact_iterations: int = 2  # Jacobi passes over robot contacts per sub-step
 
     def __post_init__(self) -> None:
         controlled = tuple(self.controlled)
@@ -135,6 +136,12 @@ class VSSSConfig:
             raise ValueError(f"control_dt must be positive, got {self.control_dt!r}")
         if isinstance(self.substeps, bool) or not isinstance(self.substeps, int) or not 1 <= self.substeps <= 100:
             raise ValueError(f"substeps must be an integer in [1, 100], got {self.substeps!r}")
+        if (
+            isinstance(self.contact_iterations, bool)
+            or not isinstance(self.contact_iterations, int)
+            or not 1 <= self.contact_iterations <= 20
+        ):
+            raise ValueError(f"contact_iterations must be an integer in [1, 20], got {self.contact_iterations!r}")
         if not self.pitch.walled:
             raise ValueError("the VSSS simulation needs a walled pitch")
 

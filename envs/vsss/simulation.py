@@ -53,8 +53,7 @@ class VSSSSimulation:
         self.controlled_mask = ops.asarray([1.0 if i in idx else 0.0 for i in range(N_ROBOTS)])[:, None]
         others = [i for i in range(N_ROBOTS) if i not in idx]
         self.builtin = BuiltinTeam(ops, cfg, others) if others else None
-        pairs = pair_difference_matrix(ops, N_ROBOTS)
-        self.pairs = (pairs, ops.copy(pairs.T))
+        self.pairs = pair_difference_matrix(ops, N_ROBOTS)
         self.state = VSSSState.zeros(ops, num_worlds)
 
     # -- episodes ---------------------------------------------------------------------------

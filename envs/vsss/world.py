@@ -105,12 +105,12 @@ def wheel_command(ops: ArrayOps, fraction: Array, cfg: VSSSConfig) -> Array:
     return speed * ops.positive(ops.abs(speed) - cfg.robot.dead_zone)
 
 
-def world_step(ops: ArrayOps, s: VSSSState, cmd_l: Array, cmd_r: Array, cfg: VSSSConfig, pairs: tuple[Array, Array]) -> Array:
+def world_step(ops: ArrayOps, s: VSSSState, cmd_l: Array, cmd_r: Array, cfg: VSSSConfig, pairs: tuple[Array, Array, Array]) -> Array:
     """Advance every world by one control step with wheel commands ``(6, B)`` in m/s.
 
     Updates ``s`` (its arrays are replaced, not written into) and returns the goal signal
     ``(B,)``: +1 where the ball is in yellow's goal (blue scored), -1 in blue's, else 0.
-    ``pairs`` is the robots' pair difference matrix and its transpose
+    ``pairs`` is the robots' pair bookkeeping
     (:func:`~soccerzoo.envs.core.physics2d.pair_difference_matrix`).
     """
     robot, ball, pitch = cfg.robot, cfg.ball, cfg.pitch
@@ -127,6 +127,8 @@ def world_step(ops: ArrayOps, s: VSSSState, cmd_l: Array, cmd_r: Array, cfg: VSS
     x0, y0 = rx, ry
     turned = 0.0
     for _ in range(cfg.substeps):
+        x_start, y_start = rx, ry
+        # drive: wheels follow their commands with traction-limited acceleration
         wl = physics2d.track(ops, wl, cmd_l, dv)
         wr = physics2d.track(ops, wr, cmd_r, dv)
         turned = turned + (wr - wl)
@@ -136,12 +138,20 @@ def world_step(ops: ArrayOps, s: VSSSState, cmd_l: Array, cmd_r: Array, cfg: VSS
         bvx, bvy = physics2d.roll_ball(ops, bvx, bvy, damping, friction, ball.stop_speed)
         bx = bx + bvx * dt
         by = by + bvy * dt
-        rx, ry = physics2d.separate_equal_discs(ops, rx, ry, robot.radius, *pairs)
+        # contacts: robots kick the ball, the walls hold it; then robots separate from each
+        # other, from the (now placed) ball and from the walls, in a few Jacobi passes
         rx, ry, bx, by, bvx, bvy = physics2d.push_ball(
             ops, rx, ry, dx * inv_dt, dy * inv_dt, bx, by, bvx, bvy, contact, ball_share, ball.restitution_robot
         )
-        rx, ry = physics2d.confine_discs(ops, rx, ry, robot.radius, pitch)
         bx, by, bvx, bvy = physics2d.confine_ball(ops, bx, by, bvx, bvy, ball.radius, ball.restitution_wall, pitch)
+        for _ in range(cfg.contact_iterations):
+            rx, ry = physics2d.separate_equal_discs(ops, rx, ry, robot.radius, *pairs)
+            rx, ry = physics2d.unpin_from_ball(ops, rx, ry, bx, by, contact)
+            rx, ry = physics2d.confine_discs(ops, rx, ry, robot.radius, pitch)
+        # a blocked robot's wheels slow down with it (they roll on the floor): the motor must
+        # accelerate them again, so a robot pushing an immovable one stalls instead of
+        # forcing its way in
+        wl, wr = physics2d.stall_wheels(ops, wl, wr, (rx - x_start) * hc + (ry - y_start) * hs, dt)
 
     norm = 1.0 / ops.sqrt(hc * hc + hs * hs)  # undo the rotation series' tiny drift
     inv_step = 1.0 / cfg.control_dt
