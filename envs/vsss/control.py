@@ -9,7 +9,7 @@ Built-in roles, by team index (the same for both teams):
 
 * 0, *chaser*: goes behind the ball on the line to the goal it attacks and pushes;
 * 1, *goalkeeper*: holds its goal line, following where the ball is heading, between
-  the posts; clears a ball that comes within 0.12 m;
+  the posts; clears a ball that comes within 0.12 m in front of it;
 * 2, *defender*: in its own half (with a 0.1 m margin) it goes for the ball and pushes it
   toward the other goal; otherwise it waits at the edge of its half, shadowing the ball.
 
@@ -119,15 +119,16 @@ class BuiltinTeam:
         tx = ax + self.defender * (wait_x - ax) + own_half * (ax - wait_x)
         ty = ay + self.defender * (ops.clip(cy * 0.5, -0.3, 0.3) - ay)
         ty = ty + own_half * (ay - ty)
-        # goalkeepers: their goal line, where the ball is heading; at a ball within 0.12 m
+        # goalkeepers: on their goal line where the ball is heading; a ball within 0.12 m
+        # that the keeper has between itself and the other goal is cleared like a chaser would
         reach = pitch.half_goal - 0.02
         line_x = -pitch.half_length + cfg.robot.radius + 0.02
         kx = line_x + 0.0 * cx
         ky = ops.clip(cy + s.bvy * sign * 0.3, -reach, reach)
         dxb, dyb = cx - qx, cy - qy
-        near = ops.positive(0.12**2 - (dxb * dxb + dyb * dyb))
-        kx = kx + near * (cx - kx)
-        ky = ky + near * (cy - ky)
+        clear = ops.positive(0.12**2 - (dxb * dxb + dyb * dyb)) * ops.positive(dxb - 0.01)
+        kx = kx + clear * (ax - kx)
+        ky = ky + clear * (ay - ky)
         tx = tx + self.keeper * (kx - tx)
         ty = ty + self.keeper * (ky - ty)
         # back to the world frame, then into each robot's own frame

@@ -65,14 +65,12 @@ class VSSSSimulation:
             return
         diff = ops.asarray(difficulty) + ops.zeros((num,))
         rx, ry, hc, hs, bx, by = start_layout(ops, rng, num, diff, self.controlled_mask, self.cfg)
-        zeros6 = ops.zeros((N_ROBOTS, num))
-        zeros = ops.zeros((num,))
-        values = {
-            "rx": rx, "ry": ry, "hc": hc, "hs": hs, "bx": bx, "by": by,
-            "rvx": zeros6, "rvy": zeros6, "spin": zeros6, "wl": zeros6, "wr": zeros6,
-            "bvx": zeros, "bvy": zeros, "steps": zeros, "difficulty": diff,
-            "potential": ball_potential(ops, bx, by, self.cfg),
-        }  # fmt: skip
+        values = {"rx": rx, "ry": ry, "hc": hc, "hs": hs, "bx": bx, "by": by, "difficulty": diff}
+        for name in ("rvx", "rvy", "spin", "wl", "wr"):
+            values[name] = ops.zeros((N_ROBOTS, num))  # distinct arrays: tests and users may write into them
+        for name in ("bvx", "bvy", "steps"):
+            values[name] = ops.zeros((num,))
+        values["potential"] = ball_potential(ops, bx, by, self.cfg)
         for name, value in values.items():
             if worlds is None:
                 setattr(s, name, value)

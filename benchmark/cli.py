@@ -1,0 +1,38 @@
+"""The ``soccerzoo`` command.
+
+    soccerzoo demo [--worlds N] [--difficulties D ...] [--seed S]
+
+``demo`` runs the VSSS attacker with the scripted attacker and with uniformly random
+actions at several difficulties and prints how often each scores. It trains nothing.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+__all__ = ["main"]
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="soccerzoo", description="SoccerZoo: robot-soccer benchmark environments")
+    commands = parser.add_subparsers(dest="command", required=True)
+    demo = commands.add_parser("demo", help="scripted and random attackers on vsss_v0: goal rates per difficulty")
+    demo.add_argument("--worlds", type=int, default=100, help="episodes per (policy, difficulty), run side by side")
+    demo.add_argument("--difficulties", type=float, nargs="+", default=[0.0, 0.25, 0.55, 1.0])
+    demo.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args(argv)
+    if args.command == "demo":
+        from .demo import run_demo
+
+        if args.worlds < 1:
+            parser.error("--worlds must be positive")
+        try:
+            run_demo(args.worlds, args.difficulties, args.seed)
+        except ValueError as err:  # a bad difficulty, named by the environment
+            parser.error(str(err))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,52 @@
+"""The distribution: a plain wheel installs and imports on its own, in a clean venv."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import sysconfig
+import venv
+import zipfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_wheel_installs_and_runs_in_a_clean_venv(tmp_path):
+    wheels = tmp_path / "wheels"
+    subprocess.run(
+        [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q", "-w", str(wheels), str(ROOT)],
+        check=True,
+    )
+    (wheel,) = wheels.glob("soccerzoo-*.whl")
+    names = zipfile.ZipFile(wheel).namelist()
+    # only the soccerzoo namespace goes into site-packages
+    tops = {n.split("/")[0] for n in names}
+    assert all(top == "soccerzoo" or top.endswith(".dist-info") for top in tops), tops
+    for package in ("soccerzoo/envs/__init__.py", "soccerzoo/envs/core/physics2d.py", "soccerzoo/envs/vsss/vsss.py",
+                    "soccerzoo/baselines/__init__.py", "soccerzoo/benchmark/throughput.py"):  # fmt: skip
+        assert package in names, package
+
+    env_dir = tmp_path / "venv"
+    venv.create(env_dir, with_pip=False)
+    python = env_dir / "bin" / "python"
+    site = subprocess.run(
+        [str(python), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
+        check=True, capture_output=True, text=True,
+    ).stdout.strip()  # fmt: skip
+    with zipfile.ZipFile(wheel) as zf:
+        zf.extractall(site)  # what pip does for a pure wheel
+    # the dependencies come from this interpreter, appended after the venv's own site-packages
+    (Path(site) / "deps.pth").write_text(sysconfig.get_paths()["purelib"] + "\n")
+    code = (
+        "import soccerzoo.envs, pettingzoo\n"
+        "from soccerzoo.envs import vsss_v0\n"
+        f"assert soccerzoo.envs.__file__.startswith({site!r}), soccerzoo.envs.__file__\n"
+        "env = pettingzoo.make('parallel', 'soccerzoo/vsss-v0')\n"
+        "obs, _ = env.reset(seed=0)\n"
+        "env.step({'blue_0': [1.0, 1.0]})\n"
+        "import soccerzoo.benchmark.cli\n"
+        "print('ok')\n"
+    )
+    out = subprocess.run([str(python), "-c", code], check=True, capture_output=True, text=True, cwd=tmp_path)
+    assert out.stdout.strip() == "ok"

@@ -1,0 +1,45 @@
+"""The command-line tools run and print what they promise (speed is never asserted)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from soccerzoo.benchmark import cli, scripted_returns, throughput
+
+
+def test_demo_prints_goal_rates(capsys):
+    assert cli.main(["demo", "--worlds", "8", "--difficulties", "0", "1"]) == 0
+    out = capsys.readouterr().out
+    assert "scripted" in out and "random" in out and "scored" in out
+    assert out.count("%") >= 12
+
+
+def test_demo_rejects_a_bad_difficulty(capsys):
+    with pytest.raises(SystemExit):
+        cli.main(["demo", "--difficulties", "1.5"])
+    assert "difficulty must be in [0, 1]" in capsys.readouterr().err
+
+
+def test_throughput_benchmark_writes_its_results(tmp_path, capsys):
+    out = tmp_path / "speed.json"
+    assert throughput.main(["vsss", "--seconds", "0.05", "--batch-sizes", "1", "8", "--json", str(out)]) == 0
+    data = json.loads(out.read_text())
+    names = {row["name"] for row in data["results"]}
+    assert {"api-floor (dicts only)", "parallel_env", "batched_env backend=numpy", "batched_env backend=torch"} <= names
+    assert all(row["steps_per_s"] > 0 for row in data["results"])
+    assert "steps/s" in capsys.readouterr().out
+
+
+def test_scripted_returns_prints_a_row_per_difficulty(capsys):
+    assert scripted_returns.main(["--episodes", "100", "--difficulties", "0", "1"]) == 0
+    rows = [line for line in capsys.readouterr().out.splitlines() if line.strip().startswith(("0.00", "1.00"))]
+    assert len(rows) == 2
+
+
+def test_console_script_is_installed():
+    out = subprocess.run([sys.executable, "-m", "soccerzoo.benchmark.cli", "--help"], capture_output=True, text=True)
+    assert out.returncode == 0 and "demo" in out.stdout
