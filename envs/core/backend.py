@@ -1,21 +1,21 @@
 """One array vocabulary for NumPy and PyTorch, so that each simulator is written once.
 
-SoccerZoo's simulators are pure functions over arrays. The same function runs on
-NumPy for a single-world PettingZoo environment (where per-call overhead rules and
-NumPy's is several times lower than torch's) and on torch for thousands of worlds at
-once, on CPU or CUDA. Operators (``+ - * /``, comparisons, ``&``, indexing,
-``x.sum(axis)``) are spelled the same in both libraries; the few functions whose names
-or signatures differ go through an :class:`ArrayOps` object.
+SoccerZoo's simulators are pure functions over arrays. The same function runs on NumPy for
+a single-world PettingZoo environment (where per-call overhead rules and NumPy's is several
+times lower than torch's) and on NumPy or torch for thousands of worlds at once, on CPU or
+CUDA. Operators (``+ - * / @``, comparisons, indexing, ``x.sum(axis)``) are spelled the same
+in both libraries; the functions whose names or signatures differ are the fields of an
+:class:`ArrayOps`, each bound straight to the library's own function where one exists.
 
-Arrays are laid out *batch last*: a quantity of shape ``(..., B)`` has the world index
-as its last, contiguous axis. Broadcasting over bodies (pairwise contacts) then runs
-over contiguous memory, which measured several times faster than batch-first layouts
-with a trailing axis of size 2 in both libraries.
+Arrays are laid out *batch last*: a quantity of shape ``(..., B)`` has the world index as
+its last, contiguous axis. Broadcasting over bodies (pairwise contacts) then runs over
+contiguous memory, which measured several times faster than batch-first layouts with a
+trailing axis of size 2 in both libraries.
 """
 
 from __future__ import annotations
 
-from abc import ABC, abstractmethod
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any
@@ -28,176 +28,46 @@ Array = Any  # numpy.ndarray or torch.Tensor
 
 
 @dataclass(frozen=True, eq=False)
-class ArrayOps(ABC):
-    """The backend-specific functions used by the simulators.
+class ArrayOps:
+    """The backend-specific functions the simulators use. Build with :func:`numpy_ops` or :func:`torch_ops`."""
 
-    Build one with :func:`numpy_ops` or :func:`torch_ops`; do not instantiate directly.
-    """
-
-    name: str
+    name: str  # "numpy" or "torch"
     xp: Any  # the numpy or torch module
     dtype: Any
     device: Any
-    sqrt: Any
-    sin: Any
-    cos: Any
-    atan2: Any
-    exp: Any
-    abs: Any
-    minimum: Any
-    maximum: Any
-    where: Any
-    copysign: Any
-    sign: Any
-    _clip: Any
-    _clamp_min: Any
-    _clamp_max: Any
-    _stack: Any
-    _concat: Any
-
-    # -- elementwise helpers whose spelling differs between the libraries ---------------
-    def clip(self, x: Array, lo: float, hi: float) -> Array:
-        return self._clip(x, lo, hi)
-
-    def clamp_min(self, x: Array, lo: float) -> Array:
-        return self._clamp_min(x, lo)
-
-    def clamp_max(self, x: Array, hi: float) -> Array:
-        return self._clamp_max(x, hi)
-
-    def stack(self, arrays: list[Array] | tuple[Array, ...], axis: int = 0) -> Array:
-        return self._stack(arrays, axis)
-
-    def concat(self, arrays: list[Array] | tuple[Array, ...], axis: int = 0) -> Array:
-        return self._concat(arrays, axis)
-
-    @abstractmethod
-    def unit_sign(self, x: Array) -> Array:
-        """+1 or -1 with the sign of ``x`` (+1 at +0.0), never 0."""
-
-    @abstractmethod
-    def positive(self, x: Array) -> Array:
-        """1.0 where ``x > 0``, else 0.0, in the backend's float dtype (a mask to multiply by)."""
-
-    @abstractmethod
-    def any_positive(self, x: Array) -> bool:
-        """Whether a block that does nothing where ``x <= 0`` must run.
-
-        NumPy answers ``(x > 0).any()``, cheaper than running a block for nothing on small
-        arrays; torch always answers True, so no device synchronisation ever happens.
-        """
-
-    # -- construction (one implementation per backend) -----------------------------------
-    @abstractmethod
-    def zeros(self, shape: tuple[int, ...], dtype: Any = None) -> Array: ...
-
-    @abstractmethod
-    def full(self, shape: tuple[int, ...], value: float, dtype: Any = None) -> Array: ...
-
-    @abstractmethod
-    def asarray(self, x: Any, dtype: Any = None) -> Array: ...
-
-    @abstractmethod
-    def arange(self, n: int) -> Array: ...
-
-    @abstractmethod
-    def copy(self, x: Array) -> Array: ...
-
-    @abstractmethod
-    def to_float(self, x: Array) -> Array: ...
-
-    @abstractmethod
-    def to_numpy(self, x: Array) -> np.ndarray: ...
-
-    # -- random numbers: generators are created and owned by the caller ------------------
-    @abstractmethod
-    def make_rng(self, seed: int | None) -> Any: ...
-
-    @abstractmethod
-    def uniform(self, rng: Any, shape: tuple[int, ...], low: float, high: float) -> Array: ...
-
-
-class _NumpyOps(ArrayOps):
-    def unit_sign(self, x):
-        return np.copysign(1.0, x).astype(x.dtype, copy=False)
-
-    def positive(self, x):
-        return (x > 0).astype(x.dtype)
-
-    def any_positive(self, x):
-        # a large batch nearly always has a world where the block matters: skip the check
-        return x.size > 4096 or bool(x.max() > 0)
-
-    def zeros(self, shape, dtype=None):
-        return np.zeros(shape, dtype=self.dtype if dtype is None else dtype)
-
-    def full(self, shape, value, dtype=None):
-        return np.full(shape, value, dtype=self.dtype if dtype is None else dtype)
-
-    def asarray(self, x, dtype=None):
-        return np.asarray(x, dtype=self.dtype if dtype is None else dtype)
-
-    def arange(self, n):
-        return np.arange(n)
-
-    def copy(self, x):
-        return x.copy()
-
-    def to_float(self, x):
-        return x.astype(self.dtype)
-
-    def to_numpy(self, x):
-        return np.asarray(x)
-
-    def make_rng(self, seed):
-        return np.random.Generator(np.random.PCG64(seed))
-
-    def uniform(self, rng, shape, low, high):
-        # float64 draws cast once: the same seed gives the same numbers on every platform
-        return (rng.random(shape) * (high - low) + low).astype(self.dtype)
-
-
-class _TorchOps(ArrayOps):
-    def unit_sign(self, x):
-        return self.xp.copysign(self.xp.ones((), dtype=x.dtype, device=x.device), x)
-
-    def positive(self, x):
-        return (x > 0).to(x.dtype)
-
-    def any_positive(self, x):
-        return True
-
-    def zeros(self, shape, dtype=None):
-        return self.xp.zeros(shape, dtype=self.dtype if dtype is None else dtype, device=self.device)
-
-    def full(self, shape, value, dtype=None):
-        return self.xp.full(shape, value, dtype=self.dtype if dtype is None else dtype, device=self.device)
-
-    def asarray(self, x, dtype=None):
-        return self.xp.as_tensor(x, dtype=self.dtype if dtype is None else dtype, device=self.device)
-
-    def arange(self, n):
-        return self.xp.arange(n, device=self.device)
-
-    def copy(self, x):
-        return x.clone()
-
-    def to_float(self, x):
-        return x.to(self.dtype)
-
-    def to_numpy(self, x):
-        return x.detach().cpu().numpy()
-
-    def make_rng(self, seed):
-        gen = self.xp.Generator(device=self.device)
-        if seed is None:
-            gen.seed()
-        else:
-            gen.manual_seed(int(seed))
-        return gen
-
-    def uniform(self, rng, shape, low, high):
-        return self.xp.rand(shape, generator=rng, dtype=self.dtype, device=self.device) * (high - low) + low
+    # elementwise functions, as in NumPy
+    sqrt: Callable
+    sin: Callable
+    cos: Callable
+    atan2: Callable
+    exp: Callable
+    abs: Callable
+    minimum: Callable  # of two arrays
+    maximum: Callable
+    where: Callable
+    copysign: Callable  # of two arrays
+    sign: Callable
+    clip: Callable  # clip(x, lo, hi) with numbers for bounds
+    clamp_min: Callable  # clamp_min(x, lo)
+    clamp_max: Callable  # clamp_max(x, hi)
+    unit_sign: Callable  # +1 or -1 with the sign of x (+1 at +0.0), never 0
+    positive: Callable  # mask that is 1 where x > 0 and 0 elsewhere (bool or float), to multiply by
+    # any_positive(x): whether a block that does nothing where x <= 0 must run. NumPy checks on
+    # small arrays, where the check is cheaper than the block; on large batches (some world
+    # always needs it) and on torch (no device synchronisation) the answer is always True.
+    any_positive: Callable
+    stack: Callable  # stack(arrays, axis)
+    concat: Callable  # concat(arrays, axis)
+    # construction
+    zeros: Callable  # zeros(shape, dtype=None)
+    full: Callable  # full(shape, value, dtype=None)
+    asarray: Callable  # asarray(x, dtype=None)
+    copy: Callable
+    to_float: Callable  # bool mask to the float dtype
+    to_numpy: Callable
+    # random numbers: make_rng(seed) builds a generator the caller owns; uniform(rng, shape, low, high)
+    make_rng: Callable
+    uniform: Callable
 
 
 def _numpy_atan2(y: np.ndarray, x: np.ndarray) -> np.ndarray:
@@ -224,18 +94,24 @@ def _torch_available() -> bool:
 
 @lru_cache(maxsize=None)
 def numpy_ops(dtype: Any = np.float64) -> ArrayOps:
-    """Backend for NumPy arrays (single worlds, no torch needed).
+    """Backend for NumPy arrays (single worlds, and large CPU batches; no torch needed).
 
-    float64 by default: NumPy combines float64 arrays with Python floats faster than
-    float32 ones, and per-call cost is what matters for one world.
+    float64 by default: NumPy combines float64 arrays with Python floats faster than float32
+    ones, and per-call cost is what matters for one world.
     """
+    dt = np.dtype(dtype)
     # the clip ufunc is ~4x faster than np.clip, and than np.maximum with a scalar on large arrays
-    umath_clip = getattr(getattr(np, "_core", np), "umath").clip
+    clip = getattr(getattr(np, "_core", np), "umath").clip
     inf = np.inf
-    return _NumpyOps(
+
+    def uniform(rng: np.random.Generator, shape: tuple[int, ...], low: float, high: float) -> np.ndarray:
+        # float64 draws cast once: the same seed gives the same numbers for every dtype
+        return (rng.random(shape) * (high - low) + low).astype(dt)
+
+    return ArrayOps(
         name="numpy",
         xp=np,
-        dtype=np.dtype(dtype),
+        dtype=dt,
         device="cpu",
         sqrt=np.sqrt,
         sin=np.sin,
@@ -248,11 +124,22 @@ def numpy_ops(dtype: Any = np.float64) -> ArrayOps:
         where=np.where,
         copysign=np.copysign,
         sign=np.sign,
-        _clip=umath_clip,
-        _clamp_min=lambda x, lo: umath_clip(x, lo, inf),
-        _clamp_max=lambda x, hi: umath_clip(x, -inf, hi),
-        _stack=np.stack,
-        _concat=np.concatenate,
+        clip=clip,
+        clamp_min=lambda x, lo: clip(x, lo, inf),
+        clamp_max=lambda x, hi: clip(x, -inf, hi),
+        unit_sign=lambda x: np.copysign(1.0, x),
+        positive=lambda x: (x > 0).astype(x.dtype),  # float: a bool mask times a Python float is float64
+        any_positive=lambda x: x.size > 4096 or bool(x.max() > 0),
+        stack=np.stack,
+        concat=np.concatenate,
+        zeros=lambda shape, dtype=None: np.zeros(shape, dtype=dtype or dt),
+        full=lambda shape, value, dtype=None: np.full(shape, value, dtype=dtype or dt),
+        asarray=lambda x, dtype=None: np.asarray(x, dtype=dtype or dt),
+        copy=np.copy,
+        to_float=lambda x: x.astype(dt),
+        to_numpy=np.asarray,
+        make_rng=lambda seed: np.random.Generator(np.random.PCG64(seed)),
+        uniform=uniform,
     )
 
 
@@ -267,14 +154,28 @@ def _torch_ops(device: str, dtype: Any) -> ArrayOps:
         import torch
     except ImportError as err:  # pragma: no cover - depends on the installation
         raise ImportError(
-            "the batched SoccerZoo simulators run on torch, which is not installed; "
+            "the batched SoccerZoo simulators need torch, which is not installed; "
             "install it with: pip install 'soccerzoo[torch]'"
         ) from err
     dev = torch.device(device)
-    return _TorchOps(
+    dt = torch.float32 if dtype is None else dtype
+    one = torch.ones((), dtype=dt, device=dev)
+
+    def make_rng(seed: int | None) -> torch.Generator:
+        gen = torch.Generator(device=dev)
+        if seed is None:
+            gen.seed()
+        else:
+            gen.manual_seed(int(seed))
+        return gen
+
+    def uniform(rng: torch.Generator, shape: tuple[int, ...], low: float, high: float) -> torch.Tensor:
+        return torch.rand(shape, generator=rng, dtype=dt, device=dev) * (high - low) + low
+
+    return ArrayOps(
         name="torch",
         xp=torch,
-        dtype=torch.float32 if dtype is None else dtype,
+        dtype=dt,
         device=dev,
         sqrt=torch.sqrt,
         sin=torch.sin,
@@ -287,13 +188,23 @@ def _torch_ops(device: str, dtype: Any) -> ArrayOps:
         where=torch.where,
         copysign=torch.copysign,
         sign=torch.sign,
-        _clip=torch.clamp,
-        _clamp_min=lambda x, lo: torch.clamp(x, min=lo),
-        _clamp_max=lambda x, hi: torch.clamp(x, max=hi),
-        _stack=lambda arrays, axis: torch.stack(arrays, dim=axis),
-        _concat=lambda arrays, axis: torch.cat(arrays, dim=axis),
+        clip=torch.clamp,
+        clamp_min=lambda x, lo: torch.clamp(x, min=lo),
+        clamp_max=lambda x, hi: torch.clamp(x, max=hi),
+        unit_sign=lambda x: torch.copysign(one.to(x.dtype), x),
+        positive=lambda x: (x > 0).to(x.dtype),
+        any_positive=lambda x: True,
+        stack=lambda arrays, axis=0: torch.stack(arrays, dim=axis),
+        concat=lambda arrays, axis=0: torch.cat(arrays, dim=axis),
+        zeros=lambda shape, dtype=None: torch.zeros(shape, dtype=dtype or dt, device=dev),
+        full=lambda shape, value, dtype=None: torch.full(shape, value, dtype=dtype or dt, device=dev),
+        asarray=lambda x, dtype=None: torch.as_tensor(x, dtype=dtype or dt, device=dev),
+        copy=torch.clone,
+        to_float=lambda x: x.to(dt),
+        to_numpy=lambda x: x.detach().cpu().numpy(),
+        make_rng=make_rng,
+        uniform=uniform,
     )
-
 
 
 def ops_for(x: Any) -> ArrayOps:

@@ -101,6 +101,8 @@ def roll_ball(
     ``stop_speed`` stops.
     """
     speed = ops.sqrt(vx * vx + vy * vy)
+    if not ops.any_positive(speed):
+        return vx, vy
     new_speed = ops.clamp_min(speed * damping_factor - friction_step, 0.0)
     moving = ops.positive(new_speed - stop_speed)
     scale = new_speed * moving / ops.clamp_min(speed, _EPS)

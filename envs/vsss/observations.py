@@ -97,23 +97,17 @@ class Observer:
         rely = ops.concat([(s.by - ay)[:, None], (0.0 - ay)[:, None], s.ry[self.others] - ay[:, None]], 1)
         fwd = relx * hc + rely * hs  # (A, 7, B) in the agent's frame
         left = rely * hc - relx * hs
-        dist = ops.sqrt(fwd * fwd + left * left) * self.inv_dist
-        angle = ops.atan2(left, fwd) * (1.0 / math.pi)
-        pairs = ops.stack([dist, angle], 2)  # (A, 7, 2, B)
-        pairs = pairs.reshape(self.n, 14, pairs.shape[-1])
-        own = ops.stack(
-            [
-                s.hs[self.idx] * sign,
-                s.hc[self.idx] * sign,
-                ops.clip(s.bvx * sign * self.inv_ball_v, -1.0, 1.0),
-                ops.clip(s.bvy * sign * self.inv_ball_v, -1.0, 1.0),
-                ops.clip(s.rvx[self.idx] * sign * self.inv_v, -1.0, 1.0),
-                ops.clip(s.rvy[self.idx] * sign * self.inv_v, -1.0, 1.0),
-                ops.clip(s.spin[self.idx] * self.inv_w, -1.0, 1.0),
-            ],
-            1,
-        )
-        return ops.concat([ops.clip(pairs, -1.0, 1.0), own], 1)
+        out = ops.zeros((self.n, EGO.size, fwd.shape[-1]))
+        out[:, 0:14:2] = ops.sqrt(fwd * fwd + left * left) * self.inv_dist  # distance, angle per target
+        out[:, 1:14:2] = ops.atan2(left, fwd) * (1.0 / math.pi)
+        out[:, 14] = s.hs[self.idx] * sign
+        out[:, 15] = s.hc[self.idx] * sign
+        out[:, 16] = s.bvx * sign * self.inv_ball_v
+        out[:, 17] = s.bvy * sign * self.inv_ball_v
+        out[:, 18] = s.rvx[self.idx] * sign * self.inv_v
+        out[:, 19] = s.rvy[self.idx] * sign * self.inv_v
+        out[:, 20] = s.spin[self.idx] * self.inv_w
+        return ops.clip(out, -1.0, 1.0)
 
     # -- rSoccer VSS-v0's 40 floats -------------------------------------------------------
     def rsoccer(self, s: Any) -> Array:

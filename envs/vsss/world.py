@@ -145,9 +145,13 @@ def world_step(ops: ArrayOps, s: VSSSState, cmd_l: Array, cmd_r: Array, cfg: VSS
         )
         bx, by, bvx, bvy = physics2d.confine_ball(ops, bx, by, bvx, bvy, ball.radius, ball.restitution_wall, pitch)
         for _ in range(cfg.contact_iterations):
-            rx, ry = physics2d.separate_equal_discs(ops, rx, ry, robot.radius, *pairs)
-            rx, ry = physics2d.unpin_from_ball(ops, rx, ry, bx, by, contact)
             rx, ry = physics2d.confine_discs(ops, rx, ry, robot.radius, pitch)
+            sx, sy = physics2d.separate_equal_discs(ops, rx, ry, robot.radius, *pairs)
+            ux, uy = physics2d.unpin_from_ball(ops, sx, sy, bx, by, contact)
+            if ux is rx and uy is ry:  # nothing overlaps (NumPy only knows): later passes would change nothing
+                break
+            rx, ry = ux, uy
+        rx, ry = physics2d.confine_discs(ops, rx, ry, robot.radius, pitch)  # the walls have the last word
         # a blocked robot's wheels slow down with it (they roll on the floor): the motor must
         # accelerate them again, so a robot pushing an immovable one stalls instead of
         # forcing its way in
