@@ -77,7 +77,9 @@ def run_demo(worlds: int, difficulties: list[float], seed: int = 0) -> None:
     for d in difficulties:
         vsss_v0.parallel_env(difficulty=d)  # validates d with a clear message before anything runs
     print(f"vsss_v0: one episode in each of {worlds} worlds per row (blue_0 attacks; 1200-step limit)\n")
-    header = f"{'policy':<9} {'difficulty':>10} {'scored':>7} {'conceded':>8} {'timeout':>7} {'return':>8} {'length':>7}"
+    header = (
+        f"{'policy':<9} {'difficulty':>10} {'scored':>7} {'conceded':>8} {'timeout':>7} {'return':>8} {'length':>7}"
+    )
     print(header)
     print("-" * len(header))
     start = time.perf_counter()

@@ -145,13 +145,15 @@ def run_vsss(seconds: float, batch_sizes: list[int], backends: list[str]) -> lis
         return rows
     for backend in backends:
         for n in batch_sizes:
-            rate = bench_batched(lambda k: vsss_v0.batched_env(k, backend=backend), n, seconds)
+            rate = bench_batched(lambda k, b=backend: vsss_v0.batched_env(k, backend=b), n, seconds)
             rows.append({"name": f"batched_env backend={backend}", "batch": n, "steps_per_s": rate})
     return rows
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m soccerzoo.benchmark.throughput", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(
+        prog="python -m soccerzoo.benchmark.throughput", description=__doc__.splitlines()[0]
+    )
     parser.add_argument("env", choices=["vsss"], help="environment to measure")
     parser.add_argument("--seconds", type=float, default=3.0, help="time per measurement (default 3)")
     parser.add_argument("--batch-sizes", type=int, nargs="+", default=[1, 64, 1024, 4096, 16384])

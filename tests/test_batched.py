@@ -38,7 +38,7 @@ def test_finished_worlds_restart_in_the_same_step(backend):
     obs, _ = env.reset(seed=1)
     gen = torch.Generator().manual_seed(0)
     returns = torch.zeros(8, 1)
-    for t in range(1, 80):
+    for _ in range(80):
         obs, reward, term, trunc, info = env.step(torch.rand(8, 1, 2, generator=gen) * 2 - 1)
         returns += reward
         done = term | trunc

@@ -16,7 +16,17 @@ from soccerzoo.envs.vsss.world import FIXED_LAYOUT
 
 @pytest.mark.parametrize(
     "r_m, level",
-    [(-5.0, 0.1), (0.0, 0.1), (0.6, 0.1), (0.6001, 0.25), (0.7, 0.25), (0.75, 0.55), (0.8, 0.55), (0.81, 1.0), (3.0, 1.0)],
+    [
+        (-5.0, 0.1),
+        (0.0, 0.1),
+        (0.6, 0.1),
+        (0.6001, 0.25),
+        (0.7, 0.25),
+        (0.75, 0.55),
+        (0.8, 0.55),
+        (0.81, 1.0),
+        (3.0, 1.0),
+    ],
 )
 def test_equation_5(r_m, level):
     assert difficulty_for(r_m) == level

@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
+import pettingzoo
 import pytest
 from pettingzoo.test import api_test, max_cycles_test, parallel_api_test, parallel_seed_test, render_test, seed_test
 
-import pettingzoo
 from soccerzoo.envs import vsss_v0
 
 # PettingZoo's API tests pass reset options no environment knows; vsss_v0 warns and goes on

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache, lru_cache
 from typing import Any
 
 import numpy as np
@@ -40,13 +40,10 @@ class ArrayOps:
     sin: Callable
     cos: Callable
     atan2: Callable
-    exp: Callable
     abs: Callable
     minimum: Callable  # of two arrays
     maximum: Callable
-    where: Callable
     copysign: Callable  # of two arrays
-    sign: Callable
     clip: Callable  # clip(x, lo, hi) with numbers for bounds
     clamp_min: Callable  # clamp_min(x, lo)
     clamp_max: Callable  # clamp_max(x, hi)
@@ -64,7 +61,6 @@ class ArrayOps:
     asarray: Callable  # asarray(x, dtype=None)
     copy: Callable
     to_float: Callable  # bool mask to the float dtype
-    to_numpy: Callable
     # random numbers: make_rng(seed) builds a generator the caller owns; uniform(rng, shape, low, high)
     make_rng: Callable
     uniform: Callable
@@ -92,7 +88,7 @@ def _torch_available() -> bool:
     return True
 
 
-@lru_cache(maxsize=None)
+@cache
 def numpy_ops(dtype: Any = np.float64) -> ArrayOps:
     """Backend for NumPy arrays (single worlds, and large CPU batches; no torch needed).
 
@@ -101,7 +97,7 @@ def numpy_ops(dtype: Any = np.float64) -> ArrayOps:
     """
     dt = np.dtype(dtype)
     # the clip ufunc is ~4x faster than np.clip, and than np.maximum with a scalar on large arrays
-    clip = getattr(getattr(np, "_core", np), "umath").clip
+    clip = getattr(np, "_core", np).umath.clip
     inf = np.inf
 
     def uniform(rng: np.random.Generator, shape: tuple[int, ...], low: float, high: float) -> np.ndarray:
@@ -117,13 +113,10 @@ def numpy_ops(dtype: Any = np.float64) -> ArrayOps:
         sin=np.sin,
         cos=np.cos,
         atan2=_numpy_atan2,
-        exp=np.exp,
         abs=np.abs,
         minimum=np.minimum,
         maximum=np.maximum,
-        where=np.where,
         copysign=np.copysign,
-        sign=np.sign,
         clip=clip,
         clamp_min=lambda x, lo: clip(x, lo, inf),
         clamp_max=lambda x, hi: clip(x, -inf, hi),
@@ -137,7 +130,6 @@ def numpy_ops(dtype: Any = np.float64) -> ArrayOps:
         asarray=lambda x, dtype=None: np.asarray(x, dtype=dtype or dt),
         copy=np.copy,
         to_float=lambda x: x.astype(dt),
-        to_numpy=np.asarray,
         make_rng=lambda seed: np.random.Generator(np.random.PCG64(seed)),
         uniform=uniform,
     )
@@ -148,7 +140,7 @@ def torch_ops(device: Any = "cpu", dtype: Any = None) -> ArrayOps:
     return _torch_ops(str(device), dtype)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _torch_ops(device: str, dtype: Any) -> ArrayOps:
     try:
         import torch
@@ -181,13 +173,10 @@ def _torch_ops(device: str, dtype: Any) -> ArrayOps:
         sin=torch.sin,
         cos=torch.cos,
         atan2=torch.atan2,
-        exp=torch.exp,
         abs=torch.abs,
         minimum=torch.minimum,
         maximum=torch.maximum,
-        where=torch.where,
         copysign=torch.copysign,
-        sign=torch.sign,
         clip=torch.clamp,
         clamp_min=lambda x, lo: torch.clamp(x, min=lo),
         clamp_max=lambda x, hi: torch.clamp(x, max=hi),
@@ -201,7 +190,6 @@ def _torch_ops(device: str, dtype: Any) -> ArrayOps:
         asarray=lambda x, dtype=None: torch.as_tensor(x, dtype=dtype or dt, device=dev),
         copy=torch.clone,
         to_float=lambda x: x.to(dt),
-        to_numpy=lambda x: x.detach().cpu().numpy(),
         make_rng=make_rng,
         uniform=uniform,
     )

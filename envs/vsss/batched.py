@@ -140,7 +140,9 @@ class VSSSBatchedEnv:
         if isinstance(difficulty, (int, float)) and not isinstance(difficulty, bool):
             self._difficulty = self._ops.full((self.num_envs,), check_difficulty(difficulty))
             return
-        values = np.asarray(difficulty.detach().cpu() if hasattr(difficulty, "detach") else difficulty, dtype=np.float64)
+        values = np.asarray(
+            difficulty.detach().cpu() if hasattr(difficulty, "detach") else difficulty, dtype=np.float64
+        )
         if values.shape != (self.num_envs,):
             raise ValueError(f"difficulty must be a number or have shape ({self.num_envs},), got {values.shape}")
         if not np.isfinite(values).all() or values.min() < 0 or values.max() > 1:

@@ -11,7 +11,7 @@ import math
 from dataclasses import dataclass, field, fields
 
 from ..core.geometry import VSSS_3V3, Pitch
-from ..core.validation import check_finite_number, check_choice
+from ..core.validation import check_choice, check_finite_number
 
 __all__ = [
     "ROBOT_NAMES",

@@ -154,4 +154,3 @@ def scripted_attacker(obs: Any, cfg: VSSSConfig | None = None) -> Any:
     tx, ty = attack_target(ops, 0.0 * ball_f, 0.0 * ball_f, ball_f, ball_l, goal_f, goal_l)
     l_wheel, r_wheel = steer(ops, tx, ty, 1.0)
     return ops.stack([l_wheel, r_wheel], -1)
-

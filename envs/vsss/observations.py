@@ -39,8 +39,12 @@ EGO = ObservationLayout(
         "ball_angle",
         "goal_distance",
         "goal_angle",
-        *(f"{kind}_{i}_{what}" for kind, n in (("teammate", 2), ("opponent", 3)) for i in range(n)
-          for what in ("distance", "angle")),
+        *(
+            f"{kind}_{i}_{what}"
+            for kind, n in (("teammate", 2), ("opponent", 3))
+            for i in range(n)
+            for what in ("distance", "angle")
+        ),
         "heading_sin",
         "heading_cos",
         "ball_vx",

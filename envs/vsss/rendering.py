@@ -26,8 +26,12 @@ class FieldRenderer:
         margin = p.goal_depth + 0.05
         width = int(round((p.length + 2 * margin) * pixels_per_metre))
         height = int(round((p.width + 0.1) * pixels_per_metre))
-        self._background = Canvas(width, height, (-p.half_length - margin, p.half_length + margin),
-                                  (-p.half_width - 0.05, p.half_width + 0.05))
+        self._background = Canvas(
+            width,
+            height,
+            (-p.half_length - margin, p.half_length + margin),
+            (-p.half_width - 0.05, p.half_width + 0.05),
+        )
         self._draw_field(self._background)
 
     def _draw_field(self, c: Canvas) -> None:
@@ -38,7 +42,12 @@ class FieldRenderer:
                  (hl, hw - k), (hl - k, hw), (-hl + k, hw), (-hl, hw - k)]  # fmt: skip
         c.polygon(arena, FIELD)
         for sign in (1.0, -1.0):
-            box = [(sign * hl, -hg), (sign * (hl + p.goal_depth), -hg), (sign * (hl + p.goal_depth), hg), (sign * hl, hg)]
+            box = [
+                (sign * hl, -hg),
+                (sign * (hl + p.goal_depth), -hg),
+                (sign * (hl + p.goal_depth), hg),
+                (sign * hl, hg),
+            ]
             c.polygon(box, FIELD)
         w = 0.006
         for a, b in zip(arena, arena[1:] + arena[:1]):

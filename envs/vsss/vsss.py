@@ -34,6 +34,15 @@ physics sub-steps). Robots and ball collide with each other and with the walls; 
 leaves the arena except the ball into a goal. The episode *terminates* when the ball's centre
 crosses a goal line between the posts and is *truncated* after `max_cycles` (1200) steps.
 
+Physics (:mod:`soccerzoo.envs.core.physics2d`): contacts are resolved by moving bodies apart
+(the ball takes the share its mass gives it, and gets a restitution impulse), in up to two
+passes per sub-step; a robot held back by a contact loses the wheel speed it could not use,
+so a robot pushing an immovable one stalls instead of forcing its way in. Walls are exact:
+nothing crosses them at any speed. Bodies may overlap a little where several press on one
+another: measured over 768,000 world steps (`256 worlds x 3000 steps`), robot-robot overlap
+stays under 8 mm in the default task (99.9% of steps under 1.4 mm) and under 15 mm when all
+six robots ram the ball at full speed (99% under 8 mm); robot-ball overlap under 4 mm.
+
 Robots that are not learning agents are driven by the built-in team
 (:mod:`soccerzoo.envs.vsss.control`): per team, robot 0 chases the ball toward the goal it
 attacks, robot 1 keeps goal, robot 2 defends its half; their speed is the difficulty times a
@@ -329,7 +338,6 @@ class VSSSParallelEnv(ParallelEnv):
     def set_difficulty(self, difficulty: float) -> None:
         """Set the difficulty in [0, 1] of the episodes that start from now on."""
         self._difficulty = check_difficulty(difficulty)
-
 
 
 def parallel_env(**kwargs: Any) -> VSSSParallelEnv:

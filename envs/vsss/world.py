@@ -75,9 +75,6 @@ class VSSSState:
         arrays["hc"] = ops.full((N_ROBOTS, num_worlds), 1.0)
         return cls(**arrays)
 
-    def copy(self, ops: ArrayOps) -> VSSSState:
-        return VSSSState(**{f.name: ops.copy(getattr(self, f.name)) for f in fields(self)})
-
     def take(self, worlds: Array) -> VSSSState:
         """The state of the worlds at indices ``worlds`` (a new state, batch ``len(worlds)``)."""
         return VSSSState(**{f.name: getattr(self, f.name)[..., worlds] for f in fields(self)})
@@ -105,7 +102,9 @@ def wheel_command(ops: ArrayOps, fraction: Array, cfg: VSSSConfig) -> Array:
     return speed * ops.positive(ops.abs(speed) - cfg.robot.dead_zone)
 
 
-def world_step(ops: ArrayOps, s: VSSSState, cmd_l: Array, cmd_r: Array, cfg: VSSSConfig, pairs: tuple[Array, Array, Array]) -> Array:
+def world_step(
+    ops: ArrayOps, s: VSSSState, cmd_l: Array, cmd_r: Array, cfg: VSSSConfig, pairs: tuple[Array, Array, Array]
+) -> Array:
     """Advance every world by one control step with wheel commands ``(6, B)`` in m/s.
 
     Updates ``s`` (its arrays are replaced, not written into) and returns the goal signal
@@ -157,7 +156,7 @@ def world_step(ops: ArrayOps, s: VSSSState, cmd_l: Array, cmd_r: Array, cfg: VSS
         # forcing its way in
         wl, wr = physics2d.stall_wheels(ops, wl, wr, (rx - x_start) * hc + (ry - y_start) * hs, dt)
 
-    norm = 1.0 / ops.sqrt(hc * hc + hs * hs)  # undo the rotation series' tiny drift
+    norm = 1.0 / ops.sqrt(hc * hc + hs * hs)  # keep the heading a unit vector despite rounding
     inv_step = 1.0 / cfg.control_dt
     s.rvx = (rx - x0) * inv_step
     s.rvy = (ry - y0) * inv_step
