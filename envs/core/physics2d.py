@@ -8,8 +8,9 @@ arrays.
 The model is the one a robot-soccer simulator needs and no more:
 
 * robots are discs moved by their drive (differential drive here: the two wheels' rim
-  speeds follow their commands with a traction-limited acceleration), treated as
-  kinematic: contacts correct their positions but never their commanded velocity;
+  speeds follow their commands with a traction-limited acceleration). Contacts correct
+  their positions, and a robot held back loses the wheel speed it could not use
+  (:func:`stall_wheels`), so pushing an immovable body stalls it;
 * the ball is a disc with velocity, slowed by viscous damping and rolling friction;
 * contacts are resolved by projecting overlapping bodies apart (shares set by the mass
   ratio) and, for the ball, by a restitution impulse along the contact normal. Discs
