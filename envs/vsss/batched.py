@@ -7,6 +7,11 @@ step (``info["final_obs"]`` keeps the observation they ended on, for bootstrappi
 
 Shapes, with A learning agents (``controlled``): observations ``(num_envs, A, D)``, actions
 ``(num_envs, A, 2)``, rewards ``(num_envs, A)``, terminated/truncated ``(num_envs,)``.
+``info`` holds ``final_obs`` ``(num_envs, A, D)`` (the observation each world ended the step
+in, before any reset), ``goal`` ``(num_envs,)`` (+1 blue scored, -1 yellow scored, 0),
+``reward_terms`` (each term ``(num_envs, A)``, as in the PettingZoo infos), and
+``episode_return`` ``(num_envs, A)`` and ``episode_length`` ``(num_envs,)`` of the episode so
+far (of the finished episode where a world is done).
 Everything returned is a torch tensor on ``device``; tensors may be non-contiguous views
 (call ``.contiguous()`` where a kernel needs it) and are never written to afterwards.
 
@@ -83,14 +88,8 @@ class VSSSBatchedEnv:
         res = sim.step(act[..., 0].T, act[..., 1].T)
         final_obs = sim.observe()  # (A, D, B)
         done = res.terminated | res.truncated
-        self._episode_return = self._episode_return + res.reward
-        info = {
-            "final_obs": final_obs,
-            "goal": res.goal,
-            "reward_terms": res.terms,
-            "episode_return": self._episode_return,
-            "episode_length": ops.copy(sim.state.steps),  # a reset below rewrites the state in place
-        }
+        returns = self._episode_return + res.reward
+        lengths = ops.copy(sim.state.steps)  # a reset below rewrites the state in place
         obs = final_obs
         if ops.any_positive(done):
             worlds = done.nonzero()[0] if ops.name == "numpy" else done.nonzero().flatten()
@@ -98,12 +97,14 @@ class VSSSBatchedEnv:
                 sim.reset(self._rng, worlds, self._difficulty[worlds])
                 obs = ops.copy(final_obs)
                 obs[..., worlds] = sim.observe(worlds)
-                self._episode_return = self._episode_return * (1.0 - ops.to_float(done))
-        info["final_obs"] = self._batch_first(final_obs)
-        info["reward_terms"] = {k: self._tensor(v).T for k, v in res.terms.items()}
-        info["episode_return"] = self._tensor(info["episode_return"]).T
-        for key in ("goal", "episode_length"):
-            info[key] = self._tensor(info[key])
+        self._episode_return = returns * (1.0 - ops.to_float(done))
+        info = {
+            "final_obs": self._batch_first(final_obs),
+            "goal": self._tensor(res.goal),
+            "reward_terms": {k: self._tensor(v).T for k, v in res.terms.items()},
+            "episode_return": self._tensor(returns).T,
+            "episode_length": self._tensor(lengths),
+        }
         return (
             self._batch_first(obs),
             self._tensor(res.reward).T,

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..core.backend import ArrayOps
-from .config import N_ROBOTS, ROBOT_NAMES, VSSSConfig
+from .config import N_ROBOTS, VSSSConfig
 
 __all__ = ["EGO", "RSOCCER_SIZE", "STATE_SIZE", "ObservationLayout", "decode_egocentric"]
 
@@ -65,7 +65,6 @@ class Observer:
     def __init__(self, ops: ArrayOps, cfg: VSSSConfig, controlled: list[int]):
         self.ops = ops
         self.cfg = cfg
-        self.agents = list(controlled)
         n = len(controlled)
         blue = [0, 1, 2]
         yellow = [3, 4, 5]
@@ -76,10 +75,11 @@ class Observer:
             own.append([i, *mates])
             others.append([*mates, *opp])
             opponents.append(list(opp))
-        self.idx = ops.asarray(controlled, dtype=_int_dtype(ops))
-        self.others = ops.asarray(others, dtype=_int_dtype(ops))  # (A, 5)
-        self.own = ops.asarray(own, dtype=_int_dtype(ops))  # (A, 3): the agent first
-        self.opponents = ops.asarray(opponents, dtype=_int_dtype(ops))  # (A, 3)
+        index = ops.xp.int64
+        self.idx = ops.asarray(controlled, dtype=index)  # (A,) robot index of each agent
+        self.others = ops.asarray(others, dtype=index)  # (A, 5): teammates, then opponents
+        self.own = ops.asarray(own, dtype=index)  # (A, 3): the agent first
+        self.opponents = ops.asarray(opponents, dtype=index)  # (A, 3)
         self.sign = ops.asarray([1.0 if i < 3 else -1.0 for i in controlled])[:, None]  # (A, 1)
         self.goal_x = self.sign * cfg.pitch.half_length  # goal each agent attacks, world x
         r = cfg.robot
@@ -87,7 +87,6 @@ class Observer:
         self.inv_ball_v = 1.0 / (2.0 * r.max_wheel_speed)
         self.inv_v = 1.0 / r.max_wheel_speed
         self.inv_w = 1.0 / r.max_angular_speed
-        self.names = [ROBOT_NAMES[i] for i in controlled]
         self.n = n
 
     # -- the seed's Table I -------------------------------------------------------------
@@ -168,7 +167,3 @@ def decode_egocentric(ops: ArrayOps, obs: Array, cfg: VSSSConfig) -> tuple[Array
     gd = obs[..., 2] * scale
     ga = obs[..., 3] * math.pi
     return bd * ops.cos(ba), bd * ops.sin(ba), gd * ops.cos(ga), gd * ops.sin(ga)
-
-
-def _int_dtype(ops: ArrayOps) -> Any:
-    return ops.xp.int64

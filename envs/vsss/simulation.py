@@ -46,10 +46,9 @@ class VSSSSimulation:
         self.cfg = cfg
         self.num_worlds = num_worlds
         idx = [ROBOT_NAMES.index(name) for name in cfg.controlled]
-        self.agent_names = list(cfg.controlled)
-        self.agent_index = ops.asarray(idx, dtype=ops.xp.int64)
         self.observer = Observer(ops, cfg, idx)
-        self.team_sign = self.observer.sign  # (A, 1)
+        self.agent_index = self.observer.idx  # (A,) robot index of each learning agent
+        self.team_sign = self.observer.sign  # (A, 1): +1 blue, -1 yellow
         self.controlled_mask = ops.asarray([1.0 if i in idx else 0.0 for i in range(N_ROBOTS)])[:, None]
         others = [i for i in range(N_ROBOTS) if i not in idx]
         self.builtin = BuiltinTeam(ops, cfg, others) if others else None

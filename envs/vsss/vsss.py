@@ -150,6 +150,7 @@ from ..core.backend import numpy_ops
 from ..core.validation import check_choice, dict_actions
 from .config import BallSpec, RewardWeights, RobotSpec, VSSSConfig, check_difficulty
 from .observations import EGO, RSOCCER_BOUND, RSOCCER_SIZE, STATE_SIZE
+from .rewards import TERMS
 from .simulation import VSSSSimulation
 
 __all__ = ["VSSSParallelEnv", "parallel_env", "raw_env", "env", "make_config", "check_arguments", "RENDER_FPS"]
@@ -244,7 +245,7 @@ class VSSSParallelEnv(ParallelEnv):
         self.observation_spaces = {a: box for a in self.possible_agents}
         self.action_spaces = {a: spaces.Box(-1.0, 1.0, (2,), np.float32) for a in self.possible_agents}
         self.state_space = spaces.Box(-RSOCCER_BOUND, RSOCCER_BOUND, (STATE_SIZE,), np.float32)
-        self._team_sign = [1.0 if a.startswith("blue") else -1.0 for a in self.possible_agents]
+        self._team_sign = self._sim.team_sign[:, 0].tolist()  # +1 blue, -1 yellow
         self._renderer = None
         self._window = None
 
@@ -288,13 +289,8 @@ class VSSSParallelEnv(ParallelEnv):
         for i, a in enumerate(agents):
             observations[a] = obs[i]
             rewards[a] = reward[i]
-            infos[a] = {
-                "ball_potential": terms["ball_potential"][i],
-                "move": terms["move"][i],
-                "energy": terms["energy"][i],
-                "goal": terms["goal"][i],
-                "scored": goal * self._team_sign[i],
-            }
+            infos[a] = {name: terms[name][i] for name in TERMS}
+            infos[a]["scored"] = goal * self._team_sign[i]
         terminations = dict.fromkeys(agents, terminated)
         truncations = dict.fromkeys(agents, truncated)
         if terminated or truncated:
