@@ -17,6 +17,11 @@ Usage from any training loop::
     env.set_difficulty(curriculum.difficulty)
     ...  # at the end of every episode:
     env.set_difficulty(curriculum.update(episode_return))
+
+and with the batched API, after each step::
+
+    done = terminated | truncated
+    env.set_difficulty(curriculum.update_many(info["episode_return"][done, 0]))
 """
 
 from __future__ import annotations
