@@ -3,5 +3,7 @@
 * ``python -m soccerzoo.benchmark.throughput vsss``: steps per second of the environments;
 * ``python -m soccerzoo.benchmark.scripted_returns``: returns and goal rates of the scripted
   attacker per difficulty (the basis of the curriculum's default lambda);
+* ``python -m soccerzoo.benchmark.contact_overlap``: how far bodies overlap in contact (the
+  documented tolerance);
 * ``soccerzoo demo``: the short VSSS demo of the README.
 """

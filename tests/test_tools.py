@@ -43,3 +43,11 @@ def test_scripted_returns_prints_a_row_per_difficulty(capsys):
 def test_console_script_is_installed():
     out = subprocess.run([sys.executable, "-m", "soccerzoo.benchmark.cli", "--help"], capture_output=True, text=True)
     assert out.returncode == 0 and "demo" in out.stdout
+
+
+def test_contact_overlap_measurement_runs(capsys):
+    from soccerzoo.benchmark import contact_overlap
+
+    assert contact_overlap.main(["--worlds", "4", "--steps", "20"]) == 0
+    out = capsys.readouterr().out
+    assert out.count("robot-robot") == 3 and "ramming" in out
