@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields
+from functools import cache
 from typing import Any
 
 from ..core import physics2d
@@ -184,7 +185,7 @@ def start_layout(
     difficulty 0, rSoccer's random start at 1. Bodies are redrawn (up to 16 times) until no
     two are closer than 0.1 m.
     """
-    fixed_x, fixed_y, fixed_h = _fixed_layout(ops)
+    fixed_x, fixed_y, fixed_h, eye = _layout_constants(ops)
     free = controlled + (1.0 - controlled) * difficulty  # (6, num): weight of the random draw
     hx, hy = START_REGION
     px = ops.uniform(rng, (N_ROBOTS + 1, num), -hx, hx)
@@ -196,7 +197,6 @@ def start_layout(
     weight = ops.concat([free, ops.full((1, num), 1.0)], 0)
     base_x = ops.concat([fixed_x * (1.0 - free), ops.zeros((1, num))], 0)
     base_y = ops.concat([fixed_y * (1.0 - free), ops.zeros((1, num))], 0)
-    eye = ops.asarray([[1.0 if i == j else 0.0 for j in range(N_ROBOTS + 1)] for i in range(N_ROBOTS + 1)])[:, :, None]
     for _ in range(_START_ATTEMPTS):
         dx = fx[:, None] - fx[None, :]
         dy = fy[:, None] - fy[None, :]
@@ -210,13 +210,15 @@ def start_layout(
     return fx[:N_ROBOTS], fy[:N_ROBOTS], ops.cos(heading), ops.sin(heading), fx[N_ROBOTS], fy[N_ROBOTS]
 
 
-def _fixed_layout(ops: ArrayOps) -> tuple[Array, Array, Array]:
-    """:data:`FIXED_LAYOUT` for all six robots in world coordinates, each ``(6, 1)``."""
+@cache
+def _layout_constants(ops: ArrayOps) -> tuple[Array, Array, Array, Array]:
+    """:data:`FIXED_LAYOUT` for all six robots in world coordinates (x, y, heading, each
+    ``(6, 1)``) and a ``(7, 7, 1)`` identity that keeps a body from being too close to itself."""
     xs, ys, hs = [], [], []
     for team_sign in (1.0, -1.0):  # yellow's frame is the world turned by pi
         for x, y, h in FIXED_LAYOUT:
             xs.append(team_sign * x)
             ys.append(team_sign * y)
             hs.append(h if team_sign > 0 else h + math.pi)
-    col = lambda v: ops.asarray(v)[:, None]  # noqa: E731
-    return col(xs), col(ys), col(hs)
+    eye = [[1.0 if i == j else 0.0 for j in range(N_ROBOTS + 1)] for i in range(N_ROBOTS + 1)]
+    return ops.asarray(xs)[:, None], ops.asarray(ys)[:, None], ops.asarray(hs)[:, None], ops.asarray(eye)[:, :, None]
