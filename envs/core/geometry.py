@@ -71,6 +71,12 @@ class Pitch:
         """``|x| + |y|`` on the corner walls: the chamfer joins (L/2 - c, W/2) and (L/2, W/2 - c)."""
         return self.half_length + self.half_width - self.corner_leg
 
+    def wall_outline(self) -> list[tuple[float, float]]:
+        """Corners of the walled arena (goal mouths not cut out), counter-clockwise."""
+        hl, hw, k = self.half_length, self.half_width, self.corner_leg
+        return [(-hl, -hw + k), (-hl + k, -hw), (hl - k, -hw), (hl, -hw + k),
+                (hl, hw - k), (hl - k, hw), (-hl + k, hw), (-hl, hw - k)]  # fmt: skip
+
     def goal_centre(self, attacking_positive_x: bool = True) -> tuple[float, float]:
         """Centre of the goal mouth a team attacks."""
         return (self.half_length if attacking_positive_x else -self.half_length, 0.0)

@@ -153,6 +153,14 @@ def separate_equal_discs(
     return x + pairs_t @ (share * dx), y + pairs_t @ (share * dy)
 
 
+def _ball_overlap(ops: ArrayOps, rx: Array, ry: Array, bx: Array, by: Array, contact_distance: float):
+    """Vector from each disc to the ball, its length, and how much the two overlap."""
+    dx = bx - rx
+    dy = by - ry
+    dist = ops.sqrt(dx * dx + dy * dy)
+    return dx, dy, dist, ops.clamp_min(contact_distance - dist, 0.0)
+
+
 def push_ball(
     ops: ArrayOps,
     rx: Array,
@@ -176,10 +184,7 @@ def push_ball(
 
     Returns ``(rx, ry, bx, by, bvx, bvy)``.
     """
-    dx = bx - rx  # from each disc to the ball
-    dy = by - ry
-    dist = ops.sqrt(dx * dx + dy * dy)
-    overlap = ops.clamp_min(contact_distance - dist, 0.0)
+    dx, dy, dist, overlap = _ball_overlap(ops, rx, ry, bx, by, contact_distance)
     if not ops.any_positive(overlap):
         return rx, ry, bx, by, bvx, bvy
     inv = 1.0 / ops.clamp_min(dist, _EPS)
@@ -204,14 +209,11 @@ def push_ball(
 def unpin_from_ball(ops: ArrayOps, rx: Array, ry: Array, bx: Array, by: Array, contact_distance: float):
     """Move discs ``(N, B)`` fully off a ball that cannot move (it was already placed against
     walls and other bodies): what is left of an overlap after :func:`push_ball`."""
-    dx = rx - bx
-    dy = ry - by
-    dist = ops.sqrt(dx * dx + dy * dy)
-    overlap = ops.clamp_min(contact_distance - dist, 0.0)
+    dx, dy, dist, overlap = _ball_overlap(ops, rx, ry, bx, by, contact_distance)
     if not ops.any_positive(overlap):
         return rx, ry
     share = overlap / ops.clamp_min(dist, _EPS)
-    return rx + share * dx, ry + share * dy
+    return rx - share * dx, ry - share * dy
 
 
 def stall_wheels(ops: ArrayOps, left: Array, right: Array, moved: Array, dt: float) -> tuple[Array, Array]:

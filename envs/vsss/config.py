@@ -24,7 +24,12 @@ __all__ = [
 # Robot order in every array: blue 0..2 (attacking +x), then yellow 0..2 (attacking -x).
 ROBOT_NAMES: tuple[str, ...] = ("blue_0", "blue_1", "blue_2", "yellow_0", "yellow_1", "yellow_2")
 N_ROBOTS = len(ROBOT_NAMES)
-BALL = N_ROBOTS  # index of the ball among all seven bodies
+
+
+def team_sign(robot: int) -> float:
+    """+1 for a blue robot (index 0-2), -1 for a yellow one: multiplying world coordinates by
+    it gives the team's frame (the world turned by pi for yellow), where the team attacks +x."""
+    return 1.0 if robot < N_ROBOTS // 2 else -1.0
 
 
 @dataclass(frozen=True)

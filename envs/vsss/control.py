@@ -22,7 +22,7 @@ from __future__ import annotations
 from typing import Any
 
 from ..core.backend import ArrayOps, ops_for
-from .config import VSSSConfig
+from .config import VSSSConfig, team_sign
 from .observations import EGO, decode_egocentric
 
 __all__ = ["ROLE_SPEED", "ROLES", "BuiltinTeam", "steer", "attack_target", "scripted_attacker"]
@@ -99,7 +99,7 @@ class BuiltinTeam:
         self.index = ops.asarray(members, dtype=ops.xp.int64)
         roles = [ROLES[i % 3] for i in members]
         col = lambda values: ops.asarray(values)[:, None]  # noqa: E731
-        self.sign = col([1.0 if i < 3 else -1.0 for i in members])  # +1 blue, -1 yellow: world <-> team frame
+        self.sign = col([team_sign(i) for i in members])  # world <-> team frame
         self.keeper = col([1.0 if r == "goalkeeper" else 0.0 for r in roles])
         self.defender = col([1.0 if r == "defender" else 0.0 for r in roles])
         self.speed = col([ROLE_SPEED[r] for r in roles])
@@ -112,22 +112,20 @@ class BuiltinTeam:
         # the team frame: each robot's team attacks +x
         qx, qy = px * sign, py * sign
         cx, cy = s.bx * sign, s.by * sign
-        # chasers, and defenders with the ball in their half (0.1 m margin): push it forward
+        # chasers, and defenders with the ball in their half (0.1 m margin): push it forward;
         ax, ay = attack_target(ops, qx, qy, cx, cy, pitch.half_length, 0.0)
-        own_half = ops.positive(0.1 - cx) * self.defender
-        wait_x = -0.1 - cfg.robot.radius
-        tx = ax + self.defender * (wait_x - ax) + own_half * (ax - wait_x)
-        ty = ay + self.defender * (ops.clip(cy * 0.5, -0.3, 0.3) - ay)
-        ty = ty + own_half * (ay - ty)
+        # defenders with the ball in the other half wait at the edge of their own, shadowing it
+        wait = self.defender * ops.positive(cx - 0.1)
+        tx = ax + wait * (-0.1 - cfg.robot.radius - ax)
+        ty = ay + wait * (ops.clip(cy * 0.5, -0.3, 0.3) - ay)
         # goalkeepers: on their goal line where the ball is heading; a ball within 0.12 m
         # that the keeper has between itself and the other goal is cleared like a chaser would
         reach = pitch.half_goal - 0.02
         line_x = -pitch.half_length + cfg.robot.radius + 0.02
-        kx = line_x + 0.0 * cx
         ky = ops.clip(cy + s.bvy * sign * 0.3, -reach, reach)
         dxb, dyb = cx - qx, cy - qy
         clear = ops.positive(0.12**2 - (dxb * dxb + dyb * dyb)) * ops.positive(dxb - 0.01)
-        kx = kx + clear * (ax - kx)
+        kx = line_x + clear * (ax - line_x)
         ky = ky + clear * (ay - ky)
         tx = tx + self.keeper * (kx - tx)
         ty = ty + self.keeper * (ky - ty)
@@ -151,6 +149,6 @@ def scripted_attacker(obs: Any, cfg: VSSSConfig | None = None) -> Any:
             f"scripted_attacker needs egocentric observations with {EGO.size} features, got shape {tuple(obs.shape)}"
         )
     ball_f, ball_l, goal_f, goal_l = decode_egocentric(ops, obs, cfg)
-    tx, ty = attack_target(ops, 0.0 * ball_f, 0.0 * ball_f, ball_f, ball_l, goal_f, goal_l)
+    tx, ty = attack_target(ops, 0.0, 0.0, ball_f, ball_l, goal_f, goal_l)  # the agent is its own origin
     l_wheel, r_wheel = steer(ops, tx, ty, 1.0)
     return ops.stack([l_wheel, r_wheel], -1)

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..core.backend import ArrayOps
-from .config import N_ROBOTS, VSSSConfig
+from .config import N_ROBOTS, VSSSConfig, team_sign
 
 __all__ = ["EGO", "RSOCCER_SIZE", "STATE_SIZE", "ObservationLayout", "decode_egocentric"]
 
@@ -57,6 +57,17 @@ EGO = ObservationLayout(
 RSOCCER_SIZE = 40
 STATE_SIZE = 4 + 7 * N_ROBOTS + 1
 RSOCCER_BOUND = 1.2  # rSoccer's NORM_BOUNDS
+_RSOCCER_HALF_TRACK = 0.04  # rSoccer normalises angular speed by rad2deg(max_v / 0.04) = 1716 deg/s
+
+
+def rsoccer_scales(cfg: VSSSConfig) -> tuple[float, float, float]:
+    """rSoccer's normalisation factors for positions, velocities and angular velocities.
+
+    Positions by max(W/2, L/2 + penalty depth) (0.9 m), velocities by the wheel speed cap
+    (1.198 m/s), angular velocities by max_v / 0.04 rad/s (1716 deg/s).
+    """
+    p, v = cfg.pitch, cfg.robot.max_wheel_speed
+    return 1.0 / max(p.half_width, p.half_length + p.penalty_depth), 1.0 / v, _RSOCCER_HALF_TRACK / v
 
 
 class Observer:
@@ -80,7 +91,7 @@ class Observer:
         self.others = ops.asarray(others, dtype=index)  # (A, 5): teammates, then opponents
         self.own = ops.asarray(own, dtype=index)  # (A, 3): the agent first
         self.opponents = ops.asarray(opponents, dtype=index)  # (A, 3)
-        self.sign = ops.asarray([1.0 if i < 3 else -1.0 for i in controlled])[:, None]  # (A, 1)
+        self.sign = ops.asarray([team_sign(i) for i in controlled])[:, None]  # (A, 1)
         self.goal_x = self.sign * cfg.pitch.half_length  # goal each agent attacks, world x
         r = cfg.robot
         self.inv_dist = 1.0 / cfg.pitch.diagonal
@@ -115,9 +126,7 @@ class Observer:
     # -- rSoccer VSS-v0's 40 floats -------------------------------------------------------
     def rsoccer(self, s: Any) -> Array:
         ops, sign = self.ops, self.sign[:, :, None]
-        pos = 1.0 / 0.9  # rSoccer: max(W/2, L/2 + penalty depth)
-        vel = 1.0 / self.cfg.robot.max_wheel_speed
-        ang = 1.0 / math.radians(1716.0)  # rSoccer's max_w = rad2deg(max_v / 0.04) deg/s
+        pos, vel, ang = rsoccer_scales(self.cfg)
         s1 = self.sign
         ball = ops.stack([s.bx * s1 * pos, s.by * s1 * pos, s.bvx * s1 * vel, s.bvy * s1 * vel], 1)  # (A, 4, B)
         o, p = self.own, self.opponents
@@ -148,9 +157,7 @@ def global_state(ops: ArrayOps, s: Any, cfg: VSSSConfig) -> Array:
     Ball x, y, vx, vy; then per robot (blue 0..2, yellow 0..2) x, y, sin, cos, vx, vy,
     angular velocity; then the fraction of ``max_cycles`` elapsed. Scaled as ``rsoccer``.
     """
-    pos = 1.0 / 0.9
-    vel = 1.0 / cfg.robot.max_wheel_speed
-    ang = 1.0 / math.radians(1716.0)
+    pos, vel, ang = rsoccer_scales(cfg)
     ball = ops.stack([s.bx * pos, s.by * pos, s.bvx * vel, s.bvy * vel], 0)
     robots = ops.stack([s.rx * pos, s.ry * pos, s.hs, s.hc, s.rvx * vel, s.rvy * vel, s.spin * ang], 1)  # (6, 7, B)
     b = ball.shape[-1]

@@ -37,9 +37,8 @@ class FieldRenderer:
     def _draw_field(self, c: Canvas) -> None:
         p = self.cfg.pitch
         c.fill((10, 10, 10))
-        hl, hw, hg, k = p.half_length, p.half_width, p.half_goal, p.corner_leg
-        arena = [(-hl, -hw + k), (-hl + k, -hw), (hl - k, -hw), (hl, -hw + k),
-                 (hl, hw - k), (hl - k, hw), (-hl + k, hw), (-hl, hw - k)]  # fmt: skip
+        hl, hw, hg = p.half_length, p.half_width, p.half_goal
+        arena = p.wall_outline()
         c.polygon(arena, FIELD)
         for sign in (1.0, -1.0):
             box = [
@@ -69,8 +68,7 @@ class FieldRenderer:
         """An ``(H, W, 3)`` uint8 image of world ``world``."""
         c = self._background.copy()
         r = self.cfg.robot.radius
-        rx, ry = _to_numpy(s.rx)[:, world], _to_numpy(s.ry)[:, world]
-        hc, hs = _to_numpy(s.hc)[:, world], _to_numpy(s.hs)[:, world]
+        rx, ry, hc, hs = (_to_numpy(a[:, world]) for a in (s.rx, s.ry, s.hc, s.hs))
         for i in range(N_ROBOTS):
             team = TEAM["blue" if i < 3 else "yellow"]
             x, y = float(rx[i]), float(ry[i])
@@ -78,11 +76,10 @@ class FieldRenderer:
             c.circle(x, y, r * 0.72, team)
             c.circle(x + hc[i] * r * 0.8, y + hs[i] * r * 0.8, r * 0.18, LINES)  # the front
             c.text(x, y, str(i % 3), r * 0.9, ID_INK)
-        c.circle(float(_to_numpy(s.bx)[world]), float(_to_numpy(s.by)[world]), self.cfg.ball.radius, BALL)
+        c.circle(float(s.bx[world]), float(s.by[world]), self.cfg.ball.radius, BALL)
         return c.image
 
 
 def _to_numpy(a) -> np.ndarray:
-    if isinstance(a, np.ndarray):
-        return a
-    return a.detach().cpu().numpy()
+    """One world's values (a NumPy array or a torch tensor on any device) as NumPy."""
+    return a if isinstance(a, np.ndarray) else a.detach().cpu().numpy()

@@ -13,7 +13,7 @@ from typing import Any
 
 from ..core import physics2d
 from ..core.backend import ArrayOps
-from .config import N_ROBOTS, VSSSConfig
+from .config import N_ROBOTS, VSSSConfig, team_sign
 
 __all__ = [
     "VSSSState",
@@ -215,10 +215,11 @@ def _layout_constants(ops: ArrayOps) -> tuple[Array, Array, Array, Array]:
     """:data:`FIXED_LAYOUT` for all six robots in world coordinates (x, y, heading, each
     ``(6, 1)``) and a ``(7, 7, 1)`` identity that keeps a body from being too close to itself."""
     xs, ys, hs = [], [], []
-    for team_sign in (1.0, -1.0):  # yellow's frame is the world turned by pi
-        for x, y, h in FIXED_LAYOUT:
-            xs.append(team_sign * x)
-            ys.append(team_sign * y)
-            hs.append(h if team_sign > 0 else h + math.pi)
+    for robot in range(N_ROBOTS):
+        x, y, h = FIXED_LAYOUT[robot % len(FIXED_LAYOUT)]
+        sign = team_sign(robot)  # yellow's frame is the world turned by pi
+        xs.append(sign * x)
+        ys.append(sign * y)
+        hs.append(h if sign > 0 else h + math.pi)
     eye = [[1.0 if i == j else 0.0 for j in range(N_ROBOTS + 1)] for i in range(N_ROBOTS + 1)]
     return ops.asarray(xs)[:, None], ops.asarray(ys)[:, None], ops.asarray(hs)[:, None], ops.asarray(eye)[:, :, None]
