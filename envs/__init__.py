@@ -4,17 +4,20 @@ Each environment is a module with PettingZoo's conventions (``parallel_env``, ``
 ``raw_env``) and, where it has one, a batched torch API (``batched_env``):
 
 * :mod:`soccerzoo.envs.vsss_v0`: IEEE Very Small Size Soccer attacker with curriculum difficulty.
+* :mod:`soccerzoo.envs.corner_kick_v0`: two-agent corner kick (crosser and kicker), 3-D ball in
+  pybullet (``pip install 'soccerzoo[corner-kick]'``).
 
 Importing this package registers the environments in PettingZoo's registry, e.g.
 ``pettingzoo.make("parallel", "soccerzoo/vsss-v0")``.
 
-Shared parts live in :mod:`soccerzoo.envs.core` (array backend, pitch geometry, 2-D
-physics, rendering, input validation); each environment's own parts in its folder.
+Shared parts live in :mod:`soccerzoo.envs.core` (array backend, pitch geometry, league rules,
+ball model, humanoid skills, 2-D physics, rendering, input validation); each environment's own
+parts in its folder.
 """
 
-from . import vsss_v0
+from . import corner_kick_v0, vsss_v0
 from .registration import register_all
 
 register_all()
 
-__all__ = ["vsss_v0"]
+__all__ = ["vsss_v0", "corner_kick_v0"]

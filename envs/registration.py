@@ -7,7 +7,10 @@ import warnings
 __all__ = ["ENVIRONMENTS", "register_all"]
 
 # id -> module (relative to soccerzoo.envs) providing parallel_env and env
-ENVIRONMENTS = {"soccerzoo/vsss-v0": "soccerzoo.envs.vsss_v0"}
+ENVIRONMENTS = {
+    "soccerzoo/vsss-v0": "soccerzoo.envs.vsss_v0",
+    "soccerzoo/corner-kick-v0": "soccerzoo.envs.corner_kick_v0",
+}
 
 
 def register_all() -> None:
@@ -15,7 +18,11 @@ def register_all() -> None:
     try:
         from pettingzoo import aec_registry, parallel_registry, register
     except ImportError:  # PettingZoo without a registry: importing SoccerZoo still works
-        warnings.warn("this PettingZoo has no environment registry; use soccerzoo.envs.vsss_v0 directly", stacklevel=2)
+        warnings.warn(
+            "this PettingZoo has no environment registry; import the environment modules "
+            "(soccerzoo.envs.vsss_v0, ...) directly",
+            stacklevel=2,
+        )
         return
     for env_id, module in ENVIRONMENTS.items():
         if env_id not in parallel_registry:

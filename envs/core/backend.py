@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["ArrayOps", "numpy_ops", "torch_ops", "ops_for"]
+__all__ = ["ArrayOps", "numpy_ops", "torch_ops", "scalar_ops", "ops_for"]
 
 Array = Any  # numpy.ndarray or torch.Tensor
 
@@ -31,7 +31,7 @@ Array = Any  # numpy.ndarray or torch.Tensor
 class ArrayOps:
     """The backend-specific functions the simulators use. Build with :func:`numpy_ops` or :func:`torch_ops`."""
 
-    name: str  # "numpy" or "torch"
+    name: str  # "numpy", "torch" or "scalar"
     xp: Any  # the numpy or torch module
     dtype: Any
     device: Any
@@ -132,6 +132,53 @@ def numpy_ops(dtype: Any = np.float64) -> ArrayOps:
         to_float=lambda x: x.astype(dt),
         make_rng=lambda seed: np.random.Generator(np.random.PCG64(seed)),
         uniform=uniform,
+    )
+
+
+def _unsupported(name: str) -> Callable:
+    def fail(*args: Any, **kwargs: Any) -> Any:
+        raise TypeError(f"scalar_ops has no {name}: it works on single Python floats")
+
+    return fail
+
+
+@cache
+def scalar_ops() -> ArrayOps:
+    """Backend for single Python floats (one body at a time, as in the pybullet environments).
+
+    The elementwise functions come from :mod:`math`, about ten times cheaper per call than
+    NumPy's on 0-d arrays; functions that build or combine arrays are not available.
+    """
+    import math
+
+    return ArrayOps(
+        name="scalar",
+        xp=math,
+        dtype=float,
+        device="cpu",
+        sqrt=math.sqrt,
+        sin=math.sin,
+        cos=math.cos,
+        atan2=math.atan2,
+        abs=abs,
+        minimum=min,
+        maximum=max,
+        copysign=math.copysign,
+        clip=lambda x, lo, hi: lo if x < lo else (hi if x > hi else x),
+        clamp_min=lambda x, lo: lo if x < lo else x,
+        clamp_max=lambda x, hi: hi if x > hi else x,
+        unit_sign=lambda x: math.copysign(1.0, x),
+        positive=lambda x: 1.0 if x > 0 else 0.0,
+        any_positive=lambda x: x > 0,
+        stack=_unsupported("stack"),
+        concat=_unsupported("concat"),
+        zeros=_unsupported("zeros"),
+        full=_unsupported("full"),
+        asarray=_unsupported("asarray"),
+        copy=lambda x: x,
+        to_float=float,
+        make_rng=lambda seed: np.random.Generator(np.random.PCG64(seed)),
+        uniform=lambda rng, shape, low, high: float(rng.random() * (high - low) + low),
     )
 
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-__all__ = ["Pitch", "VSSS_3V3"]
+__all__ = ["Pitch", "VSSS_3V3", "ROBOCUP_3D"]
 
 
 @dataclass(frozen=True)
@@ -28,6 +28,8 @@ class Pitch:
         corner_leg: leg length of the 45-degree triangles that cut the corners of a
             walled arena (0 for an open pitch).
         walled: whether walls surround the pitch (VSSS) or the ball can leave it (RoboCup).
+        goal_height: height of the crossbar (0 where goals are not modelled in 3-D).
+        post_radius: radius of the goal posts and the crossbar (0 where posts are not bodies).
     """
 
     length: float
@@ -39,6 +41,8 @@ class Pitch:
     centre_radius: float
     corner_leg: float = 0.0
     walled: bool = False
+    goal_height: float = 0.0
+    post_radius: float = 0.0
 
     def __post_init__(self) -> None:
         for name in ("length", "width", "goal_width", "goal_depth", "penalty_depth", "penalty_width"):
@@ -46,6 +50,8 @@ class Pitch:
                 raise ValueError(f"Pitch.{name} must be positive, got {getattr(self, name)!r}")
         if self.goal_width >= self.width:
             raise ValueError("Pitch.goal_width must be smaller than the pitch width")
+        if self.goal_height < 0 or self.post_radius < 0:
+            raise ValueError("Pitch.goal_height and Pitch.post_radius must not be negative")
         if not 0 <= self.corner_leg < min(self.width, self.length) / 2 - self.goal_width / 2:
             raise ValueError(f"Pitch.corner_leg {self.corner_leg!r} does not fit the pitch")
 
@@ -95,4 +101,21 @@ VSSS_3V3 = Pitch(
     centre_radius=0.20,
     corner_leg=0.07,
     walled=True,
+)
+
+
+# RoboCup 3D Soccer Simulation league pitch (rcssserver3d 0.7.3 ``naosoccersim.rb``): 30 x 20 m,
+# goals 2.1 m wide, 0.6 m deep and 0.8 m high with the posts centred on y = +-1.05, a penalty
+# area 1.8 m deep reaching |y| <= 3.0 ((PenaltyWidth 3.9 + GoalWidth 2.1) / 2), centre circle
+# of radius 2. The league does not publish a post radius; 0.05 m is SoccerZoo's choice.
+ROBOCUP_3D = Pitch(
+    length=30.0,
+    width=20.0,
+    goal_width=2.1,
+    goal_depth=0.6,
+    penalty_depth=1.8,
+    penalty_width=6.0,
+    centre_radius=2.0,
+    goal_height=0.8,
+    post_radius=0.05,
 )

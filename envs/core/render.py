@@ -13,7 +13,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-__all__ = ["Canvas", "Window", "DIGITS"]
+__all__ = ["Canvas", "Window", "DIGITS", "draw_pitch"]
 
 Color = tuple[int, int, int]
 
@@ -150,6 +150,36 @@ class Canvas:
                         gx = left + (g * 4 + c) * cell
                         gy = top - r * cell
                         self.polygon([(gx, gy), (gx + cell, gy), (gx + cell, gy - cell), (gx, gy - cell)], color)
+
+
+def draw_pitch(c: Canvas, pitch, line_width: float, field: Color, lines: Color, outside: Color) -> None:
+    """Draw ``pitch`` (a :class:`~soccerzoo.envs.core.geometry.Pitch`): its surface, goal boxes and lines.
+
+    A walled pitch is outlined by its walls (corner triangles included), an open one by its
+    touch and goal lines.
+    """
+    c.fill(outside)
+    hl, hw, hg = pitch.half_length, pitch.half_width, pitch.half_goal
+    outline = pitch.wall_outline() if pitch.walled else [(-hl, -hw), (hl, -hw), (hl, hw), (-hl, hw)]
+    c.polygon(outline, field)
+    for sign in (1.0, -1.0):
+        gx = sign * (hl + pitch.goal_depth)
+        c.polygon([(sign * hl, -hg), (gx, -hg), (gx, hg), (sign * hl, hg)], field)
+    w = line_width
+    for a, b in zip(outline, outline[1:] + outline[:1]):
+        c.line(*a, *b, w, lines)
+    c.line(0.0, -hw, 0.0, hw, w, lines)
+    c.ring(0.0, 0.0, pitch.centre_radius, w, lines)
+    for sign in (1.0, -1.0):
+        gx = sign * (hl + pitch.goal_depth)
+        c.line(sign * hl, hg, gx, hg, w, lines)
+        c.line(gx, hg, gx, -hg, w, lines)
+        c.line(gx, -hg, sign * hl, -hg, w, lines)
+        px = sign * (hl - pitch.penalty_depth)
+        pw = pitch.penalty_width / 2
+        c.line(sign * hl, pw, px, pw, w, lines)
+        c.line(px, pw, px, -pw, w, lines)
+        c.line(px, -pw, sign * hl, -pw, w, lines)
 
 
 class Window:

@@ -19,6 +19,7 @@ __all__ = [
     "check_choice",
     "box_action",
     "dict_actions",
+    "named_actions",
     "batched_actions",
 ]
 
@@ -53,8 +54,8 @@ def box_action(agent: str, action: Any, shape: tuple[int, ...], low: float = -1.
     return np.minimum(np.maximum(arr, low), high)
 
 
-def dict_actions(actions: Any, agents: list[str], shape: tuple[int, ...]) -> np.ndarray:
-    """Stack a PettingZoo action dict into ``(len(agents), *shape)``, in ``agents`` order.
+def named_actions(actions: Any, agents: list[str], shapes: Mapping[str, tuple[int, ...]]) -> dict[str, np.ndarray]:
+    """Check a PettingZoo action dict whose agents may have different action shapes.
 
     Every live agent must have an action and no other key may appear.
     """
@@ -66,9 +67,15 @@ def dict_actions(actions: Any, agents: list[str], shape: tuple[int, ...]) -> np.
             raise ValueError(f"actions given for unknown or finished agents {unknown}; live agents are {agents}")
         missing = [a for a in agents if a not in actions]
         raise ValueError(f"no action given for agents {missing}")
+    return {agent: box_action(agent, actions[agent], shapes[agent]) for agent in agents}
+
+
+def dict_actions(actions: Any, agents: list[str], shape: tuple[int, ...]) -> np.ndarray:
+    """Stack a PettingZoo action dict into ``(len(agents), *shape)``, in ``agents`` order."""
+    checked = named_actions(actions, agents, dict.fromkeys(agents, shape))
     out = np.empty((len(agents), *shape), dtype=np.float32)
     for i, agent in enumerate(agents):
-        out[i] = box_action(agent, actions[agent], shape)
+        out[i] = checked[agent]
     return out
 
 

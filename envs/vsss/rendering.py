@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..core.render import Canvas
+from ..core.render import Canvas, draw_pitch
 from .config import N_ROBOTS, VSSSConfig
 
 __all__ = ["FieldRenderer"]
@@ -35,34 +35,7 @@ class FieldRenderer:
         self._draw_field(self._background)
 
     def _draw_field(self, c: Canvas) -> None:
-        p = self.cfg.pitch
-        c.fill((10, 10, 10))
-        hl, hw, hg = p.half_length, p.half_width, p.half_goal
-        arena = p.wall_outline()
-        c.polygon(arena, FIELD)
-        for sign in (1.0, -1.0):
-            box = [
-                (sign * hl, -hg),
-                (sign * (hl + p.goal_depth), -hg),
-                (sign * (hl + p.goal_depth), hg),
-                (sign * hl, hg),
-            ]
-            c.polygon(box, FIELD)
-        w = 0.006
-        for a, b in zip(arena, arena[1:] + arena[:1]):
-            c.line(*a, *b, w, LINES)
-        c.line(0.0, -hw, 0.0, hw, w, LINES)
-        c.ring(0.0, 0.0, p.centre_radius, w, LINES)
-        for sign in (1.0, -1.0):
-            gx = sign * (hl + p.goal_depth)
-            c.line(sign * hl, hg, gx, hg, w, LINES)
-            c.line(gx, hg, gx, -hg, w, LINES)
-            c.line(gx, -hg, sign * hl, -hg, w, LINES)
-            px = sign * (hl - p.penalty_depth)
-            pw = p.penalty_width / 2
-            c.line(sign * hl, pw, px, pw, w, LINES)
-            c.line(px, pw, px, -pw, w, LINES)
-            c.line(px, -pw, sign * hl, -pw, w, LINES)
+        draw_pitch(c, self.cfg.pitch, 0.006, FIELD, LINES, (10, 10, 10))
 
     def frame(self, s, world: int = 0) -> np.ndarray:
         """An ``(H, W, 3)`` uint8 image of world ``world``."""

@@ -1,0 +1,94 @@
+"""The league's ball: constants and the rolling model, shared by every 3-D SoccerZoo pitch.
+
+On the ground the ball decelerates as FC Portugal's ball predictor measured on the league's
+simulator (``ball_predictor.cpp``): ``dv/dt = -(a v + b v^2)`` with ``a = 1 /s`` and
+``b = 0.01 /m``, which brings a ball kicked at ``v0`` to rest after
+``d(v0) = ln(1 + b v0 / a) / b`` (about ``v0`` metres: 4.88 m from 5 m/s, 13.98 m from 15 m/s).
+In the air only a light linear drag acts (SimSpark's 0.01 N s/m on the 0.026 kg ball).
+
+The model is solved exactly over a step, so a simulator that applies
+:meth:`BallModel.roll_factor` once per physics step (pybullet in ``corner_kick``, the 2.5-D
+ball of ``full_match``) rolls the ball the same way at any step length. All methods take
+Python floats or arrays.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+__all__ = ["BallModel", "ROBOCUP_BALL"]
+
+
+@dataclass(frozen=True)
+class BallModel:
+    """Physical constants of a ball.
+
+    Attributes:
+        radius, mass: metres, kilograms (league: 0.042, 0.026).
+        roll_linear, roll_quadratic: ``a`` (1/s) and ``b`` (1/m) of the rolling deceleration
+            ``a v + b v^2`` (FC Portugal's fit: k2 = -1, k1 = -0.01).
+        air_drag: linear drag rate in the air, 1/s (SimSpark: 0.01 / 0.026).
+        restitution: bounce on the ground, posts, crossbar and players (SimSpark ball bounce 0.8).
+        rest_speed: a ball on the ground slower than this (m/s) stops (static friction; the
+            exponential model alone never stops, and the last millimetres do not matter).
+        gravity: m/s^2.
+    """
+
+    radius: float = 0.042
+    mass: float = 0.026
+    roll_linear: float = 1.0
+    roll_quadratic: float = 0.01
+    air_drag: float = 0.01 / 0.026
+    restitution: float = 0.8
+    rest_speed: float = 0.03
+    gravity: float = 9.81
+
+    def __post_init__(self) -> None:
+        for name in ("radius", "mass", "roll_linear", "gravity"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"BallModel.{name} must be positive, got {getattr(self, name)!r}")
+        for name in ("roll_quadratic", "air_drag", "rest_speed"):
+            if not getattr(self, name) >= 0:
+                raise ValueError(f"BallModel.{name} must not be negative, got {getattr(self, name)!r}")
+        if not 0 <= self.restitution <= 1:
+            raise ValueError(f"BallModel.restitution must lie in [0, 1], got {self.restitution!r}")
+
+    def roll_factor(self, speed: Any, dt: float) -> Any:
+        """Factor by which rolling for ``dt`` seconds scales a ground speed ``speed``.
+
+        Exact solution of ``dv/dt = -(a v + b v^2)``: ``v(dt) = v / ((1 + b v / a) e^(a dt) - b v / a)``.
+        """
+        growth = math.exp(self.roll_linear * dt)
+        ratio = self.roll_quadratic / self.roll_linear
+        return 1.0 / (growth + (growth - 1.0) * ratio * speed)
+
+    def air_factor(self, dt: float) -> float:
+        """Factor by which air drag scales the velocity over ``dt`` seconds."""
+        return math.exp(-self.air_drag * dt)
+
+    def roll_distance(self, speed: float) -> float:
+        """Distance a ball rolling at ``speed`` covers before it stops (continuous model)."""
+        if self.roll_quadratic == 0:
+            return speed / self.roll_linear
+        return math.log1p(self.roll_quadratic * speed / self.roll_linear) / self.roll_quadratic
+
+    def launch_speed(self, distance: float) -> float:
+        """Ground speed that makes the ball roll ``distance`` metres (inverse of :meth:`roll_distance`)."""
+        if distance <= 0:
+            return 0.0
+        if self.roll_quadratic == 0:
+            return distance * self.roll_linear
+        return math.expm1(self.roll_quadratic * distance) * self.roll_linear / self.roll_quadratic
+
+    def rest_point(self, x: float, y: float, vx: float, vy: float) -> tuple[float, float]:
+        """Where a ball rolling from ``(x, y)`` at ``(vx, vy)`` comes to rest (no obstacles)."""
+        speed = math.hypot(vx, vy)
+        if speed == 0.0:
+            return x, y
+        d = self.roll_distance(speed) / speed
+        return x + vx * d, y + vy * d
+
+
+ROBOCUP_BALL = BallModel()

@@ -1,0 +1,177 @@
+"""Configuration of the corner kick: the scene, the action regions and the outcome codes.
+
+Everything is expressed in the *canonical* frame: the attacked goal is at ``x = +15`` and the
+corner is taken from ``y > 0``. Episodes taken from the other corner are mirrored in ``y``
+on the way in (actions) and out (observations, ``infos``), so a policy only ever sees one
+side; ``infos["side"]`` says which one was played.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from ..core.ball import ROBOCUP_BALL, BallModel
+from ..core.geometry import ROBOCUP_3D, Pitch
+from ..core.league import corner_spot
+from ..core.skills import CONTROLLED_KICK, NAO, SHORT_KICK, KickSpec, PlayerSpec
+from ..core.validation import check_choice, check_finite_number
+
+__all__ = [
+    "AGENTS",
+    "OUTCOMES",
+    "MODES",
+    "FINISHES",
+    "Region",
+    "Regions",
+    "CornerKickConfig",
+]
+
+AGENTS = ("crosser", "kicker")
+MODES = ("macro", "continuous")
+FINISHES = ("kick", "tap_in")
+# goal: in between the posts and under the bar; saved: an opponent touched the ball and it
+# did not go in; wide / over: across the goal line beside the posts / above the bar (or, for
+# wide, over a touch line after the kicker's action); short: at rest in the field after the
+# kicker's action, or a cross that came to rest out of the kicker's reach; out: the cross left
+# the field; fall: the crosser fell before its kick or the kicker before its action; timeout.
+OUTCOMES = ("goal", "saved", "wide", "over", "short", "out", "fall", "timeout")
+
+
+@dataclass(frozen=True)
+class Region:
+    """An axis-aligned rectangle; :meth:`map` sends ``[-1, 1]^2`` onto it affinely."""
+
+    x_min: float
+    x_max: float
+    y_min: float
+    y_max: float
+
+    def map(self, ax: float, ay: float) -> tuple[float, float]:
+        return (
+            self.x_min + (ax + 1.0) * 0.5 * (self.x_max - self.x_min),
+            self.y_min + (ay + 1.0) * 0.5 * (self.y_max - self.y_min),
+        )
+
+    def unmap(self, x: float, y: float) -> tuple[float, float]:
+        """Inverse of :meth:`map` (the action that names a point)."""
+        return (
+            2.0 * (x - self.x_min) / (self.x_max - self.x_min) - 1.0,
+            2.0 * (y - self.y_min) / (self.y_max - self.y_min) - 1.0,
+        )
+
+
+@dataclass(frozen=True)
+class Regions:
+    """Where the macro actions send the players and the ball (canonical frame).
+
+    Attributes:
+        cross_y: the cross target's y range, between the posts (the seed). Its x range runs
+            from the kicker's start to ``cross_x_max``, so it always lies between the kicker
+            and the goal line.
+        cross_x_max: nearest point to the goal line a cross may aim at.
+        run: the kicker's run point: inside the penalty area, never beyond the goal line.
+        kick: the kick (or tap-in) target: from the goal line to the back of the net, and
+            across the goal mouth and as much again outside it, so that aiming inside the
+            posts must be learned.
+        crosser_start_dx, crosser_start_dy: the crosser starts this far from the ball (a
+            few metres, on the corner's side).
+        kicker_start: the kicker starts here, near the penalty area.
+    """
+
+    cross_y: tuple[float, float] = (-1.05, 1.05)
+    cross_x_max: float = 14.9
+    run: Region = Region(13.2, 14.9, -3.0, 3.0)
+    kick: Region = Region(15.0, 15.6, -3.0, 3.0)
+    crosser_start_dx: tuple[float, float] = (-2.5, -0.5)
+    crosser_start_dy: tuple[float, float] = (0.0, 2.0)
+    kicker_start: Region = Region(10.5, 12.5, -3.0, 3.0)
+
+    def cross(self, kicker_start_x: float) -> Region:
+        return Region(kicker_start_x, self.cross_x_max, *self.cross_y)
+
+
+@dataclass(frozen=True)
+class CornerKickConfig:
+    """Validated parameters of ``corner_kick_v0`` (see the environment's docs)."""
+
+    mode: str = "macro"
+    finish: str = "kick"
+    side: int | None = None
+    n_defenders: int = 0
+    goalkeeper: bool = False
+    difficulty: float = 0.5
+    post_reward: float = 0.5
+    max_time: float | None = None
+    shaping: float = 0.0
+    end_on_fall: bool | None = None
+    kicker_reach: float = 1.5
+    physics_substeps: int = 2
+    pitch: Pitch = ROBOCUP_3D
+    ball: BallModel = ROBOCUP_BALL
+    player: PlayerSpec = NAO
+    cross_kick: KickSpec = SHORT_KICK
+    shot: KickSpec = CONTROLLED_KICK
+    regions: Regions = field(default_factory=Regions)
+
+    def __post_init__(self) -> None:
+        check_choice("mode", self.mode, MODES)
+        check_choice("finish", self.finish, FINISHES)
+        check_choice("side", self.side, (None, 1, -1))
+        if isinstance(self.n_defenders, bool) or self.n_defenders not in range(5):
+            raise ValueError(f"n_defenders must be an integer in 0..4, got {self.n_defenders!r}")
+        if not isinstance(self.goalkeeper, bool):
+            raise ValueError(f"goalkeeper must be True or False, got {self.goalkeeper!r}")
+        d = check_finite_number("difficulty", self.difficulty)
+        if not 0.0 <= d <= 1.0:
+            raise ValueError(f"difficulty must lie in [0, 1], got {self.difficulty!r}")
+        if check_finite_number("post_reward", self.post_reward) < 0:
+            raise ValueError(f"post_reward (K) must not be negative, got {self.post_reward!r}")
+        if self.max_time is not None and not check_finite_number("max_time", self.max_time) > 0:
+            raise ValueError(f"max_time must be positive seconds, got {self.max_time!r}")
+        if check_finite_number("shaping", self.shaping) < 0:
+            raise ValueError(f"shaping must not be negative, got {self.shaping!r}")
+        if self.shaping and self.mode != "continuous":
+            raise ValueError("shaping applies to mode='continuous' only (macro episodes have a single step)")
+        if self.end_on_fall is not None and not isinstance(self.end_on_fall, bool):
+            raise ValueError(f"end_on_fall must be None, True or False, got {self.end_on_fall!r}")
+        if not check_finite_number("kicker_reach", self.kicker_reach) > 0:
+            raise ValueError(f"kicker_reach must be positive, got {self.kicker_reach!r}")
+        if isinstance(self.physics_substeps, bool) or self.physics_substeps not in range(1, 17):
+            raise ValueError(f"physics_substeps must be an integer in 1..16, got {self.physics_substeps!r}")
+        if self.pitch.goal_height <= 0 or self.pitch.post_radius <= 0 or self.pitch.walled:
+            raise ValueError("corner_kick needs an open pitch with 3-D goals (goal_height and post_radius > 0)")
+        for name, kind in (("pitch", Pitch), ("ball", BallModel), ("player", PlayerSpec), ("cross_kick", KickSpec),
+                           ("shot", KickSpec), ("regions", Regions)):  # fmt: skip
+            if not isinstance(getattr(self, name), kind):
+                raise ValueError(f"{name} must be a {kind.__name__}, got {type(getattr(self, name)).__name__}")
+
+    @property
+    def time_limit(self) -> float:
+        """Simulated seconds after which an episode is truncated (macro 20 s, continuous 10 s)."""
+        if self.max_time is not None:
+            return float(self.max_time)
+        return 20.0 if self.mode == "macro" else 10.0
+
+    @property
+    def ends_on_fall(self) -> bool:
+        """The seed's resets: on by default in macro mode, off in continuous mode."""
+        return self.mode == "macro" if self.end_on_fall is None else self.end_on_fall
+
+    @property
+    def n_opponents(self) -> int:
+        return int(self.goalkeeper) + self.n_defenders
+
+    @property
+    def opponent_names(self) -> tuple[str, ...]:
+        return (("goalkeeper",) if self.goalkeeper else ()) + tuple(f"defender_{i}" for i in range(self.n_defenders))
+
+    @property
+    def corner(self) -> tuple[float, float]:
+        """The league's corner spot in the canonical frame (14.958, 5.483)."""
+        return corner_spot(self.pitch, self.ball.radius, side=1.0)
+
+    @property
+    def cycle_substep(self) -> float:
+        from ..core.league import CYCLE
+
+        return CYCLE / self.physics_substeps

@@ -1,0 +1,434 @@
+"""The corner kick's simulation: players at skill level, the ball in pybullet, the referee.
+
+One 20 ms cycle (:meth:`CornerKickSimulation.cycle`) takes a :class:`Command` for every
+player, moves the players with the shared walk model, starts and executes kicks, steps the
+physics and applies the rules. Macro mode drives the crosser and the kicker with the skill
+controllers of :mod:`.controllers` until the set play is over; continuous mode turns the
+agents' actions into commands, one cycle per environment step. Both run this class.
+
+Physics is stepped only while it can change something: while the ball moves, or while a
+player stands close enough to touch it. A ball at rest with nobody near stays exactly where
+it is, so skipping those steps gives the same trajectory as running them, and most of a
+macro episode (the players walking to their spots) costs no physics at all.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+from ..core.backend import scalar_ops
+from ..core.league import CYCLE, crossed_goal_line, is_goal, over_touch_line
+from ..core.skills import KickSpec, advance_player, kick_velocity, run_fall_probability
+from .config import CornerKickConfig
+from .scene import BulletScene
+
+__all__ = ["Command", "Player", "CornerKickSimulation", "SETTLE_SPEED", "STAND_STILL"]
+
+SETTLE_SPEED = 0.2  # m/s: a ball on the ground slower than this rolls at most 0.2 m more
+KICK_CONE = math.radians(60.0)  # the ball must lie within this angle of the kicker's heading
+MAX_KICKABLE_SPEED = 2.0  # m/s: a faster ball cannot be kicked, only deflected
+
+
+@dataclass(frozen=True)
+class Command:
+    """What a player does this cycle: a body-frame velocity (m/s), a turn rate (rad/s) and
+    optionally a kick ``(direction in the world frame, distance, KickSpec)``."""
+
+    forward: float = 0.0
+    side: float = 0.0
+    turn: float = 0.0
+    kick: tuple[float, float, KickSpec] | None = None
+
+
+STAND_STILL = Command()
+
+
+@dataclass(slots=True)
+class Player:
+    """A player's skill-level state (canonical frame)."""
+
+    name: str
+    role: str  # "crosser", "kicker", "goalkeeper" or "defender"
+    body: int  # index of its body in the scene
+    x: float
+    y: float
+    h: float
+    vx: float = 0.0
+    vy: float = 0.0
+    w: float = 0.0
+    fallen_until: float = -1.0  # time it stands up again (-1: standing)
+    fall_dir: float = 0.0
+    kick_at: float = -1.0  # time of the contact of the kick being set up (-1: none)
+    kick_dir: float = 0.0
+    kick_dist: float = 0.0
+    kick_spec: KickSpec | None = None
+    kicks: int = 0
+    touches: int = 0
+    falls: int = 0
+    in_contact: bool = False  # touching the ball after the last physics step
+    home: tuple[float, float] = (0.0, 0.0)
+
+    @property
+    def fallen(self) -> bool:
+        return self.fallen_until >= 0.0
+
+    @property
+    def kicking(self) -> bool:
+        return self.kick_at >= 0.0
+
+    @property
+    def attacker(self) -> bool:
+        return self.role in ("crosser", "kicker")
+
+
+@dataclass
+class Referee:
+    """What happened so far in an episode (canonical frame)."""
+
+    outcome: str | None = None
+    crossed: bool = False  # the crosser has kicked
+    cross_over: bool = False  # the cross has come to rest, reached the kicker, or been stopped
+    cross_end: dict[str, float] | None = None
+    kicker_acted: bool = False  # the kicker has kicked or tapped the ball
+    opponent_touched: bool = False
+    opponent_cleared: bool = False  # an opponent has kicked the ball away
+    last_touch: str | None = None
+    last_kick_time: float = -1.0
+    crossed_goal_line: bool = False
+    goal_line_crossing: tuple[float, float] | None = None  # (y, z) where the ball crossed the goal line
+    events: list[dict[str, Any]] = field(default_factory=list)
+    kicks: list[dict[str, Any]] = field(default_factory=list)
+    max_height: float = 0.0
+    path_length: float = 0.0
+
+
+class CornerKickSimulation:
+    """One corner-kick world: the scene, the players and the referee."""
+
+    def __init__(self, cfg: CornerKickConfig):
+        self.cfg = cfg
+        self.ops = scalar_ops()
+        names = [("crosser", "crosser"), ("kicker", "kicker")]
+        names += [(n, "goalkeeper" if n == "goalkeeper" else "defender") for n in cfg.opponent_names]
+        self._roles = names
+        self.scene = BulletScene(cfg.pitch, cfg.ball, cfg.player, len(names), cfg.cycle_substep)
+        self.players: list[Player] = []
+        self.t = 0.0
+        self.referee = Referee()
+        self.rng: Any = None
+        self.kicker_start = (0.0, 0.0)
+        # the ball is surely on the pitch inside these bounds (a quick test before the rules')
+        hl, hw = cfg.pitch.half_length, cfg.pitch.half_width
+        self._inside_x = (-hl + 1e-6, hl)
+        self._inside_y = hw
+        self._half_diagonal = 0.5 * math.hypot(cfg.player.depth, cfg.player.width)
+
+    # -- episode ------------------------------------------------------------------------------
+    def reset(self, rng: Any, starts: dict[str, tuple[float, float, float]]) -> None:
+        """Start an episode with players at ``starts[name] = (x, y, heading)`` (canonical)."""
+        self.rng = rng
+        self.t = 0.0
+        self.referee = Referee()
+        self.players = []
+        for body, (name, role) in enumerate(self._roles):
+            x, y, h = starts[name]
+            self.players.append(Player(name, role, body, x, y, h, home=(x, y)))
+        self.kicker_start = starts["kicker"][:2]
+        bx, by = self.cfg.corner
+        self.scene.reset((bx, by, self.cfg.ball.radius))
+
+    @property
+    def crosser(self) -> Player:
+        return self.players[0]
+
+    @property
+    def kicker(self) -> Player:
+        return self.players[1]
+
+    @property
+    def opponents(self) -> list[Player]:
+        return self.players[2:]
+
+    @property
+    def ball(self) -> list[float]:
+        """``[x, y, z, vx, vy, vz, ...]`` of the ball (canonical frame, a live view)."""
+        return self.scene.ball_state
+
+    def ball_speed(self) -> float:
+        s = self.scene.ball_state
+        return math.sqrt(s[3] * s[3] + s[4] * s[4] + s[5] * s[5])
+
+    def ball_settled(self) -> bool:
+        """On the ground and slower than :data:`SETTLE_SPEED`."""
+        return self.scene.ball_grounded() and self.ball_speed() < SETTLE_SPEED
+
+    def ball_at_rest(self) -> bool:
+        """On the ground and stopped by the rolling model (pybullet leaves ~1e-17 m/s of contact noise)."""
+        return self.scene.ball_grounded() and self.ball_speed() < 1e-6
+
+    @property
+    def done(self) -> bool:
+        return self.referee.outcome is not None
+
+    # -- one cycle ----------------------------------------------------------------------------
+    def cycle(self, commands: list[Command]) -> None:
+        """Advance 20 ms: players, kicks, physics, rules."""
+        if self.done:
+            raise RuntimeError("the episode is over")
+        cfg, ops, t = self.cfg, self.ops, self.t
+        spec = cfg.player
+        ref = self.referee
+        walk2 = spec.walk_speed * spec.walk_speed
+        starts = []
+        for p, cmd in zip(self.players, commands):
+            starts.append((p.x, p.y))
+            if p.fallen_until >= 0.0:
+                if t >= p.fallen_until:
+                    p.fallen_until = -1.0
+                    self._event("get_up", p)
+                continue
+            if p.kick_at >= 0.0:
+                if t >= p.kick_at:
+                    self._strike(p)
+                continue
+            if cmd.kick is not None and self._can_kick(p):
+                p.kick_dir, p.kick_dist, p.kick_spec = cmd.kick
+                p.kick_at = t + p.kick_spec.setup_time
+                p.vx = p.vy = p.w = 0.0  # a kick is taken standing
+                continue
+            if cmd.forward == 0.0 and cmd.side == 0.0 and cmd.turn == 0.0 and p.vx == 0.0 and p.vy == 0.0:
+                p.w = 0.0
+                continue
+            p.x, p.y, p.h, p.vx, p.vy = advance_player(
+                ops, p.x, p.y, p.h, p.vx, p.vy, cmd.forward, cmd.side, cmd.turn, spec, CYCLE
+            )
+            p.w = max(-spec.turn_rate, min(spec.turn_rate, cmd.turn))
+            speed2 = p.vx * p.vx + p.vy * p.vy
+            if speed2 > walk2 and self.rng.random() < run_fall_probability(math.sqrt(speed2), spec, CYCLE, ops):
+                self._fall(p, p.h, "run")
+        self._physics(starts)
+        self.t = t + CYCLE
+        if ref.outcome is None:
+            self._apply_rules()
+
+    # -- skills ---------------------------------------------------------------------------------
+    def ball_in_reach(self, p: Player, reach: float, cone: float = KICK_CONE) -> bool:
+        s = self.scene.ball_state
+        dx, dy = s[0] - p.x, s[1] - p.y
+        if dx * dx + dy * dy > reach * reach or s[2] > 2 * self.cfg.ball.radius:
+            return False
+        off = math.atan2(dy, dx) - p.h
+        return abs(math.atan2(math.sin(off), math.cos(off))) <= cone
+
+    def _can_kick(self, p: Player) -> bool:
+        if p.role == "crosser" and p.kicks > 0:
+            return False  # the taker touches the ball once (the seed; the league's double-touch rule)
+        return self.ball_speed() < MAX_KICKABLE_SPEED and self.ball_in_reach(p, self.cfg.cross_kick.reach)
+
+    def _strike(self, p: Player) -> None:
+        spec = p.kick_spec
+        p.kick_at = -1.0
+        if not self.ball_in_reach(p, spec.reach + 0.1, KICK_CONE + 0.3):
+            self._event("kick_missed", p)
+            return
+        velocity, summary = kick_velocity(p.kick_dir, p.kick_dist, spec, self.cfg.ball, self.rng)
+        s = self.scene.ball_state
+        self.scene.kick_ball(velocity)
+        p.kicks += 1
+        ref = self.referee
+        ref.last_kick_time = self.t
+        record = {"player": p.name, "kick": spec.name, "time": self.t, "from": (s[0], s[1]), **summary}
+        ref.kicks.append(record)
+        self._touch(p, kick=True)
+        if not p.attacker:
+            ref.opponent_cleared = True
+        if self.rng.random() < spec.fall_probability:
+            self._fall(p, p.h + math.pi, "kick")  # backward, away from the ball it just kicked
+
+    def _fall(self, p: Player, direction: float, cause: str) -> None:
+        p.fallen_until = self.t + self.cfg.player.get_up_time
+        p.fall_dir = direction
+        p.vx = p.vy = p.w = 0.0
+        p.kick_at = -1.0
+        p.falls += 1
+        self._event("fall", p, cause=cause)
+        ref = self.referee
+        before_action = (p.role == "crosser" and not ref.crossed) or (p.role == "kicker" and not ref.kicker_acted)
+        if self.cfg.ends_on_fall and ref.outcome is None and before_action:
+            self._end("fall")
+
+    def dive(self, p: Player, direction: float) -> None:
+        """Goalkeeper dive: a fall toward ``direction``, the body stretched along it."""
+        self._fall(p, direction, "dive")
+
+    # -- physics ----------------------------------------------------------------------------------
+    def _body_pose(self, p: Player, x: float, y: float) -> tuple[float, float, float, tuple]:
+        spec = self.cfg.player
+        if p.fallen:
+            c, s = math.cos(p.fall_dir), math.sin(p.fall_dir)
+            reach = spec.height / 2 - spec.depth / 2
+            orientation = self.scene.pb.getQuaternionFromEuler((0.0, math.pi / 2, p.fall_dir))
+            return x + c * reach, y + s * reach, spec.depth / 2, orientation
+        return x, y, spec.height / 2, (0.0, 0.0, math.sin(p.h / 2), math.cos(p.h / 2))
+
+    def _could_touch(self, p: Player, bx: float, by: float, slack: float) -> bool:
+        """Whether player ``p``'s body may touch a ball at ``(bx, by)`` within ``slack`` metres."""
+        spec = self.cfg.player
+        dx, dy = bx - p.x, by - p.y
+        reach = self.cfg.ball.radius + slack + math.sqrt(p.vx * p.vx + p.vy * p.vy) * CYCLE
+        d2 = dx * dx + dy * dy
+        if p.fallen_until >= 0.0:
+            return d2 < (spec.height + reach) ** 2
+        half_diagonal = self._half_diagonal
+        reach += abs(p.w) * CYCLE * half_diagonal
+        if d2 > (half_diagonal + reach) ** 2:
+            return False
+        c, s = math.cos(p.h), math.sin(p.h)
+        ex = abs(c * dx + s * dy) - 0.5 * spec.depth
+        ey = abs(c * dy - s * dx) - 0.5 * spec.width
+        ex, ey = (ex if ex > 0.0 else 0.0), (ey if ey > 0.0 else 0.0)
+        return ex * ex + ey * ey < reach * reach
+
+    def _physics(self, starts: list[tuple[float, float]]) -> None:
+        scene, s = self.scene, self.scene.ball_state
+        n = self.cfg.physics_substeps
+        bx, by = s[0], s[1]
+        ball_speed = math.sqrt(s[3] * s[3] + s[4] * s[4] + s[5] * s[5])
+        slack = 0.03 + ball_speed * CYCLE
+        near = []
+        for p, (x0, y0) in zip(self.players, starts):
+            if self._could_touch(p, bx, by, slack):
+                near.append((p, x0, y0))
+            else:
+                scene.park_player(p.body)
+                p.in_contact = False
+        if not near:
+            if ball_speed < 1e-6 and scene.ball_grounded():
+                return  # a ball at rest with nobody near stays where it is
+            if scene.rolls_freely(slack + 0.1):
+                for _ in range(n):
+                    px, py, pz = s[0], s[1], s[2]
+                    scene.roll()  # open ground, nobody near: the rolling model without pybullet
+                    self._track_ball(px, py, pz)
+                return
+        for k in range(1, n + 1):
+            f = k / n
+            for p, x0, y0 in near:
+                x, y, z, q = self._body_pose(p, x0 + (p.x - x0) * f, y0 + (p.y - y0) * f)
+                scene.place_player(p.body, x, y, z, q, p.vx, p.vy, p.w)
+            px, py, pz = s[0], s[1], s[2]
+            scene.substep()
+            self._track_ball(px, py, pz)
+            for p, _, _ in near:
+                touching = scene.ball_touches(p.body)
+                if touching and not p.in_contact:
+                    self._touch(p, kick=False)  # a new contact
+                p.in_contact = touching
+
+    def _track_ball(self, px: float, py: float, pz: float) -> None:
+        """Path summary after a physics step from ``(px, py, pz)``."""
+        ref, s = self.referee, self.scene.ball_state
+        ref.path_length += math.sqrt((s[0] - px) ** 2 + (s[1] - py) ** 2 + (s[2] - pz) ** 2)
+        if s[2] > ref.max_height:
+            ref.max_height = s[2]
+        if not ref.crossed_goal_line and s[0] > self.cfg.pitch.half_length:
+            ref.crossed_goal_line = True  # the seed's goalLine: the ball's centre beyond x = 15
+            ref.goal_line_crossing = (s[1], s[2])
+
+    # -- rules ---------------------------------------------------------------------------------
+    def _touch(self, p: Player, kick: bool) -> None:
+        ref = self.referee
+        p.touches += 1
+        if p.role == "crosser" and not ref.crossed:
+            ref.crossed = True  # its first touch is the cross, kicked or walked
+        elif p.role == "crosser" and ref.last_touch == "crosser" and ref.outcome is None:
+            self._event("touch", p)
+            ref.last_touch = p.name
+            self._end("foul")  # the taker touched the ball twice before anyone else
+            return
+        if p.role == "kicker" and ref.crossed:
+            if not ref.cross_over:
+                self._end_cross()
+            if kick or self.cfg.finish == "tap_in":
+                ref.kicker_acted = True
+        if not p.attacker:
+            ref.opponent_touched = True
+            if not ref.cross_over and ref.crossed:
+                self._end_cross()
+        ref.last_touch = p.name
+        self._event("kick" if kick else "touch", p)
+
+    def _end_cross(self) -> None:
+        s, k = self.scene.ball_state, self.kicker
+        ref = self.referee
+        ref.cross_over = True
+        ref.cross_end = {
+            "x": s[0],
+            "y": s[1],
+            "time": self.t,
+            "distance_to_kicker": math.hypot(s[0] - k.x, s[1] - k.y),
+        }
+
+    def _apply_rules(self) -> None:
+        cfg, ref, s = self.cfg, self.referee, self.scene.ball_state
+        pitch, r = cfg.pitch, cfg.ball.radius
+        x, y, z = s[0], s[1], s[2]
+        inside = self._inside_x[0] < x < self._inside_x[1] and -self._inside_y < y < self._inside_y
+        left = not inside and self._ball_left()
+        settled = (
+            not left
+            and z < r + 2e-3
+            and -0.5 < s[5] < 0.5
+            and s[3] * s[3] + s[4] * s[4] + s[5] * s[5] < SETTLE_SPEED * SETTLE_SPEED
+        )
+        if ref.crossed and not ref.cross_over and (settled or left):
+            self._end_cross()
+        if left:
+            if is_goal(x, y, z, pitch, r):
+                self._end("goal")
+            elif not ref.kicker_acted and not ref.opponent_touched:
+                self._end("out")
+            elif ref.opponent_touched:
+                self._end("saved")
+            elif crossed_goal_line(x, pitch, r) and abs(y) < pitch.half_goal:
+                self._end("over")
+            else:
+                self._end("wide")
+        elif ref.opponent_cleared:
+            self._end("saved")
+        elif settled and ref.kicker_acted and self.ball_at_rest():
+            self._end("saved" if ref.opponent_touched else "short")
+        elif (
+            settled
+            and cfg.mode == "macro"
+            and ref.cross_over
+            and not ref.kicker_acted
+            and math.hypot(x - self.kicker.x, y - self.kicker.y) > cfg.kicker_reach
+        ):
+            self._end("saved" if ref.opponent_touched else "short")  # the cross did not reach the kicker
+        elif self.t >= cfg.time_limit - 1e-9:
+            self._end("timeout")
+
+    def _ball_left(self) -> bool:
+        """Whether the whole ball is off the pitch (a goal included)."""
+        s, pitch, r = self.scene.ball_state, self.cfg.pitch, self.cfg.ball.radius
+        return crossed_goal_line(s[0], pitch, r) or over_touch_line(s[1], pitch, r) or s[0] < -pitch.half_length
+
+    def _end(self, outcome: str) -> None:
+        ref = self.referee
+        ref.outcome = outcome
+        if not ref.cross_over:
+            self._end_cross()
+        self._event("end", None, outcome=outcome)
+
+    def _event(self, kind: str, p: Player | None, **extra: Any) -> None:
+        event = {"time": round(self.t, 4), "event": kind}
+        if p is not None:
+            event["player"] = p.name
+        event.update(extra)
+        self.referee.events.append(event)
+
+    def close(self) -> None:
+        self.scene.close()
