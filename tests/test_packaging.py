@@ -24,6 +24,7 @@ def test_wheel_installs_and_runs_in_a_clean_venv(tmp_path):
     tops = {n.split("/")[0] for n in names}
     assert all(top == "soccerzoo" or top.endswith(".dist-info") for top in tops), tops
     for package in ("soccerzoo/envs/__init__.py", "soccerzoo/envs/core/physics2d.py", "soccerzoo/envs/vsss/vsss.py",
+                    "soccerzoo/envs/corner_kick/scene.py", "soccerzoo/envs/core/skills.py",
                     "soccerzoo/baselines/__init__.py", "soccerzoo/benchmark/throughput.py"):  # fmt: skip
         assert package in names, package
 
@@ -45,6 +46,10 @@ def test_wheel_installs_and_runs_in_a_clean_venv(tmp_path):
         "env = pettingzoo.make('parallel', 'soccerzoo/vsss-v0')\n"
         "obs, _ = env.reset(seed=0)\n"
         "env.step({'blue_0': [1.0, 1.0]})\n"
+        "ck = pettingzoo.make('parallel', 'soccerzoo/corner-kick-v0')\n"
+        "ck.reset(seed=0)\n"
+        "_, r, *_ = ck.step({'crosser': [0.0, 0.0], 'kicker': [0.0] * 5})\n"
+        "assert set(r) == {'crosser', 'kicker'}\n"
         "import soccerzoo.benchmark.cli\n"
         "print('ok')\n"
     )

@@ -88,7 +88,7 @@ class KickSpec:
     the ground (the launch speed comes from the ball's rolling model) at ``elevation``. The
     executed kick differs by a direction error ``N(0, direction_sigma)`` (so the sideways miss
     grows in proportion to the distance), a distance error ``N(0, distance_sigma)`` times the
-    distance, and an elevation error ``N(0, elevation_sigma)`` (launch angles are kept in
+    distance (capped at ``max_distance``), and an elevation error ``N(0, elevation_sigma)`` (launch angles are kept in
     [0, 60] degrees).
 
     Attributes:
@@ -144,7 +144,7 @@ SHORT_KICK = KickSpec(
 CONTROLLED_KICK = KickSpec(
     name="controlled",
     setup_time=1.0,
-    max_distance=16.0,
+    max_distance=14.0,
     overshoot=4.0,
     direction_sigma=math.radians(4.0),
     distance_sigma=0.10,
@@ -239,7 +239,7 @@ def kick_velocity(
     else:
         d_err, r_err, e_err = (float(v) for v in rng.standard_normal(3))
     executed_dir = direction + kick.direction_sigma * d_err
-    executed = min(max(planned * (1.0 + kick.distance_sigma * r_err), 0.0), kick.max_distance * 1.2)
+    executed = min(max(planned * (1.0 + kick.distance_sigma * r_err), 0.0), kick.max_distance)
     elevation = min(max(kick.elevation + kick.elevation_sigma * e_err, 0.0), math.radians(60.0))
     speed = ball.launch_speed(executed)
     ground = speed * math.cos(elevation)

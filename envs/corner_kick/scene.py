@@ -29,7 +29,7 @@ __all__ = ["BulletScene", "import_pybullet"]
 
 _BALL, _STATIC, _PLAYER = 1, 2, 4
 PARK_DEPTH = -20.0  # z of parked players, far below the ground plane
-NET_THICKNESS = 0.02
+NET_THICKNESS = 0.25  # half-thickness: thick enough that no shot tunnels through in one step
 
 
 def import_pybullet() -> Any:
