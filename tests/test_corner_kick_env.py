@@ -90,8 +90,10 @@ def test_rewards_are_the_seeds():
             assert rewards["kicker"] == pytest.approx(1.5)
         if outcome in ("wide", "over"):
             assert terms["goal_line"] == 1.0 and info["ball"]["goal_line_crossing"] is not None
-        if outcome in ("short", "out", "fall"):
+        if outcome in ("out", "fall"):  # the kicker never played the ball
             assert terms["goal_line"] == 0.0
+        if outcome == "short":  # the seed's goalLine: the ball's centre went past x = 15
+            assert terms["goal_line"] == float(info["ball"]["goal_line_crossing"] is not None)
         # crosser: minus the distance from the ball to the kicker when the cross was over
         assert rewards["crosser"] == pytest.approx(-infos["crosser"]["cross"]["distance_to_kicker"])
         assert rewards["crosser"] <= 0
