@@ -2,8 +2,13 @@
 
     python -m soccerzoo.benchmark.throughput vsss [--seconds 3] [--batch-sizes 64 1024 4096]
                                                   [--backends numpy torch] [--json FILE]
+    python -m soccerzoo.benchmark.throughput corner_kick [--seconds 3] [--json FILE]
 
-Prints steps per second of
+For ``corner_kick``: macro episodes per second (random and scripted actions, with and without
+opponents, both finishes), continuous-mode steps per second, and where the time goes (cycles
+per episode, physics steps in pybullet and rolled without it, pybullet's share of the time).
+
+For ``vsss``, steps per second of
 
 * ``api-floor``: a ParallelEnv with the same agents and spaces whose step only builds its
   dicts: what the PettingZoo API itself costs in Python;
@@ -34,7 +39,7 @@ import numpy as np  # noqa: E402
 from gymnasium import spaces  # noqa: E402
 from pettingzoo import ParallelEnv  # noqa: E402
 
-__all__ = ["FloorEnv", "bench_parallel", "bench_batched", "main"]
+__all__ = ["FloorEnv", "bench_parallel", "bench_batched", "bench_macro", "pybullet_share", "main"]
 
 
 class FloorEnv(ParallelEnv):
@@ -42,13 +47,13 @@ class FloorEnv(ParallelEnv):
 
     metadata = {"name": "api_floor"}
 
-    def __init__(self, agents: list[str], obs_size: int):
+    def __init__(self, agents: list[str], obs_size: int, action_size: int = 2):
         self.possible_agents = list(agents)
         self.agents = []
         self._obs = np.zeros(obs_size, dtype=np.float32)
         box = spaces.Box(-1.0, 1.0, (obs_size,), np.float32)
         self.observation_spaces = {a: box for a in agents}
-        self.action_spaces = {a: spaces.Box(-1.0, 1.0, (2,), np.float32) for a in agents}
+        self.action_spaces = {a: spaces.Box(-1.0, 1.0, (action_size,), np.float32) for a in agents}
 
     def observation_space(self, agent):
         return self.observation_spaces[agent]
@@ -72,9 +77,10 @@ class FloorEnv(ParallelEnv):
 
 
 def bench_parallel(env: Any, seconds: float, seed: int = 0) -> float:
-    """Steps per second of a ParallelEnv under random actions."""
+    """Steps per second of a ParallelEnv under random actions (every agent's action of one size)."""
     rng = np.random.default_rng(seed)
-    table = rng.uniform(-1.0, 1.0, (4096, len(env.possible_agents), 2)).astype(np.float32)
+    size = env.action_space(env.possible_agents[0]).shape[0]
+    table = rng.uniform(-1.0, 1.0, (4096, len(env.possible_agents), size)).astype(np.float32)
     env.reset(seed=seed)
     steps = 0
     start = time.perf_counter()
@@ -150,11 +156,97 @@ def run_vsss(seconds: float, batch_sizes: list[int], backends: list[str]) -> lis
     return rows
 
 
+def bench_macro(env: Any, seconds: float, policy: str, seed: int = 0) -> tuple[float, dict[str, float]]:
+    """Macro episodes per second of a corner-kick env, and per-episode counters."""
+    from soccerzoo.envs import corner_kick_v0
+
+    rng = np.random.default_rng(seed)
+    sim = env.unwrapped._sim if hasattr(env, "unwrapped") else env._sim
+    before = dict(sim.counters)
+    episodes, start = 0, time.perf_counter()
+    while time.perf_counter() - start < seconds:
+        obs, _ = env.reset(seed=seed + episodes)
+        if policy == "scripted":
+            actions = corner_kick_v0.scripted_actions(obs, env.config)
+        else:
+            actions = corner_kick_v0.random_actions(env, rng)
+        env.step(actions)
+        episodes += 1
+    rate = episodes / (time.perf_counter() - start)
+    per_episode = {k: (sim.counters[k] - before[k]) / episodes for k in sim.counters}
+    return rate, per_episode
+
+
+def pybullet_share(env: Any, episodes: int = 100) -> float:
+    """Fraction of a macro episode's time spent in ``pybullet.stepSimulation``."""
+    from soccerzoo.envs import corner_kick_v0
+
+    scene = env._sim.scene
+    real = scene.pb
+    spent = [0.0]
+
+    class Timed:  # forwards everything to pybullet, timing stepSimulation
+        def __getattr__(self, name: str) -> Any:
+            return getattr(real, name)
+
+        def stepSimulation(self, **kwargs: Any) -> Any:  # noqa: N802 (pybullet's name)
+            t = time.perf_counter()
+            out = real.stepSimulation(**kwargs)
+            spent[0] += time.perf_counter() - t
+            return out
+
+    scene.pb = Timed()
+    rng = np.random.default_rng(0)
+    try:
+        start = time.perf_counter()
+        for i in range(episodes):
+            env.reset(seed=i)
+            env.step(corner_kick_v0.random_actions(env, rng))
+        total = time.perf_counter() - start
+    finally:
+        scene.pb = real
+    return spent[0] / total
+
+
+FULL_DEFENCE = {"goalkeeper": True, "n_defenders": 4}
+
+
+def run_corner_kick(seconds: float) -> list[dict[str, Any]]:
+    from soccerzoo.envs import corner_kick_v0
+
+    rows = []
+    cases = [
+        ("macro, random actions", {}, "random"),
+        ("macro, scripted set play", {}, "scripted"),
+        ("macro tap_in, scripted", {"finish": "tap_in"}, "scripted"),
+        ("macro, keeper + 4 defenders, random", FULL_DEFENCE, "random"),
+        ("macro, keeper + 4 defenders, scripted", FULL_DEFENCE, "scripted"),
+    ]
+    for name, kwargs, policy in cases:
+        env = corner_kick_v0.parallel_env(**kwargs)
+        rate, counts = bench_macro(env, seconds, policy)
+        rows.append({"name": name, "batch": 1, "rate": rate, "unit": "episodes/s", **counts})
+        env.close()
+    continuous = (("continuous, random actions", {}), ("continuous, keeper + 4 defenders", FULL_DEFENCE))
+    for name, kwargs in continuous:
+        env = corner_kick_v0.parallel_env(mode="continuous", **kwargs)
+        rows.append({"name": name, "batch": 1, "rate": bench_parallel(env, seconds), "unit": "steps/s"})
+        env.close()
+    floor_env = corner_kick_v0.parallel_env(mode="continuous")
+    floor = FloorEnv(floor_env.possible_agents, floor_env.observation_space("crosser").shape[0], action_size=5)
+    rows.append({"name": "api-floor (dicts only)", "batch": 1, "rate": bench_parallel(floor, seconds),
+                 "unit": "steps/s"})  # fmt: skip
+    env = corner_kick_v0.parallel_env()
+    rows.append({"name": "macro, random: share in pybullet.stepSimulation", "batch": 1,
+                 "rate": pybullet_share(env), "unit": "fraction"})  # fmt: skip
+    return rows
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="python -m soccerzoo.benchmark.throughput", description=__doc__.splitlines()[0]
     )
-    parser.add_argument("env", choices=["vsss"], help="environment to measure")
+    parser.add_argument("env", choices=["vsss", "corner_kick"], help="environment to measure")
     parser.add_argument("--seconds", type=float, default=3.0, help="time per measurement (default 3)")
     parser.add_argument("--batch-sizes", type=int, nargs="+", default=[1, 64, 1024, 4096, 16384])
     parser.add_argument("--backends", nargs="+", default=["numpy", "torch"], choices=["numpy", "torch"])
@@ -165,11 +257,21 @@ def main(argv: list[str] | None = None) -> int:
 
     machine = _machine()
     print(f"machine: {machine}")
-    rows = run_vsss(args.seconds, args.batch_sizes, args.backends)
+    if args.env == "vsss":
+        rows = run_vsss(args.seconds, args.batch_sizes, args.backends)
+        for r in rows:
+            r["rate"], r["unit"] = r.pop("steps_per_s"), "steps/s"
+    else:
+        rows = run_corner_kick(args.seconds)
     width = max(len(r["name"]) for r in rows)
-    print(f"{'what':<{width}}  {'batch':>6}  {'steps/s':>12}")
+    print(f"{'what':<{width}}  {'batch':>6}  {'rate':>12}  unit")
     for r in rows:
-        print(f"{r['name']:<{width}}  {r['batch']:>6}  {r['steps_per_s']:>12,.0f}")
+        rate = f"{r['rate']:>12.3f}" if r["unit"] == "fraction" else f"{r['rate']:>12,.0f}"
+        extra = ""
+        if "cycles" in r:
+            extra = (f"   per episode: {r['cycles']:.0f} cycles, {r['bullet_steps']:.0f} pybullet steps, "
+                     f"{r['rolled_steps']:.0f} rolled steps, {r['idle_cycles']:.0f} idle cycles")  # fmt: skip
+        print(f"{r['name']:<{width}}  {r['batch']:>6}  {rate}  {r['unit']}{extra}")
     if args.json:
         tmp = args.json.with_suffix(args.json.suffix + ".tmp")
         tmp.write_text(json.dumps({"machine": machine, "env": args.env, "results": rows}, indent=2))

@@ -14,7 +14,7 @@ import math
 from ..core.skills import walk_to_command
 from .simulation import STAND_STILL, Command, CornerKickSimulation, Player
 
-__all__ = ["KICK_OFFSET", "approach_target", "CrosserSkill", "KickerSkill"]
+__all__ = ["KICK_OFFSET", "approach_target", "walk", "CrosserSkill", "KickerSkill"]
 
 KICK_OFFSET = 0.22  # m from the body's centre to the ball's centre when a kick is placed
 ARRIVED = 0.05  # m and rad: close enough to the kick position to start the kick
@@ -47,16 +47,15 @@ def _arrived(p: Player, x: float, y: float, heading: float) -> bool:
     )
 
 
-def _holding(p: Player, x: float, y: float, heading: float) -> bool:
-    """Standing on its spot: nothing left to do (saves the walk model's work while waiting)."""
-    off = heading - p.h
-    return (
-        abs(p.vx) < 0.03
-        and abs(p.vy) < 0.03
-        and abs(p.x - x) < 0.02
-        and abs(p.y - y) < 0.02
-        and abs(math.atan2(math.sin(off), math.cos(off))) < 0.02
-    )
+def walk(sim: CornerKickSimulation, p: Player, x: float, y: float, heading: float, speed: float,
+         hold: float = 0.0) -> Command:  # fmt: skip
+    """Walk ``p`` to ``(x, y)`` facing ``heading``; stand still once within ``hold`` (m, and
+    ``hold`` rad) of it and at rest, so that a player waiting on its spot does not jitter."""
+    if hold > 0.0 and abs(p.vx) < 0.03 and abs(p.vy) < 0.03 and abs(p.x - x) < hold and abs(p.y - y) < hold:
+        off = heading - p.h
+        if abs(math.atan2(math.sin(off), math.cos(off))) < hold:
+            return STAND_STILL
+    return Command(*walk_to_command(sim.ops, p.x, p.y, p.h, x, y, heading, sim.cfg.player, speed))
 
 
 class CrosserSkill:
@@ -76,7 +75,7 @@ class CrosserSkill:
         if final and _arrived(p, x, y, direction):
             return Command(kick=(direction, math.hypot(tx - s[0], ty - s[1]), sim.cfg.cross_kick))
         spec = sim.cfg.player
-        return Command(*walk_to_command(sim.ops, p.x, p.y, p.h, x, y, direction, spec, spec.run_speed))
+        return walk(sim, p, x, y, direction, spec.run_speed)
 
 
 class KickerSkill:
@@ -104,15 +103,13 @@ class KickerSkill:
             return Command(*cmd)
         if not ref.cross_over or not sim.ball_settled():
             rx, ry = self.run_point
-            if _holding(p, rx, ry, self.orientation):
-                return STAND_STILL
-            return Command(*walk_to_command(sim.ops, p.x, p.y, p.h, rx, ry, self.orientation, spec, spec.run_speed))
+            return walk(sim, p, rx, ry, self.orientation, spec.run_speed, hold=0.02)
         if self.finish == "kick":
             x, y, final = approach_target(p, s[0], s[1], direction, KICK_OFFSET)
             if final and _arrived(p, x, y, direction):
                 return Command(kick=(direction, math.hypot(tx - s[0], ty - s[1]), sim.cfg.shot))
-            return Command(*walk_to_command(sim.ops, p.x, p.y, p.h, x, y, direction, spec, spec.walk_speed))
+            return walk(sim, p, x, y, direction, spec.walk_speed)
         x, y, final = approach_target(p, s[0], s[1], direction, TAP_BEHIND)
         if final and math.hypot(p.x - x, p.y - y) < 0.1:
             self.tapping = True
-        return Command(*walk_to_command(sim.ops, p.x, p.y, p.h, x, y, direction, spec, spec.walk_speed))
+        return walk(sim, p, x, y, direction, spec.walk_speed)

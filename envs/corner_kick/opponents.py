@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 
-from ..core.skills import walk_to_command
+from .controllers import walk
 from .simulation import STAND_STILL, Command, CornerKickSimulation, Player
 
 __all__ = ["ZONES", "GOALKEEPER_START", "opponent_speed", "reaction_time", "OpponentTeam"]
@@ -69,8 +69,8 @@ class OpponentTeam:
         return out
 
     def _walk(self, p: Player, x: float, y: float, heading: float, speed: float | None = None) -> Command:
-        sim = self.sim
-        return Command(*walk_to_command(sim.ops, p.x, p.y, p.h, x, y, heading, sim.cfg.player, speed or self.speed))
+        # holding within 5 cm and 0.05 rad: a defender on its spot stands still
+        return walk(self.sim, p, x, y, heading, speed or self.speed, hold=0.05)
 
     def _face_ball(self, p: Player) -> float:
         s = self.sim.ball

@@ -119,6 +119,9 @@ class CornerKickSimulation:
         self.referee = Referee()
         self.rng: Any = None
         self.kicker_start = (0.0, 0.0)
+        # where the time goes (read by the throughput benchmark): cycles run, physics steps in
+        # pybullet, physics steps rolled without it, cycles that needed no physics at all
+        self.counters = {"cycles": 0, "bullet_steps": 0, "rolled_steps": 0, "idle_cycles": 0}
         # the ball is surely on the pitch inside these bounds (a quick test before the rules')
         hl, hw = cfg.pitch.half_length, cfg.pitch.half_width
         self._inside_x = (-hl + 1e-6, hl)
@@ -304,15 +307,20 @@ class CornerKickSimulation:
             else:
                 scene.park_player(p.body)
                 p.in_contact = False
+        counters = self.counters
+        counters["cycles"] += 1
         if not near:
             if ball_speed < 1e-6 and scene.ball_grounded():
+                counters["idle_cycles"] += 1
                 return  # a ball at rest with nobody near stays where it is
             if scene.rolls_freely(slack + 0.1):
+                counters["rolled_steps"] += n
                 for _ in range(n):
                     px, py, pz = s[0], s[1], s[2]
                     scene.roll()  # open ground, nobody near: the rolling model without pybullet
                     self._track_ball(px, py, pz)
                 return
+        counters["bullet_steps"] += n
         for k in range(1, n + 1):
             f = k / n
             for p, x0, y0 in near:
