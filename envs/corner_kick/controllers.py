@@ -49,9 +49,9 @@ def _arrived(p: Player, x: float, y: float, heading: float) -> bool:
 
 def walk(sim: CornerKickSimulation, p: Player, x: float, y: float, heading: float, speed: float,
          hold: float = 0.0) -> Command:  # fmt: skip
-    """Walk ``p`` to ``(x, y)`` facing ``heading``; stand still once within ``hold`` (m, and
-    ``hold`` rad) of it and at rest, so that a player waiting on its spot does not jitter."""
-    if hold > 0.0 and abs(p.vx) < 0.03 and abs(p.vy) < 0.03 and abs(p.x - x) < hold and abs(p.y - y) < hold:
+    """Walk ``p`` to ``(x, y)`` facing ``heading``; stop once within ``hold`` (m, and ``hold``
+    rad) of it, so that a player waiting on its spot does not creep and jitter on it."""
+    if hold > 0.0 and abs(p.x - x) < hold and abs(p.y - y) < hold:
         off = heading - p.h
         if abs(math.atan2(math.sin(off), math.cos(off))) < hold:
             return STAND_STILL

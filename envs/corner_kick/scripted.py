@@ -1,9 +1,11 @@
 """Reference policies for the corner kick: the scripted set play and uniform random actions.
 
 The scripted set play (macro mode) is the sanity check and a leaderboard row: the kicker runs
-to a spot 0.8 m in front of the near post, turned toward the far post, and shoots just inside
-the far post; the crosser plays the ball just in front of that spot. Both work from their
-observation alone (the crosser needs the kicker's start to map its action, which it sees).
+to a spot 1.3 m out from the goal line on the near-post side, turned toward the far post; the
+crosser plays the ball half a metre in front of that spot, so that the kicker finds it between
+itself and the goal, and the kicker shoots (or walks the ball) just inside the far post. Both
+work from their observation alone (the crosser needs the kicker's start to map its action,
+which it sees).
 """
 
 from __future__ import annotations
@@ -17,9 +19,9 @@ from .observations import PLAYER_SIZE
 
 __all__ = ["RUN_POINT", "CROSS_POINT", "SHOT_POINT", "scripted_actions", "random_actions"]
 
-RUN_POINT = (14.2, 0.8)  # in front of the near post (the corner is on the +y side)
-CROSS_POINT = (14.0, 0.9)  # just short of the run point, on the crosser's side
-SHOT_POINT = (15.3, -0.75)  # inside the far post
+RUN_POINT = (13.7, 0.5)  # near-post side of the goal mouth (the corner is on the +y side)
+CROSS_POINT = (14.3, 0.4)  # just in front of the run point, toward the goal
+SHOT_POINT = (15.3, -0.6)  # inside the far post
 
 
 def scripted_actions(observations: dict[str, np.ndarray], cfg: CornerKickConfig | None = None) -> dict[str, np.ndarray]:

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 from ..core.backend import scalar_ops
 from ..core.league import CYCLE, crossed_goal_line, is_goal, over_touch_line
@@ -31,10 +31,12 @@ KICK_CONE = math.radians(60.0)  # the ball must lie within this angle of the kic
 MAX_KICKABLE_SPEED = 2.0  # m/s: a faster ball cannot be kicked, only deflected
 
 
-@dataclass(frozen=True)
-class Command:
+class Command(NamedTuple):
     """What a player does this cycle: a body-frame velocity (m/s), a turn rate (rad/s) and
-    optionally a kick ``(direction in the world frame, distance, KickSpec)``."""
+    optionally a kick ``(direction in the world frame, distance, KickSpec)``.
+
+    A named tuple: one is built per player and cycle, and tuples are the cheapest to build.
+    """
 
     forward: float = 0.0
     side: float = 0.0
@@ -121,6 +123,7 @@ class CornerKickSimulation:
         self.kicker_start = (0.0, 0.0)
         # where the time goes (read by the throughput benchmark): cycles run, physics steps in
         # pybullet, physics steps rolled without it, cycles that needed no physics at all
+        self._quiet = False
         self.counters = {"cycles": 0, "bullet_steps": 0, "rolled_steps": 0, "idle_cycles": 0}
         # the ball is surely on the pitch inside these bounds (a quick test before the rules')
         hl, hw = cfg.pitch.half_length, cfg.pitch.half_width
@@ -133,6 +136,7 @@ class CornerKickSimulation:
         """Start an episode with players at ``starts[name] = (x, y, heading)`` (canonical)."""
         self.rng = rng
         self.t = 0.0
+        self._quiet = False  # the last cycle found the ball at rest and nobody near it
         self.referee = Referee()
         self.players = []
         for body, (name, role) in enumerate(self._roles):
@@ -185,25 +189,30 @@ class CornerKickSimulation:
         ref = self.referee
         walk2 = spec.walk_speed * spec.walk_speed
         starts = []
+        moved = False
         for p, cmd in zip(self.players, commands):
             starts.append((p.x, p.y))
             if p.fallen_until >= 0.0:
                 if t >= p.fallen_until:
                     p.fallen_until = -1.0
                     self._event("get_up", p)
+                    moved = True
                 continue
             if p.kick_at >= 0.0:
                 if t >= p.kick_at:
                     self._strike(p)
+                    moved = True
                 continue
             if cmd.kick is not None and self._can_kick(p):
                 p.kick_dir, p.kick_dist, p.kick_spec = cmd.kick
                 p.kick_at = t + p.kick_spec.setup_time
                 p.vx = p.vy = p.w = 0.0  # a kick is taken standing
+                moved = True
                 continue
             if cmd.forward == 0.0 and cmd.side == 0.0 and cmd.turn == 0.0 and p.vx == 0.0 and p.vy == 0.0:
                 p.w = 0.0
                 continue
+            moved = True
             p.x, p.y, p.h, p.vx, p.vy = advance_player(
                 ops, p.x, p.y, p.h, p.vx, p.vy, cmd.forward, cmd.side, cmd.turn, spec, CYCLE
             )
@@ -211,6 +220,15 @@ class CornerKickSimulation:
             speed2 = p.vx * p.vx + p.vy * p.vy
             if speed2 > walk2 and self.rng.random() < run_fall_probability(math.sqrt(speed2), spec, CYCLE, ops):
                 self._fall(p, p.h, "run")
+        if not moved and self._quiet:
+            # nothing moved and nothing could: the cycle only passes time (its rules, bar the
+            # time limit, gave their answer in the cycle that went quiet)
+            self.counters["cycles"] += 1
+            self.counters["idle_cycles"] += 1
+            self.t = t + CYCLE
+            if self.t >= cfg.time_limit - 1e-9:
+                self._end("timeout")
+            return
         self._physics(starts)
         self.t = t + CYCLE
         if ref.outcome is None:
@@ -251,6 +269,7 @@ class CornerKickSimulation:
             self._fall(p, p.h + math.pi, "kick")  # backward, away from the ball it just kicked
 
     def _fall(self, p: Player, direction: float, cause: str) -> None:
+        self._quiet = False
         p.fallen_until = self.t + self.cfg.player.get_up_time
         p.fall_dir = direction
         p.vx = p.vy = p.w = 0.0
@@ -309,9 +328,11 @@ class CornerKickSimulation:
                 p.in_contact = False
         counters = self.counters
         counters["cycles"] += 1
+        self._quiet = False
         if not near:
             if ball_speed < 1e-6 and scene.ball_grounded():
                 counters["idle_cycles"] += 1
+                self._quiet = True
                 return  # a ball at rest with nobody near stays where it is
             if scene.rolls_freely(slack + 0.1):
                 counters["rolled_steps"] += n
