@@ -93,6 +93,9 @@ class KickerSkill:
         ref = sim.referee
         if p.fallen or p.kicking or (ref.kicker_acted and self.finish == "kick"):
             return STAND_STILL
+        if not self.tapping and (not ref.cross_over or not sim.ball_settled()):
+            rx, ry = self.run_point
+            return walk(sim, p, rx, ry, self.orientation, spec.run_speed, hold=0.02)
         s = sim.ball
         tx, ty = self.target
         direction = math.atan2(ty - s[1], tx - s[0])
@@ -101,9 +104,6 @@ class KickerSkill:
             gx = min(s[0] + 0.3 * c, sim.cfg.pitch.half_length - spec.depth)  # players stay on the pitch
             cmd = walk_to_command(sim.ops, p.x, p.y, p.h, gx, s[1] + 0.3 * si, direction, spec, spec.walk_speed, 0.0)
             return Command(*cmd)
-        if not ref.cross_over or not sim.ball_settled():
-            rx, ry = self.run_point
-            return walk(sim, p, rx, ry, self.orientation, spec.run_speed, hold=0.02)
         if self.finish == "kick":
             x, y, final = approach_target(p, s[0], s[1], direction, KICK_OFFSET)
             if final and _arrived(p, x, y, direction):

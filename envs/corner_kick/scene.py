@@ -223,22 +223,25 @@ class BulletScene:
         frame_y = p.half_goal + p.post_radius + 2 * NET_THICKNESS + self.model.radius
         return s[0] < frame_x - reach or abs(s[1]) > frame_y + reach
 
-    def roll(self) -> None:
-        """One physics step of a ball rolling freely (see :meth:`rolls_freely`), without pybullet.
+    def roll(self, steps: int = 1) -> None:
+        """``steps`` physics steps of a ball rolling freely (see :meth:`rolls_freely`), without pybullet.
 
         On open, flat ground a pybullet step does nothing but apply :meth:`substep`'s rolling
         model and move the ball by ``v dt``; this does the same in a few float operations.
         The ball's state is handed back to pybullet before its next step.
         """
-        s, m, r = self.ball_state, self.model, self.model.radius
-        vx, vy = s[3], s[4]
-        speed = math.sqrt(vx * vx + vy * vy)
-        f = 1.0 / (self._roll_growth + (self._roll_growth - 1.0) * self._roll_ratio * speed)
-        if speed * f < m.rest_speed:
-            f = 0.0
-        vx, vy = vx * f, vy * f
-        s[0] += vx * self.dt
-        s[1] += vy * self.dt
+        s, r, dt = self.ball_state, self.model.radius, self.dt
+        rest, growth, ratio = self.model.rest_speed, self._roll_growth, self._roll_ratio
+        x, y, vx, vy = s[0], s[1], s[3], s[4]
+        for _ in range(steps):
+            speed = math.sqrt(vx * vx + vy * vy)
+            f = 1.0 / (growth + (growth - 1.0) * ratio * speed)
+            if speed * f < rest:
+                f = 0.0
+            vx, vy = vx * f, vy * f
+            x += vx * dt
+            y += vy * dt
+        s[0:2] = x, y
         s[3:9] = [vx, vy, 0.0, -vy / r, vx / r, 0.0]
         self._ball_synced = False
 

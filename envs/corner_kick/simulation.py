@@ -124,12 +124,16 @@ class CornerKickSimulation:
         # where the time goes (read by the throughput benchmark): cycles run, physics steps in
         # pybullet, physics steps rolled without it, cycles that needed no physics at all
         self._quiet = False
+        self._settled = True
         self.counters = {"cycles": 0, "bullet_steps": 0, "rolled_steps": 0, "idle_cycles": 0}
         # the ball is surely on the pitch inside these bounds (a quick test before the rules')
         hl, hw = cfg.pitch.half_length, cfg.pitch.half_width
         self._inside_x = (-hl + 1e-6, hl)
         self._inside_y = hw
         self._half_diagonal = 0.5 * math.hypot(cfg.player.depth, cfg.player.width)
+        # no part of a player, lying or turning, reaches further than this from its centre
+        # within a cycle (plus the ball's radius): farther players are not even looked at
+        self._touch_bound = cfg.player.height + cfg.ball.radius + 2 * cfg.player.run_speed * CYCLE + 0.1
 
     # -- episode ------------------------------------------------------------------------------
     def reset(self, rng: Any, starts: dict[str, tuple[float, float, float]]) -> None:
@@ -137,6 +141,7 @@ class CornerKickSimulation:
         self.rng = rng
         self.t = 0.0
         self._quiet = False  # the last cycle found the ball at rest and nobody near it
+        self._settled = True  # the ball waits on the corner spot
         self.referee = Referee()
         self.players = []
         for body, (name, role) in enumerate(self._roles):
@@ -168,8 +173,8 @@ class CornerKickSimulation:
         return math.sqrt(s[3] * s[3] + s[4] * s[4] + s[5] * s[5])
 
     def ball_settled(self) -> bool:
-        """On the ground and slower than :data:`SETTLE_SPEED`."""
-        return self.scene.ball_grounded() and self.ball_speed() < SETTLE_SPEED
+        """On the pitch, on the ground and slower than :data:`SETTLE_SPEED` (as of the last cycle's rules)."""
+        return self._settled
 
     def ball_at_rest(self) -> bool:
         """On the ground and stopped by the rolling model (pybullet leaves ~1e-17 m/s of contact noise)."""
@@ -320,10 +325,13 @@ class CornerKickSimulation:
         ball_speed = math.sqrt(s[3] * s[3] + s[4] * s[4] + s[5] * s[5])
         slack = 0.03 + ball_speed * CYCLE
         near = []
+        parked = scene.parked
+        far2 = (self._touch_bound + slack) ** 2
         for p, (x0, y0) in zip(self.players, starts):
-            if self._could_touch(p, bx, by, slack):
+            dx, dy = p.x - bx, p.y - by
+            if dx * dx + dy * dy < far2 and self._could_touch(p, bx, by, slack):
                 near.append((p, x0, y0))
-            else:
+            elif not parked[p.body]:
                 scene.park_player(p.body)
                 p.in_contact = False
         counters = self.counters
@@ -336,10 +344,9 @@ class CornerKickSimulation:
                 return  # a ball at rest with nobody near stays where it is
             if scene.rolls_freely(slack + 0.1):
                 counters["rolled_steps"] += n
-                for _ in range(n):
-                    px, py, pz = s[0], s[1], s[2]
-                    scene.roll()  # open ground, nobody near: the rolling model without pybullet
-                    self._track_ball(px, py, pz)
+                px, py, pz = s[0], s[1], s[2]
+                scene.roll(n)  # open ground, nobody near: the rolling model without pybullet
+                self._track_ball(px, py, pz)  # a rolling ball keeps its direction
                 return
         counters["bullet_steps"] += n
         for k in range(1, n + 1):
@@ -412,6 +419,7 @@ class CornerKickSimulation:
             and -0.5 < s[5] < 0.5
             and s[3] * s[3] + s[4] * s[4] + s[5] * s[5] < SETTLE_SPEED * SETTLE_SPEED
         )
+        self._settled = settled
         if ref.crossed and not ref.cross_over and (settled or left):
             self._end_cross()
         if left:
