@@ -3,7 +3,9 @@
     soccerzoo demo [--worlds N] [--difficulties D ...] [--seed S]
 
 ``demo`` runs the VSSS attacker with the scripted attacker and with uniformly random
-actions at several difficulties and prints how often each scores. It trains nothing.
+actions at several difficulties, and the corner kick's scripted set play and random actions
+with and without defenders (when pybullet is installed), and prints how often each scores.
+It trains nothing.
 """
 
 from __future__ import annotations
@@ -17,8 +19,8 @@ __all__ = ["main"]
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="soccerzoo", description="SoccerZoo: robot-soccer benchmark environments")
     commands = parser.add_subparsers(dest="command", required=True)
-    demo = commands.add_parser("demo", help="scripted and random attackers on vsss_v0: goal rates per difficulty")
-    demo.add_argument("--worlds", type=int, default=100, help="episodes per (policy, difficulty), run side by side")
+    demo = commands.add_parser("demo", help="scripted and random policies on vsss_v0 and corner_kick_v0: goal rates")
+    demo.add_argument("--worlds", type=int, default=100, help="episodes per row (policy and difficulty or defence)")
     demo.add_argument("--difficulties", type=float, nargs="+", default=[0.0, 0.25, 0.55, 1.0])
     demo.add_argument("--seed", type=int, default=0)
     args = parser.parse_args(argv)

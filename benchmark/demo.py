@@ -103,3 +103,29 @@ def run_demo(worlds: int, difficulties: list[float], seed: int = 0) -> None:
         length += 1
     outcome = {1.0: "scored", -1.0: "conceded", 0.0: "no goal"}[infos["blue_0"]["scored"]]
     print(f"PettingZoo ParallelEnv, scripted attacker, difficulty {difficulties[0]:g}: {outcome} after {length} steps")
+    run_corner_kick_demo(worlds, seed)
+
+
+def run_corner_kick_demo(episodes: int, seed: int = 0) -> None:
+    """Scripted set play and random actions on corner_kick_v0 (macro mode), if pybullet is installed."""
+    try:
+        import pybullet  # noqa: F401
+    except ImportError:
+        print("\ncorner_kick_v0: skipped (needs pybullet: pip install 'soccerzoo[corner-kick]')")
+        return
+    from .corner_kick_reference import evaluate
+
+    print(f"\ncorner_kick_v0 (macro mode): {episodes} set plays per row")
+    header = f"{'policy':<9} {'defence':<24} {'goals':>6} {'kicker':>7} {'crosser':>8}"
+    print(header)
+    print("-" * len(header))
+    start = time.perf_counter()
+    for name, kwargs in (("none", {}), ("goalkeeper + 2 defenders", {"goalkeeper": True, "n_defenders": 2})):
+        for policy in ("scripted", "random"):
+            res = evaluate(kwargs, policy, episodes, seed)
+            print(
+                f"{policy:<9} {name:<24} {res['goal_rate']:>6.1%} {res['mean_reward']['kicker']:>7.2f} "
+                f"{res['mean_reward']['crosser']:>8.2f}"
+            )
+    elapsed = time.perf_counter() - start
+    print(f"\n{4 * episodes} set plays in {elapsed:.1f} s ({4 * episodes / elapsed:.0f} episodes/s)")

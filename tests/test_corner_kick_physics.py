@@ -70,10 +70,11 @@ def test_free_rolling_shortcut_matches_pybullet(scene):
     ends = []
     for step in (scene.substep, scene.roll):
         scene.reset((-5.0, -3.0, R))
-        scene.kick_ball((6.0, 4.0, 0.0))
+        scene.kick_ball((10.0, 7.3, 0.0))  # a 12 m roll
         run_until_rest(scene, step=step)
         ends.append(scene.ball_state[:2])
-    assert ends[0] == pytest.approx(ends[1], abs=5e-3)
+    assert math.hypot(ends[0][0] + 5.0, ends[0][1] + 3.0) > 11.5
+    assert math.hypot(ends[0][0] - ends[1][0], ends[0][1] - ends[1][1]) < 5e-3
 
 
 def test_ball_bounces_off_the_post(scene):

@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-from soccerzoo.benchmark import cli, scripted_returns, throughput
+from soccerzoo.benchmark import cli, corner_kick_reference, scripted_returns, throughput
 
 
 def test_demo_prints_goal_rates(capsys):
@@ -16,6 +16,7 @@ def test_demo_prints_goal_rates(capsys):
     out = capsys.readouterr().out
     assert "scripted" in out and "random" in out and "scored" in out
     assert out.count("%") >= 12
+    assert "corner_kick_v0 (macro mode): 8 set plays per row" in out and "goalkeeper + 2 defenders" in out
 
 
 def test_demo_rejects_a_bad_difficulty(capsys):
@@ -30,8 +31,30 @@ def test_throughput_benchmark_writes_its_results(tmp_path, capsys):
     data = json.loads(out.read_text())
     names = {row["name"] for row in data["results"]}
     assert {"api-floor (dicts only)", "parallel_env", "batched_env backend=numpy", "batched_env backend=torch"} <= names
-    assert all(row["steps_per_s"] > 0 for row in data["results"])
+    assert all(row["rate"] > 0 and row["unit"] == "steps/s" for row in data["results"])
     assert "steps/s" in capsys.readouterr().out
+
+
+def test_corner_kick_throughput_reports_episodes_and_where_the_time_goes(tmp_path, capsys):
+    out = tmp_path / "corner.json"
+    assert throughput.main(["corner_kick", "--seconds", "0.05", "--json", str(out)]) == 0
+    rows = {row["name"]: row for row in json.loads(out.read_text())["results"]}
+    macro = rows["macro, random actions"]
+    assert macro["unit"] == "episodes/s" and macro["rate"] > 0
+    assert macro["cycles"] > 0 and macro["bullet_steps"] + macro["rolled_steps"] > 0
+    assert rows["continuous, random actions"]["unit"] == "steps/s"
+    assert 0 < rows["macro, random: share in pybullet.stepSimulation"]["rate"] < 1
+
+
+def test_corner_kick_reference_rates(tmp_path, capsys):
+    out = tmp_path / "ref.json"
+    assert corner_kick_reference.main(["--episodes", "20", "--json", str(out)]) == 0
+    rows = json.loads(out.read_text())["results"]
+    assert {r["policy"] for r in rows} == {"scripted", "random"}
+    for r in rows:
+        lo, hi = r["goal_rate_ci95"]
+        assert 0 <= lo <= r["goal_rate"] <= hi <= 1
+        assert sum(r["outcomes"].values()) == pytest.approx(1.0)
 
 
 def test_scripted_returns_prints_a_row_per_difficulty(capsys):

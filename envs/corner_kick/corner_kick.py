@@ -1,7 +1,219 @@
 """
 # Corner kick
 
-(The full documentation, with measured figures, is filled in below by the version history.)
+| Import | `from soccerzoo.envs import corner_kick_v0` |
+|---|---|
+| Creation | `make("parallel", "soccerzoo/corner-kick-v0")` (after `import soccerzoo.envs`) |
+| Actions | Continuous |
+| Parallel API | Yes |
+| Manual Control | No |
+| Agents | `agents= ['crosser', 'kicker']` |
+| Agents | 2 |
+| Action Shape | macro: crosser (2,), kicker (5,); continuous: (5,) each |
+| Action Values | [-1, 1] |
+| Observation Shape | (23 + 5 x opponents,): (23,) without opponents, up to (48,) |
+| Observation Values | [-2, 2] |
+| State Shape | as the observation |
+| State Values | [-2, 2] |
+| Needs | `pip install 'soccerzoo[corner-kick]'` (pybullet) |
+
+The FC Portugal corner kick of Pereira, *FCPortugal Multi-Robot Action Learning* (MSc thesis,
+FEUP 2020, chapter 3), on the RoboCup 3D Soccer Simulation league's pitch with the ball in
+3-D: a *crosser* standing near the ball at the corner spot crosses it into the box, and a
+*kicker* runs into the box, waits for the ball and scores. Both are NAO-class humanoids of
+the attacking team, modelled at the level of their skills (walk and run, kicks, falls), as
+the seed's agents use FC Portugal's skills rather than joints.
+
+### World
+
+The league's pitch (30 x 20 m; goals 2.1 m wide, 0.8 m high, 0.6 m deep; penalty area 1.8 m
+deep and 6 m wide) and ball (radius 0.042 m, 0.026 kg), 20 ms cycles. The ball starts at rest
+on the league's corner spot (x = 14.958, y = +-5.483, the seed's [15, 6]).
+
+Physics is pybullet's, headless (`DIRECT`), two 10 ms steps per cycle: a ground plane; posts
+and crossbar as cylinders of radius 0.05 m (the ball bounces off them); nets as boxes with no
+bounce (a ball that enters the goal stays in it; the back net is thick so that no shot
+tunnels through it); the ball with the league's bounce
+(restitution 0.8), its rolling resistance on the ground following the league's measured model
+`dv/dt = -(v + 0.01 v^2)` (it rolls about `v0` metres from `v0` m/s; applied exactly per
+step) and a light drag in the air. Players are upright boxes of a NAO's size and mass (0.574 m
+tall, 0.275 m wide, 0.20 m deep, 5.2 kg), driven kinematically: before each physics step a
+player near the ball gets its position and velocity, so the ball meets moving bodies with the
+right relative speed (a player walking into it pushes it on, a ball hitting a player bounces
+off). Players pass through one another and through the goal frame; fallen players lie flat.
+
+While the ball rolls on open ground with nobody within reach of it and away from the goal
+frame, pybullet is not called: the same rolling model and the same integrator step it in
+Python (the result matches pybullet's to within 5 mm over a 12 m roll; tested). Flight,
+bounces and every contact go through pybullet. A ball at rest with nobody near costs nothing.
+
+Skills (:mod:`soccerzoo.envs.core.skills`, shared with the full-match environment): an
+omnidirectional walk (forward up to 0.7 m/s without risk, run up to 1.2 m/s; 0.4 m/s
+sideways or backward; acceleration 1.5 m/s^2; turns up to 2 rad/s). Running faster than the
+walk makes a player fall at up to 0.02 falls per second (quadratic in the excess speed); a
+fallen player needs 1.5 s to get up. Kicks take a setup time, standing behind the ball, and
+then send it toward a target with errors that grow with the distance (direction sigma 3-4
+degrees, distance sigma 8-10%): the *short kick* (crosses, clearances) rolls the ball to a
+point up to 14 m away after 0.4 s, falling in 5% of kicks; the *controlled kick* (shots) aims
+4 m past its target so that the ball arrives with pace, lifted 8 +- 6 degrees (it can go over
+the bar), after a 1.0 s setup, falling in 10% of kicks. A *tap-in* is a walk (0.7 m/s)
+through the ball toward the target: the ball is pushed, not kicked. Kick falls come after the
+contact.
+
+### Agents and actions (`mode="macro"`, the seed's)
+
+Each agent acts once; one `step` simulates the whole set play and ends the episode. Actions
+map affinely from [-1, 1] onto these regions (canonical frame, see *Sides*):
+
+* crosser `Box(2)`: the point it crosses to, between the kicker's start and the goal line
+  (x from the kicker's start x to 14.9) and between the posts (|y| <= 1.05), as the seed
+  constrains it. It walks to the ball, places itself behind it and plays a short kick.
+* kicker `Box(5)`: where to run (inside the penalty area, x in [13.2, 14.9], |y| <= 3, never
+  beyond the goal line), the orientation of the run (`pi * a`), and the kick target (or,
+  with `finish="tap_in"`, where to walk the ball), x in [15.0, 15.6] (goal line to the back
+  of the net), |y| <= 3. It runs to its point while the crosser walks to the ball, waits for
+  the cross to settle (slower than 0.2 m/s), walks round behind the ball if need be and
+  shoots with a controlled kick (or taps it in). A cross that settles more than
+  `kicker_reach` (1.5 m) from the kicker is out of its "area of action": the set play failed.
+
+### Agents and actions (`mode="continuous"`)
+
+The same scene controlled every 20 ms cycle, up to 10 s. Each agent's `Box(5)`: forward
+speed (a fraction of the run speed forward, of the backward speed backward), sideways speed,
+turn rate, kick direction (within 45 degrees of the heading) and kick power; a positive power
+starts a kick (the crosser's short kick, the kicker's controlled kick) meant to roll the ball
+`power x 14 m`, if the ball is within 0.35 m in front of the player and slower than 2 m/s.
+While a kick is set up the player stands still. The crosser's first touch is its cross; a
+second one before anyone else touches the ball is a foul (the league's double-touch rule).
+
+### Observations
+
+Per agent (canonical frame, normalised; values clipped to [-2, 2]): its own block and its
+teammate's (x / 15, y / 10, cos and sin of the heading, vx and vy / 1.2 m/s, fallen, has
+acted: crossed for the crosser, kicked or tapped for the kicker), the ball (x / 15, y / 10,
+z / 0.8, velocity / 15 m/s), each opponent (goalkeeper first: x / 15, y / 10, cos, sin,
+fallen) and the elapsed fraction of the time limit. In macro mode the reset observation is
+what the agents decide on. `state()` is the crosser's view (crosser, kicker, ball, opponents,
+time): the same information, globally.
+
+### Rewards (the seed's)
+
+At the end of the episode: crosser `-dist`, the distance from the ball to the kicker when the
+cross was over (the ball settled, reached the kicker or an opponent, or left the pitch);
+kicker `goalLine + posts`, where goalLine is 1 if the ball's centre crossed the goal line
+(x > 15) after the kicker's action, and posts is `+K` for a goal (in between the posts and
+under the bar, by the league's rule) and `-K` otherwise (`post_reward`, K = 0.5). A goal is
+worth 1.5, a shot wide or over 0.5, anything else -0.5; the seed's 1.42 is about nine goals
+in ten. `infos[agent]["reward_terms"]` holds the terms (they sum to the reward). In
+continuous mode the same rewards come on the last step; with `shaping > 0` every step also
+pays `shaping x (Phi(s') - Phi(s))` with `Phi` = -distance(ball, kicker) / 10 for the crosser
+(frozen when the cross is over) and -distance(ball, goal centre) / 10 for the kicker:
+potential-based, so the best policy does not change.
+
+### Episode end and `infos`
+
+The episode ends on a goal, the ball leaving the pitch, the ball at rest after the kicker's
+action, an opponent clearing the ball, a cross out of the kicker's reach, a fall before an
+agent's action (the seed's resets: the crosser before its kick, the kicker before its shot;
+`end_on_fall`, on by default in macro mode only), or the time limit (20 s macro, 10 s
+continuous: a truncation). `infos[agent]` on the last step: `outcome` (one of `goal`,
+`saved`, `wide`, `over`, `short`, `out`, `fall`, `foul`, `timeout`), `side`, `time`, `cross`
+(where the cross ended and its distance to the kicker), `ball` (final position, greatest
+height, path length, where it crossed the goal line, last touch), `kicks` (every kick:
+player, planned and executed direction, distance, elevation, speed), `events` (kicks,
+touches, falls, get-ups, the end), `falls`, `reward_terms` and, in macro mode, `action`
+(where the agent's action sent it: cross target; run point, orientation, kick or tap
+target). Positions are canonical.
+
+### Opponents
+
+`goalkeeper=True` and `n_defenders` (0-4) add scripted opponents (:mod:`.opponents`); their
+`difficulty` in [0, 1] sets their speed (`(0.4 + 0.6 d)` x the run speed) and how long after
+a kick they react (`0.7 - 0.6 d` s). The goalkeeper keeps between ball and goal, dives at
+shots within its reach and comes out for balls that settle near it; the first defender marks
+the kicker, the others hold the near post, the penalty spot and the far post and clear balls
+that stop in their zone. They start at least 2 m from the ball (the league's set-play
+clearance). None by default, as in the seed.
+
+### Sides
+
+The corner is taken from either side, at random per episode (`side=None`) or fixed (`side=1`
+or `-1`, also `reset(options={"side": ...})`). The scene is symmetric, so the episode is
+simulated in the canonical frame (attacking +x, corner on the +y side) and only the picture
+is mirrored: observations, actions and `infos` are canonical, `render()` shows the world.
+
+### Reference policies and figures
+
+`corner_kick_v0.scripted_actions(obs)`: the kicker runs to (13.7, 0.5) turned toward the far
+post, the crosser crosses to (14.3, 0.4), just in front of it, the kicker shoots inside the
+far post. `corner_kick_v0.random_actions(env, rng)`: uniform actions. Over 500 episodes each
+(`python -m soccerzoo.benchmark.corner_kick_reference`), goal rate [95% CI], mean kicker and
+crosser reward:
+
+| scene | scripted | random |
+|---|---|---|
+| no opponents | 93.2% [90.6, 95.1], 1.37, -1.01 | 13.2% [10.5, 16.4], -0.10, -2.29 |
+| no opponents, tap-in | 90.6% [87.7, 92.9], 1.31, -1.01 | 11.6% [9.1, 14.7], -0.12, -2.29 |
+| goalkeeper, d = 0.5 | 14.0% [11.2, 17.3], -0.21, -1.00 | 3.8% [2.4, 5.9], -0.34, -2.27 |
+| goalkeeper + 2 defenders, d = 0.5 | 3.0% [1.8, 4.9], -0.44, -1.55 | 2.0% [1.1, 3.6], -0.44, -2.42 |
+| goalkeeper + 4 defenders, d = 1 | 1.0% [0.4, 2.3], -0.48, -1.57 | 1.8% [0.9, 3.4], -0.46, -2.35 |
+
+The scripted set play does not try to beat a goalkeeper (who claims its cross); a defended
+corner is for learners. Falls end 5-7% of macro episodes.
+
+Speed (`python -m soccerzoo.benchmark.throughput corner_kick`, one core of a 2-core AMD EPYC
+VM): about 100 macro episodes/s with random or scripted actions and no opponents, 40-50 with
+a goalkeeper and four defenders, 55 with the tap-in (the walk through the ball runs in
+pybullet); continuous mode about 14,000 steps/s (9,000 with five opponents). Python's skill
+and rule logic takes most of the time; pybullet's `stepSimulation` about 4%.
+
+### Arguments
+
+``` python
+corner_kick_v0.parallel_env(mode="macro", finish="kick", side=None, n_defenders=0,
+                            goalkeeper=False, difficulty=0.5, post_reward=0.5,
+                            max_time=None, shaping=0.0, end_on_fall=None,
+                            kicker_reach=1.5, physics_substeps=2, render_mode=None,
+                            pitch=ROBOCUP_3D, ball=ROBOCUP_BALL, player=NAO,
+                            cross_kick=SHORT_KICK, shot=CONTROLLED_KICK, regions=Regions())
+```
+
+`mode`: `"macro"` (one decision per agent, the seed's) or `"continuous"` (every cycle).
+
+`finish`: `"kick"` (controlled kick) or `"tap_in"` (walk the ball in), macro mode.
+
+`side`: `None` (random per episode), `1` or `-1`.
+
+`n_defenders`, `goalkeeper`, `difficulty`: scripted opponents (see above).
+
+`post_reward`: K of the kicker's reward.
+
+`max_time`: time limit in simulated seconds (default 20 macro, 10 continuous).
+
+`shaping`: weight of the potential-based shaping (continuous mode).
+
+`end_on_fall`: end the episode when an agent falls before its action (default: in macro mode).
+
+`kicker_reach`: the kicker's area of action around its position, m.
+
+`physics_substeps`: pybullet steps per 20 ms cycle (2: 10 ms steps; fewer lets fast shots
+tunnel through posts).
+
+`render_mode`: `None`, `"rgb_array"` (a top-down image of the attacking third) or `"human"`.
+
+`pitch`, `ball`, `player`, `cross_kick`, `shot`, `regions`: the constants above, as
+dataclasses (:class:`~soccerzoo.envs.core.geometry.Pitch`,
+:class:`~soccerzoo.envs.core.ball.BallModel`, :class:`~soccerzoo.envs.core.skills.PlayerSpec`,
+:class:`~soccerzoo.envs.core.skills.KickSpec`, :class:`~soccerzoo.envs.corner_kick.Regions`).
+
+Bad input: a wrong shape, NaN or infinity in an action, or an action for an unknown or
+missing agent raises `ValueError` naming the agent; finite values outside [-1, 1] are
+clipped; bad parameters raise `ValueError` naming them, unknown keywords `TypeError`.
+The same seed and actions give bit-identical episodes, across runs and processes (tested).
+
+### Version History
+
+* v0: Initial release (SoccerZoo 0.1.0).
 """
 
 from __future__ import annotations

@@ -32,6 +32,7 @@ CLEAR_DISTANCE = 10.0
 DEFENDER_RANGE = 3.0
 KEEPER_RANGE = 2.5
 CLEAR_REACH = 0.3
+HOLD = 0.1  # m and rad
 
 
 def opponent_speed(difficulty: float, run_speed: float) -> float:
@@ -69,8 +70,8 @@ class OpponentTeam:
         return out
 
     def _walk(self, p: Player, x: float, y: float, heading: float, speed: float | None = None) -> Command:
-        # holding within 5 cm and 0.05 rad: a defender on its spot stands still
-        return walk(self.sim, p, x, y, heading, speed or self.speed, hold=0.05)
+        # within 10 cm and 0.1 rad of its spot an opponent stands still rather than shuffle
+        return walk(self.sim, p, x, y, heading, speed or self.speed, hold=HOLD)
 
     def _face_ball(self, p: Player) -> float:
         s = self.sim.ball

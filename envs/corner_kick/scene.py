@@ -29,7 +29,11 @@ __all__ = ["BulletScene", "import_pybullet"]
 
 _BALL, _STATIC, _PLAYER = 1, 2, 4
 PARK_DEPTH = -20.0  # z of parked players, far below the ground plane
-NET_THICKNESS = 0.25  # half-thickness: thick enough that no shot tunnels through in one step
+# Half-thicknesses of the nets. The back net is thick (it reaches backward, where nothing else
+# is) so that no shot tunnels through it in one step; the side nets and the roof stay thin, so
+# that a ball passing beside or over the goal is not stopped by them.
+BACK_NET_THICKNESS = 0.25
+NET_THICKNESS = 0.03
 
 
 def import_pybullet() -> Any:
@@ -114,9 +118,9 @@ class BulletScene:
         bar = pb.createCollisionShape(pb.GEOM_CYLINDER, radius=r, height=2 * hg, physicsClientId=cid)
         along_y = pb.getQuaternionFromEuler((math.pi / 2, 0.0, 0.0))
         self._static("crossbar", bar, (gx, 0.0, gh), restitution=1.0, friction=0.5, orientation=along_y)
-        t, depth = NET_THICKNESS, p.goal_depth
-        back = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=(t, hg + r, gh / 2), physicsClientId=cid)
-        self._static("net_back", back, (gx + depth + t, 0.0, gh / 2), restitution=0.0, friction=1.0)
+        t, tb, depth = NET_THICKNESS, BACK_NET_THICKNESS, p.goal_depth
+        back = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=(tb, hg + r + 2 * t, gh / 2), physicsClientId=cid)
+        self._static("net_back", back, (gx + depth + tb, 0.0, gh / 2), restitution=0.0, friction=1.0)
         side_net = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=(depth / 2, t, gh / 2), physicsClientId=cid)
         for side, y in (("left", hg + r + t), ("right", -hg - r - t)):
             self._static(f"net_{side}", side_net, (gx + depth / 2, y, gh / 2), restitution=0.0, friction=1.0)
