@@ -189,13 +189,9 @@ def torch_ops(device: Any = "cpu", dtype: Any = None) -> ArrayOps:
 
 @cache
 def _torch_ops(device: str, dtype: Any) -> ArrayOps:
-    try:
-        import torch
-    except ImportError as err:  # pragma: no cover - depends on the installation
-        raise ImportError(
-            "the batched SoccerZoo simulators need torch, which is not installed; "
-            "install it with: pip install 'soccerzoo[torch]'"
-        ) from err
+    from .parallel import import_optional
+
+    torch = import_optional("torch", "torch", "the batched SoccerZoo simulators")
     dev = torch.device(device)
     dt = torch.float32 if dtype is None else dtype
     one = torch.ones((), dtype=dt, device=dev)

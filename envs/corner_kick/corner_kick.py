@@ -222,15 +222,11 @@ import math
 from dataclasses import fields
 from typing import Any
 
-import gymnasium
 import numpy as np
 from gymnasium import spaces
-from pettingzoo import ParallelEnv
-from pettingzoo.utils.conversions import parallel_to_aec_wrapper
-from pettingzoo.utils.wrappers import OrderEnforcingWrapper
 
-from ..core.backend import scalar_ops
 from ..core.league import FREE_KICK_DISTANCE
+from ..core.parallel import SoccerParallelEnv, aec_constructors
 from ..core.validation import check_choice, named_actions
 from .config import AGENTS, CornerKickConfig
 from .controllers import CrosserSkill, KickerSkill
@@ -250,7 +246,6 @@ __all__ = [
 ]
 
 RENDER_FPS = 50  # one frame per 20 ms cycle
-_RENDER_MODES = (None, "human", "rgb_array")
 ARGUMENTS = tuple(f.name for f in fields(CornerKickConfig))
 ACTION_SIZE = {"macro": {"crosser": 2, "kicker": 5}, "continuous": {"crosser": 5, "kicker": 5}}
 KICK_ANGLE = math.pi / 4  # continuous mode: kick directions within 45 degrees of the heading
@@ -317,7 +312,7 @@ def sample_starts(cfg: CornerKickConfig, rng: np.random.Generator) -> dict[str, 
     return starts
 
 
-class CornerKickParallelEnv(ParallelEnv):
+class CornerKickParallelEnv(SoccerParallelEnv):
     """The two-agent corner kick (PettingZoo Parallel API); see the module docs."""
 
     metadata = {
@@ -328,9 +323,8 @@ class CornerKickParallelEnv(ParallelEnv):
     }
 
     def __init__(self, render_mode: str | None = None, **kwargs: Any):
-        check_choice("render_mode", render_mode, _RENDER_MODES)
+        super().__init__(render_mode)
         self.config = cfg = make_config(**kwargs)
-        self.render_mode = render_mode
         self._sim = CornerKickSimulation(cfg)
         self._rng: np.random.Generator | None = None
         self.possible_agents = list(AGENTS)
@@ -345,25 +339,14 @@ class CornerKickParallelEnv(ParallelEnv):
         self._team: OpponentTeam | None = None
         self._potential = (0.0, 0.0)
         self._renderer = None
-        self._window = None
-        self._ops = scalar_ops()
 
     # -- PettingZoo API -----------------------------------------------------------------------
-    def observation_space(self, agent: str) -> spaces.Box:
-        return self.observation_spaces[agent]
-
-    def action_space(self, agent: str) -> spaces.Box:
-        return self.action_spaces[agent]
-
     def reset(self, seed: int | None = None, options: dict | None = None):
-        if options:
-            unknown = [k for k in options if k != "side"]
-            if unknown:  # PettingZoo's API test passes arbitrary options: warn, do not fail
-                gymnasium.logger.warn(f"corner_kick_v0 ignores reset options {unknown}; its only option is 'side'")
+        options = self._reset_options(options, ("side",))
         if seed is not None or self._rng is None:
             self._rng = np.random.Generator(np.random.PCG64(seed))
         cfg, rng = self.config, self._rng
-        side = options.get("side", cfg.side) if options else cfg.side
+        side = options.get("side", cfg.side)
         check_choice("side", side, (None, 1, -1))
         self._side = int(side) if side is not None else (1 if rng.random() < 0.5 else -1)
         self._sim.reset(rng, sample_starts(cfg, rng))
@@ -474,28 +457,15 @@ class CornerKickParallelEnv(ParallelEnv):
         }
 
     # -- rendering ------------------------------------------------------------------------------
-    def render(self):
-        if self.render_mode is None:
-            gymnasium.logger.warn("render() called without a render_mode; pass render_mode='rgb_array' or 'human'")
-            return None
+    def _frame(self) -> np.ndarray:
         if self._renderer is None:
             from .rendering import CornerRenderer
 
             self._renderer = CornerRenderer(self.config)
-        frame = self._renderer.frame(self._sim, self._side)
-        if self.render_mode == "rgb_array":
-            return frame
-        if self._window is None:
-            from ..core.render import Window
-
-            self._window = Window("SoccerZoo corner_kick_v0", RENDER_FPS)
-        self._window.show(frame)
-        return None
+        return self._renderer.frame(self._sim, self._side)
 
     def close(self) -> None:
-        if self._window is not None:
-            self._window.close()
-            self._window = None
+        super().close()
         self._sim.close()
 
 
@@ -504,11 +474,4 @@ def parallel_env(**kwargs: Any) -> CornerKickParallelEnv:
     return CornerKickParallelEnv(**kwargs)
 
 
-def raw_env(**kwargs: Any):
-    """The AEC environment without the order-enforcing wrapper."""
-    return parallel_to_aec_wrapper(parallel_env(**kwargs))
-
-
-def env(**kwargs: Any):
-    """The AEC environment (PettingZoo's conversion of the Parallel one)."""
-    return OrderEnforcingWrapper(raw_env(**kwargs))
+raw_env, env = aec_constructors(parallel_env)

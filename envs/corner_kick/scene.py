@@ -23,6 +23,7 @@ from typing import Any
 
 from ..core.ball import BallModel
 from ..core.geometry import Pitch
+from ..core.parallel import import_optional
 from ..core.skills import PlayerSpec
 
 __all__ = ["BulletScene", "import_pybullet"]
@@ -37,14 +38,7 @@ NET_THICKNESS = 0.03
 
 
 def import_pybullet() -> Any:
-    try:
-        import pybullet
-    except ImportError as err:  # pragma: no cover - depends on the installation
-        raise ImportError(
-            "corner_kick_v0 needs pybullet, which is not installed; "
-            "install it with: pip install 'soccerzoo[corner-kick]'"
-        ) from err
-    return pybullet
+    return import_optional("pybullet", "corner-kick", "corner_kick_v0")
 
 
 class BulletScene:

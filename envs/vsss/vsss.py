@@ -140,15 +140,12 @@ from __future__ import annotations
 
 from typing import Any
 
-import gymnasium
 import numpy as np
 from gymnasium import spaces
-from pettingzoo import ParallelEnv
-from pettingzoo.utils.conversions import parallel_to_aec_wrapper
-from pettingzoo.utils.wrappers import OrderEnforcingWrapper
 
 from ..core.backend import numpy_ops
-from ..core.validation import check_choice, dict_actions
+from ..core.parallel import SoccerParallelEnv, aec_constructors
+from ..core.validation import dict_actions
 from .config import BallSpec, RewardWeights, RobotSpec, VSSSConfig, check_difficulty
 from .observations import EGO, RSOCCER_BOUND, RSOCCER_SIZE, STATE_SIZE
 from .rewards import TERMS
@@ -157,7 +154,6 @@ from .simulation import VSSSSimulation
 __all__ = ["VSSSParallelEnv", "parallel_env", "raw_env", "env", "make_config", "check_arguments", "RENDER_FPS"]
 
 RENDER_FPS = 40  # one frame per 25 ms control step
-_RENDER_MODES = (None, "human", "rgb_array")
 
 
 def make_config(
@@ -221,7 +217,7 @@ def observation_box(cfg: VSSSConfig) -> spaces.Box:
     return spaces.Box(-RSOCCER_BOUND, RSOCCER_BOUND, (RSOCCER_SIZE,), np.float32)
 
 
-class VSSSParallelEnv(ParallelEnv):
+class VSSSParallelEnv(SoccerParallelEnv):
     """The VSSS attacker environment (PettingZoo Parallel API); see the module docs."""
 
     metadata = {
@@ -232,10 +228,9 @@ class VSSSParallelEnv(ParallelEnv):
     }
 
     def __init__(self, render_mode: str | None = None, **kwargs: Any):
-        check_choice("render_mode", render_mode, _RENDER_MODES)
+        super().__init__(render_mode)
         check_arguments(kwargs)
         self.config = make_config(**kwargs)
-        self.render_mode = render_mode
         self._ops = numpy_ops()
         self._sim = VSSSSimulation(self._ops, self.config, 1)
         self._difficulty = self.config.difficulty
@@ -248,22 +243,12 @@ class VSSSParallelEnv(ParallelEnv):
         self.state_space = spaces.Box(-RSOCCER_BOUND, RSOCCER_BOUND, (STATE_SIZE,), np.float32)
         self._team_sign = self._sim.team_sign[:, 0].tolist()  # +1 blue, -1 yellow
         self._renderer = None
-        self._window = None
 
     # -- PettingZoo API -----------------------------------------------------------------------
-    def observation_space(self, agent: str) -> spaces.Box:
-        return self.observation_spaces[agent]
-
-    def action_space(self, agent: str) -> spaces.Box:
-        return self.action_spaces[agent]
-
     def reset(self, seed: int | None = None, options: dict | None = None):
-        if options:
-            unknown = [k for k in options if k != "difficulty"]
-            if unknown:  # PettingZoo's API test passes arbitrary options: warn, do not fail
-                gymnasium.logger.warn(f"vsss_v0 ignores reset options {unknown}; its only option is 'difficulty'")
-            if "difficulty" in options:
-                self.set_difficulty(options["difficulty"])
+        options = self._reset_options(options, ("difficulty",))
+        if "difficulty" in options:
+            self.set_difficulty(options["difficulty"])
         if seed is not None or self._rng is None:
             self._rng = self._ops.make_rng(seed)
         self._sim.reset(self._rng, None, self._difficulty)
@@ -303,28 +288,12 @@ class VSSSParallelEnv(ParallelEnv):
     def state(self) -> np.ndarray:
         return self._sim.global_state()[:, 0].astype(np.float32)
 
-    def render(self):
-        if self.render_mode is None:
-            gymnasium.logger.warn("render() called without a render_mode; pass render_mode='rgb_array' or 'human'")
-            return None
+    def _frame(self) -> np.ndarray:
         if self._renderer is None:
             from .rendering import FieldRenderer
 
             self._renderer = FieldRenderer(self.config)
-        frame = self._renderer.frame(self._sim.state, 0)
-        if self.render_mode == "rgb_array":
-            return frame
-        if self._window is None:
-            from ..core.render import Window
-
-            self._window = Window("SoccerZoo vsss_v0", RENDER_FPS)
-        self._window.show(frame)
-        return None
-
-    def close(self) -> None:
-        if self._window is not None:
-            self._window.close()
-            self._window = None
+        return self._renderer.frame(self._sim.state, 0)
 
     # -- curriculum -------------------------------------------------------------------------
     @property
@@ -342,11 +311,4 @@ def parallel_env(**kwargs: Any) -> VSSSParallelEnv:
     return VSSSParallelEnv(**kwargs)
 
 
-def raw_env(**kwargs: Any):
-    """The AEC environment without the order-enforcing wrapper."""
-    return parallel_to_aec_wrapper(parallel_env(**kwargs))
-
-
-def env(**kwargs: Any):
-    """The AEC environment (PettingZoo's conversion of the Parallel one)."""
-    return OrderEnforcingWrapper(raw_env(**kwargs))
+raw_env, env = aec_constructors(parallel_env)

@@ -1,0 +1,101 @@
+"""PettingZoo plumbing every SoccerZoo ParallelEnv shares: spaces by agent, reset options,
+rendering to an array or a window, closing, and the AEC constructors.
+
+An environment subclasses :class:`SoccerParallelEnv`, sets ``metadata`` (``name``,
+``render_fps``), the dicts ``observation_spaces`` and ``action_spaces``, and implements
+:meth:`SoccerParallelEnv._frame` (an RGB image of the current world).
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable, Iterable
+from typing import Any
+
+import gymnasium
+import numpy as np
+from pettingzoo import ParallelEnv
+from pettingzoo.utils.conversions import parallel_to_aec_wrapper
+from pettingzoo.utils.wrappers import OrderEnforcingWrapper
+
+from .validation import check_choice
+
+__all__ = ["RENDER_MODES", "SoccerParallelEnv", "aec_constructors", "import_optional"]
+
+RENDER_MODES = (None, "human", "rgb_array")
+
+
+def import_optional(module: str, extra: str, needed_by: str) -> Any:
+    """Import ``module``, or raise an ``ImportError`` that says which extra to install."""
+    try:
+        return importlib.import_module(module)
+    except ImportError as err:  # pragma: no cover - depends on the installation
+        raise ImportError(
+            f"{needed_by} needs {module}, which is not installed; install it with: pip install 'soccerzoo[{extra}]'"
+        ) from err
+
+
+class SoccerParallelEnv(ParallelEnv):
+    """Base of SoccerZoo's ParallelEnvs (see the module docs)."""
+
+    metadata: dict[str, Any] = {}
+    observation_spaces: dict[str, gymnasium.Space]
+    action_spaces: dict[str, gymnasium.Space]
+
+    def __init__(self, render_mode: str | None = None):
+        check_choice("render_mode", render_mode, RENDER_MODES)
+        self.render_mode = render_mode
+        self._window = None
+
+    def observation_space(self, agent: str) -> gymnasium.Space:
+        return self.observation_spaces[agent]
+
+    def action_space(self, agent: str) -> gymnasium.Space:
+        return self.action_spaces[agent]
+
+    def _reset_options(self, options: dict | None, known: Iterable[str]) -> dict:
+        """The known reset options; others warn (PettingZoo's API test passes arbitrary ones)."""
+        if not options:
+            return {}
+        known = tuple(known)
+        unknown = [k for k in options if k not in known]
+        if unknown:
+            name = self.metadata.get("name", type(self).__name__)
+            gymnasium.logger.warn(f"{name} ignores reset options {unknown}; its options are {list(known)}")
+        return {k: options[k] for k in known if k in options}
+
+    def _frame(self) -> np.ndarray:
+        raise NotImplementedError
+
+    def render(self) -> np.ndarray | None:
+        if self.render_mode is None:
+            gymnasium.logger.warn("render() called without a render_mode; pass render_mode='rgb_array' or 'human'")
+            return None
+        frame = self._frame()
+        if self.render_mode == "rgb_array":
+            return frame
+        if self._window is None:
+            from .render import Window
+
+            self._window = Window(f"SoccerZoo {self.metadata.get('name', '')}", self.metadata.get("render_fps", 30))
+        self._window.show(frame)
+        return None
+
+    def close(self) -> None:
+        if self._window is not None:
+            self._window.close()
+            self._window = None
+
+
+def aec_constructors(parallel_env: Callable[..., ParallelEnv]) -> tuple[Callable[..., Any], Callable[..., Any]]:
+    """``raw_env`` and ``env``: the AEC versions of ``parallel_env`` (PettingZoo's conversion)."""
+
+    def raw_env(**kwargs: Any):
+        """The AEC environment without the order-enforcing wrapper."""
+        return parallel_to_aec_wrapper(parallel_env(**kwargs))
+
+    def env(**kwargs: Any):
+        """The AEC environment (PettingZoo's conversion of the Parallel one)."""
+        return OrderEnforcingWrapper(raw_env(**kwargs))
+
+    return raw_env, env
