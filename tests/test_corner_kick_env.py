@@ -182,6 +182,8 @@ def test_continuous_mode_plays_cycle_by_cycle():
         steps += 1
         if env.agents:
             assert rewards == {"crosser": 0.0, "kicker": 0.0}
+        if env.agents:
+            assert infos["kicker"]["outcome"] is None  # the play is still on
     assert steps == 500 and all(truncs.values())  # 10 s of 20 ms cycles, nobody moved
     assert infos["kicker"]["outcome"] == "timeout"
 
@@ -248,6 +250,15 @@ def test_rgb_array_frame_shows_the_ball():
     assert frame.dtype == np.uint8 and frame.ndim == 3
     col, row = env._renderer.canvas.to_pixel(*env.config.corner)
     assert tuple(frame[int(row), int(col)]) == (255, 255, 255)
+
+
+def test_human_mode_opens_a_window_headlessly():
+    env = corner_kick_v0.parallel_env(render_mode="human", mode="continuous")  # SDL dummy driver (conftest)
+    env.reset(seed=0)
+    assert env.render() is None
+    env.step({a: np.zeros(5) for a in env.agents})
+    env.close()
+    env.close()  # closing twice is harmless
 
 
 def test_regions_map_the_action_box_affinely():

@@ -376,7 +376,7 @@ class CornerKickParallelEnv(SoccerParallelEnv):
             new = self._potentials()
             rewards = {a: cfg.shaping * (n - o) for a, n, o in zip(AGENTS, new, self._potential)}
             self._potential = new
-        infos: dict[str, dict[str, Any]] = {a: {"side": self._side, "mode": cfg.mode} for a in AGENTS}
+        infos: dict[str, dict[str, Any]] = {a: {"side": self._side, "mode": cfg.mode, "outcome": None} for a in AGENTS}
         if done:
             terms = self._final_rewards()
             for a in AGENTS:
