@@ -205,7 +205,8 @@ def walk_to_command(
     dist = ops.sqrt(dx * dx + dy * dy)
     far = ops.positive(dist - face_distance)
     bearing = ops.atan2(dy, dx)
-    turn_err = wrap_angle(ops, bearing - h) * far + wrap_angle(ops, th - h) * (1.0 - far)
+    goal_heading = bearing * far + th * (1.0 - far)  # far is exactly 0 or 1: one of the two
+    turn_err = wrap_angle(ops, goal_heading - h)
     turn = ops.clip(4.0 * turn_err, -spec.turn_rate, spec.turn_rate)
     want = ops.minimum(speed, ops.sqrt(2.0 * 0.8 * spec.acceleration * dist))
     inv = want / ops.clamp_min(dist, 1e-9)

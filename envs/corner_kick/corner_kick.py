@@ -409,10 +409,14 @@ class CornerKickParallelEnv(SoccerParallelEnv):
         kt = targets["kicker"]
         kicker = KickerSkill(sim, kt["run_point"], kt["orientation"], kt.get("kick_target", kt.get("tap_target")),
                              cfg.finish)  # fmt: skip
-        team = self._team
         c, k = sim.crosser, sim.kicker
-        while not sim.done:
-            sim.cycle([crosser.command(c), kicker.command(k), *team.commands()])
+        cross, kick, defend, cycle, ref = crosser.command, kicker.command, self._team.commands, sim.cycle, sim.referee
+        if sim.opponents:
+            while ref.outcome is None:
+                cycle([cross(c), kick(k), *defend()])
+        else:
+            while ref.outcome is None:
+                cycle([cross(c), kick(k)])
         return targets
 
     def _potentials(self) -> tuple[float, float]:
