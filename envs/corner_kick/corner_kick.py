@@ -162,10 +162,12 @@ The scripted set play does not try to beat a goalkeeper (who claims its cross); 
 corner is for learners. Falls end 5-7% of macro episodes.
 
 Speed (`python -m soccerzoo.benchmark.throughput corner_kick`, one core of a 2-core AMD EPYC
-VM): about 100 macro episodes/s with random or scripted actions and no opponents, 40-50 with
-a goalkeeper and four defenders, 55 with the tap-in (the walk through the ball runs in
-pybullet); continuous mode about 14,000 steps/s (9,000 with five opponents). Python's skill
-and rule logic takes most of the time; pybullet's `stepSimulation` about 4%.
+VM, three runs): 114-116 macro episodes/s with random actions and 105-107 with the scripted set
+play (no opponents), 59-60 with the tap-in (the walk through the ball runs in pybullet), 43-51
+with a goalkeeper and four defenders; continuous mode 13,900-14,000 steps/s (9,100-9,200 with
+five opponents). An episode has 350-460 cycles of 20 ms; pybullet's `stepSimulation` takes
+about 3% of the time, the skill, rule and bookkeeping code in Python the rest. The host is
+shared: under contention the same runs gave 30% less.
 
 ### Arguments
 
