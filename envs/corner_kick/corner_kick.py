@@ -154,9 +154,9 @@ crosser reward:
 |---|---|---|
 | no opponents | 93.2% [90.6, 95.1], 1.37, -1.01 | 13.2% [10.5, 16.4], -0.10, -2.29 |
 | no opponents, tap-in | 90.6% [87.7, 92.9], 1.31, -1.01 | 11.6% [9.1, 14.7], -0.12, -2.29 |
-| goalkeeper, d = 0.5 | 14.0% [11.2, 17.3], -0.21, -1.00 | 3.8% [2.4, 5.9], -0.34, -2.27 |
-| goalkeeper + 2 defenders, d = 0.5 | 3.0% [1.8, 4.9], -0.44, -1.55 | 2.0% [1.1, 3.6], -0.44, -2.42 |
-| goalkeeper + 4 defenders, d = 1 | 1.0% [0.4, 2.3], -0.48, -1.57 | 1.8% [0.9, 3.4], -0.46, -2.35 |
+| goalkeeper, d = 0.5 | 19.0% [15.8, 22.7], -0.11, -1.00 | 3.8% [2.4, 5.9], -0.34, -2.27 |
+| goalkeeper + 2 defenders, d = 0.5 | 3.4% [2.1, 5.4], -0.43, -1.50 | 2.6% [1.5, 4.4], -0.43, -2.39 |
+| goalkeeper + 4 defenders, d = 1 | 1.8% [0.9, 3.4], -0.46, -1.52 | 1.6% [0.8, 3.1], -0.45, -2.41 |
 
 The scripted set play does not try to beat a goalkeeper (who claims its cross); a defended
 corner is for learners. Falls end 5-7% of macro episodes.

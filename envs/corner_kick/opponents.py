@@ -11,8 +11,9 @@ league's set-play clearance).
   to any attacker, it walks to and clears.
 * Defenders, in order: the first marks the kicker (0.8 m goal-side of it); the others hold
   zones at the near post, the penalty spot and the far post. A defender that has reacted to
-  the cross runs to where the ball will stop if that is within 3 m of its zone, and clears
-  the ball (a short kick toward the touch line) once it reaches it.
+  the cross, and is the player nearest the ball, runs to where the ball will stop if that is
+  within 3 m of its zone, and clears the ball (a short kick toward the nearer touch line) once
+  the ball is slower than 2 m/s and in its reach.
 """
 
 from __future__ import annotations
@@ -100,7 +101,7 @@ class OpponentTeam:
             # a ball coming at the goal: dive if it will pass within reach
             t_cross = (line_x - s[0]) / s[3]
             y_cross = s[1] + s[4] * t_cross
-            if t_cross < 0.8 and abs(y_cross - p.y) <= DIVE_REACH + 0.3 and abs(y_cross) < pitch.half_goal + 0.3:
+            if t_cross < 0.8 and abs(y_cross - p.y) <= DIVE_REACH and abs(y_cross) < pitch.half_goal + 0.3:
                 sim.dive(p, math.atan2(y_cross - p.y, 0.0) if y_cross != p.y else p.h)
                 return STAND_STILL
         if sim.referee.crossed and sim.ball_settled() and self._nearest_to_ball(p, KEEPER_RANGE):

@@ -7,9 +7,11 @@ controllers of :mod:`.controllers` until the set play is over; continuous mode t
 agents' actions into commands, one cycle per environment step. Both run this class.
 
 Physics is stepped only while it can change something: while the ball moves, or while a
-player stands close enough to touch it. A ball at rest with nobody near stays exactly where
-it is, so skipping those steps gives the same trajectory as running them, and most of a
-macro episode (the players walking to their spots) costs no physics at all.
+player is close enough to touch it. A ball at rest with nobody near stays exactly where it
+is, so those cycles cost no physics at all; a ball rolling on open ground with nobody near
+and away from the goal frame is rolled by the scene's own step of the same model
+(:meth:`~.scene.BulletScene.roll`), and pybullet takes over again for flight, bounces and
+every contact.
 """
 
 from __future__ import annotations
@@ -70,7 +72,6 @@ class Player:
     touches: int = 0
     falls: int = 0
     in_contact: bool = False  # touching the ball after the last physics step
-    home: tuple[float, float] = (0.0, 0.0)
 
     @property
     def fallen(self) -> bool:
@@ -90,7 +91,7 @@ class Referee:
     """What happened so far in an episode (canonical frame)."""
 
     outcome: str | None = None
-    crossed: bool = False  # the crosser has kicked
+    crossed: bool = False  # the crosser has played the ball
     cross_over: bool = False  # the cross has come to rest, reached the kicker, or been stopped
     cross_end: dict[str, float] | None = None
     kicker_acted: bool = False  # the kicker has kicked or tapped the ball
@@ -146,7 +147,7 @@ class CornerKickSimulation:
         self.players = []
         for body, (name, role) in enumerate(self._roles):
             x, y, h = starts[name]
-            self.players.append(Player(name, role, body, x, y, h, home=(x, y)))
+            self.players.append(Player(name, role, body, x, y, h))
         self.kicker_start = starts["kicker"][:2]
         bx, by = self.cfg.corner
         self.scene.reset((bx, by, self.cfg.ball.radius))
