@@ -8,6 +8,7 @@ An environment subclasses :class:`SoccerParallelEnv`, sets ``metadata`` (``name`
 
 from __future__ import annotations
 
+import abc
 import importlib
 from collections.abc import Callable, Iterable
 from typing import Any
@@ -35,7 +36,7 @@ def import_optional(module: str, extra: str, needed_by: str) -> Any:
         ) from err
 
 
-class SoccerParallelEnv(ParallelEnv):
+class SoccerParallelEnv(ParallelEnv, abc.ABC):
     """Base of SoccerZoo's ParallelEnvs (see the module docs)."""
 
     metadata: dict[str, Any] = {}
@@ -64,8 +65,9 @@ class SoccerParallelEnv(ParallelEnv):
             gymnasium.logger.warn(f"{name} ignores reset options {unknown}; its options are {list(known)}")
         return {k: options[k] for k in known if k in options}
 
+    @abc.abstractmethod
     def _frame(self) -> np.ndarray:
-        raise NotImplementedError
+        """An RGB image (``(H, W, 3)`` uint8) of the current world."""
 
     def render(self) -> np.ndarray | None:
         if self.render_mode is None:
