@@ -79,6 +79,7 @@ def test_step_after_the_end_or_before_reset_raises():
         ({"physics_substeps": 0}, r"physics_substeps must be an integer in 1..16"),
         ({"shaping": 1.0}, r"shaping applies to mode='continuous' only"),
         ({"player": "nao"}, r"player must be a PlayerSpec"),
+        ({"pitch": None}, r"pitch must be a Pitch"),
         ({"render_mode": "video"}, r"render_mode must be one of"),
     ],
 )

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 
 from ..core.ball import ROBOCUP_BALL, BallModel
 from ..core.geometry import ROBOCUP_3D, Pitch
-from ..core.league import corner_spot
+from ..core.league import CYCLE, corner_spot
 from ..core.skills import CONTROLLED_KICK, NAO, SHORT_KICK, KickSpec, PlayerSpec
 from ..core.validation import check_choice, check_finite_number
 
@@ -114,6 +114,10 @@ class CornerKickConfig:
     regions: Regions = field(default_factory=Regions)
 
     def __post_init__(self) -> None:
+        for name, kind in (("pitch", Pitch), ("ball", BallModel), ("player", PlayerSpec), ("cross_kick", KickSpec),
+                           ("shot", KickSpec), ("regions", Regions)):  # fmt: skip
+            if not isinstance(getattr(self, name), kind):
+                raise ValueError(f"{name} must be a {kind.__name__}, got {type(getattr(self, name)).__name__}")
         check_choice("mode", self.mode, MODES)
         check_choice("finish", self.finish, FINISHES)
         check_choice("side", self.side, (None, 1, -1))
@@ -140,10 +144,6 @@ class CornerKickConfig:
             raise ValueError(f"physics_substeps must be an integer in 1..16, got {self.physics_substeps!r}")
         if self.pitch.goal_height <= 0 or self.pitch.post_radius <= 0 or self.pitch.walled:
             raise ValueError("corner_kick needs an open pitch with 3-D goals (goal_height and post_radius > 0)")
-        for name, kind in (("pitch", Pitch), ("ball", BallModel), ("player", PlayerSpec), ("cross_kick", KickSpec),
-                           ("shot", KickSpec), ("regions", Regions)):  # fmt: skip
-            if not isinstance(getattr(self, name), kind):
-                raise ValueError(f"{name} must be a {kind.__name__}, got {type(getattr(self, name)).__name__}")
 
     @property
     def time_limit(self) -> float:
@@ -172,6 +172,5 @@ class CornerKickConfig:
 
     @property
     def cycle_substep(self) -> float:
-        from ..core.league import CYCLE
-
+        """Seconds per physics step."""
         return CYCLE / self.physics_substeps
