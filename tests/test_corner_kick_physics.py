@@ -66,6 +66,17 @@ def test_ball_in_pybullet_rolls_as_the_model_says(scene, speed):
     assert abs(scene.ball_state[1]) < 1e-6 and scene.ball_state[2] == pytest.approx(R, abs=1e-3)
 
 
+def test_ground_kicks_roll_and_lofted_kicks_skid(scene):
+    scene.reset((0.0, 0.0, R))
+    scene.kick_ball((6.0, 0.0, 0.0))
+    assert scene.ball_state[6:9] == pytest.approx([0.0, 6.0 / R, 0.0])  # rolling from the start
+    scene.kick_ball((6.0, 0.0, 2.0))
+    assert scene.ball_state[6:9] == [0.0, 0.0, 0.0]
+    for _ in range(60):  # in the air, then a landing that slows it
+        scene.substep()
+    assert scene.ball_state[3] < 6.0 * ROBOCUP_BALL.air_factor(0.6) - 0.3
+
+
 def test_free_rolling_shortcut_matches_pybullet(scene):
     ends = []
     for step in (scene.substep, scene.roll):

@@ -36,7 +36,11 @@ bounce (a ball that enters the goal stays in it; the back net is thick so that n
 tunnels through it); the ball with the league's bounce
 (restitution 0.8), its rolling resistance on the ground following the league's measured model
 `dv/dt = -(v + 0.01 v^2)` (it rolls about `v0` metres from `v0` m/s; applied exactly per
-step) and a light drag in the air. Players are upright boxes of a NAO's size and mass (0.574 m
+step) and a light drag in the air. A ground kick leaves the ball rolling; a lofted one leaves
+it without spin, so that it skids where it lands. While it bounces the ball feels only the air
+drag (the league's rolling law covers rolling), so a lofted kick carries further than the same
+kick along the ground: launched at (10, 0, 1.5) m/s it comes to rest 15 m away, against 9.5 m
+along the ground. Players are upright boxes of a NAO's size and mass (0.574 m
 tall, 0.275 m wide, 0.20 m deep, 5.2 kg), driven kinematically: before each physics step a
 player near the ball gets its position and velocity, so the ball meets moving bodies with the
 right relative speed (a player walking into it pushes it on, a ball hitting a player bounces
@@ -154,9 +158,9 @@ crosser reward:
 |---|---|---|
 | no opponents | 93.2% [90.6, 95.1], 1.37, -1.01 | 13.2% [10.5, 16.4], -0.10, -2.29 |
 | no opponents, tap-in | 90.6% [87.7, 92.9], 1.31, -1.01 | 11.6% [9.1, 14.7], -0.12, -2.29 |
-| goalkeeper, d = 0.5 | 19.0% [15.8, 22.7], -0.11, -1.00 | 3.8% [2.4, 5.9], -0.34, -2.27 |
-| goalkeeper + 2 defenders, d = 0.5 | 3.4% [2.1, 5.4], -0.43, -1.50 | 2.6% [1.5, 4.4], -0.43, -2.39 |
-| goalkeeper + 4 defenders, d = 1 | 1.8% [0.9, 3.4], -0.46, -1.52 | 1.6% [0.8, 3.1], -0.45, -2.41 |
+| goalkeeper, d = 0.5 | 18.8% [15.6, 22.5], -0.12, -1.00 | 3.6% [2.3, 5.6], -0.35, -2.27 |
+| goalkeeper + 2 defenders, d = 0.5 | 3.6% [2.3, 5.6], -0.42, -1.50 | 2.4% [1.4, 4.1], -0.44, -2.39 |
+| goalkeeper + 4 defenders, d = 1 | 1.8% [0.9, 3.4], -0.46, -1.52 | 1.8% [0.9, 3.4], -0.45, -2.41 |
 
 The scripted set play does not try to beat a goalkeeper (who claims its cross); a defended
 corner is for learners. Falls end 5-7% of macro episodes.

@@ -176,10 +176,12 @@ class BulletScene:
         self._ball_synced = True
 
     def kick_ball(self, velocity: tuple[float, float, float]) -> None:
-        """Give the ball ``velocity``, spinning as if it rolled (no skid phase after a ground kick)."""
+        """Give the ball ``velocity``: a ground kick spins it as if it rolled (no skid phase), a
+        lofted one leaves without spin, so that it skids, and slows, where it lands."""
         r = self.model.radius
         vx, vy, vz = velocity
-        self.ball_state[3:9] = [vx, vy, vz, -vy / r, vx / r, 0.0]
+        spin = 0.0 if vz > 0.0 else 1.0
+        self.ball_state[3:9] = [vx, vy, vz, -spin * vy / r, spin * vx / r, 0.0]
         self._ball_synced = False
 
     def _sync_ball(self) -> None:
