@@ -3,8 +3,9 @@
     python -m soccerzoo.benchmark.corner_kick_reference [--episodes 500] [--seed 0] [--json FILE]
 
 For each scene (open goal, tap-in finish, goalkeeper, goalkeeper and two defenders, the full
-defence of goalkeeper and four defenders, at difficulty 0.5 and 1) plays ``--episodes``
-macro episodes of the scripted set play and of uniformly random actions, and prints the goal
+defence of goalkeeper and four defenders, at difficulty 0.5 and 1; and the open goal in
+continuous mode) plays ``--episodes`` episodes of the scripted set play and of uniformly random
+actions, and prints the goal
 rate with its 95% Wilson interval, every outcome's share and both agents' mean rewards (the
 seed reports kicker 1.42 and crosser about -3.3 for its trained TD3 policy).
 """
@@ -29,6 +30,7 @@ SCENES = {
     "goalkeeper + 2 defenders d=0.5": {"goalkeeper": True, "n_defenders": 2},
     "goalkeeper + 4 defenders d=0.5": {"goalkeeper": True, "n_defenders": 4},
     "goalkeeper + 4 defenders d=1": {"goalkeeper": True, "n_defenders": 4, "difficulty": 1.0},
+    "continuous mode, open goal": {"mode": "continuous"},
 }
 
 
@@ -51,14 +53,17 @@ def evaluate(kwargs: dict[str, Any], policy: str, episodes: int, seed: int) -> d
     rewards = {"crosser": 0.0, "kicker": 0.0}
     for i in range(episodes):
         obs, _ = env.reset(seed=seed + i)
-        if policy == "scripted":
-            actions = corner_kick_v0.scripted_actions(obs, env.config)
-        else:
-            actions = corner_kick_v0.random_actions(env, rng)
-        _, r, _, _, infos = env.step(actions)
+        while env.agents:  # one step in macro mode, up to 500 in continuous mode
+            if policy == "random":
+                actions = corner_kick_v0.random_actions(env, rng)
+            elif env.config.mode == "macro":
+                actions = corner_kick_v0.scripted_actions(obs, env.config)
+            else:
+                actions = corner_kick_v0.scripted_continuous_actions(obs, env.config)
+            obs, r, _, _, infos = env.step(actions)
+            for a in rewards:
+                rewards[a] += r[a] / episodes
         outcomes[infos["kicker"]["outcome"]] += 1
-        for a in rewards:
-            rewards[a] += r[a] / episodes
     env.close()
     goals = outcomes["goal"]
     return {
@@ -78,7 +83,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.episodes < 1:
         parser.error("--episodes must be positive")
     rows = []
-    print(f"corner_kick_v0 macro mode, {args.episodes} episodes per row, seeds {args.seed}..")
+    print(f"corner_kick_v0, {args.episodes} episodes per row, seeds {args.seed}..")
     print(f"{'scene':<32} {'policy':<9} {'goals':>6} {'95% CI':>14} {'kicker':>7} {'crosser':>8}  outcomes")
     for scene, kwargs in SCENES.items():
         for policy in ("scripted", "random"):

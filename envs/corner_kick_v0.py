@@ -7,8 +7,16 @@ environment is created, so importing this module needs only SoccerZoo's core dep
 
 from .corner_kick import corner_kick as _module
 from .corner_kick.corner_kick import CornerKickParallelEnv, env, parallel_env, raw_env
-from .corner_kick.scripted import random_actions, scripted_actions
+from .corner_kick.scripted import random_actions, scripted_actions, scripted_continuous_actions
 
 __doc__ = (__doc__ or "") + (_module.__doc__ or "")
 
-__all__ = ["parallel_env", "env", "raw_env", "CornerKickParallelEnv", "scripted_actions", "random_actions"]
+__all__ = [
+    "parallel_env",
+    "env",
+    "raw_env",
+    "CornerKickParallelEnv",
+    "scripted_actions",
+    "scripted_continuous_actions",
+    "random_actions",
+]

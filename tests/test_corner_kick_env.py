@@ -120,6 +120,19 @@ def test_scripted_set_play_beats_random_by_a_wide_margin():
     assert rates["scripted"] - rates["random"] >= 0.5, rates
 
 
+def test_scripted_set_play_in_continuous_mode_scores():
+    env = corner_kick_v0.parallel_env(mode="continuous")
+    goals = 0
+    for seed in range(12):
+        obs, _ = env.reset(seed=seed)
+        while env.agents:
+            obs, rewards, _, _, infos = env.step(corner_kick_v0.scripted_continuous_actions(obs, env.config))
+        goals += infos["kicker"]["outcome"] == "goal"
+        if infos["kicker"]["outcome"] == "goal":
+            assert rewards["kicker"] == pytest.approx(1.5)
+    assert goals >= 9, goals
+
+
 def test_tap_in_finish_walks_the_ball_in():
     env = corner_kick_v0.parallel_env(finish="tap_in")
     outcomes = collections.Counter(play(env, seed)[4]["kicker"]["outcome"] for seed in range(30))
