@@ -150,7 +150,9 @@ is mirrored: observations, actions and `infos` are canonical, `render()` shows t
 
 `corner_kick_v0.scripted_actions(obs)`: the kicker runs to (13.7, 0.5) turned toward the far
 post, the crosser crosses to (14.3, 0.4), just in front of it, the kicker shoots inside the
-far post. `corner_kick_v0.random_actions(env, rng)`: uniform actions. Over 500 episodes each
+far post. `corner_kick_v0.scripted_continuous_actions(obs, cfg)` plays the same plan cycle by
+cycle in continuous mode, from the observations (the plan takes 7-10 s, so a few episodes
+reach the time limit). `corner_kick_v0.random_actions(env, rng)`: uniform actions. Over 500 episodes each
 (`python -m soccerzoo.benchmark.corner_kick_reference`), goal rate [95% CI], mean kicker and
 crosser reward:
 
@@ -161,6 +163,7 @@ crosser reward:
 | goalkeeper, d = 0.5 | 18.8% [15.6, 22.5], -0.12, -1.00 | 3.6% [2.3, 5.6], -0.35, -2.27 |
 | goalkeeper + 2 defenders, d = 0.5 | 3.6% [2.3, 5.6], -0.42, -1.50 | 2.4% [1.4, 4.1], -0.44, -2.39 |
 | goalkeeper + 4 defenders, d = 1 | 1.8% [0.9, 3.4], -0.46, -1.52 | 1.8% [0.9, 3.4], -0.45, -2.41 |
+| continuous mode, no opponents | 94.4% [92.0, 96.1], 1.39, -0.75 | 0.0% [0.0, 0.8], -0.50, -5.73 |
 
 The scripted set play does not try to beat a goalkeeper (who claims its cross); a defended
 corner is for learners. Falls end 5-7% of macro episodes.
