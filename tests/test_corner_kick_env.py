@@ -10,13 +10,21 @@ import sys
 import numpy as np
 import pettingzoo
 import pytest
-from pettingzoo.test import api_test, parallel_api_test
+from pettingzoo.test import api_test, parallel_api_test, parallel_seed_test, render_test, seed_test
 
 import soccerzoo.envs  # noqa: F401  (registers the environments)
 from soccerzoo.envs import corner_kick_v0
 from soccerzoo.envs.corner_kick import OUTCOMES
 from soccerzoo.envs.corner_kick.config import Regions
 from soccerzoo.envs.corner_kick.observations import obs_size
+
+# PettingZoo's API tests pass reset options no environment knows (corner_kick_v0 warns and goes
+# on), advise names like "player_0" and note that the two agents' actions differ in size (2, 5)
+pytestmark = [
+    pytest.mark.filterwarnings("ignore:.*ignores reset options"),
+    pytest.mark.filterwarnings("ignore:We recommend agents to be named"),
+    pytest.mark.filterwarnings("ignore:Agents have different action space sizes"),
+]
 
 
 def play(env, seed, policy="scripted", rng=None, options=None):
@@ -39,6 +47,24 @@ def test_pettingzoo_parallel_api_continuous():
 
 def test_pettingzoo_aec_api():
     api_test(corner_kick_v0.env(), num_cycles=20)
+
+
+def test_pettingzoo_seed_tests():
+    parallel_seed_test(lambda: corner_kick_v0.parallel_env(mode="continuous", goalkeeper=True), num_cycles=300)
+    seed_test(lambda: corner_kick_v0.env(n_defenders=2), num_cycles=20)
+
+
+def test_pettingzoo_render_test():
+    render_test(lambda render_mode=None: corner_kick_v0.env(render_mode=render_mode, mode="continuous"))
+
+
+def test_docstring_opens_with_the_table():
+    lines = [line for line in corner_kick_v0.__doc__.split("# Corner kick", 1)[1].splitlines() if line.strip()]
+    table = [line for line in lines[:20] if line.startswith("|")]
+    for row in ("Actions", "Parallel API", "Agents", "Action Shape", "Observation Shape", "State Shape"):
+        assert any(line.startswith(f"| {row} |") for line in table), row
+    for section in ("### Observations", "### Rewards", "### Arguments", "### Version History"):
+        assert section in corner_kick_v0.__doc__
 
 
 def test_registered_with_pettingzoo():
