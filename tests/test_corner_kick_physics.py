@@ -62,7 +62,8 @@ def test_ball_in_pybullet_rolls_as_the_model_says(scene, speed):
     scene.reset((0.0, 0.0, R))
     scene.kick_ball((speed, 0.0, 0.0))
     run_until_rest(scene)
-    assert scene.ball_state[0] == pytest.approx(ROBOCUP_BALL.roll_distance(speed), rel=0.015)
+    # within 1% (10 ms steps) and the last few centimetres (the ball stops below rest_speed)
+    assert scene.ball_state[0] == pytest.approx(ROBOCUP_BALL.roll_distance(speed), rel=0.01, abs=0.05)
     assert abs(scene.ball_state[1]) < 1e-6 and scene.ball_state[2] == pytest.approx(R, abs=1e-3)
 
 
@@ -149,12 +150,37 @@ def test_dropped_ball_bounces_with_the_leagues_restitution(air_drag, ratio):
     scene.close()
     assert len(peaks) >= 2
     if ratio is not None:
-        # in vacuum the bounce height ratio is the restitution squared; Bullet's 10 ms steps
-        # resolve the impact late and bounce a little higher (0.71 measured)
-        assert ratio <= peaks[0] <= ratio + 0.09
-        assert ratio <= peaks[1] / peaks[0] <= ratio + 0.09
+        # in vacuum the bounce height ratio is the restitution squared; the 10 ms flight steps
+        # lose a little height on the way up (0.61 measured), and never gain any
+        assert ratio - 0.05 <= peaks[0] <= ratio
+        assert ratio - 0.05 <= peaks[1] / peaks[0] <= ratio
     else:  # air drag takes a little more
         assert 0.45 < peaks[0] < 0.64
+    assert len(peaks) < 12  # and the bounces die out: the ball lands for good
+
+
+@pytest.mark.parametrize("height", [0.005, 0.02, 0.3])
+def test_a_dropped_ball_settles(scene, height):
+    scene.reset((0.0, 0.0, R + height))
+    for _ in range(150):  # 1.5 s
+        scene.substep()
+    assert scene.ball_state[2] == pytest.approx(R, abs=1e-3) and scene.ball_state[5] == 0.0
+    assert scene.ball_grounded()
+
+
+def test_a_player_falling_on_the_ball_does_not_bury_it():
+    from soccerzoo.envs import corner_kick_v0
+
+    env = corner_kick_v0.parallel_env(mode="continuous", side=1)
+    env.reset(seed=0)
+    sim = env._sim
+    c = sim.crosser
+    bx, by = env.config.corner
+    c.x, c.y, c.h = bx, by + 0.3, -math.pi / 2
+    sim._fall(c, c.h, "test")  # falls forward, onto the ball
+    for _ in range(30):
+        env.step({a: np.zeros(5) for a in env.agents})
+        assert sim.ball[2] >= R - 1e-3
 
 
 def test_player_walking_into_the_ball_pushes_it(scene):

@@ -34,6 +34,10 @@ class BallModel:
         rest_speed: a ball on the ground slower than this (m/s) stops (static friction; the
             exponential model alone never stops, and the last millimetres do not matter).
         gravity: m/s^2.
+        ground_friction: friction coefficient of an impact on the ground: a ball that lands
+            skidding loses up to this times the change of its vertical speed.
+        bounce_speed: a ball that lands slower than this (m/s) does not bounce (a hop under
+            13 mm): it lands for good, so that a ball hopping in place settles.
     """
 
     radius: float = 0.042
@@ -44,12 +48,14 @@ class BallModel:
     restitution: float = 0.8
     rest_speed: float = 0.03
     gravity: float = 9.81
+    ground_friction: float = 0.5
+    bounce_speed: float = 0.5
 
     def __post_init__(self) -> None:
         for name in ("radius", "mass", "roll_linear", "gravity"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"BallModel.{name} must be positive, got {getattr(self, name)!r}")
-        for name in ("roll_quadratic", "air_drag", "rest_speed"):
+        for name in ("roll_quadratic", "air_drag", "rest_speed", "ground_friction", "bounce_speed"):
             if not getattr(self, name) >= 0:
                 raise ValueError(f"BallModel.{name} must not be negative, got {getattr(self, name)!r}")
         if not 0 <= self.restitution <= 1:
@@ -81,6 +87,27 @@ class BallModel:
         if self.roll_quadratic == 0:
             return distance * self.roll_linear
         return math.expm1(self.roll_quadratic * distance) * self.roll_linear / self.roll_quadratic
+
+    def ground_impact(
+        self, vx: float, vy: float, vz: float, wx: float, wy: float
+    ) -> tuple[float, float, float, float, float]:
+        """Velocity and spin ``(vx, vy, vz, wx, wy)`` just after the ball hits the ground at ``vz < 0``.
+
+        The vertical speed is reflected with :attr:`restitution` (or cancelled below
+        :attr:`bounce_speed`); friction acts against the skid of the contact point, with an
+        impulse of at most :attr:`ground_friction` times the vertical one and no more than
+        brings the ball to rolling (2/7 of the skid for a solid sphere).
+        """
+        r = self.radius
+        vz_after = -self.restitution * vz if vz < -self.bounce_speed else 0.0
+        slip_x, slip_y = vx - r * wy, vy + r * wx  # velocity of the contact point
+        slip = math.hypot(slip_x, slip_y)
+        if slip > 0.0:
+            impulse = min(self.ground_friction * (vz_after - vz), 2.0 / 7.0 * slip)
+            jx, jy = -impulse * slip_x / slip, -impulse * slip_y / slip
+            vx, vy = vx + jx, vy + jy
+            wx, wy = wx + 2.5 * jy / r, wy - 2.5 * jx / r
+        return vx, vy, vz_after, wx, wy
 
     def rest_point(self, x: float, y: float, vx: float, vy: float) -> tuple[float, float]:
         """Where a ball rolling from ``(x, y)`` at ``(vx, vy)`` comes to rest (no obstacles)."""

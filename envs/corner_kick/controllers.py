@@ -66,7 +66,9 @@ class CrosserSkill:
 
     def command(self, p: Player) -> Command:
         sim = self.sim
-        if p.kicks or p.fallen or p.kicking:
+        if sim.referee.crossed or p.fallen or p.kicking:
+            # it plays the ball once: with its kick, or (about one approach in a hundred with
+            # random crosses, one in a thousand scripted) a touch of its body on the way to it
             return STAND_STILL
         s = sim.ball
         tx, ty = self.target

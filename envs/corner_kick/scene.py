@@ -103,8 +103,9 @@ class BulletScene:
     def _build_static(self) -> None:
         pb, cid, p = self.pb, self.cid, self.pitch
         ground = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=cid)
-        # restitutions multiply in Bullet: the ball's own restitution is the bounce here
-        self._static("ground", ground, (0.0, 0.0, 0.0), restitution=1.0, friction=1.0)
+        # no bounce in Bullet: :meth:`substep` bounces the ball off the ground itself (Bullet
+        # resolves an impact a step late and returns up to 40% more height at 10 ms steps)
+        self._static("ground", ground, (0.0, 0.0, 0.0), restitution=0.0, friction=1.0)
         gx, hg, gh, r = p.half_length, p.half_goal, p.goal_height, p.post_radius
         post = pb.createCollisionShape(pb.GEOM_CYLINDER, radius=r, height=gh + r, physicsClientId=cid)
         for side, y in (("left", hg), ("right", -hg)):
@@ -263,13 +264,48 @@ class BulletScene:
             a = self._air
             vx, vy, vz, wx, wy, wz = vx * a, vy * a, vz * a, wx * a, wy * a, wz * a
         vz += self._dvz
+        landed_vz = None
+        if vz < 0.0 and s[2] + vz * self.dt < m.radius:
+            vz, landed_vz, vx, vy, wx, wy = self._ground_impact(s[2], vz - self._dvz, vx, vy, wx, wy)
         pb.resetBaseVelocity(self.ball, (vx, vy, vz), (wx, wy, wz), physicsClientId=cid)
         pb.stepSimulation(physicsClientId=cid)
         pos, _ = pb.getBasePositionAndOrientation(self.ball, physicsClientId=cid)
         lin, ang = pb.getBaseVelocity(self.ball, physicsClientId=cid)
+        if landed_vz is not None:
+            lin = (lin[0], lin[1], landed_vz)  # the true vertical speed at the end of the step
+        if pos[2] < m.radius - 1e-3:
+            # pressed into the ground (a player fell on it): the ground never lets it through
+            pos, lin = (pos[0], pos[1], m.radius), (lin[0], lin[1], max(lin[2], 0.0))
+            self._ball_synced = False
         s[0:3] = pos
         s[3:6] = lin
         s[6:9] = ang
+
+    def _ground_impact(self, z: float, vz: float, vx: float, vy: float, wx: float, wy: float) -> tuple:
+        """A ball at height ``z`` falling at ``vz`` (before this step's gravity) that reaches the
+        ground within the step: the impact is the ball model's (a bounce with its restitution, or
+        a landing for good; friction against a skid), solved at the moment of contact.
+
+        Bullet would resolve the impact a step late and return up to 40% more height at 10 ms
+        steps, so its ground has no bounce. Returns the vertical speed that carries the ball
+        from ``z`` to where it is at the end of the step (pybullet moves it by ``v dt``), the
+        true vertical speed then, and the new horizontal velocity and spin.
+        """
+        m, dt, g = self.model, self.dt, self.model.gravity
+        # time of contact: z + vz t - g t^2 / 2 = r
+        drop = z - m.radius
+        t = (vz + math.sqrt(max(vz * vz + 2.0 * g * drop, 0.0))) / g if drop > 0.0 else 0.0
+        t = min(t, dt)
+        vx, vy, up, wx, wy = m.ground_impact(vx, vy, vz - g * t, wx, wy)
+        rest = dt - t
+        if up > 0.0:
+            z_end = m.radius + up * rest - 0.5 * g * rest * rest
+            vz_end = up - g * rest
+            if z_end < m.radius:  # a bounce too small to last the step
+                z_end, vz_end = m.radius, 0.0
+        else:
+            z_end, vz_end = m.radius, 0.0
+        return (z_end - z) / dt, vz_end, vx, vy, wx, wy
 
     def ball_touches(self, index: int) -> bool:
         """Whether the ball is in contact with player ``index`` after the last physics step."""
