@@ -243,19 +243,39 @@ def test_continuous_kick_moves_the_ball():
     assert sim.referee.crossed and sim.ball[4] < -1.0  # the ball rolls toward the goal mouth
 
 
-def test_shaping_is_potential_based():
-    env = corner_kick_v0.parallel_env(mode="continuous", shaping=1.0, max_time=2.0)
-    obs, _ = env.reset(seed=2)
+@pytest.mark.parametrize("max_time, seed", [(2.0, 2), (10.0, 0)])
+def test_shaping_is_potential_based(max_time, seed):
+    env = corner_kick_v0.parallel_env(mode="continuous", shaping=1.0, max_time=max_time)
+    obs, _ = env.reset(seed=seed)
     start = env._potentials()
     rng = np.random.default_rng(0)
-    total = collections.Counter()
+    shaping = collections.Counter()
     while env.agents:
-        _, rewards, _, _, infos = env.step({a: rng.uniform(-1, 1, 5) for a in env.agents})
-        total.update(rewards)
-    end = env._potentials()
+        actions = corner_kick_v0.scripted_continuous_actions(obs, env.config)
+        actions = {a: np.clip(v + rng.normal(0, 0.05, 5), -1, 1) for a, v in actions.items()}
+        obs, rewards, terms, truncs, infos = env.step(actions)
+        for a in rewards:  # every step's terms sum to its reward
+            assert sum(infos[a]["reward_terms"].values()) == pytest.approx(rewards[a], abs=1e-12)
+            shaping[a] += infos[a]["reward_terms"]["shaping"]
+    # telescoping: the end's potential is 0 when the episode terminates (kept when truncated)
+    end = (0.0, 0.0) if all(terms.values()) else env._potentials()
     for i, a in enumerate(("crosser", "kicker")):
-        final = sum(infos[a]["reward_terms"].values())
-        assert total[a] - final == pytest.approx(end[i] - start[i], abs=1e-9)  # telescoping sum
+        assert shaping[a] == pytest.approx(end[i] - start[i], abs=1e-9)
+    assert {"goal_line", "posts", "shaping"} == set(infos["kicker"]["reward_terms"])
+
+
+def test_continuous_kick_power_sets_the_distance():
+    env = corner_kick_v0.parallel_env(mode="continuous", side=1)
+    env.reset(seed=0)
+    sim = env._sim
+    c = sim.crosser
+    bx, by = env.config.corner
+    c.x, c.y, c.h = bx, by + 0.22, -math.pi / 2
+    env.step({"crosser": np.array([0, 0, 0, 0, 0.25]), "kicker": np.zeros(5)})
+    for _ in range(int(env.config.cross_kick.setup_time / 0.02) + 1):
+        env.step({"crosser": np.zeros(5), "kicker": np.zeros(5)})
+    kick = sim.referee.kicks[0]
+    assert kick["planned_distance"] == pytest.approx(0.25 * env.config.cross_kick.max_distance)
 
 
 def test_falls_end_macro_episodes_as_the_seed_resets():

@@ -70,13 +70,18 @@ def test_step_after_the_end_or_before_reset_raises():
         ({"finish": "header"}, r"finish must be one of"),
         ({"n_defenders": 5}, r"n_defenders must be an integer in 0..4"),
         ({"n_defenders": 1.5}, r"n_defenders"),
+        ({"n_defenders": 2.0}, r"n_defenders must be an integer in 0..4, got 2.0"),
+        ({"side": True}, r"side must be one of \[None, 1, -1\], got True"),
+        ({"side": 1.0}, r"side must be one of"),
+        ({"physics_substeps": 1}, r"physics_substeps must be an integer in 2..16"),
+        ({"physics_substeps": 2.0}, r"physics_substeps must be an integer in 2..16"),
         ({"goalkeeper": 1}, r"goalkeeper must be True or False"),
         ({"difficulty": 1.5}, r"difficulty must lie in \[0, 1\]"),
         ({"difficulty": float("nan")}, r"difficulty must be finite"),
         ({"side": 0}, r"side must be one of \[None, 1, -1\]"),
         ({"post_reward": -1}, r"post_reward \(K\) must not be negative"),
         ({"max_time": 0}, r"max_time must be positive"),
-        ({"physics_substeps": 0}, r"physics_substeps must be an integer in 1..16"),
+        ({"physics_substeps": 0}, r"physics_substeps must be an integer in 2..16"),
         ({"shaping": 1.0}, r"shaping applies to mode='continuous' only"),
         ({"player": "nao"}, r"player must be a PlayerSpec"),
         ({"pitch": None}, r"pitch must be a Pitch"),
@@ -86,6 +91,36 @@ def test_step_after_the_end_or_before_reset_raises():
 def test_bad_parameters_raise_value_error(kwargs, message):
     with pytest.raises(ValueError, match=message):
         corner_kick_v0.parallel_env(**kwargs)
+
+
+def test_a_failed_reset_changes_nothing():
+    a, b = corner_kick_v0.parallel_env(), corner_kick_v0.parallel_env()
+    a.reset(seed=1)
+    b.reset(seed=1)
+    with pytest.raises(ValueError, match="side must be one of"):
+        a.reset(seed=4, options={"side": 2})
+    assert summary(a.step(GOOD)[4]) == summary(b.step(GOOD)[4])  # the live episode is untouched
+    a.reset()
+    b.reset()  # and the next unseeded episodes still come from seed 1's stream
+    assert summary(a.step(GOOD)[4]) == summary(b.step(GOOD)[4])
+
+
+def test_state_before_reset_and_reset_after_close_raise_clearly():
+    env = corner_kick_v0.parallel_env()
+    with pytest.raises(RuntimeError, match="before reset"):
+        env.state()
+    env.close()
+    with pytest.raises(RuntimeError, match="closed"):
+        env.reset(seed=0)
+
+
+def test_huge_finite_actions_are_clipped_not_rejected():
+    a, b = corner_kick_v0.parallel_env(), corner_kick_v0.parallel_env()
+    a.reset(seed=2)
+    b.reset(seed=2)
+    huge = {"crosser": np.array([1e300, -1e300]), "kicker": np.array([1e39, 0, 0, -1e39, 0])}
+    clipped = {"crosser": np.array([1.0, -1.0]), "kicker": np.array([1.0, 0, 0, -1.0, 0])}
+    assert summary(a.step(huge)[4]) == summary(b.step(clipped)[4])
 
 
 def test_bad_specs_and_unknown_arguments():

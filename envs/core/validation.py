@@ -16,6 +16,7 @@ import numpy as np
 
 __all__ = [
     "check_finite_number",
+    "check_int",
     "check_choice",
     "box_action",
     "dict_actions",
@@ -33,6 +34,13 @@ def check_finite_number(name: str, value: Any) -> float:
     return float(value)
 
 
+def check_int(name: str, value: Any, low: int, high: int) -> int:
+    """``value`` if it is an integer (not a bool or a float) in ``[low, high]``, else ``ValueError``."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or not low <= value <= high:
+        raise ValueError(f"{name} must be an integer in {low}..{high}, got {value!r}")
+    return int(value)
+
+
 def check_choice(name: str, value: Any, choices: Iterable[Any]) -> Any:
     """``value`` if it is one of ``choices``, else ``ValueError`` listing them."""
     choices = tuple(choices)
@@ -44,14 +52,14 @@ def check_choice(name: str, value: Any, choices: Iterable[Any]) -> Any:
 def box_action(agent: str, action: Any, shape: tuple[int, ...], low: float = -1.0, high: float = 1.0) -> np.ndarray:
     """One agent's action as a float32 array clipped into ``[low, high]``."""
     try:
-        arr = np.asarray(action, dtype=np.float32)
+        arr = np.asarray(action, dtype=np.float64)  # float64 first: huge finite values clip, not overflow
     except (TypeError, ValueError) as err:
         raise ValueError(f"action for agent {agent!r} is not numeric: {action!r}") from err
     if arr.shape != shape:
         raise ValueError(f"action for agent {agent!r} has shape {arr.shape}, expected {shape}")
     if not np.isfinite(arr).all():
         raise ValueError(f"action for agent {agent!r} contains NaN or infinite values: {arr.tolist()}")
-    return np.minimum(np.maximum(arr, low), high)
+    return np.minimum(np.maximum(arr, low), high).astype(np.float32)
 
 
 def named_actions(actions: Any, agents: list[str], shapes: Mapping[str, tuple[int, ...]]) -> dict[str, np.ndarray]:

@@ -14,7 +14,7 @@ from ..core.ball import ROBOCUP_BALL, BallModel
 from ..core.geometry import ROBOCUP_3D, Pitch
 from ..core.league import CYCLE, corner_spot
 from ..core.skills import CONTROLLED_KICK, NAO, SHORT_KICK, KickSpec, PlayerSpec
-from ..core.validation import check_choice, check_finite_number
+from ..core.validation import check_choice, check_finite_number, check_int
 
 __all__ = [
     "AGENTS",
@@ -33,8 +33,16 @@ FINISHES = ("kick", "tap_in")
 # did not go in; wide / over: across the goal line beside the posts / above the bar (or, for
 # wide, over a touch line after the kicker's action); short: at rest in the field after the
 # kicker's action, or a cross that came to rest out of the kicker's reach; out: the cross left
-# the field; fall: the crosser fell before its kick or the kicker before its action; timeout.
-OUTCOMES = ("goal", "saved", "wide", "over", "short", "out", "fall", "timeout")
+# the field; fall: the crosser fell before its kick or the kicker before its action; foul: the
+# crosser touched the ball a second time before anyone else; timeout.
+OUTCOMES = ("goal", "saved", "wide", "over", "short", "out", "fall", "foul", "timeout")
+
+
+def check_side(side: object) -> int | None:
+    """``side`` if it is ``None``, ``1`` or ``-1`` (integers, not bools), else ``ValueError``."""
+    if side is not None and (isinstance(side, bool) or not isinstance(side, int) or side not in (1, -1)):
+        raise ValueError(f"side must be one of [None, 1, -1], got {side!r}")
+    return side
 
 
 @dataclass(frozen=True)
@@ -120,9 +128,8 @@ class CornerKickConfig:
                 raise ValueError(f"{name} must be a {kind.__name__}, got {type(getattr(self, name)).__name__}")
         check_choice("mode", self.mode, MODES)
         check_choice("finish", self.finish, FINISHES)
-        check_choice("side", self.side, (None, 1, -1))
-        if isinstance(self.n_defenders, bool) or self.n_defenders not in range(5):
-            raise ValueError(f"n_defenders must be an integer in 0..4, got {self.n_defenders!r}")
+        check_side(self.side)
+        check_int("n_defenders", self.n_defenders, 0, 4)
         if not isinstance(self.goalkeeper, bool):
             raise ValueError(f"goalkeeper must be True or False, got {self.goalkeeper!r}")
         d = check_finite_number("difficulty", self.difficulty)
@@ -140,8 +147,8 @@ class CornerKickConfig:
             raise ValueError(f"end_on_fall must be None, True or False, got {self.end_on_fall!r}")
         if not check_finite_number("kicker_reach", self.kicker_reach) > 0:
             raise ValueError(f"kicker_reach must be positive, got {self.kicker_reach!r}")
-        if isinstance(self.physics_substeps, bool) or self.physics_substeps not in range(1, 17):
-            raise ValueError(f"physics_substeps must be an integer in 1..16, got {self.physics_substeps!r}")
+        # one 20 ms step lets fast shots tunnel through the posts: at least two
+        check_int("physics_substeps", self.physics_substeps, 2, 16)
         if self.pitch.goal_height <= 0 or self.pitch.post_radius <= 0 or self.pitch.walled:
             raise ValueError("corner_kick needs an open pitch with 3-D goals (goal_height and post_radius > 0)")
 

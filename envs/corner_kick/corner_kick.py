@@ -33,14 +33,18 @@ on the league's corner spot (x = 14.958, y = +-5.483, the seed's [15, 6]).
 Physics is pybullet's, headless (`DIRECT`), two 10 ms steps per cycle: a ground plane; posts
 and crossbar as cylinders of radius 0.05 m (the ball bounces off them); nets as boxes with no
 bounce (a ball that enters the goal stays in it; the back net is thick so that no shot
-tunnels through it); the ball with the league's bounce
-(restitution 0.8), its rolling resistance on the ground following the league's measured model
-`dv/dt = -(v + 0.01 v^2)` (it rolls about `v0` metres from `v0` m/s; applied exactly per
-step) and a light drag in the air. A ground kick leaves the ball rolling; a lofted one leaves
-it without spin, so that it skids where it lands. While it bounces the ball feels only the air
-drag (the league's rolling law covers rolling), so a lofted kick carries further than the same
-kick along the ground: launched at (10, 0, 1.5) m/s it comes to rest 15 m away, against 9.5 m
-along the ground. Players are upright boxes of a NAO's size and mass (0.574 m
+tunnels through it); the ball with its rolling resistance on the ground following the league's
+measured model `dv/dt = -(v + 0.01 v^2)` (it rolls about `v0` metres from `v0` m/s; applied
+exactly per step) and a light drag in the air. Its impacts on the ground are the ball model's
+(:meth:`~soccerzoo.envs.core.ball.BallModel.ground_impact`), solved at the moment of contact
+rather than by Bullet (which resolves them a step late and returns up to 40% more height): it
+bounces with the league's restitution 0.8 (a bounce reaches 0.61 of the drop height at 10 ms
+steps, 0.64 in continuous time), lands for good when it comes down slower than 0.5 m/s, and
+friction (0.5) works against any skid. A ground kick leaves the ball rolling; a lofted one
+leaves it without spin, so that it skids where it lands. While it bounces the ball feels only
+the air drag (the league's rolling law covers rolling), so a lofted kick carries further than
+the same kick along the ground: launched at (10, 0, 1.5) m/s it comes to rest 10.9 m away,
+against 9.5 m along the ground. Players are upright boxes of a NAO's size and mass (0.574 m
 tall, 0.275 m wide, 0.20 m deep, 5.2 kg), driven kinematically: before each physics step a
 player near the ball gets its position and velocity, so the ball meets moving bodies with the
 right relative speed (a player walking into it pushes it on, a ball hitting a player bounces
@@ -105,19 +109,20 @@ time): the same information, globally.
 At the end of the episode: crosser `-dist`, the distance from the ball to the kicker when the
 cross was over (the ball settled, reached the kicker or an opponent, or left the pitch);
 kicker `goalLine + posts`, where goalLine is 1 if the ball's centre crossed the goal line
-(x > 15) after the kicker's action, and posts is `+K` for a goal (in between the posts and
+(x > 15) after the kicker's action (or went into the goal), and posts is `+K` for a goal (in between the posts and
 under the bar, by the league's rule) and `-K` otherwise (`post_reward`, K = 0.5). A goal is
 worth 1.5, a shot wide or over 0.5, anything else -0.5; the seed's 1.42 is about nine goals
 in ten. `infos[agent]["reward_terms"]` holds the terms (they sum to the reward). In
 continuous mode the same rewards come on the last step; with `shaping > 0` every step also
-pays `shaping x (Phi(s') - Phi(s))` with `Phi` = -distance(ball, kicker) / 10 for the crosser
-(frozen when the cross is over) and -distance(ball, goal centre) / 10 for the kicker:
-potential-based, so the best policy does not change.
+pays `shaping x (Phi(s') - Phi(s))` (the term `shaping` in `reward_terms`) with `Phi` =
+-distance(ball, kicker) / 10 for the crosser (frozen when the cross is over) and
+-distance(ball, goal centre) / 10 for the kicker, and `Phi = 0` in a terminal state (kept as it
+is at a truncation): potential-based (Ng et al., 1999), so the best policy does not change.
 
 ### Episode end and `infos`
 
 The episode ends on a goal, the ball leaving the pitch, the ball at rest after the kicker's
-action, an opponent clearing the ball, a cross out of the kicker's reach, a fall before an
+action, an opponent clearing the ball, a cross out of the kicker's reach (macro mode), a fall before an
 agent's action (the seed's resets: the crosser before its kick, the kicker before its shot;
 `end_on_fall`, on by default in macro mode only), or the time limit (20 s macro, 10 s
 continuous: a truncation). `infos[agent]` on the last step: `outcome` (one of `goal`,
@@ -197,7 +202,8 @@ corner_kick_v0.parallel_env(mode="macro", finish="kick", side=None, n_defenders=
 
 `post_reward`: K of the kicker's reward.
 
-`max_time`: time limit in simulated seconds (default 20 macro, 10 continuous).
+`max_time`: time limit in simulated seconds (default 20 macro, 10 continuous), rounded up to
+whole 20 ms cycles.
 
 `shaping`: weight of the potential-based shaping (continuous mode).
 
@@ -205,8 +211,8 @@ corner_kick_v0.parallel_env(mode="macro", finish="kick", side=None, n_defenders=
 
 `kicker_reach`: the kicker's area of action around its position, m.
 
-`physics_substeps`: pybullet steps per 20 ms cycle (2: 10 ms steps; fewer lets fast shots
-tunnel through posts).
+`physics_substeps`: pybullet steps per 20 ms cycle, 2 to 16 (2: 10 ms steps; one 20 ms step
+would let fast shots tunnel through the posts).
 
 `render_mode`: `None`, `"rgb_array"` (a top-down image of the attacking third) or `"human"`.
 
@@ -227,6 +233,8 @@ The same seed and actions give bit-identical episodes, across runs and processes
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 import math
 from dataclasses import fields
 from typing import Any
@@ -236,8 +244,9 @@ from gymnasium import spaces
 
 from ..core.league import FREE_KICK_DISTANCE
 from ..core.parallel import SoccerParallelEnv, aec_constructors
-from ..core.validation import check_choice, named_actions
-from .config import AGENTS, CornerKickConfig
+from ..core.skills import KickSpec
+from ..core.validation import named_actions
+from .config import AGENTS, CornerKickConfig, check_side
 from .controllers import CrosserSkill, KickerSkill
 from .observations import OBS_BOUND, global_state, obs_size, observe
 from .opponents import GOALKEEPER_START, ZONES, OpponentTeam
@@ -287,9 +296,15 @@ def continuous_command(cfg: CornerKickConfig, agent: str, heading: float, action
     forward = a0 * (spec.run_speed if a0 >= 0 else spec.back_speed)
     kick = None
     if a4 > 0:
-        kick_spec = cfg.cross_kick if agent == "crosser" else cfg.shot
-        kick = (heading + a3 * KICK_ANGLE, a4 * kick_spec.max_distance - kick_spec.overshoot, kick_spec)
+        # the agent picks the power itself: no overshoot (the kick rolls power x max_distance m)
+        kick_spec = _without_overshoot(cfg.cross_kick if agent == "crosser" else cfg.shot)
+        kick = (heading + a3 * KICK_ANGLE, a4 * kick_spec.max_distance, kick_spec)
     return Command(forward, a1 * spec.side_speed, a2 * spec.turn_rate, kick)
+
+
+@functools.lru_cache(maxsize=16)
+def _without_overshoot(kick: KickSpec) -> KickSpec:
+    return dataclasses.replace(kick, overshoot=0.0)
 
 
 def sample_starts(cfg: CornerKickConfig, rng: np.random.Generator) -> dict[str, tuple[float, float, float]]:
@@ -315,8 +330,10 @@ def sample_starts(cfg: CornerKickConfig, rng: np.random.Generator) -> dict[str, 
             x, y = kx + 0.8 * gx / d, ky + 0.8 * gy / d
         else:
             x, y = ZONES[i - 1][0] + 0.6 * j[0], ZONES[i - 1][1] + 0.6 * j[1]
-        if math.hypot(x - bx, y - by) < FREE_KICK_DISTANCE + 0.5:  # the league's set-play clearance
-            raise AssertionError("defender start inside the set-play clearance")  # pragma: no cover
+        d = math.hypot(x - bx, y - by)
+        if d < FREE_KICK_DISTANCE:  # the league's set-play rule: opponents within 2 m go to 2.5 m
+            push = (FREE_KICK_DISTANCE + 0.5) / max(d, 1e-9)
+            x, y = bx + (x - bx) * push, by + (y - by) * push
         starts[f"defender_{i}"] = (x, y, math.atan2(by - y, bx - x))
     return starts
 
@@ -352,11 +369,12 @@ class CornerKickParallelEnv(SoccerParallelEnv):
     # -- PettingZoo API -----------------------------------------------------------------------
     def reset(self, seed: int | None = None, options: dict | None = None):
         options = self._reset_options(options, ("side",))
+        side = check_side(options.get("side", self.config.side))  # before anything changes
+        if self._sim.scene.cid is None:
+            raise RuntimeError("corner_kick_v0 was closed; create a new environment")
         if seed is not None or self._rng is None:
             self._rng = np.random.Generator(np.random.PCG64(seed))
         cfg, rng = self.config, self._rng
-        side = options.get("side", cfg.side)
-        check_choice("side", side, (None, 1, -1))
         self._side = int(side) if side is not None else (1 if rng.random() < 0.5 else -1)
         self._sim.reset(rng, sample_starts(cfg, rng))
         self._team = OpponentTeam(self._sim, cfg.difficulty)
@@ -381,15 +399,24 @@ class CornerKickParallelEnv(SoccerParallelEnv):
             sim.cycle(commands + self._team.commands())
         done = sim.done
         rewards = dict.fromkeys(AGENTS, 0.0)
-        if cfg.shaping:
-            new = self._potentials()
-            rewards = {a: cfg.shaping * (n - o) for a, n, o in zip(AGENTS, new, self._potential)}
-            self._potential = new
         infos: dict[str, dict[str, Any]] = {a: {"side": self._side, "mode": cfg.mode, "outcome": None} for a in AGENTS}
+        shaping = dict.fromkeys(AGENTS, 0.0)
+        if cfg.shaping:
+            # potential-based: the potential of a terminal state is 0 (Ng et al. 1999), so the
+            # shaping of an episode sums to a constant and cannot change the best policy
+            terminal = done and sim.referee.outcome != "timeout"
+            new = (0.0, 0.0) if terminal else self._potentials()
+            shaping = {a: cfg.shaping * (n - o) for a, n, o in zip(AGENTS, new, self._potential)}
+            self._potential = new
+            for a in AGENTS:
+                rewards[a] = shaping[a]
+                infos[a]["reward_terms"] = {"shaping": shaping[a]}
         if done:
             terms = self._final_rewards()
             for a in AGENTS:
                 rewards[a] += sum(terms[a].values())
+                if cfg.shaping:
+                    terms[a]["shaping"] = shaping[a]
             summary = self._summary()
             for a in AGENTS:
                 infos[a].update(summary)
@@ -407,6 +434,8 @@ class CornerKickParallelEnv(SoccerParallelEnv):
         return obs, rewards, terminations, truncations, infos
 
     def state(self) -> np.ndarray:
+        if not self._sim.players:
+            raise RuntimeError("state() called before reset(); call reset() first")
         return global_state(self._sim)
 
     # -- internals ------------------------------------------------------------------------------
@@ -441,8 +470,8 @@ class CornerKickParallelEnv(SoccerParallelEnv):
 
     def _final_rewards(self) -> dict[str, dict[str, float]]:
         ref, K = self._sim.referee, self.config.post_reward
-        # the seed's goalLine rewards the kicker's ball crossing the line, not a cross that went out
-        goal_line = 1.0 if ref.crossed_goal_line and (ref.kicker_acted or ref.outcome == "goal") else 0.0
+        # the seed's goalLine: the ball crossed the line after the kicker's action (or went in)
+        goal_line = 1.0 if ref.crossed_goal_line else 0.0
         posts = K if ref.outcome == "goal" else -K
         return {
             "crosser": {"cross_distance": -ref.cross_end["distance_to_kicker"]},

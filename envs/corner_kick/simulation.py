@@ -100,7 +100,8 @@ class Referee:
     last_touch: str | None = None
     last_kick_time: float = -1.0
     crossed_goal_line: bool = False
-    goal_line_crossing: tuple[float, float] | None = None  # (y, z) where the ball crossed the goal line
+    # (y, z) where the ball crossed the goal line after the kicker's action (or into the goal)
+    goal_line_crossing: tuple[float, float] | None = None
     events: list[dict[str, Any]] = field(default_factory=list)
     kicks: list[dict[str, Any]] = field(default_factory=list)
     max_height: float = 0.0
@@ -370,9 +371,15 @@ class CornerKickSimulation:
         ref.path_length += math.sqrt((s[0] - px) ** 2 + (s[1] - py) ** 2 + (s[2] - pz) ** 2)
         if s[2] > ref.max_height:
             ref.max_height = s[2]
-        if not ref.crossed_goal_line and s[0] > self.cfg.pitch.half_length:
-            ref.crossed_goal_line = True  # the seed's goalLine: the ball's centre beyond x = 15
-            ref.goal_line_crossing = (s[1], s[2])
+        hl = self.cfg.pitch.half_length
+        if ref.kicker_acted and not ref.crossed_goal_line and px <= hl < s[0]:
+            self._cross_goal_line()
+
+    def _cross_goal_line(self) -> None:
+        """The seed's goalLine: the ball's centre passed x = 15 after the kicker's action."""
+        s = self.scene.ball_state
+        self.referee.crossed_goal_line = True
+        self.referee.goal_line_crossing = (s[1], s[2])
 
     # -- rules ---------------------------------------------------------------------------------
     def _touch(self, p: Player, kick: bool) -> None:
@@ -455,8 +462,11 @@ class CornerKickSimulation:
         return crossed_goal_line(s[0], pitch, r) or over_touch_line(s[1], pitch, r) or s[0] < -pitch.half_length
 
     def _end(self, outcome: str) -> None:
-        ref = self.referee
+        ref, s = self.referee, self.scene.ball_state
         ref.outcome = outcome
+        beyond = s[0] > self.cfg.pitch.half_length
+        if beyond and not ref.crossed_goal_line and (outcome == "goal" or (ref.kicker_acted and outcome != "short")):
+            self._cross_goal_line()  # it went over the line (it may have lain on it before the shot)
         if not ref.cross_over:
             self._end_cross()
         self._event("end", None, outcome=outcome)
