@@ -163,23 +163,23 @@ crosser reward:
 
 | scene | scripted | random |
 |---|---|---|
-| no opponents | 93.2% [90.6, 95.1], 1.37, -1.01 | 13.2% [10.5, 16.4], -0.10, -2.29 |
-| no opponents, tap-in | 90.6% [87.7, 92.9], 1.31, -1.01 | 11.6% [9.1, 14.7], -0.12, -2.29 |
-| goalkeeper, d = 0.5 | 18.8% [15.6, 22.5], -0.12, -1.00 | 3.6% [2.3, 5.6], -0.35, -2.27 |
-| goalkeeper + 2 defenders, d = 0.5 | 3.6% [2.3, 5.6], -0.42, -1.50 | 2.4% [1.4, 4.1], -0.44, -2.39 |
-| goalkeeper + 4 defenders, d = 1 | 1.8% [0.9, 3.4], -0.46, -1.52 | 1.8% [0.9, 3.4], -0.45, -2.41 |
+| no opponents | 93.2% [90.6, 95.1], 1.37, -1.01 | 14.2% [11.4, 17.5], -0.08, -2.29 |
+| no opponents, tap-in | 90.6% [87.7, 92.9], 1.31, -1.01 | 10.8% [8.4, 13.8], -0.15, -2.29 |
+| goalkeeper, d = 0.5 | 18.4% [15.2, 22.0], -0.13, -1.00 | 4.2% [2.8, 6.3], -0.33, -2.27 |
+| goalkeeper + 2 defenders, d = 0.5 | 3.0% [1.8, 4.9], -0.44, -1.50 | 1.8% [0.9, 3.4], -0.44, -2.39 |
+| goalkeeper + 4 defenders, d = 1 | 1.4% [0.7, 2.9], -0.47, -1.52 | 1.4% [0.7, 2.9], -0.45, -2.41 |
 | continuous mode, no opponents | 94.4% [92.0, 96.1], 1.39, -0.75 | 0.0% [0.0, 0.8], -0.50, -5.73 |
 
 The scripted set play does not try to beat a goalkeeper (who claims its cross); a defended
 corner is for learners. Falls end 5-7% of macro episodes.
 
 Speed (`python -m soccerzoo.benchmark.throughput corner_kick`, one core of a 2-core AMD EPYC
-VM, three runs): 114-116 macro episodes/s with random actions and 105-107 with the scripted set
-play (no opponents), 59-60 with the tap-in (the walk through the ball runs in pybullet), 43-51
-with a goalkeeper and four defenders; continuous mode 13,900-14,000 steps/s (9,100-9,200 with
-five opponents). An episode has 350-460 cycles of 20 ms; pybullet's `stepSimulation` takes
-about 3% of the time, the skill, rule and bookkeeping code in Python the rest. The host is
-shared: under contention the same runs gave 30% less.
+VM, runs on a quiet host): 116-117 macro episodes/s with random actions and 104-105 with the
+scripted set play (no opponents), 67 with the tap-in (the walk through the ball runs in
+pybullet), 44-52 with a goalkeeper and four defenders; continuous mode 12,900-13,100 steps/s
+(8,700-8,800 with five opponents). An episode has 350-460 cycles of 20 ms; pybullet's
+`stepSimulation` takes about 2.5% of the time, the skill, rule and bookkeeping code in Python
+the rest. The host is shared: under contention the same runs gave 30% less.
 
 ### Arguments
 
