@@ -10,6 +10,7 @@ import sys
 import numpy as np
 import pettingzoo
 import pytest
+from corner_kick_helpers import crosser_at_the_ball
 from pettingzoo.test import api_test, parallel_api_test, parallel_seed_test, render_test, seed_test
 
 import soccerzoo.envs  # noqa: F401  (registers the environments)
@@ -98,6 +99,7 @@ def test_macro_episode_is_one_step_with_outcome_and_summary():
     assert {"run_point", "orientation", "kick_target"} == set(info["action"])
     assert set(info["ball"]) >= {"final", "max_height", "path_length", "goal_line_crossing"}
     assert info["events"][-1] == {"time": info["time"], "event": "end", "outcome": info["outcome"]}
+    assert info["touches"]["crosser"] == 1  # its cross (a kick is a touch)
 
 
 def test_rewards_are_the_seeds():
@@ -228,13 +230,8 @@ def test_continuous_mode_plays_cycle_by_cycle():
 
 
 def test_continuous_kick_moves_the_ball():
-    env = corner_kick_v0.parallel_env(mode="continuous", side=1)
-    env.reset(seed=0)
+    env, c = crosser_at_the_ball()  # behind the ball, facing the goal mouth: kick at half power
     sim = env._sim
-    c = sim.crosser
-    bx, by = env.config.corner
-    # put the crosser behind the ball, facing the goal mouth, and kick at half power
-    c.x, c.y, c.h = bx, by + 0.22, -math.pi / 2
     idle = {"kicker": np.zeros(5)}
     env.step({"crosser": np.array([0, 0, 0, 0, 0.5]), **idle})
     assert c.kicking
@@ -265,12 +262,8 @@ def test_shaping_is_potential_based(max_time, seed):
 
 
 def test_continuous_kick_power_sets_the_distance():
-    env = corner_kick_v0.parallel_env(mode="continuous", side=1)
-    env.reset(seed=0)
+    env, _ = crosser_at_the_ball()
     sim = env._sim
-    c = sim.crosser
-    bx, by = env.config.corner
-    c.x, c.y, c.h = bx, by + 0.22, -math.pi / 2
     env.step({"crosser": np.array([0, 0, 0, 0, 0.25]), "kicker": np.zeros(5)})
     for _ in range(int(env.config.cross_kick.setup_time / 0.02) + 1):
         env.step({"crosser": np.zeros(5), "kicker": np.zeros(5)})

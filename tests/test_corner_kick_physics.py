@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from corner_kick_helpers import crosser_at_the_ball
 
 from soccerzoo.envs.core.backend import scalar_ops
 from soccerzoo.envs.core.ball import ROBOCUP_BALL, BallModel
@@ -169,14 +170,8 @@ def test_a_dropped_ball_settles(scene, height):
 
 
 def test_a_player_falling_on_the_ball_does_not_bury_it():
-    from soccerzoo.envs import corner_kick_v0
-
-    env = corner_kick_v0.parallel_env(mode="continuous", side=1)
-    env.reset(seed=0)
+    env, c = crosser_at_the_ball(0.3)
     sim = env._sim
-    c = sim.crosser
-    bx, by = env.config.corner
-    c.x, c.y, c.h = bx, by + 0.3, -math.pi / 2
     sim._fall(c, c.h, "test")  # falls forward, onto the ball
     for _ in range(30):
         env.step({a: np.zeros(5) for a in env.agents})

@@ -130,7 +130,8 @@ continuous: a truncation). `infos[agent]` on the last step: `outcome` (one of `g
 (where the cross ended and its distance to the kicker), `ball` (final position, greatest
 height, path length, where it crossed the goal line, last touch), `kicks` (every kick:
 player, planned and executed direction, distance, elevation, speed), `events` (kicks,
-touches, falls, get-ups, the end), `falls`, `reward_terms` and, in macro mode, `action`
+touches, falls, get-ups, the end), `falls` and `touches` (per player), `reward_terms` and, in
+macro mode, `action`
 (where the agent's action sent it: cross target; run point, orientation, kick or tap
 target). Positions are canonical.
 
@@ -496,6 +497,7 @@ class CornerKickParallelEnv(SoccerParallelEnv):
             "kicks": [dict(k) for k in ref.kicks],
             "events": [dict(e) for e in ref.events],
             "falls": {p.name: p.falls for p in sim.players if p.falls},
+            "touches": {p.name: p.touches for p in sim.players if p.touches},
         }
 
     # -- rendering ------------------------------------------------------------------------------
