@@ -122,18 +122,18 @@ is at a truncation): potential-based (Ng et al., 1999), so the best policy does 
 ### Episode end and `infos`
 
 The episode ends on a goal, the ball leaving the pitch, the ball at rest after the kicker's
-action, an opponent clearing the ball, a cross out of the kicker's reach (macro mode), a fall before an
-agent's action (the seed's resets: the crosser before its kick, the kicker before its shot;
-`end_on_fall`, on by default in macro mode only), or the time limit (20 s macro, 10 s
+action, an opponent clearing the ball, a cross out of the kicker's reach (macro mode), a fall
+before an agent's action (the seed's resets: the crosser before its kick, the kicker before its
+shot; `end_on_fall`, on by default in macro mode only), or the time limit (20 s macro, 10 s
 continuous: a truncation). `infos[agent]` on the last step: `outcome` (one of `goal`,
 `saved`, `wide`, `over`, `short`, `out`, `fall`, `foul`, `timeout`), `side`, `time`, `cross`
 (where the cross ended and its distance to the kicker), `ball` (final position, greatest
-height, path length, where it crossed the goal line, last touch), `kicks` (every kick:
-player, planned and executed direction, distance, elevation, speed), `events` (kicks,
-touches, falls, get-ups, the end), `falls` and `touches` (per player), `reward_terms` and, in
-macro mode, `action`
-(where the agent's action sent it: cross target; run point, orientation, kick or tap
-target). Positions are canonical.
+height, path length, where it crossed the goal line after the kicker's action, last touch),
+`kicks` (every kick: player, planned and executed direction, distance, elevation, speed),
+`events` (kicks, touches, falls, get-ups, the end), `falls` and `touches` (per player),
+`reward_terms` and, in macro mode, `action` (where the agent's action sent it: cross target;
+run point, orientation, kick or tap target). Positions are canonical. Before the last step
+`infos[agent]["outcome"]` is `None`.
 
 ### Opponents
 
