@@ -79,6 +79,20 @@ def test_ground_kicks_roll_and_lofted_kicks_skid(scene):
     assert scene.ball_state[3] < 6.0 * ROBOCUP_BALL.air_factor(0.6) - 0.3
 
 
+def test_landing_is_solved_at_the_moment_of_contact():
+    m, g = ROBOCUP_BALL, ROBOCUP_BALL.gravity
+    z, vz, vx, vy, wx, wy = m.land(R + 0.1, 0.0, 2.0, 0.0, 0.0, 2.0 / R, 0.2)  # rolling spin: no skid
+    t = math.sqrt(2 * 0.1 / g)  # it touches down after 0.143 s of the 0.2 s step
+    up = m.restitution * g * t
+    rest = 0.2 - t
+    assert z == pytest.approx(R + up * rest - g * rest * rest / 2)
+    assert vz == pytest.approx(up - g * rest)
+    assert (vx, vy) == pytest.approx((2.0, 0.0))
+    z, vz, vx, *_ = m.land(R + 0.005, -0.2, 2.0, 0.0, 0.0, 0.0, 0.01)  # slow, and skidding
+    assert (z, vz) == (R, 0.0)  # lands for good
+    assert 2.0 * 5 / 7 - 1e-9 <= vx < 2.0  # friction works against the skid, at most to rolling
+
+
 def test_free_rolling_shortcut_matches_pybullet(scene):
     ends = []
     for step in (scene.substep, scene.roll):

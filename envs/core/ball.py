@@ -109,6 +109,26 @@ class BallModel:
             wx, wy = wx + 2.5 * jy / r, wy - 2.5 * jx / r
         return vx, vy, vz_after, wx, wy
 
+    def land(
+        self, z: float, vz: float, vx: float, vy: float, wx: float, wy: float, dt: float
+    ) -> tuple[float, float, float, float, float, float]:
+        """A step of ``dt`` seconds in which a ball at height ``z`` falling at ``vz`` reaches the ground.
+
+        The moment of contact is solved from ``z + vz t - g t^2 / 2 = radius``; the impact is
+        :meth:`ground_impact`; the rest of the step is flown (or the ball lies still, after a
+        landing for good). Returns ``(z, vz, vx, vy, wx, wy)`` at the end of the step.
+        """
+        g, r = self.gravity, self.radius
+        drop = z - r
+        t = (vz + math.sqrt(max(vz * vz + 2.0 * g * drop, 0.0))) / g if drop > 0.0 else 0.0
+        t = min(max(t, 0.0), dt)
+        vx, vy, up, wx, wy = self.ground_impact(vx, vy, vz - g * t, wx, wy)
+        rest = dt - t
+        z_end, vz_end = r + up * rest - 0.5 * g * rest * rest, up - g * rest
+        if up <= 0.0 or z_end < r:  # landed for good, or a bounce too small to last the step
+            z_end, vz_end = r, 0.0
+        return z_end, vz_end, vx, vy, wx, wy
+
     def rest_point(self, x: float, y: float, vx: float, vy: float) -> tuple[float, float]:
         """Where a ball rolling from ``(x, y)`` at ``(vx, vy)`` comes to rest (no obstacles)."""
         speed = math.hypot(vx, vy)

@@ -266,7 +266,11 @@ class BulletScene:
         vz += self._dvz
         landed_vz = None
         if vz < 0.0 and s[2] + vz * self.dt < m.radius:
-            vz, landed_vz, vx, vy, wx, wy = self._ground_impact(s[2], vz - self._dvz, vx, vy, wx, wy)
+            # the impact is the ball model's, solved at the moment of contact: Bullet would resolve
+            # it a step late and return up to 40% more height at 10 ms steps (its ground has no
+            # bounce); pybullet moves the ball by v dt, so vz becomes the step's mean speed
+            z_end, landed_vz, vx, vy, wx, wy = m.land(s[2], vz - self._dvz, vx, vy, wx, wy, self.dt)
+            vz = (z_end - s[2]) / self.dt
         pb.resetBaseVelocity(self.ball, (vx, vy, vz), (wx, wy, wz), physicsClientId=cid)
         pb.stepSimulation(physicsClientId=cid)
         pos, _ = pb.getBasePositionAndOrientation(self.ball, physicsClientId=cid)
@@ -280,32 +284,6 @@ class BulletScene:
         s[0:3] = pos
         s[3:6] = lin
         s[6:9] = ang
-
-    def _ground_impact(self, z: float, vz: float, vx: float, vy: float, wx: float, wy: float) -> tuple:
-        """A ball at height ``z`` falling at ``vz`` (before this step's gravity) that reaches the
-        ground within the step: the impact is the ball model's (a bounce with its restitution, or
-        a landing for good; friction against a skid), solved at the moment of contact.
-
-        Bullet would resolve the impact a step late and return up to 40% more height at 10 ms
-        steps, so its ground has no bounce. Returns the vertical speed that carries the ball
-        from ``z`` to where it is at the end of the step (pybullet moves it by ``v dt``), the
-        true vertical speed then, and the new horizontal velocity and spin.
-        """
-        m, dt, g = self.model, self.dt, self.model.gravity
-        # time of contact: z + vz t - g t^2 / 2 = r
-        drop = z - m.radius
-        t = (vz + math.sqrt(max(vz * vz + 2.0 * g * drop, 0.0))) / g if drop > 0.0 else 0.0
-        t = min(t, dt)
-        vx, vy, up, wx, wy = m.ground_impact(vx, vy, vz - g * t, wx, wy)
-        rest = dt - t
-        if up > 0.0:
-            z_end = m.radius + up * rest - 0.5 * g * rest * rest
-            vz_end = up - g * rest
-            if z_end < m.radius:  # a bounce too small to last the step
-                z_end, vz_end = m.radius, 0.0
-        else:
-            z_end, vz_end = m.radius, 0.0
-        return (z_end - z) / dt, vz_end, vx, vy, wx, wy
 
     def ball_touches(self, index: int) -> bool:
         """Whether the ball is in contact with player ``index`` after the last physics step."""
