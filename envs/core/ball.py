@@ -18,6 +18,8 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+from .validation import check_fields
+
 __all__ = ["BallModel", "ROBOCUP_BALL"]
 
 
@@ -52,12 +54,9 @@ class BallModel:
     bounce_speed: float = 0.5
 
     def __post_init__(self) -> None:
-        for name in ("radius", "mass", "roll_linear", "gravity"):
-            if not getattr(self, name) > 0:
-                raise ValueError(f"BallModel.{name} must be positive, got {getattr(self, name)!r}")
-        for name in ("roll_quadratic", "air_drag", "rest_speed", "ground_friction", "bounce_speed"):
-            if not getattr(self, name) >= 0:
-                raise ValueError(f"BallModel.{name} must not be negative, got {getattr(self, name)!r}")
+        check_fields(self, positive=("radius", "mass", "roll_linear", "gravity"),
+                     non_negative=("roll_quadratic", "air_drag", "rest_speed", "ground_friction",
+                                   "bounce_speed"))  # fmt: skip
         if not 0 <= self.restitution <= 1:
             raise ValueError(f"BallModel.restitution must lie in [0, 1], got {self.restitution!r}")
 

@@ -11,6 +11,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from .validation import check_fields
+
 __all__ = ["Pitch", "VSSS_3V3", "ROBOCUP_3D"]
 
 
@@ -45,13 +47,10 @@ class Pitch:
     post_radius: float = 0.0
 
     def __post_init__(self) -> None:
-        for name in ("length", "width", "goal_width", "goal_depth", "penalty_depth", "penalty_width"):
-            if not getattr(self, name) > 0:
-                raise ValueError(f"Pitch.{name} must be positive, got {getattr(self, name)!r}")
+        check_fields(self, positive=("length", "width", "goal_width", "goal_depth", "penalty_depth", "penalty_width"),
+                     non_negative=("corner_leg", "goal_height", "post_radius"))  # fmt: skip
         if self.goal_width >= self.width:
             raise ValueError("Pitch.goal_width must be smaller than the pitch width")
-        if self.goal_height < 0 or self.post_radius < 0:
-            raise ValueError("Pitch.goal_height and Pitch.post_radius must not be negative")
         if not 0 <= self.corner_leg < min(self.width, self.length) / 2 - self.goal_width / 2:
             raise ValueError(f"Pitch.corner_leg {self.corner_leg!r} does not fit the pitch")
 

@@ -22,6 +22,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from .ball import BallModel
+from .validation import check_fields
 
 __all__ = [
     "PlayerSpec",
@@ -70,14 +71,11 @@ class PlayerSpec:
     get_up_time: float = 1.5
 
     def __post_init__(self) -> None:
-        for name in ("height", "width", "depth", "mass", "walk_speed", "run_speed", "side_speed", "back_speed",
-                     "acceleration", "turn_rate"):  # fmt: skip
-            if not getattr(self, name) > 0:
-                raise ValueError(f"PlayerSpec.{name} must be positive, got {getattr(self, name)!r}")
+        check_fields(self, positive=("height", "width", "depth", "mass", "walk_speed", "run_speed", "side_speed",
+                                     "back_speed", "acceleration", "turn_rate"),
+                     non_negative=("run_fall_rate", "get_up_time"))  # fmt: skip
         if self.run_speed < self.walk_speed:
             raise ValueError("PlayerSpec.run_speed must not be below walk_speed")
-        if self.run_fall_rate < 0 or self.get_up_time < 0:
-            raise ValueError("PlayerSpec.run_fall_rate and get_up_time must not be negative")
 
 
 @dataclass(frozen=True)
@@ -115,11 +113,9 @@ class KickSpec:
     reach: float = 0.35
 
     def __post_init__(self) -> None:
-        if not self.max_distance > 0 or not self.reach > 0:
-            raise ValueError(f"KickSpec {self.name!r}: max_distance and reach must be positive")
-        for name in ("setup_time", "overshoot", "direction_sigma", "distance_sigma", "elevation_sigma"):
-            if getattr(self, name) < 0:
-                raise ValueError(f"KickSpec {self.name!r}: {name} must not be negative")
+        check_fields(self, positive=("max_distance", "reach"),
+                     non_negative=("setup_time", "overshoot", "direction_sigma", "distance_sigma",
+                                   "elevation_sigma"))  # fmt: skip
         if not 0 <= self.fall_probability <= 1:
             raise ValueError(f"KickSpec {self.name!r}: fall_probability must lie in [0, 1]")
 

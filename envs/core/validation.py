@@ -17,6 +17,7 @@ import numpy as np
 __all__ = [
     "check_finite_number",
     "check_int",
+    "check_fields",
     "check_choice",
     "box_action",
     "dict_actions",
@@ -32,6 +33,20 @@ def check_finite_number(name: str, value: Any) -> float:
     if not math.isfinite(value):
         raise ValueError(f"{name} must be finite, got {value!r}")
     return float(value)
+
+
+def check_fields(obj: Any, positive: Iterable[str] = (), non_negative: Iterable[str] = ()) -> None:
+    """``ValueError`` unless the named fields of a dataclass are finite and positive (or >= 0).
+
+    The error names the class and the field: ``"BallModel.radius must be positive, got -1"``.
+    """
+    owner = type(obj).__name__
+    for names, ok, word in ((positive, lambda v: v > 0, "positive"), (non_negative, lambda v: v >= 0, "non-negative")):
+        for name in names:
+            value = check_finite_number(f"{owner}.{name}", getattr(obj, name))
+            if not ok(value):
+                qualifier = "be positive" if word == "positive" else "not be negative"
+                raise ValueError(f"{owner}.{name} must {qualifier}, got {getattr(obj, name)!r}")
 
 
 def check_int(name: str, value: Any, low: int, high: int) -> int:
