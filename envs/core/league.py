@@ -15,7 +15,7 @@ from .geometry import Pitch
 __all__ = [
     "CYCLE",
     "FREE_KICK_DISTANCE",
-    "MAX_PLAYERS_IN_OWN_AREA",
+    "FREE_KICK_MOVE_DISTANCE",
     "corner_spot",
     "crossed_goal_line",
     "is_goal",
@@ -25,7 +25,7 @@ __all__ = [
 
 CYCLE = 0.02  # s, one simulation cycle (rcssserver3d SetSimStep(0.02))
 FREE_KICK_DISTANCE = 2.0  # m, opponents' distance from the ball at set plays
-MAX_PLAYERS_IN_OWN_AREA = 3  # illegal defence above this (goalkeeper counted)
+FREE_KICK_MOVE_DISTANCE = 2.5  # m, where opponents found closer than that are moved to
 
 
 def corner_spot(pitch: Pitch, ball_radius: float, side: float = 1.0, attack_sign: float = 1.0) -> tuple[float, float]:

@@ -243,7 +243,7 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from ..core.league import FREE_KICK_DISTANCE
+from ..core.league import FREE_KICK_DISTANCE, FREE_KICK_MOVE_DISTANCE
 from ..core.parallel import SoccerParallelEnv, aec_constructors
 from ..core.skills import KickSpec
 from ..core.validation import named_actions
@@ -333,7 +333,7 @@ def sample_starts(cfg: CornerKickConfig, rng: np.random.Generator) -> dict[str, 
             x, y = ZONES[i - 1][0] + 0.6 * j[0], ZONES[i - 1][1] + 0.6 * j[1]
         d = math.hypot(x - bx, y - by)
         if d < FREE_KICK_DISTANCE:  # the league's set-play rule: opponents within 2 m go to 2.5 m
-            push = (FREE_KICK_DISTANCE + 0.5) / max(d, 1e-9)
+            push = FREE_KICK_MOVE_DISTANCE / max(d, 1e-9)
             x, y = bx + (x - bx) * push, by + (y - by) * push
         starts[f"defender_{i}"] = (x, y, math.atan2(by - y, bx - x))
     return starts
