@@ -6,6 +6,8 @@ Each environment is a module with PettingZoo's conventions (``parallel_env``, ``
 * :mod:`soccerzoo.envs.vsss_v0`: IEEE Very Small Size Soccer attacker with curriculum difficulty.
 * :mod:`soccerzoo.envs.corner_kick_v0`: two-agent corner kick (crosser and kicker), 3-D ball in
   pybullet (``pip install 'soccerzoo[corner-kick]'``).
+* :mod:`soccerzoo.envs.full_match_v0`: full 11 v 11 matches in the style of the RoboCup 3D
+  Soccer Simulation league, with built-in teams at three strengths and per-player control.
 
 Importing this package registers the environments in PettingZoo's registry, e.g.
 ``pettingzoo.make("parallel", "soccerzoo/vsss-v0")``.
@@ -15,9 +17,9 @@ ball model, humanoid skills, 2-D physics, rendering, input validation); each env
 parts in its folder.
 """
 
-from . import corner_kick_v0, vsss_v0
+from . import corner_kick_v0, full_match_v0, vsss_v0
 from .registration import register_all
 
 register_all()
 
-__all__ = ["vsss_v0", "corner_kick_v0"]
+__all__ = ["vsss_v0", "corner_kick_v0", "full_match_v0"]

@@ -10,6 +10,7 @@ __all__ = ["ENVIRONMENTS", "register_all"]
 ENVIRONMENTS = {
     "soccerzoo/vsss-v0": "soccerzoo.envs.vsss_v0",
     "soccerzoo/corner-kick-v0": "soccerzoo.envs.corner_kick_v0",
+    "soccerzoo/full-match-v0": "soccerzoo.envs.full_match_v0",
 }
 
 

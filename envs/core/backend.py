@@ -37,10 +37,12 @@ class ArrayOps:
     device: Any
     # elementwise functions, as in NumPy
     sqrt: Callable
+    expm1: Callable
     sin: Callable
     cos: Callable
     atan2: Callable
     abs: Callable
+    where: Callable  # where(mask, a, b), as np.where
     minimum: Callable  # of two arrays
     maximum: Callable
     copysign: Callable  # of two arrays
@@ -53,6 +55,7 @@ class ArrayOps:
     # small arrays, where the check is cheaper than the block; on large batches (some world
     # always needs it) and on torch (no device synchronisation) the answer is always True.
     any_positive: Callable
+    take_along: Callable  # take_along(values, index, axis), as np.take_along_axis
     stack: Callable  # stack(arrays, axis)
     concat: Callable  # concat(arrays, axis)
     # construction
@@ -64,6 +67,7 @@ class ArrayOps:
     # random numbers: make_rng(seed) builds a generator the caller owns; uniform(rng, shape, low, high)
     make_rng: Callable
     uniform: Callable
+    normal: Callable  # normal(rng, shape): standard normal draws
 
 
 def _numpy_atan2(y: np.ndarray, x: np.ndarray) -> np.ndarray:
@@ -110,10 +114,12 @@ def numpy_ops(dtype: Any = np.float64) -> ArrayOps:
         dtype=dt,
         device="cpu",
         sqrt=np.sqrt,
+        expm1=np.expm1,
         sin=np.sin,
         cos=np.cos,
         atan2=_numpy_atan2,
         abs=np.abs,
+        where=np.where,
         minimum=np.minimum,
         maximum=np.maximum,
         copysign=np.copysign,
@@ -123,6 +129,7 @@ def numpy_ops(dtype: Any = np.float64) -> ArrayOps:
         unit_sign=lambda x: np.copysign(1.0, x),
         positive=lambda x: (x > 0).astype(x.dtype),  # float: a bool mask times a Python float is float64
         any_positive=lambda x: x.size > 4096 or bool(x.max() > 0),
+        take_along=np.take_along_axis,
         stack=np.stack,
         concat=np.concatenate,
         zeros=lambda shape, dtype=None: np.zeros(shape, dtype=dtype or dt),
@@ -132,6 +139,7 @@ def numpy_ops(dtype: Any = np.float64) -> ArrayOps:
         to_float=lambda x: x.astype(dt),
         make_rng=lambda seed: np.random.Generator(np.random.PCG64(seed)),
         uniform=uniform,
+        normal=lambda rng, shape: rng.standard_normal(shape).astype(dt, copy=False),
     )
 
 
@@ -157,10 +165,12 @@ def scalar_ops() -> ArrayOps:
         dtype=float,
         device="cpu",
         sqrt=math.sqrt,
+        expm1=math.expm1,
         sin=math.sin,
         cos=math.cos,
         atan2=math.atan2,
         abs=abs,
+        where=lambda mask, a, b: a if mask else b,
         minimum=min,
         maximum=max,
         copysign=math.copysign,
@@ -170,6 +180,7 @@ def scalar_ops() -> ArrayOps:
         unit_sign=lambda x: math.copysign(1.0, x),
         positive=lambda x: 1.0 if x > 0 else 0.0,
         any_positive=lambda x: x > 0,
+        take_along=_unsupported("take_along"),
         stack=_unsupported("stack"),
         concat=_unsupported("concat"),
         zeros=_unsupported("zeros"),
@@ -179,6 +190,7 @@ def scalar_ops() -> ArrayOps:
         to_float=float,
         make_rng=lambda seed: np.random.Generator(np.random.PCG64(seed)),
         uniform=lambda rng, shape, low, high: float(rng.random() * (high - low) + low),
+        normal=lambda rng, shape: float(rng.standard_normal()),
     )
 
 
@@ -213,10 +225,12 @@ def _torch_ops(device: str, dtype: Any) -> ArrayOps:
         dtype=dt,
         device=dev,
         sqrt=torch.sqrt,
+        expm1=torch.expm1,
         sin=torch.sin,
         cos=torch.cos,
         atan2=torch.atan2,
         abs=torch.abs,
+        where=torch.where,
         minimum=torch.minimum,
         maximum=torch.maximum,
         copysign=torch.copysign,
@@ -226,6 +240,7 @@ def _torch_ops(device: str, dtype: Any) -> ArrayOps:
         unit_sign=lambda x: torch.copysign(one.to(x.dtype), x),
         positive=lambda x: (x > 0).to(x.dtype),
         any_positive=lambda x: True,
+        take_along=lambda values, index, axis: torch.gather(values, axis, index),
         stack=lambda arrays, axis=0: torch.stack(arrays, dim=axis),
         concat=lambda arrays, axis=0: torch.cat(arrays, dim=axis),
         zeros=lambda shape, dtype=None: torch.zeros(shape, dtype=dtype or dt, device=dev),
@@ -235,6 +250,7 @@ def _torch_ops(device: str, dtype: Any) -> ArrayOps:
         to_float=lambda x: x.to(dt),
         make_rng=make_rng,
         uniform=uniform,
+        normal=lambda rng, shape: torch.randn(shape, generator=rng, dtype=dt, device=dev),
     )
 
 

@@ -18,6 +18,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+from .backend import scalar_ops
 from .validation import check_fields
 
 __all__ = ["BallModel", "ROBOCUP_BALL"]
@@ -79,54 +80,55 @@ class BallModel:
             return speed / self.roll_linear
         return math.log1p(self.roll_quadratic * speed / self.roll_linear) / self.roll_quadratic
 
-    def launch_speed(self, distance: float) -> float:
-        """Ground speed that makes the ball roll ``distance`` metres (inverse of :meth:`roll_distance`)."""
-        if distance <= 0:
-            return 0.0
+    def launch_speed(self, distance: Any, ops: Any = None) -> Any:
+        """Ground speed that makes the ball roll ``distance`` metres (inverse of :meth:`roll_distance`).
+
+        Takes a Python float, or an array with its :class:`~.backend.ArrayOps` as ``ops``.
+        """
+        ops = ops or scalar_ops()
+        distance = ops.clamp_min(distance, 0.0)
         if self.roll_quadratic == 0:
             return distance * self.roll_linear
-        return math.expm1(self.roll_quadratic * distance) * self.roll_linear / self.roll_quadratic
+        return ops.expm1(self.roll_quadratic * distance) * (self.roll_linear / self.roll_quadratic)
 
-    def ground_impact(
-        self, vx: float, vy: float, vz: float, wx: float, wy: float
-    ) -> tuple[float, float, float, float, float]:
+    def ground_impact(self, vx: Any, vy: Any, vz: Any, wx: Any, wy: Any, ops: Any = None) -> tuple[Any, ...]:
         """Velocity and spin ``(vx, vy, vz, wx, wy)`` just after the ball hits the ground at ``vz < 0``.
 
         The vertical speed is reflected with :attr:`restitution` (or cancelled below
         :attr:`bounce_speed`); friction acts against the skid of the contact point, with an
         impulse of at most :attr:`ground_friction` times the vertical one and no more than
-        brings the ball to rolling (2/7 of the skid for a solid sphere).
+        brings the ball to rolling (2/7 of the skid for a solid sphere). Branch-free over
+        ``ops`` (Python floats by default), so one ball or a batch take the same path.
         """
+        ops = ops or scalar_ops()
         r = self.radius
-        vz_after = -self.restitution * vz if vz < -self.bounce_speed else 0.0
+        vz_after = -self.restitution * vz * ops.positive(-self.bounce_speed - vz)
         slip_x, slip_y = vx - r * wy, vy + r * wx  # velocity of the contact point
-        slip = math.hypot(slip_x, slip_y)
-        if slip > 0.0:
-            impulse = min(self.ground_friction * (vz_after - vz), 2.0 / 7.0 * slip)
-            jx, jy = -impulse * slip_x / slip, -impulse * slip_y / slip
-            vx, vy = vx + jx, vy + jy
-            wx, wy = wx + 2.5 * jy / r, wy - 2.5 * jx / r
-        return vx, vy, vz_after, wx, wy
+        slip = ops.sqrt(slip_x * slip_x + slip_y * slip_y)
+        impulse = ops.minimum(self.ground_friction * (vz_after - vz), 2.0 / 7.0 * slip)
+        per_slip = impulse / ops.clamp_min(slip, 1e-12)
+        jx, jy = -per_slip * slip_x, -per_slip * slip_y
+        return vx + jx, vy + jy, vz_after, wx + 2.5 / r * jy, wy - 2.5 / r * jx
 
-    def land(
-        self, z: float, vz: float, vx: float, vy: float, wx: float, wy: float, dt: float
-    ) -> tuple[float, float, float, float, float, float]:
+    def land(self, z: Any, vz: Any, vx: Any, vy: Any, wx: Any, wy: Any, dt: float, ops: Any = None) -> tuple[Any, ...]:
         """A step of ``dt`` seconds in which a ball at height ``z`` falling at ``vz`` reaches the ground.
 
         The moment of contact is solved from ``z + vz t - g t^2 / 2 = radius``; the impact is
         :meth:`ground_impact`; the rest of the step is flown (or the ball lies still, after a
         landing for good). Returns ``(z, vz, vx, vy, wx, wy)`` at the end of the step.
+        Branch-free over ``ops`` like :meth:`ground_impact`.
         """
+        ops = ops or scalar_ops()
         g, r = self.gravity, self.radius
-        drop = z - r
-        t = (vz + math.sqrt(max(vz * vz + 2.0 * g * drop, 0.0))) / g if drop > 0.0 else 0.0
-        t = min(max(t, 0.0), dt)
-        vx, vy, up, wx, wy = self.ground_impact(vx, vy, vz - g * t, wx, wy)
+        drop = ops.clamp_min(z - r, 0.0)
+        fall = (vz + ops.sqrt(ops.clamp_min(vz * vz + 2.0 * g * drop, 0.0))) * (1.0 / g)
+        t = ops.clip(fall * ops.positive(drop), 0.0, dt)  # a ball already on the ground lands at once
+        vx, vy, up, wx, wy = self.ground_impact(vx, vy, vz - g * t, wx, wy, ops)
         rest = dt - t
-        z_end, vz_end = r + up * rest - 0.5 * g * rest * rest, up - g * rest
-        if up <= 0.0 or z_end < r:  # landed for good, or a bounce too small to last the step
-            z_end, vz_end = r, 0.0
-        return z_end, vz_end, vx, vy, wx, wy
+        lift = up * rest - 0.5 * g * rest * rest
+        # a landing for good, or a bounce too small to last the step, leaves the ball on the ground
+        flying = ops.positive(up) * ops.positive(lift)
+        return r + lift * flying, (up - g * rest) * flying, vx, vy, wx, wy
 
     def rest_point(self, x: float, y: float, vx: float, vy: float) -> tuple[float, float]:
         """Where a ball rolling from ``(x, y)`` at ``(vx, vy)`` comes to rest (no obstacles)."""

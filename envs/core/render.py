@@ -13,7 +13,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-__all__ = ["Canvas", "Window", "DIGITS", "draw_pitch"]
+__all__ = ["Canvas", "Window", "DIGITS", "draw_pitch", "oriented_box"]
 
 Color = tuple[int, int, int]
 
@@ -150,6 +150,13 @@ class Canvas:
                         gx = left + (g * 4 + c) * cell
                         gy = top - r * cell
                         self.polygon([(gx, gy), (gx + cell, gy), (gx + cell, gy - cell), (gx, gy - cell)], color)
+
+
+def oriented_box(x: float, y: float, heading: float, length: float, width: float) -> list[tuple[float, float]]:
+    """Corners of a ``length`` x ``width`` rectangle centred at ``(x, y)``, long side along ``heading``."""
+    c, s = math.cos(heading), math.sin(heading)
+    hl, hw = length / 2, width / 2
+    return [(x + c * dx - s * dy, y + s * dx + c * dy) for dx, dy in ((hl, hw), (-hl, hw), (-hl, -hw), (hl, -hw))]
 
 
 def draw_pitch(c: Canvas, pitch, line_width: float, field: Color, lines: Color, outside: Color) -> None:

@@ -21,6 +21,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+from .backend import scalar_ops
 from .ball import BallModel
 from .validation import check_fields
 
@@ -34,6 +35,7 @@ __all__ = [
     "advance_player",
     "walk_to_command",
     "run_fall_probability",
+    "launch_velocity",
     "kick_velocity",
 ]
 
@@ -213,9 +215,35 @@ def walk_to_command(
 
 def run_fall_probability(speed: Any, spec: PlayerSpec, dt: float, ops: Any) -> Any:
     """Chance of falling within ``dt`` seconds while moving at ``speed`` (see :class:`PlayerSpec`)."""
-    span = max(spec.run_speed - spec.walk_speed, 1e-9)
+    span = ops.clamp_min(spec.run_speed - spec.walk_speed, 1e-9)
     excess = ops.clip((speed - spec.walk_speed) / span, 0.0, 1.0)
     return spec.run_fall_rate * dt * excess * excess
+
+
+def launch_velocity(
+    ops: Any, direction: Any, distance: Any, normals: tuple[Any, Any, Any], kick: Any, ball: BallModel
+) -> tuple[Any, Any, Any, Any, Any]:
+    """Ball velocity of kicks toward ``direction`` (rad) meant to roll ``distance`` m, over ``ops``.
+
+    ``normals`` are three standard-normal draws (direction, distance, elevation errors; zeros
+    give the planned kick). ``kick`` has :class:`KickSpec`'s error and range fields, as
+    numbers or as arrays (one kick kind per element). Returns ``(vx, vy, vz, distance,
+    elevation)``: the velocity and the executed roll distance and launch angle.
+    """
+    d_err, r_err, e_err = normals
+    planned = ops.clamp_max(ops.clamp_min(distance, 0.0) + kick.overshoot, kick.max_distance)
+    executed_dir = direction + kick.direction_sigma * d_err
+    executed = ops.clamp_max(ops.clamp_min(planned * (1.0 + kick.distance_sigma * r_err), 0.0), kick.max_distance)
+    elevation = ops.clip(kick.elevation + kick.elevation_sigma * e_err, 0.0, math.radians(60.0))
+    speed = ball.launch_speed(executed, ops)
+    ground = speed * ops.cos(elevation)
+    return (
+        ground * ops.cos(executed_dir),
+        ground * ops.sin(executed_dir),
+        speed * ops.sin(elevation),
+        executed,
+        elevation,
+    )
 
 
 def kick_velocity(
@@ -225,28 +253,21 @@ def kick_velocity(
     ball: BallModel,
     rng: Any | None,
 ) -> tuple[tuple[float, float, float], dict[str, float]]:
-    """Ball velocity ``(vx, vy, vz)`` of a kick toward ``direction`` (rad) meant to roll ``distance`` m.
+    """Ball velocity ``(vx, vy, vz)`` of one kick toward ``direction`` (rad) meant to roll ``distance`` m.
 
     ``rng`` (a NumPy ``Generator``) draws the kick's errors; ``None`` gives the planned kick.
     Returns the velocity and a summary (planned and executed direction, distance, elevation).
+    The arithmetic is :func:`launch_velocity`'s, which the batched full match calls directly.
     """
-    planned = min(max(distance, 0.0) + kick.overshoot, kick.max_distance)
-    if rng is None:
-        d_err = r_err = e_err = 0.0
-    else:
-        d_err, r_err, e_err = (float(v) for v in rng.standard_normal(3))
-    executed_dir = direction + kick.direction_sigma * d_err
-    executed = min(max(planned * (1.0 + kick.distance_sigma * r_err), 0.0), kick.max_distance)
-    elevation = min(max(kick.elevation + kick.elevation_sigma * e_err, 0.0), math.radians(60.0))
-    speed = ball.launch_speed(executed)
-    ground = speed * math.cos(elevation)
-    velocity = (ground * math.cos(executed_dir), ground * math.sin(executed_dir), speed * math.sin(elevation))
+    normals = (0.0, 0.0, 0.0) if rng is None else tuple(float(v) for v in rng.standard_normal(3))
+    ops = scalar_ops()
+    vx, vy, vz, executed, elevation = launch_velocity(ops, direction, distance, normals, kick, ball)
     summary = {
         "planned_direction": direction,
-        "direction": executed_dir,
-        "planned_distance": planned,
+        "direction": direction + kick.direction_sigma * normals[0],
+        "planned_distance": min(max(distance, 0.0) + kick.overshoot, kick.max_distance),
         "distance": executed,
         "elevation": elevation,
-        "speed": speed,
+        "speed": ball.launch_speed(executed),
     }
-    return velocity, summary
+    return (vx, vy, vz), summary

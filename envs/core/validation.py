@@ -21,6 +21,7 @@ __all__ = [
     "check_choice",
     "box_action",
     "dict_actions",
+    "check_action_keys",
     "named_actions",
     "batched_actions",
 ]
@@ -77,11 +78,8 @@ def box_action(agent: str, action: Any, shape: tuple[int, ...], low: float = -1.
     return np.minimum(np.maximum(arr, low), high).astype(np.float32)
 
 
-def named_actions(actions: Any, agents: list[str], shapes: Mapping[str, tuple[int, ...]]) -> dict[str, np.ndarray]:
-    """Check a PettingZoo action dict whose agents may have different action shapes.
-
-    Every live agent must have an action and no other key may appear.
-    """
+def check_action_keys(actions: Any, agents: list[str]) -> None:
+    """``ValueError`` unless ``actions`` is a dict with an entry for every live agent and no other."""
     if not isinstance(actions, Mapping):
         raise ValueError(f"actions must be a dict from agent name to action, got {type(actions).__name__}")
     if len(actions) != len(agents) or any(a not in actions for a in agents):
@@ -90,6 +88,14 @@ def named_actions(actions: Any, agents: list[str], shapes: Mapping[str, tuple[in
             raise ValueError(f"actions given for unknown or finished agents {unknown}; live agents are {agents}")
         missing = [a for a in agents if a not in actions]
         raise ValueError(f"no action given for agents {missing}")
+
+
+def named_actions(actions: Any, agents: list[str], shapes: Mapping[str, tuple[int, ...]]) -> dict[str, np.ndarray]:
+    """Check a PettingZoo action dict whose agents may have different action shapes.
+
+    Every live agent must have an action and no other key may appear.
+    """
+    check_action_keys(actions, agents)
     return {agent: box_action(agent, actions[agent], shapes[agent]) for agent in agents}
 
 

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from ..core.render import Canvas, draw_pitch
+from ..core.render import Canvas, draw_pitch, oriented_box
 from .config import CornerKickConfig
 from .simulation import CornerKickSimulation
 
@@ -56,9 +56,9 @@ class CornerRenderer:
                 fall = side * p.fall_dir
                 cx = p.x + math.cos(fall) * (spec.height / 2 - spec.depth / 2)
                 cy = y + math.sin(fall) * (spec.height / 2 - spec.depth / 2)
-                c.polygon(_box(cx, cy, fall, spec.height, spec.width), colour)
+                c.polygon(oriented_box(cx, cy, fall, spec.height, spec.width), colour)
             else:
-                c.polygon(_box(p.x, y, h, spec.depth, spec.width), colour)
+                c.polygon(oriented_box(p.x, y, h, spec.depth, spec.width), colour)
                 c.circle(p.x + math.cos(h) * spec.depth * 0.4, y + math.sin(h) * spec.depth * 0.4, 0.04, FRONT)
         s = sim.ball
         r = self.cfg.ball.radius
@@ -67,9 +67,3 @@ class CornerRenderer:
             c.circle(bx + 0.3 * s[2], by - 0.3 * s[2], r * 1.5, SHADOW)
         c.circle(bx, by, r * 1.8 * (1.0 + 0.5 * min(s[2], 3.0)), BALL)
         return c.image
-
-
-def _box(x: float, y: float, heading: float, length: float, width: float) -> list[tuple[float, float]]:
-    c, s = math.cos(heading), math.sin(heading)
-    hl, hw = length / 2, width / 2
-    return [(x + c * dx - s * dy, y + s * dx + c * dy) for dx, dy in ((hl, hw), (-hl, hw), (-hl, -hw), (hl, -hw))]

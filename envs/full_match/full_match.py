@@ -1,0 +1,381 @@
+"""
+# Full match (11 v 11)
+
+| Import | `from soccerzoo.envs import full_match_v0` |
+|---|---|
+| Creation | `make("parallel", "soccerzoo/full-match-v0")` (after `import soccerzoo.envs`) |
+| Actions | Discrete (default) or continuous |
+| Parallel API | Yes |
+| Manual Control | No |
+| Agents | `agents= ['left_0', ..., 'left_10']` (parameter `controlled`: `"left"`, `"right"`, `"all"`, names) |
+| Agents | 11 (1 to 22) |
+| Action Shape | () discrete, (6,) continuous |
+| Action Values | Discrete(16); [-1, 1] |
+| Observation Shape | (66,) (63 + 6 `k_nearest`) |
+| Observation Values | [-1, 1] |
+| State Shape | (185,) |
+| State Values | [-1, 1] |
+| Batched API | `full_match_v0.batched_env(num_envs, device)`: torch tensors, CPU or CUDA |
+
+A full match in the style of the RoboCup 3D Soccer Simulation league: the environment in
+which the BahiaRT team of *Learning by Demonstration of Coordinated Plans in Multiagent
+Systems* played its 100-match series, with its built-in opponents at three strengths. Eleven
+NAO-class humanoids per side play two halves of `half_time_s` (300 s) on the league's
+30 x 20 m pitch in 20 ms cycles (30,000 per match); the teams change ends at half time.
+
+Players are modelled at skill level, as a RoboCup team's behaviour layer sees them (the
+same parameters and functions as `corner_kick_v0`, in `soccerzoo.envs.core.skills`): an
+omnidirectional walk (0.7 m/s forward without risk, runs up to 1.2 m/s with a growing chance
+of falling, 0.4 m/s sideways and backward, 1.5 m/s^2, 2 rad/s), a dribble that keeps the ball
+at the feet at 60% of the speed, kicks with a setup time and errors that grow with distance
+(short pass along the ground, lofted long pass, shot; at most 14 m), falls from kicks, runs
+and hard contacts (1.5 s on the ground, a get-up may fail), contacts between players (pushed
+apart) and between players and the ball (restitution 0.8). The ball is 2.5-D: on the ground
+it follows the league's rolling law (FC Portugal's measured `dv/dt = -(v + 0.01 v^2)`); kicked
+up it flies with drag, lands and bounces (restitution 0.8, friction on the skid) by the same
+`BallModel` functions the pybullet corner kick calls; it bounces off posts and crossbars.
+Each side's players take their level's parameters (see *Built-in teams*); learning players
+take their side's (`team` for the left, `opponent` for the right).
+
+### The referee
+
+Every play mode the league uses, with rcssserver3d 0.7.3's rules and numbers: BeforeKickOff,
+KickOff (coin toss; the other team kicks off the second half and the conceding team after a
+goal), PlayOn, KickIn, CornerKick, GoalKick, FreeKick, Goal (3 s pause) and GameOver, for
+each side (`infos["play_mode"]` gives the league's name). A goal needs the whole ball over
+the line between the posts and under the bar. Over a touch line: kick-in for the other team
+where the ball left. Over a goal line: corner kick (from the league's spot, 14.958 x 5.483)
+or goal kick (from 14 x 0, play on once the ball leaves the area). Kick-offs, kick-ins and
+free kicks are indirect (a goal from them without another touch gives a goal kick instead);
+at a kick-off everybody stays in their half and the other team outside the centre circle; at
+the other set plays the ball is held for 1 s and opponents closer than 2 m are moved to
+2.5 m (out of the area at a goal kick). The taker may not touch the ball again before
+another player (free kick to the opponents); a set play nobody takes in 15 s is a drop ball;
+a team with more than 3 players in its own penalty area has the ones who entered moved out;
+a player lying longer than 15 s (goalkeeper 30 s) is beamed off the pitch. Offside and the
+optional pass mode are off, as in the league. Each rule is a function in
+`soccerzoo.envs.full_match.referee`; every event is counted in `infos`.
+
+### Built-in teams
+
+Non-learning players are driven by a scripted team in the spirit of BahiaRT's Tactical
+Intelligence Center (`soccerzoo.envs.full_match.team`): static roles by number (goalkeeper,
+four defenders, three midfielders, three forwards), formation positions that shift with the
+ball, the two players nearest the ball chasing it (`PositionBallGoal`), the ball carrier
+shooting in range, passing to a better-placed free teammate or dribbling, defenders guarding
+their sector and marking, forwards running toward the end line in possession, and a
+goalkeeper that stands across from the ball and dives. `opponent="weak" | "medium" |
+"strong"` sets the right team's level, `team` the left team's: levels differ in speed, kick
+accuracy and setup time, reaction time (decisions every 8, 4 or 2 cycles), fall rates,
+shooting range and decisions (the weak team does not pass, mark or dive).
+
+CALIBRATION_TABLE
+
+### Observations
+
+Egocentric per agent, in its team's frame (attacking `+x`), scaled into [-1, 1]: its own
+position, heading, velocity and state (8); the ball relative and absolute, its height,
+velocity and whether it is within kicking reach (8); the `k_nearest` nearest teammates and
+opponents (relative position, standing; 3 each); the play mode from the team's point of view
+(15 categories, one-hot); match time, half and time in the mode (3); the score (3); role and
+number (5). The full table is in `soccerzoo.envs.full_match.observations`. `state()` is the
+global state (ball, all 22 players, play mode, time, score: 185 floats) for centralised
+critics.
+
+### Actions
+
+`action_type="discrete"` (default), `Discrete(16)`: `idle`, `move_e` ... `move_se` (walk
+toward one of 8 compass directions of the team frame, `e` toward the opponent goal),
+`chase_ball`, `dribble`, `short_pass` (along the ground to the nearest teammate more than
+2.5 m away), `long_pass` (lofted, to the most advanced teammate within 14 m), `shoot` (at the
+side of the goal away from the keeper), `mark` (goal-side of the nearest opponent),
+`formation` (the built-in team's home position). The kick skills need the ball within reach
+and the right to play it; `infos[agent]["action_mask"]` says when they are available (a
+masked kick skill walks to the ball instead).
+
+`action_type="continuous"`, `Box(-1, 1, (6,))`: forward, sideways and turning velocity as
+fractions of the player's fastest, a kick trigger (> 0), the kick's direction relative to the
+heading (times pi) and its power (-1..1 for a 0..14 m roll along the ground). Finite values
+outside [-1, 1] are clipped; NaN, infinities, a wrong shape or type, an out-of-range skill or
+an action for an unknown or finished agent raise `ValueError`.
+
+Each environment step is `cycles_per_step` cycles (default 1, 20 ms) with the same actions.
+
+### Rewards
+
+Per agent, `goal_reward` (1) for each goal its team scores and minus that for each one it
+concedes, plus `shaping` (default 0) times the ball's progress toward the goal it attacks (in
+pitch lengths; jumps at restarts are not counted). `infos[agent]["reward_terms"]` has both
+terms.
+
+### Episodes and infos
+
+A match ends (`terminations` all True) at GameOver, after two halves; there is no
+truncation. Every step, `infos[agent]` holds `reward_terms`, `play_mode`, `score` (ours,
+theirs), `events` (the rule events of the step, e.g. `["kick_in"]`) and, for discrete actions,
+`action_mask`. At the end it also holds `match`: goals, possession, shots, passes and event
+counts of both teams, and `ball_positions`, the ball's (x, y) every 0.1 s in the left team's
+attacking frame, for heat maps like the seed's Figure 6.
+
+### Arguments
+
+``` python
+full_match_v0.parallel_env(controlled="left", action_type="discrete", opponent="medium",
+                           team="medium", half_time_s=300.0, k_nearest=4, shaping=0.0,
+                           goal_reward=1.0, cycles_per_step=1, render_mode=None)
+```
+
+### Version History
+
+* v0: first release.
+"""
+
+from __future__ import annotations
+
+import numbers
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+
+from ..core.backend import numpy_ops
+from ..core.parallel import SoccerParallelEnv, aec_constructors
+from ..core.validation import check_action_keys, named_actions
+from .actions import CONTINUOUS_SIZE, NUM_SKILLS
+from .config import AGENTS, SKILLS, TEAM_SIZE, FullMatchConfig, PlayMode
+from .observations import STATE_SIZE
+from .simulation import REWARD_TERMS, FullMatchSimulation
+from .state import EVENTS
+
+__all__ = [
+    "FullMatchParallelEnv",
+    "parallel_env",
+    "raw_env",
+    "env",
+    "make_config",
+    "check_arguments",
+    "resolve_controlled",
+    "RENDER_FPS",
+]
+
+RENDER_FPS = 50
+BALL_SAMPLE_CYCLES = 5  # ball positions for heat maps every 0.1 s
+_MODE_NAMES = {
+    PlayMode.BEFORE_KICK_OFF: "BeforeKickOff",
+    PlayMode.KICK_OFF_LEFT: "KickOff_Left",
+    PlayMode.KICK_OFF_RIGHT: "KickOff_Right",
+    PlayMode.PLAY_ON: "PlayOn",
+    PlayMode.KICK_IN_LEFT: "KickIn_Left",
+    PlayMode.KICK_IN_RIGHT: "KickIn_Right",
+    PlayMode.CORNER_KICK_LEFT: "corner_kick_left",
+    PlayMode.CORNER_KICK_RIGHT: "corner_kick_right",
+    PlayMode.GOAL_KICK_LEFT: "goal_kick_left",
+    PlayMode.GOAL_KICK_RIGHT: "goal_kick_right",
+    PlayMode.OFFSIDE_LEFT: "offside_left",
+    PlayMode.OFFSIDE_RIGHT: "offside_right",
+    PlayMode.GAME_OVER: "GameOver",
+    PlayMode.GOAL_LEFT: "Goal_Left",
+    PlayMode.GOAL_RIGHT: "Goal_Right",
+    PlayMode.FREE_KICK_LEFT: "free_kick_left",
+    PlayMode.FREE_KICK_RIGHT: "free_kick_right",
+    PlayMode.DIRECT_FREE_KICK_LEFT: "direct_free_kick_left",
+    PlayMode.DIRECT_FREE_KICK_RIGHT: "direct_free_kick_right",
+    PlayMode.PASS_LEFT: "pass_left",
+    PlayMode.PASS_RIGHT: "pass_right",
+}
+MODE_NAMES = tuple(_MODE_NAMES[m] for m in sorted(PlayMode))  # the league's wire names by code
+
+
+def resolve_controlled(controlled: Any) -> tuple[str, ...]:
+    """The learning players named by ``controlled`` (``"left"``, ``"right"``, ``"all"``, a name or a list)."""
+    groups = {"left": AGENTS[:TEAM_SIZE], "right": AGENTS[TEAM_SIZE:], "all": AGENTS}
+    if isinstance(controlled, str):
+        return tuple(groups.get(controlled, (controlled,)))
+    try:
+        names = tuple(controlled)
+    except TypeError as err:
+        raise ValueError(
+            f"controlled must be 'left', 'right', 'all' or a list of player names, got {controlled!r}"
+        ) from err
+    bad = [n for n in names if not isinstance(n, str)]
+    if bad:
+        raise ValueError(f"controlled must list player names (strings), got {bad}")
+    return names
+
+
+def make_config(
+    *,
+    controlled: Any = "left",
+    action_type: str = "discrete",
+    opponent: str = "medium",
+    team: str = "medium",
+    half_time_s: float = 300.0,
+    k_nearest: int = 4,
+    shaping: float = 0.0,
+    goal_reward: float = 1.0,
+    cycles_per_step: int = 1,
+) -> FullMatchConfig:
+    """Validated :class:`FullMatchConfig` from the environment's keyword arguments."""
+    names = resolve_controlled(controlled)
+    if not names:
+        raise ValueError("controlled must name at least one player")
+    return FullMatchConfig(
+        controlled=names,
+        action_type=action_type,
+        opponent=opponent,
+        team=team,
+        half_time_s=half_time_s,
+        k_nearest=k_nearest,
+        shaping=shaping,
+        goal_reward=goal_reward,
+        cycles_per_step=cycles_per_step,
+    )
+
+
+ARGUMENTS = tuple(make_config.__kwdefaults__)
+
+
+def check_arguments(kwargs: dict[str, Any], extra: tuple[str, ...] = ("render_mode",)) -> None:
+    """``TypeError`` naming any keyword that is not an argument of the environment."""
+    unknown = [k for k in kwargs if k not in ARGUMENTS]
+    if unknown:
+        raise TypeError(f"unknown argument(s) {unknown} for full_match_v0; valid arguments are {[*extra, *ARGUMENTS]}")
+
+
+def action_space(cfg: FullMatchConfig) -> spaces.Space:
+    if cfg.action_type == "discrete":
+        return spaces.Discrete(NUM_SKILLS)
+    return spaces.Box(-1.0, 1.0, (CONTINUOUS_SIZE,), np.float32)
+
+
+def skill_index(agent: str, action: Any) -> int:
+    """A discrete action as an ``int`` in ``[0, 16)``, or ``ValueError`` naming the agent."""
+    if isinstance(action, np.ndarray) and action.shape == ():
+        action = action.item()
+    if isinstance(action, (bool, np.bool_)) or not isinstance(action, numbers.Integral):
+        raise ValueError(
+            f"action for agent {agent!r} must be an integer skill index in [0, {NUM_SKILLS}), got {action!r}"
+        )
+    if not 0 <= int(action) < NUM_SKILLS:
+        raise ValueError(
+            f"action for agent {agent!r} must be in [0, {NUM_SKILLS}) (skills {list(SKILLS)}), got {action!r}"
+        )
+    return int(action)
+
+
+class FullMatchParallelEnv(SoccerParallelEnv):
+    """The full match (PettingZoo Parallel API); see the module docs."""
+
+    metadata = {"name": "full_match_v0", "render_modes": ["human", "rgb_array"], "render_fps": RENDER_FPS,
+                "is_parallelizable": True}  # fmt: skip
+
+    def __init__(self, render_mode: str | None = None, **kwargs: Any):
+        super().__init__(render_mode)
+        check_arguments(kwargs)
+        self.config = make_config(**kwargs)
+        self._ops = numpy_ops()
+        self._sim = FullMatchSimulation(self._ops, self.config, 1)
+        self._rng = None
+        self.possible_agents = list(self.config.controlled)
+        self.agents: list[str] = []
+        obs_box = spaces.Box(-1.0, 1.0, (self._sim.observer.size,), np.float32)
+        self.observation_spaces = {a: obs_box for a in self.possible_agents}
+        self.action_spaces = {a: action_space(self.config) for a in self.possible_agents}
+        self.state_space = spaces.Box(-1.0, 1.0, (STATE_SIZE,), np.float32)
+        self._discrete = self.config.action_type == "discrete"
+        self._sides = [1.0 if AGENTS.index(a) < TEAM_SIZE else -1.0 for a in self.possible_agents]
+        self._ball_positions: list[tuple[float, float]] = []
+        self._renderer = None
+
+    # -- PettingZoo API -----------------------------------------------------------------------
+    def reset(self, seed: int | None = None, options: dict | None = None):
+        self._reset_options(options, ())
+        if seed is not None or self._rng is None:
+            self._rng = self._ops.make_rng(seed)
+        self._sim.reset(self._rng)
+        self.agents = list(self.possible_agents)
+        self._ball_positions = []
+        obs = self._sim.observe()[:, :, 0].astype(np.float32)
+        observations = {a: obs[i] for i, a in enumerate(self.agents)}
+        infos = self._infos(None, [], final=False)
+        if self.render_mode == "human":
+            self.render()
+        return observations, infos
+
+    def step(self, actions: dict[str, Any]):
+        if not self.agents:
+            raise RuntimeError("step() called on a finished episode (or before reset()); call reset() first")
+        agents = self.agents
+        if self._discrete:
+            check_action_keys(actions, agents)
+            act = np.array([[skill_index(a, actions[a])] for a in agents], dtype=np.int64)
+        else:
+            checked = named_actions(actions, agents, dict.fromkeys(agents, (CONTINUOUS_SIZE,)))
+            act = np.stack([checked[a] for a in agents]).astype(np.float64)[:, :, None]
+        res = self._sim.step(self._rng, act)
+        s = self._sim.state
+        if int(s.cycles[0]) % BALL_SAMPLE_CYCLES == 0:
+            self._ball_positions.append((float(s.bx[0]), float(s.by[0])))
+        obs = self._sim.observe()[:, :, 0].astype(np.float32)
+        reward = res.reward[:, 0].tolist()
+        done = bool(res.done[0])
+        events = [e for e in EVENTS if res.events[e][0] > 0]
+        observations = {a: obs[i] for i, a in enumerate(agents)}
+        rewards = {a: reward[i] for i, a in enumerate(agents)}
+        infos = self._infos(res, events, final=done)
+        terminations = dict.fromkeys(agents, done)
+        truncations = dict.fromkeys(agents, False)
+        if done:
+            self.agents = []
+        if self.render_mode == "human":
+            self.render()
+        return observations, rewards, terminations, truncations, infos
+
+    def _infos(self, res: Any, events: list[str], final: bool) -> dict[str, dict]:
+        s = self._sim.state
+        mode = MODE_NAMES[int(s.mode[0])]
+        left, right = int(s.score_left[0]), int(s.score_right[0])
+        masks = self._sim.masks()[:, :, 0].astype(np.int8) if self._discrete else None
+        terms = {k: v[:, 0].tolist() for k, v in res.terms.items()} if res is not None else None
+        match = None
+        if final:
+            match = self._sim.statistics(0)
+            match["ball_positions"] = np.asarray(self._ball_positions, dtype=np.float32).reshape(-1, 2)
+        infos = {}
+        for i, a in enumerate(self.possible_agents if res is None else self.agents):
+            side = self._sides[i]
+            info: dict[str, Any] = {
+                "reward_terms": {k: (terms[k][i] if terms else 0.0) for k in REWARD_TERMS},
+                "play_mode": mode,
+                "score": (left, right) if side > 0 else (right, left),
+                "events": list(events),
+            }
+            if masks is not None:
+                info["action_mask"] = masks[i]
+            if match is not None:
+                info["match"] = match
+            infos[a] = info
+        return infos
+
+    def state(self) -> np.ndarray:
+        return self._sim.global_state()[:, 0].astype(np.float32)
+
+    def _frame(self) -> np.ndarray:
+        if self._renderer is None:
+            from .rendering import MatchRenderer
+
+            self._renderer = MatchRenderer(self.config)
+        return self._renderer.frame(self._sim.state, 0)
+
+    @property
+    def play_mode(self) -> str:
+        """The league's name of the current play mode."""
+        return MODE_NAMES[int(self._sim.state.mode[0])]
+
+
+def parallel_env(**kwargs: Any) -> FullMatchParallelEnv:
+    """The PettingZoo Parallel environment (see the module docs for the arguments)."""
+    return FullMatchParallelEnv(**kwargs)
+
+
+raw_env, env = aec_constructors(parallel_env)

@@ -1,0 +1,403 @@
+"""One 20 ms cycle of the full match's physics, over many worlds at once.
+
+Players move by the shared humanoid skills (:mod:`soccerzoo.envs.core.skills`: the walk with
+its speed ellipse, acceleration and turn limits, run falls, kicks with setup times and
+errors); the ball is 2.5-D: it rolls on the ground by the league's rolling law and flies,
+lands and bounces by the shared :class:`~soccerzoo.envs.core.ball.BallModel` (the same
+functions the pybullet corner kick calls), and bounces off players, posts and crossbars.
+Everything is branch-free array arithmetic over an :class:`~soccerzoo.envs.core.backend.ArrayOps`;
+blocks that do nothing in every world (no airborne ball, no ball near a goal, no kick) are
+skipped where the backend can tell cheaply.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from ..core.backend import ArrayOps
+from ..core.skills import advance_player, launch_velocity, run_fall_probability, walk_to_command
+from .config import KICKS, FullMatchConfig
+from .state import NUM_PLAYERS, Intents, MatchState
+
+__all__ = [
+    "PlayerParams",
+    "KickTable",
+    "player_params",
+    "kick_table",
+    "move_players",
+    "move_ball",
+    "CycleDraws",
+    "Indices",
+]
+
+Array = Any
+DT = 0.02
+
+
+@dataclass
+class PlayerParams:
+    """Per-player skill parameters, ``(22, 1)`` arrays (each side plays at its own level).
+
+    The fields named as :class:`~soccerzoo.envs.core.skills.PlayerSpec`'s make this usable
+    as a spec by the shared walk functions.
+    """
+
+    walk_speed: Array
+    run_speed: Array
+    side_speed: Array
+    back_speed: Array
+    acceleration: Array
+    turn_rate: Array
+    run_fall_rate: Array
+    get_up_time: Array
+    kick_error: Array
+    kick_setup: Array
+    fall: Array
+    get_up_failure: Array
+    is_goalie: Array  # 1 for players 0 and 11
+
+
+@dataclass
+class KickTable:
+    """Kick parameters by kind code (index 0 unused, 1 short, 2 long, 3 shot), ``(4,)`` arrays."""
+
+    setup_time: Array
+    max_distance: Array
+    overshoot: Array
+    direction_sigma: Array
+    distance_sigma: Array
+    elevation: Array
+    elevation_sigma: Array
+    fall_probability: Array
+    reach: float
+
+
+@dataclass
+class Indices:
+    """Index arrays the cycle uses: ``cols`` ``(B,)`` the worlds, ``players`` ``(22, 1)``,
+    ``off_diagonal`` ``(22, 22, 1)`` 0 on the diagonal (no contact of a player with itself)."""
+
+    cols: Array
+    players: Array
+    off_diagonal: Array
+
+    @classmethod
+    def build(cls, ops: ArrayOps, num_worlds: int) -> Indices:
+        xp = ops.xp
+        cols = xp.arange(num_worlds) if ops.name == "numpy" else xp.arange(num_worlds, device=ops.device)
+        players = xp.arange(NUM_PLAYERS) if ops.name == "numpy" else xp.arange(NUM_PLAYERS, device=ops.device)
+        off = 1.0 - ops.asarray(np_eye(NUM_PLAYERS))
+        return cls(cols, players.reshape(NUM_PLAYERS, 1), off.reshape(NUM_PLAYERS, NUM_PLAYERS, 1))
+
+
+def np_eye(n: int) -> list[list[float]]:
+    return [[1.0 if i == j else 0.0 for j in range(n)] for i in range(n)]
+
+
+@dataclass
+class CycleDraws:
+    """The random numbers of one cycle: a uniform per player, three normals per world (the kick)."""
+
+    uniform: Array  # (22, B)
+    normals: tuple[Array, Array, Array]  # (B,) each
+
+
+def player_params(ops: ArrayOps, cfg: FullMatchConfig) -> PlayerParams:
+    values: dict[str, list[float]] = {name: [] for name in PlayerParams.__dataclass_fields__}
+    for p in range(NUM_PLAYERS):
+        level = cfg.level_of(p)
+        spec = level.player_spec(cfg.player)
+        for name in ("walk_speed", "run_speed", "side_speed", "back_speed", "acceleration", "turn_rate"):
+            values[name].append(getattr(spec, name))
+        values["run_fall_rate"].append(spec.run_fall_rate * level.fall)
+        values["get_up_time"].append(spec.get_up_time)
+        values["kick_error"].append(level.kick_error)
+        values["kick_setup"].append(level.kick_setup)
+        values["fall"].append(level.fall)
+        values["get_up_failure"].append(level.get_up_failure)
+        values["is_goalie"].append(1.0 if p % 11 == 0 else 0.0)
+    return PlayerParams(**{k: ops.asarray(v).reshape(NUM_PLAYERS, 1) for k, v in values.items()})
+
+
+def kick_table(ops: ArrayOps) -> KickTable:
+    def column(name: str) -> Array:
+        return ops.asarray([0.0] + [float(getattr(k, name)) for k in KICKS])
+
+    names = [n for n in KickTable.__dataclass_fields__ if n != "reach"]
+    return KickTable(**{n: column(n) for n in names}, reach=max(k.reach for k in KICKS))
+
+
+def _pick(ops: ArrayOps, score: Array, cols: Array) -> tuple[Array, Array]:
+    """Per world, the player with the smallest ``score`` ``(22, B)``, and that score."""
+    idx = score.argmin(0)
+    return idx, score[idx, cols]
+
+
+def move_players(
+    ops: ArrayOps,
+    s: MatchState,
+    it: Intents,
+    pp: PlayerParams,
+    kt: KickTable,
+    draws: CycleDraws,
+    ball_free: Array,
+    may_kick: Array,
+    k: Indices,
+    cfg: FullMatchConfig,
+) -> tuple[Array, tuple, Array, Array]:
+    """Walk, kick setup and falls of every player, then player-player contacts.
+
+    ``ball_free`` ``(B,)`` is 1 where the ball may be played (not pinned at a set play);
+    ``may_kick`` ``(22, B)`` is 1 where the referee lets a player start a kick.
+    Returns ``(kicker, kick_velocity, kick_fired, kick_kind)``: per world the player whose kick
+    meets the ball this cycle (``-1`` none), the ball's new velocity ``(vx, vy, vz)``, a 0/1
+    mask and the kick's kind code.
+    """
+    cols = k.cols
+    standing = ops.to_float(s.down <= 0.0)
+    kicking = ops.to_float(s.kick_left > 0.0)
+    dbx, dby = s.bx - s.x, s.by - s.y
+    dist = ops.sqrt(dbx * dbx + dby * dby)
+    reach = kt.reach
+    low_ball = ops.to_float(s.bz < cfg.ball.radius + 0.15)
+
+    # a new kick starts where asked, allowed, the player is free and the ball within reach
+    start = ops.positive(it.kick) * standing * (1.0 - kicking) * may_kick * ops.to_float(dist <= reach) * low_ball
+    if ops.any_positive(start):
+        kind = it.kick.long() if ops.name == "torch" else it.kick.astype("int64")
+        s.kick_left = s.kick_left + start * kt.setup_time[kind] * pp.kick_setup
+        s.kick_kind = s.kick_kind * (1.0 - start) + start * it.kick
+        s.kick_dir = s.kick_dir * (1.0 - start) + start * it.kick_dir
+        s.kick_dist = s.kick_dist * (1.0 - start) + start * it.kick_dist
+        kicking = ops.to_float(s.kick_left > 0.0)
+
+    # kicks whose setup ends this cycle meet the ball if it is still within reach (one per world)
+    kicker = cols * 0 - 1
+    vel = (None, None, None)
+    fired_world = ops.zeros(s.bx.shape)
+    fired_kind = fired_world
+    fell_kick = 0.0
+    if ops.any_positive(kicking):
+        left = s.kick_left - DT * kicking
+        fires = kicking * ops.to_float(left <= 0.0)
+        s.kick_left = ops.clamp_min(left, 0.0)
+        hit = fires * ops.to_float(dist <= 1.5 * reach) * low_ball * ball_free
+        if ops.any_positive(hit):
+            idx, best = _pick(ops, dist + (1.0 - hit) * 1e6, cols)
+            fired_world = ops.to_float(best < 1e5)
+            kind = s.kick_kind[idx, cols]
+            fired_kind = kind * fired_world
+            kind_i = kind.long() if ops.name == "torch" else kind.astype("int64")
+            err = pp.kick_error[idx, 0]
+            spec = _KickRow(
+                overshoot=kt.overshoot[kind_i],
+                max_distance=kt.max_distance[kind_i],
+                direction_sigma=kt.direction_sigma[kind_i] * err,
+                distance_sigma=kt.distance_sigma[kind_i] * err,
+                elevation=kt.elevation[kind_i],
+                elevation_sigma=kt.elevation_sigma[kind_i] * err,
+            )
+            vx, vy, vz, _, _ = launch_velocity(ops, s.kick_dir[idx, cols], s.kick_dist[idx, cols], draws.normals,
+                                               spec, cfg.ball)  # fmt: skip
+            vel = (vx, vy, vz)
+            kicker = ops.where(fired_world > 0, idx, kicker)
+            # the kick motion may make the kicker fall
+            onehot = ops.to_float(k.players == idx) * fired_world
+            fell_kick = onehot * kt.fall_probability[kind_i] * pp.fall
+        s.kick_kind = s.kick_kind * kicking * (1.0 - fires)
+
+    # walking: to the target (built-in players, discrete skills) or by a direct command
+    fwd, side, turn = walk_to_command(ops, s.x, s.y, s.h, it.tx, it.ty, it.th, pp, it.speed)
+    direct = it.direct
+    if ops.any_positive(direct):
+        keep = 1.0 - direct
+        fwd = fwd * keep + it.forward * direct
+        side = side * keep + it.side * direct
+        turn = turn * keep + it.turn * direct
+    slow = 1.0 - it.dribble * (1.0 - cfg.dribble_speed)  # dribbling is slower
+    active = standing * (1.0 - kicking)
+    fwd, side, turn = fwd * (active * slow), side * (active * slow), turn * active
+    s.x, s.y, s.h, s.vx, s.vy = advance_player(ops, s.x, s.y, s.h, s.vx, s.vy, fwd, side, turn, pp, DT)
+
+    # contacts between players: pushed apart; a hard contact may make them fall
+    radius = standing * cfg.body_radius + (1.0 - standing) * cfg.lying_radius
+    ddx = s.x[:, None, :] - s.x[None, :, :]
+    ddy = s.y[:, None, :] - s.y[None, :, :]
+    d2 = ddx * ddx + ddy * ddy
+    reach2 = radius[:, None, :] + radius[None, :, :]
+    overlap = ops.to_float(d2 < reach2 * reach2) * k.off_diagonal
+    fell_contact = 0.0
+    if ops.any_positive(overlap):
+        d = ops.sqrt(ops.clamp_min(d2, 1e-12))
+        push = overlap * (reach2 - d) * 0.5 / d
+        s.x = s.x + (push * ddx).sum(1)
+        s.y = s.y + (push * ddy).sum(1)
+        dvx = s.vx[:, None, :] - s.vx[None, :, :]
+        dvy = s.vy[:, None, :] - s.vy[None, :, :]
+        hard = (overlap * ops.to_float(dvx * dvx + dvy * dvy >= 0.25)).sum(1)
+        fell_contact = ops.clamp_max(hard, 1.0) * (cfg.collision_fall * pp.fall) * standing
+
+    # falls: running too fast, the kick motion, hard contacts (one uniform draw per player)
+    speed = ops.sqrt(s.vx * s.vx + s.vy * s.vy)
+    p_fall = run_fall_probability(speed, pp, DT, ops) + fell_kick + fell_contact
+    falls = standing * ops.to_float(draws.uniform < p_fall)
+    # getting up: the timer runs down; a failed attempt (same draw, for the lying) starts it again
+    down = ops.clamp_min(s.down - DT, 0.0)
+    got_up = (1.0 - standing) * ops.to_float(down <= 0.0)
+    retry = got_up * ops.to_float(draws.uniform < pp.get_up_failure)
+    s.down = down + (falls + retry) * pp.get_up_time
+    lying = ops.to_float(s.down > 0.0)
+    s.down_time = (s.down_time + DT) * lying
+    still = 1.0 - lying
+    s.vx, s.vy = s.vx * still, s.vy * still
+    s.kick_left = s.kick_left * still  # a fall ends a kick setup
+    return kicker, vel, fired_world, fired_kind
+
+
+class _KickRow:
+    """Kick parameters gathered per world (the fields :func:`launch_velocity` reads)."""
+
+    def __init__(self, **kw: Array):
+        self.__dict__.update(kw)
+
+
+def move_ball(
+    ops: ArrayOps,
+    s: MatchState,
+    it: Intents,
+    kicker: Array,
+    kick_vel: tuple,
+    fired: Array,
+    ball_free: Array,
+    k: Indices,
+    cfg: FullMatchConfig,
+) -> Array:
+    """The ball's cycle: a kick or a dribble sets its velocity, then it rolls or flies, then it
+    bounces off players, posts and crossbars. Returns the toucher per world (``-1`` none)."""
+    ball = cfg.ball
+    r = ball.radius
+    cols = k.cols
+    toucher = kicker
+    if kick_vel[0] is not None:
+        keep = 1.0 - fired
+        s.bvx = s.bvx * keep + kick_vel[0] * fired
+        s.bvy = s.bvy * keep + kick_vel[1] * fired
+        s.bvz = s.bvz * keep + kick_vel[2] * fired
+        s.bwx, s.bwy = s.bwx * keep, s.bwy * keep  # a kick leaves without spin: a lofted ball skids
+
+    standing = ops.to_float(s.down <= 0.0)
+    # dribbling: the nearest dribbler within reach carries a ball on the ground
+    dribblers = it.dribble * standing * ops.to_float(s.kick_left <= 0.0)
+    if ops.any_positive(dribblers):
+        dbx, dby = s.bx - s.x, s.by - s.y
+        dist = ops.sqrt(dbx * dbx + dby * dby)
+        idx, best = _pick(ops, dist + (1.0 - dribblers) * 1e6, cols)
+        carry = ops.to_float(best < 0.4) * ops.to_float(s.bz < r + 0.05) * ball_free * (1.0 - fired)
+        if ops.any_positive(carry):
+            h = s.h[idx, cols]
+            fx = s.x[idx, cols] + ops.cos(h) * 0.22
+            fy = s.y[idx, cols] + ops.sin(h) * 0.22
+            cvx = s.vx[idx, cols] + ops.clip((fx - s.bx) * 5.0, -1.5, 1.5)
+            cvy = s.vy[idx, cols] + ops.clip((fy - s.by) * 5.0, -1.5, 1.5)
+            keep = 1.0 - carry
+            s.bvx, s.bvy = s.bvx * keep + cvx * carry, s.bvy * keep + cvy * carry
+            toucher = ops.where(carry > 0, idx, toucher)
+
+    _fly_and_roll(ops, s, ball)
+
+    # bounce off the nearest player's body (standing: a cylinder to its height; lying: low)
+    dbx, dby = s.bx - s.x, s.by - s.y
+    dist = ops.sqrt(dbx * dbx + dby * dby)
+    radius = standing * cfg.body_radius + (1.0 - standing) * cfg.lying_radius
+    height = standing * cfg.player.height + (1.0 - standing) * 0.15
+    gap = dist - radius - r + (1.0 - ops.to_float(s.bz < height)) * 1e6
+    idx, best = _pick(ops, gap, cols)
+    hit = ops.to_float(best < 0.0) * ball_free * ops.to_float(toucher < 0)
+    if ops.any_positive(hit):
+        d = ops.clamp_min(dist[idx, cols], 1e-9)
+        nx, ny = dbx[idx, cols] / d, dby[idx, cols] / d
+        ux, uy = s.bvx - s.vx[idx, cols], s.bvy - s.vy[idx, cols]
+        un = ux * nx + uy * ny
+        j = (1.0 + ball.restitution) * ops.clamp_max(un, 0.0) * hit
+        s.bvx, s.bvy = s.bvx - j * nx, s.bvy - j * ny
+        s.bx, s.by = s.bx - best * hit * nx, s.by - best * hit * ny
+        toucher = ops.where(hit > 0, idx, toucher)
+
+    if ops.any_positive(ops.abs(s.bx) - (cfg.pitch.half_length - 0.3)):
+        _goal_frames(ops, s, cfg)
+    return toucher
+
+
+def _fly_and_roll(ops: ArrayOps, s: MatchState, ball: Any) -> None:
+    r, g = ball.radius, ball.gravity
+    airborne = ops.to_float(s.bz > r + 1e-6) + ops.to_float(s.bvz > 0.0)
+    if ops.any_positive(airborne):
+        air = ball.air_factor(DT)
+        vz = s.bvz
+        z_free = s.bz + vz * DT - 0.5 * g * DT * DT
+        z_l, vz_l, vx_l, vy_l, wx_l, wy_l = ball.land(s.bz, vz, s.bvx, s.bvy, s.bwx, s.bwy, DT, ops)
+        lands = ops.to_float(z_free < r)
+        flies = 1.0 - lands
+        fly = ops.clamp_max(airborne, 1.0)
+        keep = 1.0 - fly
+        # airborne worlds: flight (drag on the velocity) or a landing; the rest stay on the ground
+        new_vx = (s.bvx * air * flies + vx_l * lands) * fly + s.bvx * keep
+        new_vy = (s.bvy * air * flies + vy_l * lands) * fly + s.bvy * keep
+        s.bx = s.bx + 0.5 * (s.bvx + new_vx) * DT * fly
+        s.by = s.by + 0.5 * (s.bvy + new_vy) * DT * fly
+        s.bz = (z_free * flies + z_l * lands) * fly + s.bz * keep
+        s.bvz = ((vz - g * DT) * air * flies + vz_l * lands) * fly
+        s.bwx = (s.bwx * flies + wx_l * lands) * fly + s.bwx * keep
+        s.bwy = (s.bwy * flies + wy_l * lands) * fly + s.bwy * keep
+        s.bvx, s.bvy = new_vx, new_vy
+        ground = 1.0 - ops.to_float(s.bz > r + 1e-6) - ops.to_float(s.bvz > 0.0)
+        ground = ops.clamp_min(ground, 0.0) * keep  # balls that were on the ground at the start roll
+    else:
+        ground = 1.0
+    # rolling: the league's law solved exactly over the cycle, trapezoid positions, rolling spin
+    speed = ops.sqrt(s.bvx * s.bvx + s.bvy * s.bvy)
+    factor = ball.roll_factor(speed, DT) * ops.to_float(speed * ball.roll_factor(speed, DT) >= ball.rest_speed)
+    if isinstance(ground, float):
+        new_vx, new_vy = s.bvx * factor, s.bvy * factor
+    else:
+        keep = 1.0 - ground
+        new_vx = s.bvx * (factor * ground + keep)
+        new_vy = s.bvy * (factor * ground + keep)
+    s.bx = s.bx + 0.5 * (s.bvx + new_vx) * DT * ground
+    s.by = s.by + 0.5 * (s.bvy + new_vy) * DT * ground
+    if isinstance(ground, float):
+        s.bwx, s.bwy = -new_vy / r, new_vx / r
+    else:
+        s.bwx = s.bwx * (1.0 - ground) - new_vy / r * ground
+        s.bwy = s.bwy * (1.0 - ground) + new_vx / r * ground
+    s.bvx, s.bvy = new_vx, new_vy
+
+
+def _goal_frames(ops: ArrayOps, s: MatchState, cfg: FullMatchConfig) -> None:
+    """Bounces off the four posts (vertical cylinders) and two crossbars (along y)."""
+    pitch, ball = cfg.pitch, cfg.ball
+    reach = pitch.post_radius + ball.radius
+    e = ball.restitution
+    for gx in (pitch.half_length, -pitch.half_length):
+        for gy in (pitch.half_goal, -pitch.half_goal):
+            dx, dy = s.bx - gx, s.by - gy
+            d = ops.sqrt(dx * dx + dy * dy)
+            hit = ops.to_float(d < reach) * ops.to_float(s.bz < pitch.goal_height)
+            if ops.any_positive(hit):
+                d = ops.clamp_min(d, 1e-9)
+                nx, ny = dx / d, dy / d
+                vn = s.bvx * nx + s.bvy * ny
+                j = (1.0 + e) * ops.clamp_max(vn, 0.0) * hit
+                s.bvx, s.bvy = s.bvx - j * nx, s.bvy - j * ny
+                s.bx, s.by = s.bx + (reach - d) * hit * nx, s.by + (reach - d) * hit * ny
+        dx, dz = s.bx - gx, s.bz - pitch.goal_height
+        d = ops.sqrt(dx * dx + dz * dz)
+        hit = ops.to_float(d < reach) * ops.to_float(ops.abs(s.by) < pitch.half_goal)
+        if ops.any_positive(hit):
+            d = ops.clamp_min(d, 1e-9)
+            nx, nz = dx / d, dz / d
+            vn = s.bvx * nx + s.bvz * nz
+            j = (1.0 + e) * ops.clamp_max(vn, 0.0) * hit
+            s.bvx, s.bvz = s.bvx - j * nx, s.bvz - j * nz
+            s.bx, s.bz = s.bx + (reach - d) * hit * nx, s.bz + (reach - d) * hit * nz
