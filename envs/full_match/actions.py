@@ -40,13 +40,34 @@ _MOVE = {SKILLS.index(f"move_{d}"): k * math.pi / 4 for k, d in enumerate(("e", 
 
 
 class AgentFrames:
-    """Team-frame signs of the learning players' rows: ``sign`` ``(A, 1)`` is +1 left, -1 right."""
+    """The learning players' rows, their team-frame signs (``sign`` ``(A, 1)``: +1 left, -1
+    right) and the skills' lookup tables (per skill index: target kind, speed, kick, ...)."""
 
     def __init__(self, ops: ArrayOps, rows: list[int]):
         self.rows = rows
         self.index = ops.asarray(rows).reshape(len(rows), 1)
         self.sign = ops.asarray([1.0 if r < TEAM_SIZE else -1.0 for r in rows]).reshape(len(rows), 1)
         self.offset = (1.0 - self.sign) * (math.pi / 2)  # heading offset: 0 left, pi right
+        self.left_team = any(r < TEAM_SIZE for r in rows), any(r >= TEAM_SIZE for r in rows)
+
+        def table(f: Any, dtype: Any = None) -> Array:
+            return ops.asarray([f(name, k) for k, name in enumerate(SKILLS)], dtype=dtype)
+
+        kinds = {"chase_ball": _BALL, "short_pass": _BALL, "long_pass": _BALL, "shoot": _BALL, "dribble": _DRIBBLE,
+                 "mark": _MARK, "formation": _FORMATION}  # fmt: skip
+        self.kind = table(lambda n, k: kinds.get(n, _SELF), ops.xp.int64)
+        self.move_dx = table(lambda n, k: 2.0 * math.cos(_MOVE[k]) if k in _MOVE else 0.0)
+        self.move_dy = table(lambda n, k: 2.0 * math.sin(_MOVE[k]) if k in _MOVE else 0.0)
+        self.move_th = table(lambda n, k: _MOVE.get(k, 0.0))
+        self.is_move = table(lambda n, k: 1.0 if k in _MOVE else 0.0)
+        self.walks = table(lambda n, k: 1.0 if k in _MOVE or n in ("dribble", "mark", "formation") else 0.0)
+        self.runs = table(lambda n, k: 1.0 if kinds.get(n) == _BALL else 0.0)
+        self.kick = table(lambda n, k: {"short_pass": 1.0, "long_pass": 2.0, "shoot": 3.0}.get(n, 0.0))
+        self.dribble = table(lambda n, k: 1.0 if n == "dribble" else 0.0)
+
+
+# target kinds of the discrete skills
+_SELF, _BALL, _DRIBBLE, _MARK, _FORMATION = range(5)
 
 
 def action_masks(ops: ArrayOps, s: MatchState, rows: list[int], may_kick: Array, reach: float) -> Array:
@@ -64,41 +85,65 @@ def discrete_intents(
     ops: ArrayOps, s: MatchState, fr: AgentFrames, skill: Array, teams: tuple[BuiltinTeam, BuiltinTeam],
     pp: PlayerParams, cfg: FullMatchConfig, out: Intents,
 ) -> None:  # fmt: skip
-    """Write the intents of skills ``skill`` ``(A, B)`` (ints) of the learning players into ``out``."""
+    """Write the intents of skills ``skill`` ``(A, B)`` (ints) of the learning players into ``out``.
+
+    Each skill is a target kind (stay or move, the ball, dribble, mark, formation) looked up in
+    :class:`AgentFrames`' tables; a kind's target is computed only where some agent uses it.
+    """
     rows, sg, dh = fr.rows, fr.sign, fr.offset
     pitch = cfg.pitch
     x, y = s.x[rows] * sg, s.y[rows] * sg
+    h = s.h[rows] + dh
     bx, by = s.bx * sg, s.by * sg
     walk, run = pp.walk_speed[rows], pp.run_speed[rows]
-    is_ = [ops.to_float(skill == k) for k in range(NUM_SKILLS)]
-    # goal direction and the point behind the ball
+    kind = fr.kind[skill]
+    # goal direction from the ball, and the point behind the ball on that line
     gdx, gdy = pitch.half_length - bx, -by
     gd = ops.clamp_min(ops.sqrt(gdx * gdx + gdy * gdy), 1e-6)
     ux, uy = gdx / gd, gdy / gd
-    tx, ty, th = ops.copy(x), ops.copy(y), s.h[rows] + dh
-    speed = walk * 0.0
-    for k, angle in _MOVE.items():
-        tx = tx + is_[k] * 2.0 * math.cos(angle)
-        ty = ty + is_[k] * 2.0 * math.sin(angle)
-        th = th + is_[k] * (angle - th)
-        speed = speed + is_[k] * walk
-    chase = is_[SKILLS.index("chase_ball")]
-    dribble = is_[SKILLS.index("dribble")]
-    kicks = is_[SKILLS.index("short_pass")] + is_[SKILLS.index("long_pass")] + is_[SKILLS.index("shoot")]
-    to_ball = chase + kicks  # a kick skill walks to the ball until it is within reach
-    ball_heading = ops.atan2(uy, ux)
-    tx = tx + to_ball * (bx - 0.2 * ux - tx) + dribble * (bx + ux - tx)
-    ty = ty + to_ball * (by - 0.2 * uy - ty) + dribble * (by + uy - ty)
-    th = th + (to_ball + dribble) * (ball_heading - th)
-    speed = speed + to_ball * run + dribble * walk
+    ball_heading = ops.atan2(uy, ux) + 0.0 * x
+    is_move = fr.is_move[skill]
+    targets_x = [x + fr.move_dx[skill], bx - 0.2 * ux + 0.0 * x, bx + ux + 0.0 * x, x, x]
+    targets_y = [y + fr.move_dy[skill], by - 0.2 * uy + 0.0 * y, by + uy + 0.0 * y, y, y]
+    headings = [h + is_move * (fr.move_th[skill] - h), ball_heading, ball_heading, h, h]
 
-    # teammates and opponents in the team frame, per agent
     left = sg[:, :, None] > 0  # (A, 1, 1)
+    opp_x = opp_y = None
+    if ops.any_positive(ops.to_float(kind == _MARK)):
+        opp_x = ops.where(left, s.x[TEAM_SIZE:][None], -s.x[:TEAM_SIZE][None])  # (A, 11, B)
+        opp_y = ops.where(left, s.y[TEAM_SIZE:][None], -s.y[:TEAM_SIZE][None])
+        odx, ody = opp_x - x[:, None], opp_y - y[:, None]
+        nearest = (odx * odx + ody * ody).argmin(1)[:, None]
+        mx = ops.take_along(opp_x, nearest, 1)[:, 0]
+        my = ops.take_along(opp_y, nearest, 1)[:, 0]
+        mgx, mgy = -pitch.half_length - mx, -my
+        mg = ops.clamp_min(ops.sqrt(mgx * mgx + mgy * mgy), 1e-6)
+        targets_x[_MARK], targets_y[_MARK] = mx + mgx / mg, my + mgy / mg
+        headings[_MARK] = ops.atan2(my - y, mx - x)
+    if ops.any_positive(ops.to_float(kind == _FORMATION)):
+        homes = [team.home(s) if used else None for team, used in zip(teams, fr.left_team)]
+        hx, hy = ops.zeros(x.shape), ops.zeros(x.shape)
+        for i, r in enumerate(rows):
+            px, py = homes[0 if r < TEAM_SIZE else 1]
+            hx[i], hy[i] = px[r % TEAM_SIZE], py[r % TEAM_SIZE]
+        targets_x[_FORMATION], targets_y[_FORMATION] = hx, hy
+        headings[_FORMATION] = ops.atan2(by - y, bx - x)
+    pick = kind[None]
+    out.tx[rows] = ops.take_along(ops.stack(targets_x, 0), pick, 0)[0] * sg
+    out.ty[rows] = ops.take_along(ops.stack(targets_y, 0), pick, 0)[0] * sg
+    out.th[rows] = ops.take_along(ops.stack(headings, 0), pick, 0)[0] - dh
+    out.speed[rows] = walk * fr.walks[skill] + run * fr.runs[skill]
+    out.direct[rows] = 0.0
+    out.dribble[rows] = fr.dribble[skill]
+    kick = fr.kick[skill]
+    out.kick[rows] = kick
+    if not ops.any_positive(kick):
+        return
+    # kick targets: the nearest teammate beyond 2.5 m (short pass), the most advanced within
+    # 14 m (long pass), the goal's far side from the keeper (shot)
     team_x = ops.where(left, s.x[:TEAM_SIZE][None], -s.x[TEAM_SIZE:][None])  # (A, 11, B)
     team_y = ops.where(left, s.y[:TEAM_SIZE][None], -s.y[TEAM_SIZE:][None])
-    opp_x = ops.where(left, s.x[TEAM_SIZE:][None], -s.x[:TEAM_SIZE][None])
-    opp_y = ops.where(left, s.y[TEAM_SIZE:][None], -s.y[:TEAM_SIZE][None])
-    rdx, rdy = team_x - bx, team_y - by
+    rdx, rdy = team_x - bx[:, None], team_y - by[:, None]
     rd = ops.sqrt(rdx * rdx + rdy * rdy)  # (A, 11, B) from the ball
     eligible = ops.to_float(rd > 2.5) * ops.to_float(rd < 14.0)
     near_mate = (rd + 1e3 * (1.0 - eligible)).argmin(1)[:, None]  # (A, 1, B)
@@ -107,46 +152,13 @@ def discrete_intents(
     sy = ops.take_along(team_y, near_mate, 1)[:, 0]
     lx = ops.take_along(team_x, far_mate, 1)[:, 0]
     ly = ops.take_along(team_y, far_mate, 1)[:, 0]
-    keeper_y = opp_y[:, 0]
+    keeper_y = ops.where(sg > 0, s.y[TEAM_SIZE], -s.y[0])
     aim_y = -ops.unit_sign(keeper_y) * (pitch.half_goal - 0.45)
-    short, long_, shot = is_[SKILLS.index("short_pass")], is_[SKILLS.index("long_pass")], is_[SKILLS.index("shoot")]
+    short, long_, shot = (ops.to_float(kick == code) for code in (1.0, 2.0, 3.0))
     kdx = short * (sx - bx) + long_ * (lx + 0.5 - bx) + shot * (pitch.half_length - bx)
     kdy = short * (sy - by) + long_ * (ly - by) + shot * (aim_y - by)
-    kdist = ops.sqrt(kdx * kdx + kdy * kdy)
-
-    # mark: goal-side of the nearest opponent; formation: the built-in team's home position
-    odx, ody = opp_x - x[:, None], opp_y - y[:, None]
-    nearest = (odx * odx + ody * ody).argmin(1)[:, None]
-    mx = ops.take_along(opp_x, nearest, 1)[:, 0]
-    my = ops.take_along(opp_y, nearest, 1)[:, 0]
-    mgx, mgy = -pitch.half_length - mx, -my
-    mg = ops.clamp_min(ops.sqrt(mgx * mgx + mgy * mgy), 1e-6)
-    mark = is_[SKILLS.index("mark")]
-    tx = tx + mark * (mx + mgx / mg - tx)
-    ty = ty + mark * (my + mgy / mg - ty)
-    th = th + mark * (ops.atan2(my - y, mx - x) - th)
-    speed = speed + mark * walk
-    form = is_[SKILLS.index("formation")]
-    if ops.any_positive(form):
-        hx, hy = ops.zeros(x.shape), ops.zeros(x.shape)
-        for i, r in enumerate(rows):
-            team = teams[0] if r < TEAM_SIZE else teams[1]
-            px, py = team.home(s)
-            hx[i], hy[i] = px[r % TEAM_SIZE], py[r % TEAM_SIZE]
-        tx = tx + form * (hx - tx)
-        ty = ty + form * (hy - ty)
-        th = th + form * (ops.atan2(by - y, bx - x) - th)
-        speed = speed + form * walk
-
-    out.tx[rows] = tx * sg
-    out.ty[rows] = ty * sg
-    out.th[rows] = th - dh
-    out.speed[rows] = speed
-    out.direct[rows] = 0.0
-    out.dribble[rows] = dribble
-    out.kick[rows] = short + long_ * 2.0 + shot * 3.0
     out.kick_dir[rows] = ops.atan2(kdy, kdx) + dh
-    out.kick_dist[rows] = kdist
+    out.kick_dist[rows] = ops.sqrt(kdx * kdx + kdy * kdy)
 
 
 def continuous_intents(ops: ArrayOps, s: MatchState, fr: AgentFrames, action: Array, pp: PlayerParams,

@@ -389,66 +389,85 @@ def referee_cycle(
 ) -> tuple[Array, dict[str, Array]]:
     """One cycle of the referee after the physics. Returns ``(scored, events)``: ``scored``
     ``(B,)`` +1 where the left team scored, -1 the right; ``events`` the masks or counts of
-    this cycle's rule events (names in :data:`~.state.EVENTS`)."""
-    before = ops.to_float(s.mode == _BEFORE_KICK_OFF)
-    playing = (1.0 - before) * ops.to_float(s.mode != _GAME_OVER)
-    s.time = s.time + DT * playing
+    this cycle's rule events (names in :data:`~.state.EVENTS`).
+
+    Rules that cannot act in any world this cycle are skipped (no touch, every world in play
+    on, the ball inside the pitch, nobody near a penalty area or lying long): on one world
+    most cycles need only a few checks.
+    """
+    pitch, r = cfg.pitch, cfg.ball.radius
+    zero = s.bx * 0.0
+    events = dict.fromkeys(_EVENT_NAMES, zero)
+    special = ops.any_positive(ops.to_float(s.mode != _PLAY_ON))  # some world is not in play on
+    if special:
+        before = ops.to_float(s.mode == _BEFORE_KICK_OFF)
+        s.time = s.time + DT * (1.0 - before) * ops.to_float(s.mode != _GAME_OVER)
+        if ops.any_positive(before):
+            kick_off(ops, s, t, before, s.first_kick_off)
+            events["kick_off"] = before
+    else:
+        s.time = s.time + DT
     s.mode_time = s.mode_time + DT
     s.since_touch = s.since_touch + DT
     s.cycles = s.cycles + 1
-    events: dict[str, Array] = {}
-    kick_off_first = before
-    if ops.any_positive(before):
-        kick_off(ops, s, t, before, s.first_kick_off)
 
-    free_kick = check_double_touch(ops, s, t, toucher, cfg)
-    toucher = ops.where(free_kick > 0, -1, toucher)
-    register_touch(ops, s, t, toucher)
+    if ops.any_positive(ops.to_float(toucher >= 0)):
+        free_kick = check_double_touch(ops, s, t, toucher, cfg)
+        events["free_kick"] = free_kick
+        register_touch(ops, s, t, ops.where(free_kick > 0, -1, toucher))
+        special = special or ops.any_positive(free_kick)
     # possession: seconds of play with each team the last to touch the ball
-    on = ops.to_float(s.mode == _PLAY_ON) * DT
+    on = ops.to_float(s.mode == _PLAY_ON) * DT if special else DT
     s.possession_left = s.possession_left + on * ops.to_float(s.last_team > 0)
     s.possession_right = s.possession_right + on * ops.to_float(s.last_team < 0)
 
-    # the ball: held at a pinned set play's spot; in or out of the pitch in play
-    pinned = t.is_pinned[s.mode] * ops.to_float(s.mode_time < cfg.set_play_pin_s)
-    if ops.any_positive(pinned):
-        keep = 1.0 - pinned
-        s.bx, s.by = s.bx * keep + s.spot_x * pinned, s.by * keep + s.spot_y * pinned
-        s.bz = s.bz * keep + cfg.ball.radius * pinned
-        for name in ("bvx", "bvy", "bvz", "bwx", "bwy"):
-            setattr(s, name, getattr(s, name) * keep)
-    in_play = t.in_play[s.mode]
-    scored, no_goal = check_goal(ops, s, cfg, in_play)
-    in_play = t.in_play[s.mode]  # a goal ends play
-    kick_in, corner, goal_kick = check_out(ops, s, cfg, in_play)
-    goal_kick_done = (
-        (ops.to_float(s.mode == _GOAL_KICK_LEFT) + ops.to_float(s.mode == _GOAL_KICK_RIGHT))
-        * ops.to_float(s.taker >= 0)
-        * (1.0 - ops.to_float(in_penalty_area(s.bx, s.by, cfg.pitch, 1.0)))
-        * (1.0 - ops.to_float(in_penalty_area(s.bx, s.by, cfg.pitch, -1.0)))
+    if special:
+        # the ball is held at a pinned set play's spot
+        pinned = t.is_pinned[s.mode] * ops.to_float(s.mode_time < cfg.set_play_pin_s)
+        if ops.any_positive(pinned):
+            keep = 1.0 - pinned
+            s.bx, s.by = s.bx * keep + s.spot_x * pinned, s.by * keep + s.spot_y * pinned
+            s.bz = s.bz * keep + r * pinned
+            for name in ("bvx", "bvy", "bvz", "bwx", "bwy"):
+                setattr(s, name, getattr(s, name) * keep)
+    outside = ops.any_positive(ops.abs(s.bx) - (pitch.half_length + r)) or ops.any_positive(
+        ops.abs(s.by) - (pitch.half_width + r)
     )
-    if ops.any_positive(goal_kick_done):
-        s.mode = ops.where(goal_kick_done > 0, _PLAY_ON, s.mode)
-        s.mode_time = s.mode_time * (1.0 - goal_kick_done)
-
-    drop = check_drop_ball(ops, s, t, cfg)
-    clear_set_play(ops, s, t, cfg)
-    moved_area = check_illegal_defence(ops, s, t, cfg)
-    fallen = check_fallen(ops, s, t, cfg)
-    resume, half, over = check_time(ops, s, t, cfg)
-
-    events["kick_off"] = kick_off_first + resume + half
-    events["goal"] = ops.abs(scored)
-    events["no_goal_indirect"] = no_goal
-    events["kick_in"] = kick_in
-    events["corner_kick"] = corner
-    events["goal_kick"] = goal_kick + no_goal
-    events["free_kick"] = free_kick
-    events["drop_ball"] = drop
-    events["illegal_defence"] = moved_area
-    events["fallen_foul"] = fallen
-    events["half_time"] = half
-    events["game_over"] = over
+    scored = zero
+    if outside:
+        in_play = t.in_play[s.mode]
+        scored, no_goal = check_goal(ops, s, cfg, in_play)
+        in_play = t.in_play[s.mode]  # a goal ends play
+        kick_in, corner, goal_kick = check_out(ops, s, cfg, in_play)
+        events.update(goal=ops.abs(scored), no_goal_indirect=no_goal, kick_in=kick_in, corner_kick=corner,
+                      goal_kick=goal_kick + no_goal)  # fmt: skip
+        special = True
+    if special:
+        goal_kick_done = (
+            (ops.to_float(s.mode == _GOAL_KICK_LEFT) + ops.to_float(s.mode == _GOAL_KICK_RIGHT))
+            * ops.to_float(s.taker >= 0)
+            * (1.0 - ops.to_float(in_penalty_area(s.bx, s.by, pitch, 1.0)))
+            * (1.0 - ops.to_float(in_penalty_area(s.bx, s.by, pitch, -1.0)))
+        )
+        if ops.any_positive(goal_kick_done):
+            s.mode = ops.where(goal_kick_done > 0, _PLAY_ON, s.mode)
+            s.mode_time = s.mode_time * (1.0 - goal_kick_done)
+        events["drop_ball"] = check_drop_ball(ops, s, t, cfg)
+        clear_set_play(ops, s, t, cfg)
+    if ops.any_positive(ops.abs(s.x) - (pitch.half_length - pitch.penalty_depth)):
+        events["illegal_defence"] = check_illegal_defence(ops, s, t, cfg)
+    else:
+        s.in_area = s.x * 0.0  # nobody is near a penalty area
+    if ops.any_positive(s.down_time - cfg.fallen_foul_s):
+        events["fallen_foul"] = check_fallen(ops, s, t, cfg)
+    if special or ops.any_positive(s.time - (cfg.half_time_s - 1e-6)):
+        resume, half, over = check_time(ops, s, t, cfg)
+        events.update(kick_off=events["kick_off"] + resume + half, half_time=half, game_over=over)
     for name, value in events.items():
-        s.events[name] = s.events[name] + value
+        if value is not zero:
+            s.events[name] = s.events[name] + value
     return scored, events
+
+
+_EVENT_NAMES = ("kick_off", "goal", "no_goal_indirect", "kick_in", "corner_kick", "goal_kick", "free_kick", "drop_ball",
+                "illegal_defence", "fallen_foul", "half_time", "game_over")  # fmt: skip
