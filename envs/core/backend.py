@@ -129,7 +129,7 @@ def numpy_ops(dtype: Any = np.float64) -> ArrayOps:
         unit_sign=lambda x: np.copysign(1.0, x),
         positive=lambda x: (x > 0).astype(x.dtype),  # float: a bool mask times a Python float is float64
         any_positive=lambda x: x.size > 4096 or bool(x.max() > 0),
-        take_along=np.take_along_axis,
+        take_along=_numpy_take_along,
         stack=np.stack,
         concat=np.concatenate,
         zeros=lambda shape, dtype=None: np.zeros(shape, dtype=dtype or dt),
@@ -141,6 +141,18 @@ def numpy_ops(dtype: Any = np.float64) -> ArrayOps:
         uniform=uniform,
         normal=lambda rng, shape: rng.standard_normal(shape).astype(dt, copy=False),
     )
+
+
+def _numpy_take_along(values: np.ndarray, index: np.ndarray, axis: int) -> np.ndarray:
+    """``np.take_along_axis`` by plain fancy indexing for the 2-D and 3-D cases the simulators
+    use: several times cheaper on small arrays (no index grids are built)."""
+    if values.ndim == 2 and axis == 0:
+        return values[index, np.arange(values.shape[1])]
+    if values.ndim == 3 and axis == 0:
+        return values[index, np.arange(values.shape[1])[:, None], np.arange(values.shape[2])]
+    if values.ndim == 3 and axis == 1:
+        return values[np.arange(values.shape[0])[:, None, None], index, np.arange(values.shape[2])]
+    return np.take_along_axis(values, index, axis)
 
 
 def _unsupported(name: str) -> Callable:
