@@ -11,7 +11,7 @@
 | Agents | 11 (1 to 22) |
 | Action Shape | () discrete, (6,) continuous |
 | Action Values | Discrete(16); [-1, 1] |
-| Observation Shape | (66,) (63 + 6 `k_nearest`) |
+| Observation Shape | (66,) (42 + 6 `k_nearest`) |
 | Observation Values | [-1, 1] |
 | State Shape | (185,) |
 | State Values | [-1, 1] |

@@ -20,7 +20,7 @@ score                 3       ours / 5, theirs / 5, difference / 5 (clipped)
 role                  5       one-hot goalkeeper/defender/midfielder/forward, number / 10
 ====================  ======  ====================================================================
 
-``k = k_nearest`` (default 4): 63 + 6k = 66 floats by default (this table's sizes).
+``k = k_nearest`` (default 4): 42 + 6k floats, 66 by default.
 
 The global state (``state()``) is in the simulation frame: ball x / 15, y / 10, height / 2,
 velocity / 15 (3); per player (left 0-10, right 0-10) x / 15, y / 10, cos, sin, vx and vy / 1.5,

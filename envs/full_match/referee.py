@@ -401,12 +401,13 @@ def referee_cycle(
     special = ops.any_positive(ops.to_float(s.mode != _PLAY_ON))  # some world is not in play on
     if special:
         before = ops.to_float(s.mode == _BEFORE_KICK_OFF)
-        s.time = s.time + DT * (1.0 - before) * ops.to_float(s.mode != _GAME_OVER)
+        s.play_cycles = s.play_cycles + ((s.mode != _BEFORE_KICK_OFF) & (s.mode != _GAME_OVER))
         if ops.any_positive(before):
             kick_off(ops, s, t, before, s.first_kick_off)
             events["kick_off"] = before
     else:
-        s.time = s.time + DT
+        s.play_cycles = s.play_cycles + 1
+    s.time = ops.to_float(s.play_cycles) * DT
     s.mode_time = s.mode_time + DT
     s.since_touch = s.since_touch + DT
     s.cycles = s.cycles + 1

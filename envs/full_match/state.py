@@ -65,7 +65,8 @@ class MatchState:
     mode_time: Array  # seconds since the play mode began
     spot_x: Array  # where a set play's ball is held while it is pinned
     spot_y: Array
-    time: Array  # match seconds played
+    time: Array  # match seconds played (play_cycles x 20 ms, so that float32 sums do not drift)
+    play_cycles: Array  # cycles of the match clock (int)
     second_half: Array  # 1 in the second half (the world is turned by 180 degrees)
     first_kick_off: Array  # +1 or -1: the team that kicked off the first half
     score_left: Array
@@ -89,7 +90,7 @@ class MatchState:
     def zeros(cls, ops: ArrayOps, num_worlds: int) -> MatchState:
         players = (NUM_PLAYERS, num_worlds)
         values: dict[str, Any] = {}
-        int_fields = ("mode", "last_player", "taker", "cycles")
+        int_fields = ("mode", "last_player", "taker", "cycles", "play_cycles")
         for f in fields(cls):
             if f.name == "events":
                 values[f.name] = {e: ops.zeros((num_worlds,)) for e in EVENTS}
