@@ -254,7 +254,7 @@ def test_batched_shapes_autoreset_and_final_obs(backend, action_type):
     assert obs.shape == (6, 22, 66) and isinstance(obs, torch.Tensor)
     gen = torch.Generator().manual_seed(0)
     done_seen = False
-    for i in range(110):
+    for _ in range(110):
         if action_type == "discrete":
             act = torch.randint(0, 16, (6, 22), generator=gen)
         else:

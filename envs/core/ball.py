@@ -130,6 +130,54 @@ class BallModel:
         flying = ops.positive(up) * ops.positive(lift)
         return r + lift * flying, (up - g * rest) * flying, vx, vy, wx, wy
 
+    def grounded(self, z: Any, vz: Any, ops: Any = None) -> Any:
+        """1 where a ball rolls on the ground (its centre within 2 mm of rolling height, not
+        hopping faster than 0.5 m/s), as a float mask (a bool for Python floats)."""
+        if ops is None:
+            return z < self.radius + 2e-3 and abs(vz) < 0.5
+        return ops.to_float(z < self.radius + 2e-3) * ops.to_float(ops.abs(vz) < 0.5)
+
+    def step(
+        self, z: Any, vx: Any, vy: Any, vz: Any, wx: Any, wy: Any, wz: Any, dt: float, ops: Any = None
+    ) -> tuple[Any, ...]:
+        """The ball's own dynamics over a step of ``dt`` seconds, before any contact.
+
+        On the ground (:meth:`grounded`) the rolling law scales velocity and spin (a ball
+        slower than :attr:`rest_speed` stops); in the air drag scales them; gravity acts; a
+        ball that would pass the ground within the step lands (:meth:`land`, solved at the
+        moment of contact). Returns ``(vx, vy, vz, wx, wy, wz, z_end, vz_move)``: velocity and
+        spin at the end of the step, the height at its end (``z + vz dt`` in flight, the
+        semi-implicit step a rigid-body engine takes), and the vertical speed that moves the
+        ball from ``z`` to ``z_end`` in ``dt`` (what to hand such an engine). The pybullet
+        corner kick and the full match's 2.5-D ball both step their ball with this; branch-free
+        over ``ops`` (Python floats by default).
+        """
+        ops = ops or scalar_ops()
+        g = self.grounded(z, vz, ops)
+        g = float(g) if isinstance(g, bool) else g
+        speed = ops.sqrt(vx * vx + vy * vy)
+        f = self.roll_factor(speed, dt)
+        f = f * ops.positive(speed * f - self.rest_speed + 1e-15)  # stops below the rest speed
+        scale = g * f + (1.0 - g) * self.air_factor(dt)
+        vx, vy, wx, wy, wz = vx * scale, vy * scale, wx * scale, wy * scale, wz * scale
+        # a stopped ball on the ground stops hopping too; in the air drag slows the fall
+        settle = g * ops.positive(1e-15 - f) * ops.positive(0.05 - ops.abs(vz))
+        vz0 = vz * (g * (1.0 - settle) + (1.0 - g) * self.air_factor(dt))
+        vz = vz0 - self.gravity * dt
+        z_free = z + vz * dt
+        lands = ops.positive(-vz) * ops.positive(self.radius - z_free)
+        if ops.any_positive(lands):  # some ball lands within the step
+            z_l, vz_l, vx_l, vy_l, wx_l, wy_l = self.land(z, vz0, vx, vy, wx, wy, dt, ops)
+            keep = 1.0 - lands
+            z_end = z_free * keep + z_l * lands
+            vx, vy = vx * keep + vx_l * lands, vy * keep + vy_l * lands
+            wx, wy = wx * keep + wx_l * lands, wy * keep + wy_l * lands
+            vz_move = vz * keep + (z_end - z) * (1.0 / dt) * lands
+            vz = vz * keep + vz_l * lands
+        else:
+            z_end, vz_move = z_free, vz
+        return vx, vy, vz, wx, wy, wz, z_end, vz_move
+
     def rest_point(self, x: float, y: float, vx: float, vy: float) -> tuple[float, float]:
         """Where a ball rolling from ``(x, y)`` at ``(vx, vy)`` comes to rest (no obstacles)."""
         speed = math.hypot(vx, vy)

@@ -251,26 +251,12 @@ class BulletScene:
         pb, cid, s, m = self.pb, self.cid, self.ball_state, self.model
         if not self._ball_synced:
             self._sync_ball()
-        vx, vy, vz, wx, wy, wz = s[3:9]
-        if self.ball_grounded():
-            speed = math.sqrt(vx * vx + vy * vy)
-            f = 1.0 / (self._roll_growth + (self._roll_growth - 1.0) * self._roll_ratio * speed)
-            if speed * f < m.rest_speed:
-                f = 0.0
-            vx, vy, wx, wy, wz = vx * f, vy * f, wx * f, wy * f, wz * f
-            if f == 0.0 and abs(vz) < 0.05:
-                vz = 0.0
-        else:
-            a = self._air
-            vx, vy, vz, wx, wy, wz = vx * a, vy * a, vz * a, wx * a, wy * a, wz * a
-        vz += self._dvz
-        landed_vz = None
-        if vz < 0.0 and s[2] + vz * self.dt < m.radius:
-            # the impact is the ball model's, solved at the moment of contact: Bullet would resolve
-            # it a step late and return up to 40% more height at 10 ms steps (its ground has no
-            # bounce); pybullet moves the ball by v dt, so vz becomes the step's mean speed
-            z_end, landed_vz, vx, vy, wx, wy = m.land(s[2], vz - self._dvz, vx, vy, wx, wy, self.dt)
-            vz = (z_end - s[2]) / self.dt
+        # the ball model's own step (rolling law or drag, gravity, a landing solved at the moment
+        # of contact: Bullet would resolve it a step late and return up to 40% more height at
+        # 10 ms steps, its ground has no bounce); pybullet then moves the ball by vz_move dt
+        vx, vy, landed_vz, wx, wy, wz, _, vz = m.step(s[2], *s[3:9], self.dt)
+        if vz == landed_vz:
+            landed_vz = None
         pb.resetBaseVelocity(self.ball, (vx, vy, vz), (wx, wy, wz), physicsClientId=cid)
         pb.stepSimulation(physicsClientId=cid)
         pos, _ = pb.getBasePositionAndOrientation(self.ball, physicsClientId=cid)

@@ -221,15 +221,15 @@ class TeamLevel:
 
 # Calibrated on the seed's Table 1 (see the environment docs for the measured table).
 LEVELS = {
-    "weak": TeamLevel("weak", speed=0.55, kick_error=2.0, kick_setup=1.6, reaction_cycles=8, fall=2.5,
-                      get_up_failure=0.3, shoot_range=5.0, passes=False, supporters=0, marks=False,
-                      dive_reach=0.0),
-    "medium": TeamLevel("medium", speed=0.8, kick_error=1.2, kick_setup=1.2, reaction_cycles=4, fall=1.5,
-                        get_up_failure=0.15, shoot_range=6.0, passes=True, supporters=1, marks=True,
-                        dive_reach=0.5),
-    "strong": TeamLevel("strong", speed=1.2, kick_error=0.6, kick_setup=0.6, reaction_cycles=2, fall=0.5,
+    "weak": TeamLevel("weak", speed=0.5, kick_error=3.0, kick_setup=3.3, reaction_cycles=10, fall=2.5,
+                      get_up_failure=0.3, shoot_range=5.0, passes=False, supporters=1, marks=True,
+                      dive_reach=0.8),
+    "medium": TeamLevel("medium", speed=0.6, kick_error=3.0, kick_setup=1.2, reaction_cycles=4, fall=1.5,
+                        get_up_failure=0.15, shoot_range=5.0, passes=False, supporters=1, marks=True,
+                        dive_reach=1.0),
+    "strong": TeamLevel("strong", speed=1.5, kick_error=0.6, kick_setup=0.6, reaction_cycles=1, fall=0.3,
                         get_up_failure=0.0, shoot_range=9.0, passes=True, supporters=1, marks=True,
-                        dive_reach=0.8),
+                        dive_reach=1.0),
 }  # fmt: skip
 
 

@@ -9,7 +9,7 @@ block                 floats  contents
 self                  8       x / 15, y / 10, cos and sin of the heading, vx and vy / 1.5 m/s,
                               standing (1/0), setting up a kick (1/0)
 ball                  8       relative x / 30 and y / 20, x / 15, y / 10, height / 2,
-                              velocity x and y / 15 m/s, within kicking reach (1/0)
+                              velocity x and y / 15 m/s, kickable (within reach, in front; 1/0)
 teammates             3k      the k nearest: relative x / 30, y / 20, standing (1/0)
 opponents             3k      the k nearest, as teammates
 play mode             15      one-hot: before kick-off, play on, then ours/theirs for kick-off,
@@ -131,6 +131,7 @@ class Observer:
         own = [x / 15.0, y / 10.0, ops.cos(h), ops.sin(h), vx / 1.5, vy / 1.5, standing[rows],
                ops.to_float(s.kick_left[rows] > 0.0)]  # fmt: skip
         reach = ops.to_float(rbx * rbx + rby * rby <= self.reach * self.reach)
+        reach = reach * ops.to_float(rbx * ops.cos(h) + rby * ops.sin(h) > 0.0)  # in front: kickable
         ball = [rbx / 30.0, rby / 20.0, bx / 15.0, by / 10.0, s.bz * 0.5 + 0.0 * x, s.bvx * sg / 15.0,
                 s.bvy * sg / 15.0, reach]  # fmt: skip
         blocks = [ops.stack(own, 1), ops.stack(ball, 1)]

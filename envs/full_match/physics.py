@@ -161,9 +161,11 @@ def move_players(
     dist = ops.sqrt(dbx * dbx + dby * dby)
     reach = kt.reach
     low_ball = ops.to_float(s.bz < cfg.ball.radius + 0.15)
+    in_front = ops.to_float(dbx * ops.cos(s.h) + dby * ops.sin(s.h) > 0.0)  # KickSpec.reach: in front of the body
 
     # a new kick starts where asked, allowed, the player is free and the ball within reach
     start = ops.positive(it.kick) * standing * (1.0 - kicking) * may_kick * ops.to_float(dist <= reach) * low_ball
+    start = start * in_front
     if ops.any_positive(start):
         kind = it.kick.long() if ops.name == "torch" else it.kick.astype("int64")
         s.kick_left = s.kick_left + start * kt.setup_time[kind] * pp.kick_setup
@@ -208,16 +210,17 @@ def move_players(
         s.kick_kind = s.kick_kind * kicking * (1.0 - fires)
 
     # walking: to the target (built-in players, discrete skills) or by a direct command
-    fwd, side, turn = walk_to_command(ops, s.x, s.y, s.h, it.tx, it.ty, it.th, pp, it.speed)
+    # a dribbler walks at most dribble_speed times its walk speed
+    speed = it.speed - it.dribble * ops.clamp_min(it.speed - cfg.dribble_speed * pp.walk_speed, 0.0)
+    fwd, side, turn = walk_to_command(ops, s.x, s.y, s.h, it.tx, it.ty, it.th, pp, speed)
     direct = it.direct
     if ops.any_positive(direct):
         keep = 1.0 - direct
         fwd = fwd * keep + it.forward * direct
         side = side * keep + it.side * direct
         turn = turn * keep + it.turn * direct
-    slow = 1.0 - it.dribble * (1.0 - cfg.dribble_speed)  # dribbling is slower
     active = standing * (1.0 - kicking)
-    fwd, side, turn = fwd * (active * slow), side * (active * slow), turn * active
+    fwd, side, turn = fwd * active, side * active, turn * active
     s.x, s.y, s.h, s.vx, s.vy = advance_player(ops, s.x, s.y, s.h, s.vx, s.vy, fwd, side, turn, pp, DT)
 
     # contacts between players: pushed apart; a hard contact may make them fall
@@ -304,100 +307,119 @@ def move_ball(
             s.bvx, s.bvy = s.bvx * keep + cvx * carry, s.bvy * keep + cvy * carry
             toucher = ops.where(carry > 0, idx, toucher)
 
+    x0, y0, z0 = s.bx, s.by, s.bz
     _fly_and_roll(ops, s, ball)
 
-    # bounce off the nearest player's body (standing: a cylinder to its height; lying: low)
-    dbx, dby = s.bx - s.x, s.by - s.y
-    dist = ops.sqrt(dbx * dbx + dby * dby)
+    # the first player's body on the ball's path this cycle (standing: a cylinder to its height;
+    # lying: low), tested along the path so that a fast ball cannot pass through a player
     radius = standing * cfg.body_radius + (1.0 - standing) * cfg.lying_radius
     height = standing * cfg.player.height + (1.0 - standing) * 0.15
-    gap = dist - radius - r + (1.0 - ops.to_float(s.bz < height)) * 1e6
-    idx, best = _pick(ops, gap, cols)
-    hit = ops.to_float(best < 0.0) * ball_free * ops.to_float(toucher < 0)
+    dx, dy = s.bx - x0, s.by - y0
+    hits, t_hit = _swept_contact(ops, x0, y0, dx, dy, s.x, s.y, radius + r)
+    t_hit = t_hit + (1.0 - hits * ops.to_float(s.bz < height)) * 1e6
+    idx, first = _pick(ops, t_hit, cols)
+    hit = ops.to_float(first < 2.0) * ball_free * ops.to_float(toucher < 0)
     if ops.any_positive(hit):
-        d = ops.clamp_min(dist[idx, cols], 1e-9)
-        nx, ny = dbx[idx, cols] / d, dby[idx, cols] / d
+        # the ball stops at the contact point and bounces off the body's surface there
+        t = ops.clip(first, 0.0, 1.0)
+        cx, cy = x0 + t * dx, y0 + t * dy
+        nx, ny = cx - s.x[idx, cols], cy - s.y[idx, cols]
+        d = ops.clamp_min(ops.sqrt(nx * nx + ny * ny), 1e-9)
+        nx, ny = nx / d, ny / d
         ux, uy = s.bvx - s.vx[idx, cols], s.bvy - s.vy[idx, cols]
         un = ux * nx + uy * ny
-        j = (1.0 + ball.restitution) * ops.clamp_max(un, 0.0) * hit
+        hit = hit * ops.positive(-un)  # only a ball moving into the body bounces (not one leaving it)
+        j = (1.0 + ball.restitution) * un * hit
         s.bvx, s.bvy = s.bvx - j * nx, s.bvy - j * ny
-        s.bx, s.by = s.bx - best * hit * nx, s.by - best * hit * ny
+        reach = radius[idx, cols] + r
+        keep = 1.0 - hit
+        s.bx = s.bx * keep + (s.x[idx, cols] + nx * ops.clamp_min(d, reach)) * hit
+        s.by = s.by * keep + (s.y[idx, cols] + ny * ops.clamp_min(d, reach)) * hit
         toucher = ops.where(hit > 0, idx, toucher)
 
-    if ops.any_positive(ops.abs(s.bx) - (cfg.pitch.half_length - 0.3)):
-        _goal_frames(ops, s, cfg)
+    if ops.any_positive(ops.abs(s.bx) - (cfg.pitch.half_length - 0.5)):
+        _goal_frames(ops, s, x0, y0, z0, cfg)
     return toucher
 
 
+def _swept_contact(
+    ops: ArrayOps, x0: Array, y0: Array, dx: Array, dy: Array, cx: Array, cy: Array, reach: Array | float
+) -> tuple[Array, Array]:
+    """Whether a point moving from ``(x0, y0)`` by ``(dx, dy)`` comes within ``reach`` of ``(cx, cy)``
+    during the move, and the fraction of the move at which it first does (0 if it starts within).
+
+    Returns ``(hit, t)`` (0/1 mask, fraction in [0, 1]); broadcasts over its arguments.
+    """
+    fx, fy = x0 - cx, y0 - cy
+    a = ops.clamp_min(dx * dx + dy * dy, 1e-12)
+    b = fx * dx + fy * dy
+    c = fx * fx + fy * fy - reach * reach
+    t_near = ops.clip(-b / a, 0.0, 1.0)  # the closest approach along the move
+    nx, ny = fx + t_near * dx, fy + t_near * dy
+    hit = ops.to_float(nx * nx + ny * ny < reach * reach)
+    t_first = (-b - ops.sqrt(ops.clamp_min(b * b - a * c, 0.0))) / a
+    return hit, ops.clip(t_first, 0.0, 1.0)
+
+
+BALL_SUBSTEPS = 2  # the ball moves in 10 ms steps, as in the pybullet corner kick
+
+
 def _fly_and_roll(ops: ArrayOps, s: MatchState, ball: Any) -> None:
-    r, g = ball.radius, ball.gravity
-    airborne = ops.to_float(s.bz > r + 1e-6) + ops.to_float(s.bvz > 0.0)
-    if ops.any_positive(airborne):
-        air = ball.air_factor(DT)
-        vz = s.bvz
-        z_free = s.bz + vz * DT - 0.5 * g * DT * DT
-        z_l, vz_l, vx_l, vy_l, wx_l, wy_l = ball.land(s.bz, vz, s.bvx, s.bvy, s.bwx, s.bwy, DT, ops)
-        lands = ops.to_float(z_free < r)
-        flies = 1.0 - lands
-        fly = ops.clamp_max(airborne, 1.0)
-        keep = 1.0 - fly
-        # airborne worlds: flight (drag on the velocity) or a landing; the rest stay on the ground
-        new_vx = (s.bvx * air * flies + vx_l * lands) * fly + s.bvx * keep
-        new_vy = (s.bvy * air * flies + vy_l * lands) * fly + s.bvy * keep
-        s.bx = s.bx + 0.5 * (s.bvx + new_vx) * DT * fly
-        s.by = s.by + 0.5 * (s.bvy + new_vy) * DT * fly
-        s.bz = (z_free * flies + z_l * lands) * fly + s.bz * keep
-        s.bvz = ((vz - g * DT) * air * flies + vz_l * lands) * fly
-        s.bwx = (s.bwx * flies + wx_l * lands) * fly + s.bwx * keep
-        s.bwy = (s.bwy * flies + wy_l * lands) * fly + s.bwy * keep
-        s.bvx, s.bvy = new_vx, new_vy
-        ground = 1.0 - ops.to_float(s.bz > r + 1e-6) - ops.to_float(s.bvz > 0.0)
-        ground = ops.clamp_min(ground, 0.0) * keep  # balls that were on the ground at the start roll
-    else:
-        ground = 1.0
-    # rolling: the league's law solved exactly over the cycle, trapezoid positions, rolling spin
-    speed = ops.sqrt(s.bvx * s.bvx + s.bvy * s.bvy)
-    factor = ball.roll_factor(speed, DT) * ops.to_float(speed * ball.roll_factor(speed, DT) >= ball.rest_speed)
-    if isinstance(ground, float):
-        new_vx, new_vy = s.bvx * factor, s.bvy * factor
-    else:
-        keep = 1.0 - ground
-        new_vx = s.bvx * (factor * ground + keep)
-        new_vy = s.bvy * (factor * ground + keep)
-    s.bx = s.bx + 0.5 * (s.bvx + new_vx) * DT * ground
-    s.by = s.by + 0.5 * (s.bvy + new_vy) * DT * ground
-    if isinstance(ground, float):
-        s.bwx, s.bwy = -new_vy / r, new_vx / r
-    else:
-        s.bwx = s.bwx * (1.0 - ground) - new_vy / r * ground
-        s.bwy = s.bwy * (1.0 - ground) + new_vx / r * ground
-    s.bvx, s.bvy = new_vx, new_vy
+    """The ball's own motion over a cycle, in :data:`BALL_SUBSTEPS` steps of the shared
+    :meth:`~soccerzoo.envs.core.ball.BallModel.step` (positions by the semi-implicit step a
+    rigid-body engine takes). Where no ball in any world is in the air, only the rolling law
+    runs (the same law :meth:`BallModel.step` applies on the ground)."""
+    dt = DT / BALL_SUBSTEPS
+    r = ball.radius
+    for _ in range(BALL_SUBSTEPS):
+        if ops.any_positive(1.0 - ball.grounded(s.bz, s.bvz, ops)):
+            vx, vy, vz, wx, wy, _, z_end, _ = ball.step(s.bz, s.bvx, s.bvy, s.bvz, s.bwx, s.bwy, 0.0, dt, ops)
+            s.bvx, s.bvy, s.bvz, s.bwx, s.bwy = vx, vy, vz, wx, wy
+            s.bz = ops.clamp_min(z_end, r)
+        else:
+            speed = ops.sqrt(s.bvx * s.bvx + s.bvy * s.bvy)
+            f = ball.roll_factor(speed, dt)
+            f = f * ops.positive(speed * f - ball.rest_speed + 1e-15)
+            s.bvx, s.bvy = s.bvx * f, s.bvy * f
+            s.bwx, s.bwy = -s.bvy * (1.0 / r), s.bvx * (1.0 / r)  # rolling without slip
+            s.bz, s.bvz = s.bz * 0.0 + r, s.bvz * 0.0  # on the ground (a last low hop settles)
+        s.bx = s.bx + s.bvx * dt
+        s.by = s.by + s.bvy * dt
 
 
-def _goal_frames(ops: ArrayOps, s: MatchState, cfg: FullMatchConfig) -> None:
-    """Bounces off the four posts (vertical cylinders) and two crossbars (along y)."""
+def _goal_frames(ops: ArrayOps, s: MatchState, x0: Array, y0: Array, z0: Array, cfg: FullMatchConfig) -> None:
+    """Bounces off the four posts (vertical cylinders) and two crossbars (along y), tested along
+    the ball's path from ``(x0, y0, z0)`` this cycle so that a fast ball cannot pass through."""
     pitch, ball = cfg.pitch, cfg.ball
     reach = pitch.post_radius + ball.radius
     e = ball.restitution
     for gx in (pitch.half_length, -pitch.half_length):
         for gy in (pitch.half_goal, -pitch.half_goal):
-            dx, dy = s.bx - gx, s.by - gy
-            d = ops.sqrt(dx * dx + dy * dy)
-            hit = ops.to_float(d < reach) * ops.to_float(s.bz < pitch.goal_height)
+            dx, dy = s.bx - x0, s.by - y0
+            hit, t = _swept_contact(ops, x0, y0, dx, dy, gx, gy, reach)
+            hit = hit * ops.to_float(s.bz < pitch.goal_height)
             if ops.any_positive(hit):
-                d = ops.clamp_min(d, 1e-9)
-                nx, ny = dx / d, dy / d
+                px, py = x0 + t * dx - gx, y0 + t * dy - gy
+                d = ops.clamp_min(ops.sqrt(px * px + py * py), 1e-9)
+                nx, ny = px / d, py / d
                 vn = s.bvx * nx + s.bvy * ny
-                j = (1.0 + e) * ops.clamp_max(vn, 0.0) * hit
+                hit = hit * ops.positive(-vn)
+                j = (1.0 + e) * vn * hit
                 s.bvx, s.bvy = s.bvx - j * nx, s.bvy - j * ny
-                s.bx, s.by = s.bx + (reach - d) * hit * nx, s.by + (reach - d) * hit * ny
-        dx, dz = s.bx - gx, s.bz - pitch.goal_height
-        d = ops.sqrt(dx * dx + dz * dz)
-        hit = ops.to_float(d < reach) * ops.to_float(ops.abs(s.by) < pitch.half_goal)
+                keep = 1.0 - hit
+                s.bx = s.bx * keep + (gx + nx * ops.clamp_min(d, reach)) * hit
+                s.by = s.by * keep + (gy + ny * ops.clamp_min(d, reach)) * hit
+        dx, dz = s.bx - x0, s.bz - z0
+        hit, t = _swept_contact(ops, x0, z0, dx, dz, gx, pitch.goal_height, reach)
+        hit = hit * ops.to_float(ops.abs(s.by) < pitch.half_goal)
         if ops.any_positive(hit):
-            d = ops.clamp_min(d, 1e-9)
-            nx, nz = dx / d, dz / d
+            px, pz = x0 + t * dx - gx, z0 + t * dz - pitch.goal_height
+            d = ops.clamp_min(ops.sqrt(px * px + pz * pz), 1e-9)
+            nx, nz = px / d, pz / d
             vn = s.bvx * nx + s.bvz * nz
-            j = (1.0 + e) * ops.clamp_max(vn, 0.0) * hit
+            hit = hit * ops.positive(-vn)
+            j = (1.0 + e) * vn * hit
             s.bvx, s.bvz = s.bvx - j * nx, s.bvz - j * nz
-            s.bx, s.bz = s.bx + (reach - d) * hit * nx, s.bz + (reach - d) * hit * nz
+            keep = 1.0 - hit
+            s.bx = s.bx * keep + (gx + nx * ops.clamp_min(d, reach)) * hit
+            s.bz = s.bz * keep + (pitch.goal_height + nz * ops.clamp_min(d, reach)) * hit

@@ -38,7 +38,7 @@ from .config import (
     FullMatchConfig,
     PlayMode,
 )
-from .state import NUM_PLAYERS, MatchState
+from .state import EVENTS, NUM_PLAYERS, MatchState
 
 __all__ = [
     "RuleTables",
@@ -214,21 +214,27 @@ def check_double_touch(ops: ArrayOps, s: MatchState, t: RuleTables, toucher: Arr
     return foul
 
 
-def check_goal(ops: ArrayOps, s: MatchState, cfg: FullMatchConfig, in_play: Array) -> tuple[Array, Array]:
-    """Goals: ``(scored, no_goal)``: ``scored`` is +1 where the left team scored, -1 the right.
+def check_goal(
+    ops: ArrayOps, s: MatchState, t: RuleTables, cfg: FullMatchConfig, in_play: Array
+) -> tuple[Array, Array, Array]:
+    """Goals: ``(scored, no_goal, own_goal)``: ``scored`` is +1 where the left team scored, -1 the right.
 
-    Only worlds where ``in_play`` is 1 (play on or a set play) are judged.
-    A ball that goes in straight from an indirect set play (``indirect``) is no goal: the
-    defending team gets a goal kick (``no_goal`` 1).
+    Only worlds where ``in_play`` is 1 (play on or a set play) are judged. A ball that goes
+    in straight from an indirect set play (``indirect``) is no goal: the defending team gets a
+    goal kick (``no_goal`` 1). A ball that goes straight from a direct set play (a corner or
+    goal kick, nobody but the taker touched) into the taker's own goal is no goal either: the
+    other team gets a corner kick (``own_goal`` 1; CheckGoal: no own goals off direct kicks).
     """
     pitch, r = cfg.pitch, cfg.ball.radius
     left = ops.to_float(is_goal(s.bx, s.by, s.bz, pitch, r, 1.0)) * in_play
     right = ops.to_float(is_goal(s.bx, s.by, s.bz, pitch, r, -1.0)) * in_play
     into = left + right
     if not ops.any_positive(into):
-        return into, into
+        return into, into, into
+    attacker = left - right  # the team whose goal it would be
     no_goal = into * s.indirect
-    scored = (left - right) * (1.0 - s.indirect)
+    own = into * (1.0 - s.indirect) * ops.to_float(_team_of(t, s.taker, ops) * attacker < 0)
+    scored = attacker * (1.0 - s.indirect) * (1.0 - own)
     counted = ops.abs(scored)
     s.score_left = s.score_left + ops.clamp_min(scored, 0.0)
     s.score_right = s.score_right + ops.clamp_min(-scored, 0.0)
@@ -237,7 +243,12 @@ def check_goal(ops: ArrayOps, s: MatchState, cfg: FullMatchConfig, in_play: Arra
     defender = -(left - right)
     gx = (left - right) * GOAL_KICK_X
     start_mode(ops, s, no_goal, _mode_code(defender, _GOAL_KICK_LEFT, _GOAL_KICK_RIGHT, ops), gx, 0.0 * gx)
-    return scored, no_goal
+    if ops.any_positive(own):
+        cx, cy = corner_spot(pitch, r, 1.0, 1.0)
+        side = ops.unit_sign(s.by)
+        start_mode(ops, s, own, _mode_code(attacker, _CORNER_KICK_LEFT, _CORNER_KICK_RIGHT, ops), attacker * cx,
+                   side * cy)  # fmt: skip
+    return scored, no_goal, own
 
 
 def check_out(ops: ArrayOps, s: MatchState, cfg: FullMatchConfig, in_play: Array) -> tuple[Array, Array, Array]:
@@ -309,7 +320,8 @@ def clear_set_play(ops: ArrayOps, s: MatchState, t: RuleTables, cfg: FullMatchCo
     if ops.any_positive(kick_off):
         wrong_half = ops.to_float(s.x * t.team_col > 0.0) * kick_off  # own half: x <= 0 for the left team
         s.x = s.x * (1.0 - wrong_half)
-        circle = opponent * kick_off * ops.to_float(d < FREE_KICK_DISTANCE)
+        dx, dy = s.x - s.bx, s.y - s.by  # after the move to the own half
+        circle = opponent * kick_off * ops.to_float(dx * dx + dy * dy < FREE_KICK_DISTANCE**2)
         if ops.any_positive(circle):
             s.x = s.x + circle * (-t.team_col * FREE_KICK_MOVE_DISTANCE - s.x)
             s.y = s.y * (1.0 - circle)
@@ -325,13 +337,29 @@ def check_illegal_defence(ops: ArrayOps, s: MatchState, t: RuleTables, cfg: Full
     over_right = ops.to_float(inside[TEAM_SIZE:].sum(0) > cfg.max_in_own_area)
     left_rows = ops.to_float(t.team_col > 0)
     over = left_rows * over_left + (1.0 - left_rows) * over_right  # (22, B)
-    moved = over * inside * (1.0 - s.in_area) * (1.0 - t.goalie)
+    entered = over * inside * (1.0 - s.in_area)
+    moved = entered * (1.0 - t.goalie)
+    keeper_entered = entered * t.goalie
+    if ops.any_positive(keeper_entered):
+        # the goalkeeper was the one too many: the field player farthest from the goal goes
+        far = inside * (1.0 - t.goalie) * ops.abs(s.x + t.team_col * pitch.half_length)
+        for rows in (slice(0, TEAM_SIZE), slice(TEAM_SIZE, 2 * TEAM_SIZE)):
+            need = keeper_entered[rows].sum(0) * ops.to_float(moved[rows].sum(0) == 0.0)
+            pick = ops.to_float(row_index(ops, far[rows]) == far[rows].argmax(0)) * need
+            moved[rows] = moved[rows] + pick * inside[rows]
     if ops.any_positive(moved):
         edge = -t.team_col * (pitch.half_length - pitch.penalty_depth - ILLEGAL_DEFENCE_MARGIN)
         s.x = s.x + moved * (edge - s.x)
         inside = inside * (1.0 - moved)
     s.in_area = inside
     return moved.sum(0)
+
+
+def row_index(ops: ArrayOps, like: Array) -> Array:
+    """Row indices ``(n, 1)`` of an ``(n, B)`` array, on its backend."""
+    n = like.shape[0]
+    xp = ops.xp
+    return (xp.arange(n) if ops.name == "numpy" else xp.arange(n, device=like.device)).reshape(n, 1)
 
 
 def check_fallen(ops: ArrayOps, s: MatchState, t: RuleTables, cfg: FullMatchConfig) -> Array:
@@ -397,7 +425,7 @@ def referee_cycle(
     """
     pitch, r = cfg.pitch, cfg.ball.radius
     zero = s.bx * 0.0
-    events = dict.fromkeys(_EVENT_NAMES, zero)
+    events = dict.fromkeys(EVENTS, zero)
     special = ops.any_positive(ops.to_float(s.mode != _PLAY_ON))  # some world is not in play on
     if special:
         before = ops.to_float(s.mode == _BEFORE_KICK_OFF)
@@ -437,11 +465,11 @@ def referee_cycle(
     scored = zero
     if outside:
         in_play = t.in_play[s.mode]
-        scored, no_goal = check_goal(ops, s, cfg, in_play)
+        scored, no_goal, own = check_goal(ops, s, t, cfg, in_play)
         in_play = t.in_play[s.mode]  # a goal ends play
         kick_in, corner, goal_kick = check_out(ops, s, cfg, in_play)
-        events.update(goal=ops.abs(scored), no_goal_indirect=no_goal, kick_in=kick_in, corner_kick=corner,
-                      goal_kick=goal_kick + no_goal)  # fmt: skip
+        events.update(goal=ops.abs(scored), no_goal_indirect=no_goal, no_goal_own=own, kick_in=kick_in,
+                      corner_kick=corner + own, goal_kick=goal_kick + no_goal)  # fmt: skip
         special = True
     if special:
         goal_kick_done = (
@@ -468,7 +496,3 @@ def referee_cycle(
         if value is not zero:
             s.events[name] = s.events[name] + value
     return scored, events
-
-
-_EVENT_NAMES = ("kick_off", "goal", "no_goal_indirect", "kick_in", "corner_kick", "goal_kick", "free_kick", "drop_ball",
-                "illegal_defence", "fallen_foul", "half_time", "game_over")  # fmt: skip

@@ -22,6 +22,7 @@ EVENTS = (
     "kick_off",
     "goal",
     "no_goal_indirect",  # the ball went in straight from an indirect set play: goal kick instead
+    "no_goal_own",  # straight from a direct set play into the taker's own goal: corner kick instead
     "kick_in",
     "corner_kick",
     "goal_kick",
