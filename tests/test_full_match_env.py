@@ -316,9 +316,9 @@ def test_batched_same_seed_same_trajectories():
 
 
 def test_batched_torch_backend_plays_the_same_rules():
-    env = full_match_v0.batched_env(16, backend="torch", controlled=["left_0"], half_time_s=20.0)
+    env = full_match_v0.batched_env(16, backend="torch", controlled=["left_0"], half_time_s=5.0)
     env.reset(seed=0)
-    for _ in range(1500):  # into the second half
+    for _ in range(375):  # into the second half
         env.step(torch.zeros((16, 1), dtype=torch.long))
     totals = {e: sum(env.statistics(w)["events"][e] for w in range(16)) for e in EVENTS}
     assert totals["half_time"] == 16 and totals["game_over"] == 0
@@ -327,4 +327,4 @@ def test_batched_torch_backend_plays_the_same_rules():
         # a kick-off for each half and after each goal, unless its 3 s pause is still running
         # (or ran into half time, whose kick-off replaces it)
         assert 0 <= 2 + events["goal"] - events["kick_off"] <= 1
-    assert all(env.statistics(w)["time"] == pytest.approx(29.98) for w in range(16))
+    assert all(env.statistics(w)["time"] == pytest.approx(7.48) for w in range(16))

@@ -56,6 +56,8 @@ class ArrayOps:
     # always needs it) and on torch (no device synchronisation) the answer is always True.
     any_positive: Callable
     take_along: Callable  # take_along(values, index, axis), as np.take_along_axis
+    nonzero: Callable  # nonzero(mask): tuple of index arrays, as np.nonzero
+    scatter_add: Callable  # scatter_add(target, indices, values): target[indices] += values, repeats summed, in place
     stack: Callable  # stack(arrays, axis)
     concat: Callable  # concat(arrays, axis)
     # construction
@@ -130,6 +132,8 @@ def numpy_ops(dtype: Any = np.float64) -> ArrayOps:
         positive=lambda x: (x > 0).astype(x.dtype),  # float: a bool mask times a Python float is float64
         any_positive=lambda x: x.size > 4096 or bool(x.max() > 0),
         take_along=_numpy_take_along,
+        nonzero=np.nonzero,
+        scatter_add=np.add.at,
         stack=np.stack,
         concat=np.concatenate,
         zeros=lambda shape, dtype=None: np.zeros(shape, dtype=dtype or dt),
@@ -143,15 +147,24 @@ def numpy_ops(dtype: Any = np.float64) -> ArrayOps:
     )
 
 
+@lru_cache(maxsize=64)
+def _aranges(n: int, ndim: int, axis: int) -> np.ndarray:
+    """``arange(n)`` shaped to broadcast along ``axis`` of an ``ndim``-D array (cached)."""
+    shape = [1] * ndim
+    shape[axis] = n
+    return np.arange(n).reshape(shape)
+
+
 def _numpy_take_along(values: np.ndarray, index: np.ndarray, axis: int) -> np.ndarray:
     """``np.take_along_axis`` by plain fancy indexing for the 2-D and 3-D cases the simulators
     use: several times cheaper on small arrays (no index grids are built)."""
+    shape = values.shape
     if values.ndim == 2 and axis == 0:
-        return values[index, np.arange(values.shape[1])]
+        return values[index, _aranges(shape[1], 1, 0)]
     if values.ndim == 3 and axis == 0:
-        return values[index, np.arange(values.shape[1])[:, None], np.arange(values.shape[2])]
+        return values[index, _aranges(shape[1], 2, 0), _aranges(shape[2], 2, 1)]
     if values.ndim == 3 and axis == 1:
-        return values[np.arange(values.shape[0])[:, None, None], index, np.arange(values.shape[2])]
+        return values[_aranges(shape[0], 3, 0), index, _aranges(shape[2], 3, 2)]
     return np.take_along_axis(values, index, axis)
 
 
@@ -193,6 +206,8 @@ def scalar_ops() -> ArrayOps:
         positive=lambda x: 1.0 if x > 0 else 0.0,
         any_positive=lambda x: x > 0,
         take_along=_unsupported("take_along"),
+        nonzero=_unsupported("nonzero"),
+        scatter_add=_unsupported("scatter_add"),
         stack=_unsupported("stack"),
         concat=_unsupported("concat"),
         zeros=_unsupported("zeros"),
@@ -253,6 +268,8 @@ def _torch_ops(device: str, dtype: Any) -> ArrayOps:
         positive=lambda x: (x > 0).to(x.dtype),
         any_positive=lambda x: True,
         take_along=lambda values, index, axis: torch.gather(values, axis, index),
+        nonzero=lambda mask: torch.nonzero(mask, as_tuple=True),
+        scatter_add=lambda target, indices, values: target.index_put_(indices, values, accumulate=True),
         stack=lambda arrays, axis=0: torch.stack(arrays, dim=axis),
         concat=lambda arrays, axis=0: torch.cat(arrays, dim=axis),
         zeros=lambda shape, dtype=None: torch.zeros(shape, dtype=dtype or dt, device=dev),

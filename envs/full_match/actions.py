@@ -48,7 +48,7 @@ class AgentFrames:
         self.index = ops.asarray(rows).reshape(len(rows), 1)
         self.sign = ops.asarray([1.0 if r < TEAM_SIZE else -1.0 for r in rows]).reshape(len(rows), 1)
         self.offset = (1.0 - self.sign) * (math.pi / 2)  # heading offset: 0 left, pi right
-        self.left_team = any(r < TEAM_SIZE for r in rows), any(r >= TEAM_SIZE for r in rows)
+        self.sides = any(r < TEAM_SIZE for r in rows), any(r >= TEAM_SIZE for r in rows)  # has left, right rows
 
         def table(f: Any, dtype: Any = None) -> Array:
             return ops.asarray([f(name, k) for k, name in enumerate(SKILLS)], dtype=dtype)
@@ -124,12 +124,10 @@ def discrete_intents(
         targets_x[_MARK], targets_y[_MARK] = mx + mgx / mg, my + mgy / mg
         headings[_MARK] = ops.atan2(my - y, mx - x)
     if ops.any_positive(ops.to_float(kind == _FORMATION)):
-        homes = [team.home(s) if used else None for team, used in zip(teams, fr.left_team)]
-        hx, hy = ops.zeros(x.shape), ops.zeros(x.shape)
-        for i, r in enumerate(rows):
-            px, py = homes[0 if r < TEAM_SIZE else 1]
-            hx[i], hy[i] = px[r % TEAM_SIZE], py[r % TEAM_SIZE]
-        targets_x[_FORMATION], targets_y[_FORMATION] = hx, hy
+        # both teams' home positions (team frames), stacked as the 22 players, then the agents' rows
+        homes = [team.home(s) if used else (s.x[:TEAM_SIZE] * 0.0,) * 2 for team, used in zip(teams, fr.sides)]
+        targets_x[_FORMATION] = ops.concat([homes[0][0], homes[1][0]], 0)[rows]
+        targets_y[_FORMATION] = ops.concat([homes[0][1], homes[1][1]], 0)[rows]
         headings[_FORMATION] = ops.atan2(by - y, bx - x)
     pick = kind[None]
     out.tx[rows] = ops.take_along(ops.stack(targets_x, 0), pick, 0)[0] * sg

@@ -221,10 +221,10 @@ class TeamLevel:
 
 # Calibrated on the seed's Table 1 (see the environment docs for the measured table).
 LEVELS = {
-    "weak": TeamLevel("weak", speed=0.5, kick_error=3.0, kick_setup=3.3, reaction_cycles=10, fall=2.5,
+    "weak": TeamLevel("weak", speed=0.5, kick_error=3.0, kick_setup=3.6, reaction_cycles=10, fall=2.5,
                       get_up_failure=0.3, shoot_range=5.0, passes=False, supporters=1, marks=True,
                       dive_reach=0.8),
-    "medium": TeamLevel("medium", speed=0.6, kick_error=3.0, kick_setup=1.2, reaction_cycles=4, fall=1.5,
+    "medium": TeamLevel("medium", speed=0.6, kick_error=3.0, kick_setup=1.5, reaction_cycles=4, fall=1.5,
                         get_up_failure=0.15, shoot_range=5.0, passes=False, supporters=1, marks=True,
                         dive_reach=1.0),
     "strong": TeamLevel("strong", speed=1.5, kick_error=0.6, kick_setup=0.6, reaction_cycles=1, fall=0.3,

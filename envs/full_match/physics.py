@@ -75,24 +75,22 @@ class KickTable:
 
 @dataclass
 class Indices:
-    """Index arrays the cycle uses: ``cols`` ``(B,)`` the worlds, ``players`` ``(22, 1)``,
-    ``off_diagonal`` ``(22, 22, 1)`` 0 on the diagonal (no contact of a player with itself)."""
+    """Index arrays the cycle uses: ``cols`` ``(B,)`` the worlds, ``players`` ``(22, 1)``, and
+    the pairs of players that can touch."""
 
     cols: Array
     players: Array
-    off_diagonal: Array
+    pairs: tuple[Array, Array]  # (231,) each: the player pairs i < j
 
     @classmethod
     def build(cls, ops: ArrayOps, num_worlds: int) -> Indices:
         xp = ops.xp
         cols = xp.arange(num_worlds) if ops.name == "numpy" else xp.arange(num_worlds, device=ops.device)
         players = xp.arange(NUM_PLAYERS) if ops.name == "numpy" else xp.arange(NUM_PLAYERS, device=ops.device)
-        off = 1.0 - ops.asarray(np_eye(NUM_PLAYERS))
-        return cls(cols, players.reshape(NUM_PLAYERS, 1), off.reshape(NUM_PLAYERS, NUM_PLAYERS, 1))
-
-
-def np_eye(n: int) -> list[list[float]]:
-    return [[1.0 if i == j else 0.0 for j in range(n)] for i in range(n)]
+        pairs = [(i, j) for i in range(NUM_PLAYERS) for j in range(i + 1, NUM_PLAYERS)]
+        first = ops.asarray([i for i, _ in pairs], dtype=xp.int64)
+        second = ops.asarray([j for _, j in pairs], dtype=xp.int64)
+        return cls(cols, players.reshape(NUM_PLAYERS, 1), (first, second))
 
 
 @dataclass
@@ -223,23 +221,7 @@ def move_players(
     fwd, side, turn = fwd * active, side * active, turn * active
     s.x, s.y, s.h, s.vx, s.vy = advance_player(ops, s.x, s.y, s.h, s.vx, s.vy, fwd, side, turn, pp, DT)
 
-    # contacts between players: pushed apart; a hard contact may make them fall
-    radius = standing * cfg.body_radius + (1.0 - standing) * cfg.lying_radius
-    ddx = s.x[:, None, :] - s.x[None, :, :]
-    ddy = s.y[:, None, :] - s.y[None, :, :]
-    d2 = ddx * ddx + ddy * ddy
-    reach2 = radius[:, None, :] + radius[None, :, :]
-    overlap = ops.to_float(d2 < reach2 * reach2) * k.off_diagonal
-    fell_contact = 0.0
-    if ops.any_positive(overlap):
-        d = ops.sqrt(ops.clamp_min(d2, 1e-12))
-        push = overlap * (reach2 - d) * 0.5 / d
-        s.x = s.x + (push * ddx).sum(1)
-        s.y = s.y + (push * ddy).sum(1)
-        dvx = s.vx[:, None, :] - s.vx[None, :, :]
-        dvy = s.vy[:, None, :] - s.vy[None, :, :]
-        hard = (overlap * ops.to_float(dvx * dvx + dvy * dvy >= 0.25)).sum(1)
-        fell_contact = ops.clamp_max(hard, 1.0) * (cfg.collision_fall * pp.fall) * standing
+    fell_contact = _player_contacts(ops, s, standing, pp, k, cfg)
 
     # falls: running too fast, the kick motion, hard contacts (one uniform draw per player)
     speed = ops.sqrt(s.vx * s.vx + s.vy * s.vy)
@@ -263,6 +245,40 @@ class _KickRow:
 
     def __init__(self, **kw: Array):
         self.__dict__.update(kw)
+
+
+def _player_contacts(
+    ops: ArrayOps, s: MatchState, standing: Array, pp: PlayerParams, k: Indices, cfg: FullMatchConfig
+) -> Array:
+    """Overlapping players are pushed apart, half each; returns ``(22, B)`` fall chances from
+    hard contacts (closing at 0.5 m/s or more). Only the few pairs within reach of each other
+    are worked on (found from all pairwise distances, then gathered), so the cost is the
+    distance test over the 231 pairs plus a little per contact."""
+    first, second = k.pairs  # the 231 pairs i < j
+    ddx = s.x[first] - s.x[second]
+    ddy = s.y[first] - s.y[second]
+    near = ddx * ddx + ddy * ddy < (2.0 * max(cfg.body_radius, cfg.lying_radius)) ** 2
+    if not ops.any_positive(ops.to_float(near)):
+        return 0.0
+    p, w = ops.nonzero(near)
+    i, j = first[p], second[p]
+    radius = standing * cfg.body_radius + (1.0 - standing) * cfg.lying_radius
+    dx, dy = s.x[i, w] - s.x[j, w], s.y[i, w] - s.y[j, w]
+    d = ops.sqrt(ops.clamp_min(dx * dx + dy * dy, 1e-12))
+    reach = radius[i, w] + radius[j, w]
+    push = ops.clamp_min(reach - d, 0.0) * 0.5 / d
+    nx, ny = s.x * 1.0, s.y * 1.0  # new arrays: the state's are never written in place
+    ops.scatter_add(nx, (i, w), push * dx)
+    ops.scatter_add(nx, (j, w), -push * dx)
+    ops.scatter_add(ny, (i, w), push * dy)
+    ops.scatter_add(ny, (j, w), -push * dy)
+    dvx, dvy = s.vx[i, w] - s.vx[j, w], s.vy[i, w] - s.vy[j, w]
+    hard = ops.to_float(push > 0.0) * ops.to_float(dvx * dvx + dvy * dvy >= 0.25)
+    count = s.x * 0.0
+    ops.scatter_add(count, (i, w), hard)
+    ops.scatter_add(count, (j, w), hard)
+    s.x, s.y = nx, ny
+    return ops.clamp_max(count, 1.0) * (cfg.collision_fall * pp.fall) * standing
 
 
 def move_ball(
