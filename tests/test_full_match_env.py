@@ -234,7 +234,9 @@ def test_a_whole_match_of_builtin_teams_has_consistent_statistics():
     assert cycles == 30000 + 1  # BeforeKickOff, then 600 s of play
     assert stats["time"] == pytest.approx(600.0)
     assert stats["goals"]["left"] + stats["goals"]["right"] == goals == stats["events"]["goal"]
-    assert stats["events"]["kick_off"] == 2 + stats["events"]["goal"]  # the two halves and after each goal
+    # the two halves and after each goal, but for goals within the 3 s pause of half time or the end
+    assert 0 <= 2 + stats["events"]["goal"] - stats["events"]["kick_off"] <= 2
+    assert entered["kick_off"] == stats["events"]["kick_off"]
     assert stats["events"]["half_time"] == 1 and stats["events"]["game_over"] == 1
     for name in ("kick_in", "corner_kick", "free_kick"):
         assert entered[name] == stats["events"][name]

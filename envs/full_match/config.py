@@ -227,7 +227,7 @@ LEVELS = {
     "medium": TeamLevel("medium", speed=0.6, kick_error=3.0, kick_setup=1.5, reaction_cycles=4, fall=1.5,
                         get_up_failure=0.15, shoot_range=5.0, passes=False, supporters=1, marks=True,
                         dive_reach=1.0),
-    "strong": TeamLevel("strong", speed=1.5, kick_error=0.6, kick_setup=0.6, reaction_cycles=1, fall=0.3,
+    "strong": TeamLevel("strong", speed=1.4, kick_error=0.6, kick_setup=0.6, reaction_cycles=1, fall=0.3,
                         get_up_failure=0.0, shoot_range=9.0, passes=True, supporters=1, marks=True,
                         dive_reach=1.0),
 }  # fmt: skip
