@@ -3,6 +3,14 @@
     python -m soccerzoo.benchmark.throughput vsss [--seconds 3] [--batch-sizes 64 1024 4096]
                                                   [--backends numpy torch] [--json FILE]
     python -m soccerzoo.benchmark.throughput corner_kick [--seconds 3] [--json FILE]
+    python -m soccerzoo.benchmark.throughput full_match [--seconds 3] [--batch-sizes 64 1024]
+                                                        [--backends numpy torch] [--json FILE]
+
+For ``full_match``: steps per second of the ParallelEnv with 22 and with 11 learning players
+(random skills, and random continuous actions), environment steps per second of the batched
+API (11 learning players against the medium team) at each batch size and backend, how long
+one 10-minute match of two built-in medium teams takes, and where a ParallelEnv step's time
+goes (built-in team, players, ball, referee, agents' actions, observations, the rest).
 
 For ``corner_kick``: macro episodes per second (random and scripted actions, with and without
 opponents, both finishes), continuous-mode steps per second, and where the time goes (cycles
@@ -39,7 +47,7 @@ import numpy as np  # noqa: E402
 from gymnasium import spaces  # noqa: E402
 from pettingzoo import ParallelEnv  # noqa: E402
 
-__all__ = ["FloorEnv", "bench_parallel", "bench_batched", "bench_macro", "pybullet_share", "main"]
+__all__ = ["FloorEnv", "bench_parallel", "bench_batched", "bench_macro", "pybullet_share", "full_match_time", "main"]
 
 
 class FloorEnv(ParallelEnv):
@@ -77,10 +85,14 @@ class FloorEnv(ParallelEnv):
 
 
 def bench_parallel(env: Any, seconds: float, seed: int = 0) -> float:
-    """Steps per second of a ParallelEnv under random actions (every agent's action of one size)."""
+    """Steps per second of a ParallelEnv under random actions (every agent's action of one size,
+    or one Discrete space)."""
     rng = np.random.default_rng(seed)
-    size = env.action_space(env.possible_agents[0]).shape[0]
-    table = rng.uniform(-1.0, 1.0, (4096, len(env.possible_agents), size)).astype(np.float32)
+    space = env.action_space(env.possible_agents[0])
+    if isinstance(space, spaces.Discrete):
+        table = [[int(v) for v in row] for row in rng.integers(0, space.n, (4096, len(env.possible_agents)))]
+    else:
+        table = rng.uniform(-1.0, 1.0, (4096, len(env.possible_agents), space.shape[0])).astype(np.float32)
     env.reset(seed=seed)
     steps = 0
     start = time.perf_counter()
@@ -94,14 +106,18 @@ def bench_parallel(env: Any, seconds: float, seed: int = 0) -> float:
     return steps / (time.perf_counter() - start)
 
 
-def bench_batched(make: Any, num_envs: int, seconds: float, seed: int = 0) -> float:
-    """Environment steps per second (worlds x steps) of a batched environment."""
+def bench_batched(make: Any, num_envs: int, seconds: float, seed: int = 0, skills: int = 0) -> float:
+    """Environment steps per second (worlds x steps) of a batched environment (random wheel
+    commands, or random integer skills in ``[0, skills)`` where ``skills`` > 0)."""
     import torch
 
     env = make(num_envs)
     env.reset(seed=seed)
     gen = torch.Generator().manual_seed(seed)
-    actions = [torch.rand(num_envs, env.num_agents, 2, generator=gen) * 2 - 1 for _ in range(16)]
+    if skills:
+        actions = [torch.randint(0, skills, (num_envs, env.num_agents), generator=gen) for _ in range(16)]
+    else:
+        actions = [torch.rand(num_envs, env.num_agents, 2, generator=gen) * 2 - 1 for _ in range(16)]
     for a in actions[:3]:  # warm-up
         env.step(a)
     steps = 0
@@ -242,16 +258,114 @@ def run_corner_kick(seconds: float) -> list[dict[str, Any]]:
     return rows
 
 
+def full_match_time(half_time_s: float = 300.0, seed: int = 0) -> tuple[float, dict[str, Any]]:
+    """Seconds one match of two built-in medium teams takes (one world, NumPy), and its statistics."""
+    from soccerzoo.envs.core.backend import numpy_ops
+    from soccerzoo.envs.full_match.config import FullMatchConfig
+    from soccerzoo.envs.full_match.simulation import FullMatchSimulation
+
+    ops = numpy_ops()
+    sim = FullMatchSimulation(ops, FullMatchConfig(controlled=(), half_time_s=half_time_s), 1)
+    rng = ops.make_rng(seed)
+    sim.reset(rng)
+    start = time.perf_counter()
+    while not sim.step(rng).done[0]:
+        pass
+    return time.perf_counter() - start, sim.statistics(0)
+
+
+def full_match_time_shares(steps: int = 3000, **kwargs: Any) -> dict[str, float]:
+    """Fractions of a ParallelEnv step's time in each part of the full match (random skills)."""
+    from soccerzoo.envs import full_match_v0
+    from soccerzoo.envs.full_match import observations, simulation, team
+
+    spent: dict[str, float] = {}
+
+    def timed(name: str, f: Any) -> Any:
+        def wrapper(*args: Any, **kw: Any) -> Any:
+            t = time.perf_counter()
+            try:
+                return f(*args, **kw)
+            finally:
+                spent[name] = spent.get(name, 0.0) + time.perf_counter() - t
+
+        return wrapper
+
+    patches = [
+        (team.BuiltinTeam, "decide", "built-in team decisions"),
+        (simulation, "move_players", "players (walk, kicks, falls, contacts)"),
+        (simulation, "move_ball", "ball (2.5-D flight, roll, bounces)"),
+        (simulation, "referee_cycle", "referee"),
+        (simulation, "discrete_intents", "agents' actions to intents"),
+        (observations.Observer, "observe", "observations"),
+        (simulation.FullMatchSimulation, "masks", "action masks"),
+    ]
+    originals = [(owner, attr, getattr(owner, attr)) for owner, attr, _ in patches]
+    env = full_match_v0.parallel_env(**kwargs)
+    rng = np.random.default_rng(0)
+    try:
+        for owner, attr, name in patches:
+            setattr(owner, attr, timed(name, getattr(owner, attr)))
+        env.reset(seed=0)
+        start = time.perf_counter()
+        for _ in range(steps):
+            if not env.agents:
+                env.reset()
+            env.step({a: int(rng.integers(16)) for a in env.agents})
+        total = time.perf_counter() - start
+    finally:
+        for owner, attr, f in originals:
+            setattr(owner, attr, f)
+    shares = {name: t / total for name, t in spent.items()}
+    shares["the rest (PettingZoo dicts, infos, checks, random numbers)"] = 1.0 - sum(shares.values())
+    return shares
+
+
+def run_full_match(seconds: float, batch_sizes: list[int], backends: list[str]) -> list[dict[str, Any]]:
+    from soccerzoo.envs import full_match_v0
+
+    rows = []
+    for name, kwargs in (
+        ("parallel_env, 22 agents, random skills", {"controlled": "all"}),
+        ("parallel_env, 22 agents, continuous", {"controlled": "all", "action_type": "continuous"}),
+        ("parallel_env, 11 agents v medium, random skills", {}),
+    ):
+        env = full_match_v0.parallel_env(**kwargs)
+        rows.append({"name": name, "batch": 1, "rate": bench_parallel(env, seconds), "unit": "steps/s"})
+    floor = FloorEnv(full_match_v0.parallel_env(controlled="all").possible_agents, 66)
+    rows.append({"name": "api-floor, 22 agents (dicts only)", "batch": 1, "rate": bench_parallel(floor, seconds),
+                 "unit": "steps/s"})  # fmt: skip
+    try:
+        import torch  # noqa: F401
+    except ImportError:
+        print("torch is not installed: skipping the batched API")
+        backends = []
+    for backend in backends:
+        for n in batch_sizes:
+            rate = bench_batched(lambda k, b=backend: full_match_v0.batched_env(k, backend=b), n, seconds, skills=16)
+            rows.append({"name": f"batched_env 11 agents, backend={backend}", "batch": n, "rate": rate,
+                         "unit": "env-steps/s"})  # fmt: skip
+    took, stats = full_match_time()
+    rows.append({"name": f"one 10-minute match, built-in medium v medium ({stats['goals']['left']}-"
+                         f"{stats['goals']['right']})", "batch": 1, "rate": took, "unit": "s"})  # fmt: skip
+    for part, share in full_match_time_shares(controlled="all").items():
+        rows.append({"name": f"22 agents, time in {part}", "batch": 1, "rate": share, "unit": "fraction"})
+    return rows
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="python -m soccerzoo.benchmark.throughput", description=__doc__.splitlines()[0]
     )
-    parser.add_argument("env", choices=["vsss", "corner_kick"], help="environment to measure")
+    parser.add_argument("env", choices=["vsss", "corner_kick", "full_match"], help="environment to measure")
     parser.add_argument("--seconds", type=float, default=3.0, help="time per measurement (default 3)")
-    parser.add_argument("--batch-sizes", type=int, nargs="+", default=[1, 64, 1024, 4096, 16384])
+    parser.add_argument("--batch-sizes", type=int, nargs="+", help="batch sizes (default: vsss 1 64 1024 4096 "
+                        "16384, full_match 64 1024 4096)")  # fmt: skip
     parser.add_argument("--backends", nargs="+", default=["numpy", "torch"], choices=["numpy", "torch"])
     parser.add_argument("--json", type=Path, help="also write the results to this JSON file")
     args = parser.parse_args(argv)
+    if args.batch_sizes is None:
+        args.batch_sizes = [64, 1024, 4096] if args.env == "full_match" else [1, 64, 1024, 4096, 16384]
     if args.seconds <= 0 or any(n < 1 for n in args.batch_sizes):
         parser.error("--seconds and --batch-sizes must be positive")
 
@@ -261,12 +375,14 @@ def main(argv: list[str] | None = None) -> int:
         rows = run_vsss(args.seconds, args.batch_sizes, args.backends)
         for r in rows:
             r["rate"], r["unit"] = r.pop("steps_per_s"), "steps/s"
+    elif args.env == "full_match":
+        rows = run_full_match(args.seconds, args.batch_sizes, args.backends)
     else:
         rows = run_corner_kick(args.seconds)
     width = max(len(r["name"]) for r in rows)
     print(f"{'what':<{width}}  {'batch':>6}  {'rate':>12}  unit")
     for r in rows:
-        rate = f"{r['rate']:>12.3f}" if r["unit"] == "fraction" else f"{r['rate']:>12,.0f}"
+        rate = f"{r['rate']:>12.3f}" if r["unit"] in ("fraction", "s") else f"{r['rate']:>12,.0f}"
         extra = ""
         if "cycles" in r:
             extra = (f"   per episode: {r['cycles']:.0f} cycles, {r['bullet_steps']:.0f} pybullet steps, "
