@@ -321,7 +321,9 @@ def full_match_time_shares(steps: int = 3000, **kwargs: Any) -> dict[str, float]
     return shares
 
 
-def run_full_match(seconds: float, batch_sizes: list[int], backends: list[str]) -> list[dict[str, Any]]:
+def run_full_match(
+    seconds: float, batch_sizes: list[int], backends: list[str], half_time_s: float = 300.0
+) -> list[dict[str, Any]]:
     from soccerzoo.envs import full_match_v0
 
     rows = []
@@ -345,10 +347,11 @@ def run_full_match(seconds: float, batch_sizes: list[int], backends: list[str]) 
             rate = bench_batched(lambda k, b=backend: full_match_v0.batched_env(k, backend=b), n, seconds, skills=16)
             rows.append({"name": f"batched_env 11 agents, backend={backend}", "batch": n, "rate": rate,
                          "unit": "env-steps/s"})  # fmt: skip
-    took, stats = full_match_time()
-    rows.append({"name": f"one 10-minute match, built-in medium v medium ({stats['goals']['left']}-"
-                         f"{stats['goals']['right']})", "batch": 1, "rate": took, "unit": "s"})  # fmt: skip
-    for part, share in full_match_time_shares(controlled="all").items():
+    took, stats = full_match_time(half_time_s)
+    score = f"{stats['goals']['left']}-{stats['goals']['right']}"
+    name = f"one match of two {half_time_s:g} s halves, built-in medium v medium ({score})"
+    rows.append({"name": name, "batch": 1, "rate": took, "unit": "s"})
+    for part, share in full_match_time_shares(steps=max(int(seconds * 700), 50), controlled="all").items():
         rows.append({"name": f"22 agents, time in {part}", "batch": 1, "rate": share, "unit": "fraction"})
     return rows
 
@@ -362,6 +365,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--batch-sizes", type=int, nargs="+", help="batch sizes (default: vsss 1 64 1024 4096 "
                         "16384, full_match 64 1024 4096)")  # fmt: skip
     parser.add_argument("--backends", nargs="+", default=["numpy", "torch"], choices=["numpy", "torch"])
+    parser.add_argument("--half-time-s", type=float, default=300.0,
+                        help="full_match: length of each half of the timed built-in match (default 300)")  # fmt: skip
     parser.add_argument("--json", type=Path, help="also write the results to this JSON file")
     args = parser.parse_args(argv)
     if args.batch_sizes is None:
@@ -376,7 +381,9 @@ def main(argv: list[str] | None = None) -> int:
         for r in rows:
             r["rate"], r["unit"] = r.pop("steps_per_s"), "steps/s"
     elif args.env == "full_match":
-        rows = run_full_match(args.seconds, args.batch_sizes, args.backends)
+        if not args.half_time_s > 0:
+            parser.error("--half-time-s must be positive")
+        rows = run_full_match(args.seconds, args.batch_sizes, args.backends, args.half_time_s)
     else:
         rows = run_corner_kick(args.seconds)
     width = max(len(r["name"]) for r in rows)
