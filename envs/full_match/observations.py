@@ -128,34 +128,42 @@ class Observer:
         standing = ops.to_float(s.down <= 0.0)
         bx, by = s.bx * sg, s.by * sg
         rbx, rby = bx - x, by - y
-        own = [x / 15.0, y / 10.0, ops.cos(h), ops.sin(h), vx / 1.5, vy / 1.5, standing[rows],
-               ops.to_float(s.kick_left[rows] > 0.0)]  # fmt: skip
+        out = ops.zeros((n, self.size, B))  # filled block by block (cheaper than stacking)
+        cos_h, sin_h = ops.cos(h), ops.sin(h)
+        own = (x / 15.0, y / 10.0, cos_h, sin_h, vx / 1.5, vy / 1.5, standing[rows], ops.to_float(s.kick_left[rows] > 0.0))
+        for i, v in enumerate(own):
+            out[:, i] = v
         reach = ops.to_float(rbx * rbx + rby * rby <= self.reach * self.reach)
-        reach = reach * ops.to_float(rbx * ops.cos(h) + rby * ops.sin(h) > 0.0)  # in front: kickable
-        ball = [rbx / 30.0, rby / 20.0, bx / 15.0, by / 10.0, s.bz * 0.5 + 0.0 * x, s.bvx * sg / 15.0,
-                s.bvy * sg / 15.0, reach]  # fmt: skip
-        blocks = [ops.stack(own, 1), ops.stack(ball, 1)]
+        reach = reach * ops.to_float(rbx * cos_h + rby * sin_h > 0.0)  # in front: kickable
+        ball = (rbx / 30.0, rby / 20.0, bx / 15.0, by / 10.0, s.bz * 0.5, s.bvx * sg / 15.0, s.bvy * sg / 15.0, reach)
+        for i, v in enumerate(ball):
+            out[:, 8 + i] = v
+        col = 16
         for group in (self.mates, self.opps):
             gx = px[group] * sg[:, :, None]  # (A, m, B)
             gy = py[group] * sg[:, :, None]
             dx, dy = gx - x[:, None], gy - y[:, None]
             order = (dx * dx + dy * dy).argsort(1)[:, :k]  # (A, k, B)
-            sx = ops.take_along(dx, order, 1)
-            sy = ops.take_along(dy, order, 1)
-            st = ops.take_along(standing[group], order, 1)
-            blocks.append(ops.stack([sx / 30.0, sy / 20.0, st], 2).reshape(n, 3 * k, B))
+            out[:, col : col + 3 * k : 3] = ops.take_along(dx, order, 1) / 30.0
+            out[:, col + 1 : col + 3 * k : 3] = ops.take_along(dy, order, 1) / 20.0
+            out[:, col + 2 : col + 3 * k : 3] = ops.take_along(standing[group], order, 1)
+            col += 3 * k
         rel = self.relative[self.side_index[:, None], s.mode[None, :]]  # (A, B)
-        blocks.append(self.mode_onehot[rel].permute(0, 2, 1) if ops.name == "torch" else
-                      self.mode_onehot[rel].transpose(0, 2, 1))  # fmt: skip
+        modes = len(RELATIVE_MODES)
+        onehot = self.mode_onehot[rel]  # (A, B, modes)
+        out[:, col : col + modes] = onehot.permute(0, 2, 1) if ops.name == "torch" else onehot.transpose(0, 2, 1)
+        col += modes
         full = 2.0 * cfg.half_time_s
         ours = ops.where(sg > 0, s.score_left, s.score_right)
         theirs = ops.where(sg > 0, s.score_right, s.score_left)
-        zero = 0.0 * x
-        blocks.append(ops.stack([s.time / full + zero, s.second_half + zero,
-                                 ops.clamp_max(s.mode_time / 15.0, 1.0) + zero], 1))  # fmt: skip
-        blocks.append(ops.stack([ours / 5.0, theirs / 5.0, (ours - theirs) / 5.0], 1))
-        blocks.append(self.role + zero[:, None])
-        return ops.clip(ops.concat(blocks, 1), -1.0, 1.0)
+        out[:, col] = s.time / full
+        out[:, col + 1] = s.second_half
+        out[:, col + 2] = ops.clamp_max(s.mode_time / 15.0, 1.0)
+        out[:, col + 3] = ours / 5.0
+        out[:, col + 4] = theirs / 5.0
+        out[:, col + 5] = (ours - theirs) / 5.0
+        out[:, col + 6 :] = self.role
+        return ops.clip(out, -1.0, 1.0)
 
 
 def global_state(ops: ArrayOps, s: MatchState, cfg: FullMatchConfig, mode_onehot: Array) -> Array:
