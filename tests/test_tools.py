@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-from soccerzoo.benchmark import cli, corner_kick_reference, scripted_returns, throughput
+from soccerzoo.benchmark import cli, corner_kick_reference, full_match_levels, scripted_returns, throughput
 
 
 def test_demo_prints_goal_rates(capsys):
@@ -88,3 +88,16 @@ def test_contact_overlap_measurement_runs(capsys):
     assert contact_overlap.main(["--worlds", "4", "--steps", "20"]) == 0
     out = capsys.readouterr().out
     assert out.count("robot-robot") == 3 and "ramming" in out
+
+
+def test_full_match_levels_prints_the_table_and_writes_consistent_results(tmp_path, capsys):
+    out = tmp_path / "levels.json"
+    argv = ["--matches", "3", "--half-time-s", "3", "--opponents", "weak", "strong", "--json", str(out)]
+    assert full_match_levels.main(argv) == 0
+    rows = json.loads(out.read_text())["results"]
+    assert [r["opponent"] for r in rows] == ["weak", "strong"]
+    for r in rows:
+        assert r["wins"] + r["draws"] + r["losses"] == 3
+        assert r["events"]["half_time"] == 1.0 and r["events"]["game_over"] == 1.0
+    printed = capsys.readouterr().out
+    assert "| weak |" in printed and "magmaOffenburg: W0 D0 L100" in printed

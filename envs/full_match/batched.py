@@ -25,8 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from ..core.backend import numpy_ops, torch_ops
-from ..core.validation import check_choice
+from ..core.batched import BatchedEnvBase
 from .actions import CONTINUOUS_SIZE, NUM_SKILLS
 from .full_match import action_space, check_arguments, make_config
 from .observations import STATE_SIZE
@@ -35,29 +34,16 @@ from .simulation import FullMatchSimulation
 __all__ = ["FullMatchBatchedEnv", "batched_env"]
 
 
-class FullMatchBatchedEnv:
+class FullMatchBatchedEnv(BatchedEnvBase):
     """``num_envs`` full matches stepped together (see the module docs)."""
 
     metadata = {"name": "full_match_v0", "render_modes": ["rgb_array"], "autoreset_mode": "same_step"}
 
     def __init__(self, num_envs: int, device: Any = "cpu", *, backend: str = "auto", **kwargs: Any):
-        import torch
-
         check_arguments(kwargs, extra=("backend",))
-        if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
-            raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
         self.config = make_config(**kwargs)
-        self.device = torch.device(device)
-        check_choice("backend", backend, ("auto", "numpy", "torch"))
-        if backend == "auto":
-            backend = "numpy" if self.device.type == "cpu" else "torch"
-        if backend == "numpy" and self.device.type != "cpu":
-            raise ValueError(f"backend='numpy' runs on the CPU only, not on {self.device}")
-        self.backend = backend
-        self._ops = numpy_ops(np.float32) if backend == "numpy" else torch_ops(self.device)
-        self._torch = torch
+        super().__init__(num_envs, device, backend)
         self._sim = FullMatchSimulation(self._ops, self.config, num_envs)
-        self.num_envs = num_envs
         self.agents = list(self.config.controlled)
         self.num_agents = len(self.agents)
         self.observation_size = self._sim.observer.size
@@ -160,19 +146,6 @@ class FullMatchBatchedEnv:
 
     def close(self) -> None:
         self._renderer = None
-
-    def _check_world(self, world: int) -> None:
-        if isinstance(world, bool) or not isinstance(world, int) or not 0 <= world < self.num_envs:
-            raise ValueError(f"world must be an integer in [0, {self.num_envs}), got {world!r}")
-
-    # -- helpers ------------------------------------------------------------------------------
-    def _batch_first(self, obs: Any) -> Any:
-        """``(A, D, B)`` simulation layout to the API's ``(B, A, D)`` (a view: no copy)."""
-        return self._tensor(obs).permute(2, 0, 1)
-
-    def _tensor(self, x: Any) -> Any:
-        """A torch tensor sharing ``x``'s memory (the simulation never writes into its outputs)."""
-        return self._torch.from_numpy(x) if isinstance(x, np.ndarray) else x
 
 
 def batched_env(num_envs: int, device: Any = "cpu", **kwargs: Any) -> FullMatchBatchedEnv:

@@ -32,8 +32,11 @@ at the feet at 60% of the speed, kicks with a setup time and errors that grow wi
 and hard contacts (1.5 s on the ground, a get-up may fail), contacts between players (pushed
 apart) and between players and the ball (restitution 0.8). The ball is 2.5-D: on the ground
 it follows the league's rolling law (FC Portugal's measured `dv/dt = -(v + 0.01 v^2)`); kicked
-up it flies with drag, lands and bounces (restitution 0.8, friction on the skid) by the same
-`BallModel` functions the pybullet corner kick calls; it bounces off posts and crossbars.
+up it flies with drag, lands and bounces (restitution 0.8, friction on the skid); it moves in
+two 10 ms steps per cycle of `BallModel.step`, the same step the pybullet corner kick gives
+its ball, so the same kick ends in the same place in both (tested: within 5 mm along the
+ground, 2 cm for lofted kicks after all their bounces). It bounces off posts, crossbars and
+players, tested along its path so that a fast ball cannot pass through them.
 Each side's players take their level's parameters (see *Built-in teams*); learning players
 take their side's (`team` for the left, `opponent` for the right).
 
@@ -66,10 +69,30 @@ shooting in range, passing to a better-placed free teammate or dribbling, defend
 their sector and marking, forwards running toward the end line in possession, and a
 goalkeeper that stands across from the ball and dives. `opponent="weak" | "medium" |
 "strong"` sets the right team's level, `team` the left team's: levels differ in speed, kick
-accuracy and setup time, reaction time (decisions every 8, 4 or 2 cycles), fall rates,
-shooting range and decisions (the weak team does not pass, mark or dive).
+accuracy and setup time, reaction time (decisions every 10, 4 or 1 cycles), fall and get-up
+rates, shooting range and decisions (only the strong team passes in open play; every team
+passes from its set plays).
 
-CALIBRATION_TABLE
+Measured strength (`python -m soccerzoo.benchmark.full_match_levels`: 100 full matches of
+2 x 300 s per pairing, the medium team on the left, seed 1; bit-identical on rerun), next to
+the seed's Table 1 (BahiaRT before learning against a weaker, a similar and a stronger team):
+
+| medium against | W | D | L | goals for | goals against | seed's Table 1 |
+|---|---|---|---|---|---|---|
+| weak | 59 | 37 | 4 | 0.96 | 0.13 | WITS-FC: W59 D41 L0, 0.87 - 0.00 |
+| medium | 28 | 53 | 19 | 0.38 | 0.32 | ITAndroids: W16 D58 L26, 0.31 - 0.41 |
+| strong | 0 | 0 | 100 | 0.23 | 6.75 | magmaOffenburg: W0 D0 L100, 0.01 - 5.64 |
+
+The shape of the seed's table is reproduced (medium wins most matches against weak and
+concedes little, draws most against its equal with well under a goal a side, loses every
+match against strong by several goals); it concedes a little more against weak (0.13 a
+match, 4 losses) and scores a little more against strong (0.23) than BahiaRT did. Most goals
+come from long lofted kicks and clearances from 13-18 m rather than from close-range shots
+(0.7 shots a match per side between medium teams). The levels' parameters are in
+`soccerzoo.envs.full_match.config.LEVELS`: weak players move at 0.5 of NAO's speeds with
+3 x the kick errors and 3.6 x the kick setup time, decide every 10 cycles and do not pass;
+medium at 0.6, 3 x, 1.5 x, every 4 cycles, no open-play passes; strong at 1.4, 0.6 x, 0.6 x,
+every cycle, passing, with a 9 m shooting range.
 
 ### Observations
 
@@ -139,6 +162,7 @@ import numpy as np
 from gymnasium import spaces
 
 from ..core.backend import numpy_ops
+from ..core.batched import check_keywords
 from ..core.parallel import SoccerParallelEnv, aec_constructors
 from ..core.validation import check_action_keys, named_actions
 from .actions import CONTINUOUS_SIZE, NUM_SKILLS
@@ -237,9 +261,7 @@ ARGUMENTS = tuple(make_config.__kwdefaults__)
 
 def check_arguments(kwargs: dict[str, Any], extra: tuple[str, ...] = ("render_mode",)) -> None:
     """``TypeError`` naming any keyword that is not an argument of the environment."""
-    unknown = [k for k in kwargs if k not in ARGUMENTS]
-    if unknown:
-        raise TypeError(f"unknown argument(s) {unknown} for full_match_v0; valid arguments are {[*extra, *ARGUMENTS]}")
+    check_keywords("full_match_v0", kwargs, ARGUMENTS, extra)
 
 
 def action_space(cfg: FullMatchConfig) -> spaces.Space:

@@ -130,7 +130,8 @@ class Observer:
         rbx, rby = bx - x, by - y
         out = ops.zeros((n, self.size, B))  # filled block by block (cheaper than stacking)
         cos_h, sin_h = ops.cos(h), ops.sin(h)
-        own = (x / 15.0, y / 10.0, cos_h, sin_h, vx / 1.5, vy / 1.5, standing[rows], ops.to_float(s.kick_left[rows] > 0.0))
+        kicking = ops.to_float(s.kick_left[rows] > 0.0)
+        own = (x / 15.0, y / 10.0, cos_h, sin_h, vx / 1.5, vy / 1.5, standing[rows], kicking)
         for i, v in enumerate(own):
             out[:, i] = v
         reach = ops.to_float(rbx * rbx + rby * rby <= self.reach * self.reach)

@@ -408,34 +408,36 @@ def _goal_frames(ops: ArrayOps, s: MatchState, x0: Array, y0: Array, z0: Array, 
     the ball's path from ``(x0, y0, z0)`` this cycle so that a fast ball cannot pass through."""
     pitch, ball = cfg.pitch, cfg.ball
     reach = pitch.post_radius + ball.radius
-    e = ball.restitution
     for gx in (pitch.half_length, -pitch.half_length):
-        for gy in (pitch.half_goal, -pitch.half_goal):
-            dx, dy = s.bx - x0, s.by - y0
-            hit, t = _swept_contact(ops, x0, y0, dx, dy, gx, gy, reach)
+        for gy in (pitch.half_goal, -pitch.half_goal):  # a post: a circle in the (x, y) plane
+            hit, t = _swept_contact(ops, x0, y0, s.bx - x0, s.by - y0, gx, gy, reach)
             hit = hit * ops.to_float(s.bz < pitch.goal_height)
             if ops.any_positive(hit):
-                px, py = x0 + t * dx - gx, y0 + t * dy - gy
-                d = ops.clamp_min(ops.sqrt(px * px + py * py), 1e-9)
-                nx, ny = px / d, py / d
-                vn = s.bvx * nx + s.bvy * ny
-                hit = hit * ops.positive(-vn)
-                j = (1.0 + e) * vn * hit
-                s.bvx, s.bvy = s.bvx - j * nx, s.bvy - j * ny
-                keep = 1.0 - hit
-                s.bx = s.bx * keep + (gx + nx * ops.clamp_min(d, reach)) * hit
-                s.by = s.by * keep + (gy + ny * ops.clamp_min(d, reach)) * hit
-        dx, dz = s.bx - x0, s.bz - z0
-        hit, t = _swept_contact(ops, x0, z0, dx, dz, gx, pitch.goal_height, reach)
+                s.bx, s.by, s.bvx, s.bvy = _bounce(ops, hit, t, x0, y0, s.bx, s.by, s.bvx, s.bvy, gx, gy, reach,
+                                                   ball.restitution)  # fmt: skip
+        # the crossbar: a circle in the (x, z) plane
+        hit, t = _swept_contact(ops, x0, z0, s.bx - x0, s.bz - z0, gx, pitch.goal_height, reach)
         hit = hit * ops.to_float(ops.abs(s.by) < pitch.half_goal)
         if ops.any_positive(hit):
-            px, pz = x0 + t * dx - gx, z0 + t * dz - pitch.goal_height
-            d = ops.clamp_min(ops.sqrt(px * px + pz * pz), 1e-9)
-            nx, nz = px / d, pz / d
-            vn = s.bvx * nx + s.bvz * nz
-            hit = hit * ops.positive(-vn)
-            j = (1.0 + e) * vn * hit
-            s.bvx, s.bvz = s.bvx - j * nx, s.bvz - j * nz
-            keep = 1.0 - hit
-            s.bx = s.bx * keep + (gx + nx * ops.clamp_min(d, reach)) * hit
-            s.bz = s.bz * keep + (pitch.goal_height + nz * ops.clamp_min(d, reach)) * hit
+            s.bx, s.bz, s.bvx, s.bvz = _bounce(ops, hit, t, x0, z0, s.bx, s.bz, s.bvx, s.bvz, gx, pitch.goal_height,
+                                               reach, ball.restitution)  # fmt: skip
+
+
+def _bounce(
+    ops: ArrayOps, hit: Array, t: Array, a0: Array, b0: Array, a1: Array, b1: Array, va: Array, vb: Array,
+    ca: float, cb: float, reach: float, restitution: float,
+) -> tuple[Array, Array, Array, Array]:  # fmt: skip
+    """A ball moving from ``(a0, b0)`` to ``(a1, b1)`` in a plane that meets a fixed circle
+    (centre ``(ca, cb)``, radius ``reach``) at fraction ``t`` of the move, where ``hit`` is 1:
+    it is put at the contact point and its velocity reflected off the circle with
+    ``restitution`` (only if it moves into the circle). Returns the new ``(a, b, va, vb)``."""
+    pa, pb = a0 + t * (a1 - a0) - ca, b0 + t * (b1 - b0) - cb
+    d = ops.clamp_min(ops.sqrt(pa * pa + pb * pb), 1e-9)
+    na, nb = pa / d, pb / d
+    vn = va * na + vb * nb
+    hit = hit * ops.positive(-vn)
+    j = (1.0 + restitution) * vn * hit
+    keep = 1.0 - hit
+    a = a1 * keep + (ca + na * ops.clamp_min(d, reach)) * hit
+    b = b1 * keep + (cb + nb * ops.clamp_min(d, reach)) * hit
+    return a, b, va - j * na, vb - j * nb

@@ -27,8 +27,8 @@ from typing import Any
 
 import numpy as np
 
-from ..core.backend import numpy_ops, torch_ops
-from ..core.validation import batched_actions, check_choice
+from ..core.batched import BatchedEnvBase
+from ..core.validation import batched_actions
 from .config import check_difficulty
 from .observations import STATE_SIZE
 from .simulation import VSSSSimulation
@@ -37,27 +37,16 @@ from .vsss import check_arguments, make_config, observation_box
 __all__ = ["VSSSBatchedEnv", "batched_env"]
 
 
-class VSSSBatchedEnv:
+class VSSSBatchedEnv(BatchedEnvBase):
     """``num_envs`` VSSS worlds stepped together (see the module docs)."""
 
     metadata = {"name": "vsss_v0", "render_modes": ["rgb_array"], "autoreset_mode": "same_step"}
 
     def __init__(self, num_envs: int, device: Any = "cpu", *, backend: str = "auto", **kwargs: Any):
-        import torch
-
         check_arguments(kwargs, extra=("backend",))
         self.config = make_config(**kwargs)
-        self.device = torch.device(device)
-        check_choice("backend", backend, ("auto", "numpy", "torch"))
-        if backend == "auto":
-            backend = "numpy" if self.device.type == "cpu" else "torch"
-        if backend == "numpy" and self.device.type != "cpu":
-            raise ValueError(f"backend='numpy' runs on the CPU only, not on {self.device}")
-        self.backend = backend
-        self._ops = numpy_ops(np.float32) if backend == "numpy" else torch_ops(self.device)
-        self._torch = torch
+        super().__init__(num_envs, device, backend)
         self._sim = VSSSSimulation(self._ops, self.config, num_envs)
-        self.num_envs = num_envs
         self.agents = list(self.config.controlled)
         self.num_agents = len(self.agents)
         self.single_observation_space = observation_box(self.config)
@@ -119,8 +108,7 @@ class VSSSBatchedEnv:
 
     def render(self, world: int = 0) -> np.ndarray:
         """An RGB image of world ``world``."""
-        if not 0 <= world < self.num_envs:
-            raise ValueError(f"world must be in [0, {self.num_envs}), got {world!r}")
+        self._check_world(world)
         if self._renderer is None:
             from .rendering import FieldRenderer
 
@@ -149,15 +137,6 @@ class VSSSBatchedEnv:
         if not np.isfinite(values).all() or values.min() < 0 or values.max() > 1:
             raise ValueError("difficulty must be finite and in [0, 1] for every world")
         self._difficulty = self._ops.asarray(values)
-
-    # -- helpers ------------------------------------------------------------------------------
-    def _batch_first(self, obs: Any) -> Any:
-        """``(A, D, B)`` simulation layout to the API's ``(B, A, D)`` (a view: no copy)."""
-        return self._tensor(obs).permute(2, 0, 1)
-
-    def _tensor(self, x: Any) -> Any:
-        """A torch tensor sharing ``x``'s memory (the simulation never writes into its outputs)."""
-        return self._torch.from_numpy(x) if isinstance(x, np.ndarray) else x
 
 
 def batched_env(num_envs: int, device: Any = "cpu", **kwargs: Any) -> VSSSBatchedEnv:

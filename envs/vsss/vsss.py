@@ -144,6 +144,7 @@ import numpy as np
 from gymnasium import spaces
 
 from ..core.backend import numpy_ops
+from ..core.batched import check_keywords
 from ..core.parallel import SoccerParallelEnv, aec_constructors
 from ..core.validation import dict_actions
 from .config import BallSpec, RewardWeights, RobotSpec, VSSSConfig, check_difficulty
@@ -206,9 +207,7 @@ ARGUMENTS = tuple(make_config.__kwdefaults__)
 
 def check_arguments(kwargs: dict[str, Any], extra: tuple[str, ...] = ("render_mode",)) -> None:
     """``TypeError`` naming any keyword that is not an argument of the environment."""
-    unknown = [k for k in kwargs if k not in ARGUMENTS]
-    if unknown:
-        raise TypeError(f"unknown argument(s) {unknown} for vsss_v0; valid arguments are {[*extra, *ARGUMENTS]}")
+    check_keywords("vsss_v0", kwargs, ARGUMENTS, extra)
 
 
 def observation_box(cfg: VSSSConfig) -> spaces.Box:
