@@ -36,6 +36,7 @@ Array = Any
 NUM_SKILLS = len(SKILLS)
 CONTINUOUS_SIZE = 6
 KICK_SKILLS = tuple(SKILLS.index(n) for n in ("dribble", "short_pass", "long_pass", "shoot"))
+assert tuple(range(KICK_SKILLS[0], KICK_SKILLS[0] + 4)) == KICK_SKILLS, "the kick skills must be consecutive"
 _MOVE = {SKILLS.index(f"move_{d}"): k * math.pi / 4 for k, d in enumerate(("e", "ne", "n", "nw", "w", "sw", "s", "se"))}
 
 
@@ -79,8 +80,7 @@ def action_masks(ops: ArrayOps, s: MatchState, rows: list[int], may_kick: Array,
     near = near * ops.to_float(dbx * ops.cos(h) + dby * ops.sin(h) > 0.0)  # in front of the body
     near = near * ops.to_float(s.kick_left[rows] <= 0.0) * may_kick[rows]
     mask = ops.full((len(rows), NUM_SKILLS, s.bx.shape[0]), 1.0)
-    for k in KICK_SKILLS:
-        mask[:, k] = near
+    mask[:, KICK_SKILLS[0] : KICK_SKILLS[-1] + 1] = near[:, None]  # the kick skills are consecutive
     return mask
 
 

@@ -295,6 +295,16 @@ def skill_index(agent: str, action: Any) -> int:
     return int(action)
 
 
+def skill_indices(actions: dict[str, Any], agents: list[str]) -> np.ndarray:
+    """The agents' discrete actions as an ``(A, 1)`` int64 array (checked as :func:`skill_index`)."""
+    values = [actions[a] for a in agents]
+    if all(type(v) is int or isinstance(v, np.integer) for v in values):  # the common case, checked at once
+        arr = np.asarray(values, dtype=np.int64)
+        if arr.min() >= 0 and arr.max() < NUM_SKILLS:
+            return arr.reshape(-1, 1)
+    return np.array([[skill_index(a, v)] for a, v in zip(agents, values)], dtype=np.int64)
+
+
 class FullMatchParallelEnv(SoccerParallelEnv):
     """The full match (PettingZoo Parallel API); see the module docs."""
 
@@ -340,7 +350,7 @@ class FullMatchParallelEnv(SoccerParallelEnv):
         agents = self.agents
         if self._discrete:
             check_action_keys(actions, agents)
-            act = np.array([[skill_index(a, actions[a])] for a in agents], dtype=np.int64)
+            act = skill_indices(actions, agents)
         else:
             checked = named_actions(actions, agents, dict.fromkeys(agents, (CONTINUOUS_SIZE,)))
             act = np.stack([checked[a] for a in agents]).astype(np.float64)[:, :, None]

@@ -137,11 +137,7 @@ class FullMatchSimulation:
                     s.vy[keeper] = s.vy[keeper] * (1.0 - diving)
                     s.kick_left[keeper] = s.kick_left[keeper] * (1.0 - diving)
         self.cycle += 1
-        free = ball_free(ops, s, t, cfg)
-        # a player may start a kick in play, or at its own team's set play
-        mode_team = t.mode_team[s.mode]
-        may_kick = free * (ops.to_float(s.mode == _PLAY_ON) + t.is_set_play[s.mode]
-                           * ops.to_float(t.team_col * mode_team > 0))  # fmt: skip
+        free, may_kick = self._may_kick()
         if self.rows and actions is not None:
             if cfg.action_type == "discrete":
                 discrete_intents(ops, s, self.frames, actions, self.teams, self.pp, cfg, it)
@@ -180,14 +176,18 @@ class FullMatchSimulation:
         """``(A, D, B)`` observations of the learning players."""
         return self.observer.observe(self.state, worlds)
 
+    def _may_kick(self) -> tuple[Array, Array]:
+        """``(ball_free (B,), may_kick (22, B))``: a player may start a kick in play, or at its
+        own team's set play once the ball is no longer pinned."""
+        ops, s, t = self.ops, self.state, self.tables
+        free = ball_free(ops, s, t, self.cfg)
+        mode_team = t.mode_team[s.mode]
+        own_set_play = t.is_set_play[s.mode] * ops.to_float(t.team_col * mode_team > 0)
+        return free, free * (ops.to_float(s.mode == _PLAY_ON) + own_set_play)
+
     def masks(self) -> Array:
         """``(A, NUM_SKILLS, B)`` action masks of the learning players."""
-        s, t = self.state, self.tables
-        free = ball_free(self.ops, s, t, self.cfg)
-        mode_team = t.mode_team[s.mode]
-        may_kick = free * (self.ops.to_float(s.mode == _PLAY_ON) + t.is_set_play[s.mode]
-                           * self.ops.to_float(t.team_col * mode_team > 0))  # fmt: skip
-        return action_masks(self.ops, s, self.rows, may_kick, self.kicks.reach)
+        return action_masks(self.ops, self.state, self.rows, self._may_kick()[1], self.kicks.reach)
 
     def global_state(self) -> Array:
         return global_state(self.ops, self.state, self.cfg, self._mode_onehot)
