@@ -269,7 +269,9 @@ def test_batched_shapes_autoreset_and_final_obs(backend, action_type):
             w = int(term.nonzero()[0, 0])
             # the finished world restarted: BeforeKickOff observations differ from the final ones
             assert not torch.equal(obs[w], info["final_obs"][w])
-            assert (info["goals_left"][w] + info["goals_right"][w]) >= 0
+            final = info["final"]
+            assert final["events_game_over"][w] == 1 and final["events_half_time"][w] == 1
+            assert final["goals_left"][w] + final["goals_right"][w] == final["events_goal"][w]
         if action_type == "discrete":
             assert info["action_mask"].shape == (6, 22, 16)
     assert done_seen  # 1 s halves: 101 cycles per match
@@ -330,3 +332,105 @@ def test_batched_torch_backend_plays_the_same_rules():
         # (or ran into half time, whose kick-off replaces it)
         assert 0 <= 2 + events["goal"] - events["kick_off"] <= 1
     assert all(env.statistics(w)["time"] == pytest.approx(7.48) for w in range(16))
+
+
+# -- found in review ------------------------------------------------------------------------
+
+
+def test_a_reused_environment_replays_a_seed_exactly():
+    fresh, _ = run(full_match_v0.parallel_env(half_time_s=20.0), seed=0, steps=600)
+    env = full_match_v0.parallel_env(half_time_s=20.0)
+    run(env, seed=999, steps=7)  # an earlier episode of another length
+    again, _ = run(env, seed=0, steps=600)
+    assert np.array_equal(fresh, again)
+    batch = full_match_v0.batched_env(3, half_time_s=20.0)
+    first = [batch.reset(seed=4)[0]] + [batch.step(torch.full((3, 11), 9))[0] for _ in range(300)]
+    batch.reset(seed=5)
+    [batch.step(torch.zeros((3, 11), dtype=torch.long)) for _ in range(13)]
+    second = [batch.reset(seed=4)[0]] + [batch.step(torch.full((3, 11), 9))[0] for _ in range(300)]
+    assert all(torch.equal(a, b) for a, b in zip(first, second))
+
+
+def test_a_goal_kick_whose_ball_stays_in_the_area_ends_by_a_drop_ball():
+    env = full_match_v0.parallel_env(controlled="all", **{"half_time_s": 60.0})
+    env.reset(seed=0)
+    sim = env.unwrapped._sim
+    s = sim.state
+    s.mode[:], s.mode_time[:], s.taker[:] = PlayMode.GOAL_KICK_LEFT, 2.0, 1  # taken, ball still in the area
+    s.bx[:], s.by[:], s.bz[:] = -14.0, 0.0, 0.042
+    s.spot_x[:], s.spot_y[:] = -14.0, 0.0
+    modes = []
+    for _ in range(800):  # 16 s of everybody idle
+        *_, infos = env.step({a: 0 for a in env.agents})
+        modes.append(infos["left_0"]["play_mode"])
+    assert modes[0] == "goal_kick_left" and modes[-1] == "PlayOn"
+    assert s.events["drop_ball"][0] == 1
+
+
+def test_the_builtin_team_does_not_move_its_learning_players():
+    env = full_match_v0.parallel_env(controlled=["left_0"], half_time_s=60.0)
+    env.reset(seed=0)
+    s = env.unwrapped._sim.state
+    s.mode[:] = PlayMode.PLAY_ON
+    s.x[:], s.y[:] = -3.0, 0.0  # everybody out of the way, the keeper on its line
+    s.x[0], s.y[0], s.h[0] = -14.5, 0.0, 0.0
+    s.bx[:], s.by[:], s.bvx[:], s.bvy[:] = -11.0, 0.0, -9.0, 0.25  # a shot passing beside the keeper
+    for _ in range(4):
+        env.step({"left_0": 0})
+        assert s.down[0, 0] == 0.0 and abs(s.y[0, 0]) < 0.05  # idle: it neither dives nor falls
+
+
+def test_players_stay_within_a_metre_of_the_pitch():
+    env = full_match_v0.parallel_env(controlled=["left_9"], half_time_s=60.0)
+    env.reset(seed=0)
+    s = env.unwrapped._sim.state
+    for _ in range(1500):  # 30 s walking north
+        env.step({"left_9": SKILLS.index("move_n")})
+    assert 10.0 < s.y[9, 0] <= 11.0 + 1e-9
+
+
+def test_batched_clips_huge_finite_actions_and_refuses_odd_ones():
+    env = full_match_v0.batched_env(2, action_type="continuous", half_time_s=20.0)
+    env.reset(seed=0)
+    a = env.step(np.full((2, 11, 6), 1e300))[0]
+    env.reset(seed=0)
+    b = env.step(np.ones((2, 11, 6)))[0]
+    assert torch.equal(a, b)
+    for bad in (np.full((2, 11, 6), "1"), np.zeros((2, 11, 6), complex), torch.zeros((2, 11, 6), dtype=torch.bool)):
+        with pytest.raises(ValueError, match="real numbers"):
+            env.step(bad)
+    disc = full_match_v0.batched_env(np.int64(2), backend="torch", half_time_s=20.0)
+    disc.reset(seed=np.int64(3))
+    for bad in (torch.zeros((2, 11), dtype=torch.bool), np.full((2, 11), 2**63 + 3, dtype=np.uint64),
+                np.array([[None] * 11] * 2)):  # fmt: skip
+        with pytest.raises(ValueError):
+            disc.step(bad)
+
+
+def test_bad_seeds_options_and_huge_actions_are_refused_clearly():
+    env = full_match_v0.parallel_env(**SHORT)
+    for seed in (-1, True, 1.5, [1, 2], np.array(3)):
+        with pytest.raises(ValueError, match="seed"):
+            env.reset(seed=seed)
+    for options in ("string", [1], 5):
+        with pytest.raises(ValueError, match="options"):
+            env.reset(seed=0, options=options)
+    env.reset(seed=np.int64(2))
+    for bad in (10**30, np.uint64(2**63 + 3)):
+        with pytest.raises(ValueError, match=r"\[0, 16\)"):
+            env.step({**{a: 0 for a in env.agents}, "left_4": bad})
+    cont = full_match_v0.parallel_env(action_type="continuous", **SHORT)
+    cont.reset(seed=0)
+    with pytest.raises(ValueError, match="left_1"):
+        cont.step({**{a: np.zeros(6) for a in cont.agents}, "left_1": [10**400, 0, 0, 0, 0, 0]})
+
+
+def test_heat_map_samples_every_tenth_of_a_second_whatever_the_step():
+    for cycles_per_step in (1, 3, 7):
+        env = full_match_v0.parallel_env(cycles_per_step=cycles_per_step, half_time_s=2.0)
+        env.reset(seed=0)
+        infos = {}
+        while env.agents:
+            *_, infos = env.step({a: 0 for a in env.agents})
+        positions = infos["left_0"]["match"]["ball_positions"]
+        assert positions.shape == (40, 2)  # 2 x 2 s

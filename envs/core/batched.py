@@ -8,6 +8,7 @@ their memory) and on torch on CUDA; ``backend="torch"`` forces torch on a CPU to
 
 from __future__ import annotations
 
+import numbers
 from typing import Any
 
 import numpy as np
@@ -47,9 +48,9 @@ class BatchedEnvBase:
     def __init__(self, num_envs: int, device: Any, backend: str):
         import torch
 
-        if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
+        if isinstance(num_envs, bool) or not isinstance(num_envs, numbers.Integral) or num_envs < 1:
             raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
-        self.num_envs = num_envs
+        self.num_envs = num_envs = int(num_envs)
         self.device, self.backend, self._ops = select_backend(device, backend)
         self._torch = torch
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import abc
 import importlib
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
 import gymnasium
@@ -56,8 +56,10 @@ class SoccerParallelEnv(ParallelEnv, abc.ABC):
 
     def _reset_options(self, options: dict | None, known: Iterable[str]) -> dict:
         """The known reset options; others warn (PettingZoo's API test passes arbitrary ones)."""
-        if not options:
+        if options is None:
             return {}
+        if not isinstance(options, Mapping):
+            raise ValueError(f"options must be a dict or None, got {type(options).__name__}")
         known = tuple(known)
         unknown = [k for k in options if k not in known]
         if unknown:

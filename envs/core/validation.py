@@ -18,6 +18,7 @@ __all__ = [
     "check_finite_number",
     "check_int",
     "check_fields",
+    "check_seed",
     "check_choice",
     "box_action",
     "dict_actions",
@@ -57,6 +58,15 @@ def check_int(name: str, value: Any, low: int, high: int) -> int:
     return int(value)
 
 
+def check_seed(seed: Any) -> int | None:
+    """``seed`` as an ``int`` if it is ``None`` or a non-negative integer (not a bool), else ``ValueError``."""
+    if seed is None:
+        return None
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
+        raise ValueError(f"seed must be None or a non-negative integer, got {seed!r}")
+    return int(seed)
+
+
 def check_choice(name: str, value: Any, choices: Iterable[Any]) -> Any:
     """``value`` if it is one of ``choices``, else ``ValueError`` listing them."""
     choices = tuple(choices)
@@ -69,7 +79,7 @@ def box_action(agent: str, action: Any, shape: tuple[int, ...], low: float = -1.
     """One agent's action as a float32 array clipped into ``[low, high]``."""
     try:
         arr = np.asarray(action, dtype=np.float64)  # float64 first: huge finite values clip, not overflow
-    except (TypeError, ValueError) as err:
+    except (TypeError, ValueError, OverflowError) as err:
         raise ValueError(f"action for agent {agent!r} is not numeric: {action!r}") from err
     if arr.shape != shape:
         raise ValueError(f"action for agent {agent!r} has shape {arr.shape}, expected {shape}")

@@ -71,14 +71,16 @@ class AgentFrames:
 _SELF, _BALL, _DRIBBLE, _MARK, _FORMATION = range(5)
 
 
-def action_masks(ops: ArrayOps, s: MatchState, rows: list[int], may_kick: Array, reach: float) -> Array:
+def action_masks(
+    ops: ArrayOps, s: MatchState, rows: list[int], may_kick: Array, reach: float, low_ball: float
+) -> Array:
     """``(A, NUM_SKILLS, B)`` 0/1: the kick skills need the ball within reach in front of the
-    player, the player standing and free, and the right to kick."""
+    player and lower than ``low_ball``, the player standing and free, and the right to kick."""
     dbx, dby = s.bx - s.x[rows], s.by - s.y[rows]
     h = s.h[rows]
     near = ops.to_float(dbx * dbx + dby * dby <= reach * reach) * ops.to_float(s.down[rows] <= 0.0)
     near = near * ops.to_float(dbx * ops.cos(h) + dby * ops.sin(h) > 0.0)  # in front of the body
-    near = near * ops.to_float(s.kick_left[rows] <= 0.0) * may_kick[rows]
+    near = near * ops.to_float(s.kick_left[rows] <= 0.0) * may_kick[rows] * ops.to_float(s.bz < low_ball)
     mask = ops.full((len(rows), NUM_SKILLS, s.bx.shape[0]), 1.0)
     mask[:, KICK_SKILLS[0] : KICK_SKILLS[-1] + 1] = near[:, None]  # the kick skills are consecutive
     return mask

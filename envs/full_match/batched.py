@@ -10,8 +10,10 @@ actions ``(num_envs, A)`` integer skills (discrete) or ``(num_envs, A, 6)`` (con
 rewards ``(num_envs, A)``; terminated/truncated ``(num_envs,)``. ``info`` holds
 ``final_obs``, ``reward_terms`` (each ``(num_envs, A)``), ``scored`` ``(num_envs,)`` (+1 the
 left team scored this step, -1 the right), ``action_mask`` ``(num_envs, A, 16)`` (discrete),
-``episode_return`` ``(num_envs, A)``, and for finished matches ``goals_left``,
-``goals_right`` ``(num_envs,)`` (the final score; zero elsewhere).
+``episode_return`` ``(num_envs, A)``, ``events`` (each rule event's count this step,
+``(num_envs,)``), and ``final``: the statistics of the matches that ended this step
+(``goals_left``, ``goals_right``, ``shots_*``, ``passes_*``, ``possession_left`` (share),
+``events_<name>``; each ``(num_envs,)``, zero for worlds still playing).
 
 The simulation is :class:`~.simulation.FullMatchSimulation`, the code the PettingZoo
 environment runs. On a CPU it runs on NumPy float32 arrays by default (measured faster
@@ -26,6 +28,7 @@ from typing import Any
 import numpy as np
 
 from ..core.batched import BatchedEnvBase
+from ..core.validation import check_seed
 from .actions import CONTINUOUS_SIZE, NUM_SKILLS
 from .full_match import action_space, check_arguments, make_config
 from .observations import STATE_SIZE
@@ -43,7 +46,7 @@ class FullMatchBatchedEnv(BatchedEnvBase):
         check_arguments(kwargs, extra=("backend",))
         self.config = make_config(**kwargs)
         super().__init__(num_envs, device, backend)
-        self._sim = FullMatchSimulation(self._ops, self.config, num_envs)
+        self._sim = FullMatchSimulation(self._ops, self.config, self.num_envs)
         self.agents = list(self.config.controlled)
         self.num_agents = len(self.agents)
         self.observation_size = self._sim.observer.size
@@ -57,6 +60,7 @@ class FullMatchBatchedEnv(BatchedEnvBase):
     # -- Gymnasium-style vector API ---------------------------------------------------------
     def reset(self, seed: int | None = None) -> tuple[Any, dict[str, Any]]:
         """Start new matches in every world; returns ``(obs, info)``."""
+        seed = check_seed(seed)
         if seed is not None or self._rng is None:
             self._rng = self._ops.make_rng(seed)
         self._sim.reset(self._rng)
@@ -73,8 +77,7 @@ class FullMatchBatchedEnv(BatchedEnvBase):
         final_obs = sim.observe()  # (A, D, B)
         done = res.done
         returns = self._episode_return + res.reward
-        s = sim.state
-        goals_left, goals_right = s.score_left * done, s.score_right * done
+        final = final_statistics(ops, sim.state, done)  # before the finished worlds restart
         obs = final_obs
         if ops.any_positive(done):
             worlds = done.nonzero()[0] if ops.name == "numpy" else done.nonzero().flatten()
@@ -88,8 +91,8 @@ class FullMatchBatchedEnv(BatchedEnvBase):
             "reward_terms": {k: self._tensor(v).T for k, v in res.terms.items()},
             "scored": self._tensor(res.scored),
             "episode_return": self._tensor(returns).T,
-            "goals_left": self._tensor(goals_left),
-            "goals_right": self._tensor(goals_right),
+            "events": {k: self._tensor(v) for k, v in res.events.items()},
+            "final": {k: self._tensor(v) for k, v in final.items()},
         }
         if self._discrete:
             info["action_mask"] = self._tensor(sim.masks()).permute(2, 0, 1)
@@ -97,34 +100,44 @@ class FullMatchBatchedEnv(BatchedEnvBase):
         return self._batch_first(obs), self._tensor(res.reward).T, terminated, self._torch.zeros_like(terminated), info
 
     def _check_actions(self, actions: Any) -> Any:
+        """The actions as the simulation's arrays, or a ``ValueError`` that names the problem.
+
+        Everything is checked on a NumPy copy (kind of the values, shape, range, finiteness
+        in float64, so that huge finite values are clipped rather than overflowing), then
+        handed to the backend.
+        """
         ops, torch = self._ops, self._torch
         shape = (self.num_envs, self.num_agents) + (() if self._discrete else (CONTINUOUS_SIZE,))
         if isinstance(actions, torch.Tensor):
+            if actions.is_complex() or actions.dtype == torch.bool:
+                raise ValueError(f"actions must be real numbers, got a tensor of {actions.dtype}")
             actions = actions.detach()
-            if self.backend == "numpy":
-                actions = actions.cpu().numpy()
-            else:
-                actions = actions.to(self.device)
-        elif self.backend == "torch":
-            actions = torch.as_tensor(np.asarray(actions), device=self.device)
+            wide = torch.int64 if not actions.is_floating_point() else torch.float64
+            actions = actions.to(wide).cpu().numpy()
         else:
-            actions = np.asarray(actions)
+            try:
+                actions = np.asarray(actions)
+            except (TypeError, ValueError, OverflowError) as err:
+                raise ValueError(f"actions must be an array of numbers, got {type(actions).__name__}") from err
         if tuple(actions.shape) != shape:
             raise ValueError(f"actions have shape {tuple(actions.shape)}, expected {shape} (num_envs, agents"
                              f"{'' if self._discrete else ', 6'})")  # fmt: skip
         if self._discrete:
-            if actions.dtype.is_floating_point if self.backend == "torch" else actions.dtype.kind not in "iu":
+            if actions.dtype.kind not in "iu":
                 raise ValueError(f"discrete actions must be integers in [0, {NUM_SKILLS}), got dtype {actions.dtype}")
             if bool((actions < 0).any()) or bool((actions >= NUM_SKILLS).any()):
                 raise ValueError(f"discrete actions must lie in [0, {NUM_SKILLS})")
-            return actions.T.long() if self.backend == "torch" else actions.T.astype(np.int64)
-        actions = actions.to(ops.dtype) if self.backend == "torch" else actions.astype(ops.dtype)
-        finite = ops.xp.isfinite(actions)
-        if not bool(finite.all()):
-            bad = sorted({self.agents[j] for j in range(self.num_agents) if not bool(finite[:, j].all())})
+            checked = actions.T.astype(np.int64)
+            return checked if self.backend == "numpy" else torch.as_tensor(checked, device=self.device)
+        if actions.dtype.kind not in "fiu":
+            raise ValueError(f"continuous actions must be real numbers, got dtype {actions.dtype}")
+        actions = actions.astype(np.float64)
+        finite = np.isfinite(actions)
+        if not finite.all():
+            bad = sorted({self.agents[j] for j in range(self.num_agents) if not finite[:, j].all()})
             raise ValueError(f"actions for agents {bad} contain NaN or infinite values")
-        return ops.clip(actions, -1.0, 1.0).permute(1, 2, 0) if self.backend == "torch" else \
-            ops.clip(actions, -1.0, 1.0).transpose(1, 2, 0)  # fmt: skip
+        checked = np.clip(actions, -1.0, 1.0).transpose(1, 2, 0).astype(np.float32)
+        return checked if self.backend == "numpy" else torch.as_tensor(checked, device=self.device, dtype=ops.dtype)
 
     def state(self) -> Any:
         """Global state of every world, ``(num_envs, 185)`` (see the full_match_v0 docs)."""
@@ -146,6 +159,23 @@ class FullMatchBatchedEnv(BatchedEnvBase):
 
     def close(self) -> None:
         self._renderer = None
+
+
+def final_statistics(ops: Any, s: Any, done: Any) -> dict[str, Any]:
+    """Match statistics ``(B,)`` of the worlds whose match ended (``done`` 1; 0 elsewhere)."""
+    possession = s.possession_left + s.possession_right
+    share = s.possession_left / ops.clamp_min(possession, 1e-9) + 0.5 * ops.to_float(possession <= 0.0)
+    stats = {
+        "goals_left": s.score_left,
+        "goals_right": s.score_right,
+        "shots_left": s.shots_left,
+        "shots_right": s.shots_right,
+        "passes_left": s.passes_left,
+        "passes_right": s.passes_right,
+        "possession_left": share,
+    }
+    stats.update({f"events_{e}": v for e, v in s.events.items()})
+    return {k: v * done for k, v in stats.items()}
 
 
 def batched_env(num_envs: int, device: Any = "cpu", **kwargs: Any) -> FullMatchBatchedEnv:

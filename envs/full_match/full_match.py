@@ -174,7 +174,7 @@ from gymnasium import spaces
 from ..core.backend import numpy_ops
 from ..core.batched import check_keywords
 from ..core.parallel import SoccerParallelEnv, aec_constructors
-from ..core.validation import check_action_keys, named_actions
+from ..core.validation import check_action_keys, check_seed, named_actions
 from .actions import CONTINUOUS_SIZE, NUM_SKILLS
 from .config import AGENTS, SKILLS, TEAM_SIZE, FullMatchConfig, PlayMode
 from .observations import STATE_SIZE
@@ -298,10 +298,9 @@ def skill_index(agent: str, action: Any) -> int:
 def skill_indices(actions: dict[str, Any], agents: list[str]) -> np.ndarray:
     """The agents' discrete actions as an ``(A, 1)`` int64 array (checked as :func:`skill_index`)."""
     values = [actions[a] for a in agents]
-    if all(type(v) is int or isinstance(v, np.integer) for v in values):  # the common case, checked at once
-        arr = np.asarray(values, dtype=np.int64)
-        if arr.min() >= 0 and arr.max() < NUM_SKILLS:
-            return arr.reshape(-1, 1)
+    common = all(type(v) is int or isinstance(v, np.integer) for v in values)  # checked at once
+    if common and all(0 <= v < NUM_SKILLS for v in values):
+        return np.asarray(values, dtype=np.int64).reshape(-1, 1)
     return np.array([[skill_index(a, v)] for a, v in zip(agents, values)], dtype=np.int64)
 
 
@@ -317,6 +316,7 @@ class FullMatchParallelEnv(SoccerParallelEnv):
         self.config = make_config(**kwargs)
         self._ops = numpy_ops()
         self._sim = FullMatchSimulation(self._ops, self.config, 1)
+        self._sim.trace_every = BALL_SAMPLE_CYCLES
         self._rng = None
         self.possible_agents = list(self.config.controlled)
         self.agents: list[str] = []
@@ -326,17 +326,16 @@ class FullMatchParallelEnv(SoccerParallelEnv):
         self.state_space = spaces.Box(-1.0, 1.0, (STATE_SIZE,), np.float32)
         self._discrete = self.config.action_type == "discrete"
         self._sides = [1.0 if AGENTS.index(a) < TEAM_SIZE else -1.0 for a in self.possible_agents]
-        self._ball_positions: list[tuple[float, float]] = []
         self._renderer = None
 
     # -- PettingZoo API -----------------------------------------------------------------------
     def reset(self, seed: int | None = None, options: dict | None = None):
         self._reset_options(options, ())
+        seed = check_seed(seed)
         if seed is not None or self._rng is None:
             self._rng = self._ops.make_rng(seed)
         self._sim.reset(self._rng)
         self.agents = list(self.possible_agents)
-        self._ball_positions = []
         obs = self._sim.observe()[:, :, 0].astype(np.float32)
         observations = {a: obs[i] for i, a in enumerate(self.agents)}
         infos = self._infos(None, [], final=False)
@@ -355,9 +354,6 @@ class FullMatchParallelEnv(SoccerParallelEnv):
             checked = named_actions(actions, agents, dict.fromkeys(agents, (CONTINUOUS_SIZE,)))
             act = np.stack([checked[a] for a in agents]).astype(np.float64)[:, :, None]
         res = self._sim.step(self._rng, act)
-        s = self._sim.state
-        if int(s.cycles[0]) % BALL_SAMPLE_CYCLES == 0:
-            self._ball_positions.append((float(s.bx[0]), float(s.by[0])))
         obs = self._sim.observe()[:, :, 0].astype(np.float32)
         reward = res.reward[:, 0].tolist()
         done = bool(res.done[0])
@@ -382,7 +378,7 @@ class FullMatchParallelEnv(SoccerParallelEnv):
         match = None
         if final:
             match = self._sim.statistics(0)
-            match["ball_positions"] = np.asarray(self._ball_positions, dtype=np.float32).reshape(-1, 2)
+            match["ball_positions"] = np.asarray(self._sim.ball_trace, dtype=np.float32).reshape(-1, 2)
         infos = {}
         for i, a in enumerate(self.possible_agents if res is None else self.agents):
             side = self._sides[i]

@@ -33,6 +33,9 @@ __all__ = [
 
 Array = Any
 DT = 0.02
+LOW_BALL_CLEARANCE = 0.15  # m: a kick meets a ball whose centre is at most this above rolling height
+PITCH_MARGIN = 1.0  # m players may stand beyond the touch and goal lines
+KICK_DONE = 1e-4  # s: a setup counted down to this is over (float32 steps of 20 ms do not reach 0 exactly)
 
 
 @dataclass
@@ -158,7 +161,7 @@ def move_players(
     dbx, dby = s.bx - s.x, s.by - s.y
     dist = ops.sqrt(dbx * dbx + dby * dby)
     reach = kt.reach
-    low_ball = ops.to_float(s.bz < cfg.ball.radius + 0.15)
+    low_ball = ops.to_float(s.bz < cfg.ball.radius + LOW_BALL_CLEARANCE)
     in_front = ops.to_float(dbx * ops.cos(s.h) + dby * ops.sin(s.h) > 0.0)  # KickSpec.reach: in front of the body
 
     # a new kick starts where asked, allowed, the player is free and the ball within reach
@@ -180,8 +183,8 @@ def move_players(
     fell_kick = 0.0
     if ops.any_positive(kicking):
         left = s.kick_left - DT * kicking
-        fires = kicking * ops.to_float(left <= 0.0)
-        s.kick_left = ops.clamp_min(left, 0.0)
+        fires = kicking * ops.to_float(left <= KICK_DONE)
+        s.kick_left = ops.clamp_min(left, 0.0) * (1.0 - fires)
         hit = fires * ops.to_float(dist <= 1.5 * reach) * low_ball * ball_free
         if ops.any_positive(hit):
             idx, best = _pick(ops, dist + (1.0 - hit) * 1e6, cols)
@@ -205,6 +208,7 @@ def move_players(
             # the kick motion may make the kicker fall
             onehot = ops.to_float(k.players == idx) * fired_world
             fell_kick = onehot * kt.fall_probability[kind_i] * pp.fall
+            it.kick = it.kick * (1.0 - onehot)  # the kick is done: no new setup on the leaving ball
         s.kick_kind = s.kick_kind * kicking * (1.0 - fires)
 
     # walking: to the target (built-in players, discrete skills) or by a direct command
@@ -220,6 +224,9 @@ def move_players(
     active = standing * (1.0 - kicking)
     fwd, side, turn = fwd * active, side * active, turn * active
     s.x, s.y, s.h, s.vx, s.vy = advance_player(ops, s.x, s.y, s.h, s.vx, s.vy, fwd, side, turn, pp, DT)
+    # players stay within a metre of the pitch (the league's field is bounded just beyond the lines)
+    s.x = ops.clip(s.x, -cfg.pitch.half_length - PITCH_MARGIN, cfg.pitch.half_length + PITCH_MARGIN)
+    s.y = ops.clip(s.y, -cfg.pitch.half_width - PITCH_MARGIN, cfg.pitch.half_width + PITCH_MARGIN)
 
     fell_contact = _player_contacts(ops, s, standing, pp, k, cfg)
 

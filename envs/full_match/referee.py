@@ -382,8 +382,9 @@ def check_fallen(ops: ArrayOps, s: MatchState, t: RuleTables, cfg: FullMatchConf
 
 
 def check_drop_ball(ops: ArrayOps, s: MatchState, t: RuleTables, cfg: FullMatchConfig) -> Array:
-    """A set play nobody has taken within ``drop_ball_s``: the ball is dropped where it is (play on)."""
-    drop = t.is_set_play[s.mode] * ops.to_float(s.taker < 0) * ops.to_float(s.mode_time >= cfg.drop_ball_s)
+    """A set play still on after ``drop_ball_s`` (nobody took it, or a goal kick whose ball never
+    left the area): the ball is dropped where it is (play on)."""
+    drop = t.is_set_play[s.mode] * ops.to_float(s.mode_time >= cfg.drop_ball_s)
     if ops.any_positive(drop):
         start_mode(ops, s, drop, _PLAY_ON, s.bx, s.by)
     return drop

@@ -17,7 +17,7 @@ from ..core.backend import ArrayOps
 from .actions import AgentFrames, action_masks, continuous_intents, discrete_intents
 from .config import AGENTS, TEAM_SIZE, FullMatchConfig, PlayMode
 from .observations import Observer, global_state
-from .physics import CycleDraws, Indices, kick_table, move_ball, move_players, player_params
+from .physics import LOW_BALL_CLEARANCE, CycleDraws, Indices, kick_table, move_ball, move_players, player_params
 from .referee import RuleTables, ball_free, kick_off, referee_cycle
 from .state import EVENTS, NUM_PLAYERS, Intents, MatchState
 from .team import BuiltinTeam
@@ -51,11 +51,12 @@ class FullMatchSimulation:
         self.kicks = kick_table(ops)
         self.tables = RuleTables(ops)
         self.idx = Indices.build(ops, num_worlds)
+        learning = tuple(AGENTS.index(a) for a in cfg.controlled)
         self.teams = (
-            BuiltinTeam(ops, 1, cfg.levels[cfg.team], self.pp, cfg),
-            BuiltinTeam(ops, -1, cfg.levels[cfg.opponent], self.pp, cfg),
+            BuiltinTeam(ops, 1, cfg.levels[cfg.team], self.pp, cfg, learning),
+            BuiltinTeam(ops, -1, cfg.levels[cfg.opponent], self.pp, cfg, learning),
         )
-        self.rows = [AGENTS.index(a) for a in cfg.controlled]
+        self.rows = list(learning)
         self.frames = AgentFrames(ops, self.rows) if self.rows else None
         self.observer = Observer(ops, self.rows, cfg, self.kicks.reach) if self.rows else None
         eye = ops.zeros((len(PlayMode), len(PlayMode)))
@@ -65,6 +66,9 @@ class FullMatchSimulation:
         self.state = MatchState.zeros(ops, num_worlds)
         self.intents = Intents.idle(ops, self.state)
         self.cycle = 0
+        # one world's ball positions every trace_every cycles (the PettingZoo env's heat-map data)
+        self.trace_every = 0
+        self.ball_trace: list[tuple[float, float]] = []
         self._team_sign_rows = ops.asarray([1.0 if r < TEAM_SIZE else -1.0 for r in self.rows]).reshape(-1, 1)
 
     # -- episodes -------------------------------------------------------------------------------
@@ -85,6 +89,8 @@ class FullMatchSimulation:
         if worlds is None:
             self.state = fresh
             self.intents = Intents.idle(ops, self.state)
+            self.cycle = 0  # the built-in teams' decision phase: a reset match replays exactly
+            self.ball_trace = []
         else:
             self.state.copy_from(fresh, worlds)
             # the finished matches' players start without the intents of the old match
@@ -128,8 +134,8 @@ class FullMatchSimulation:
         for team in self.teams:
             if self.cycle % team.level.reaction_cycles == 0 and self._has_builtin(team):
                 dive = team.decide(s, t, it)
-                if ops.any_positive(ops.abs(dive)):
-                    keeper = team.rows.start
+                keeper = team.rows.start
+                if keeper not in self.rows and ops.any_positive(ops.abs(dive)):  # a learning keeper dives itself
                     diving = ops.to_float(ops.abs(dive) > 0.0)
                     s.y[keeper] = s.y[keeper] + dive
                     s.down[keeper] = s.down[keeper] + diving * (self.pp.get_up_time[keeper, 0] - s.down[keeper])
@@ -137,6 +143,8 @@ class FullMatchSimulation:
                     s.vy[keeper] = s.vy[keeper] * (1.0 - diving)
                     s.kick_left[keeper] = s.kick_left[keeper] * (1.0 - diving)
         self.cycle += 1
+        if self.trace_every and self.cycle % self.trace_every == 0:
+            self.ball_trace.append((float(s.bx[0]), float(s.by[0])))
         free, may_kick = self._may_kick()
         if self.rows and actions is not None:
             if cfg.action_type == "discrete":
@@ -187,7 +195,8 @@ class FullMatchSimulation:
 
     def masks(self) -> Array:
         """``(A, NUM_SKILLS, B)`` action masks of the learning players."""
-        return action_masks(self.ops, self.state, self.rows, self._may_kick()[1], self.kicks.reach)
+        low = self.cfg.ball.radius + LOW_BALL_CLEARANCE
+        return action_masks(self.ops, self.state, self.rows, self._may_kick()[1], self.kicks.reach, low)
 
     def global_state(self) -> Array:
         return global_state(self.ops, self.state, self.cfg, self._mode_onehot)

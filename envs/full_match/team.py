@@ -64,7 +64,10 @@ def team_frame(side: int) -> tuple[float, float]:
 class BuiltinTeam:
     """Decisions of one side's built-in players (see the module docs)."""
 
-    def __init__(self, ops: ArrayOps, side: int, level: TeamLevel, pp: PlayerParams, cfg: FullMatchConfig):
+    def __init__(
+        self, ops: ArrayOps, side: int, level: TeamLevel, pp: PlayerParams, cfg: FullMatchConfig,
+        learning: tuple[int, ...] = (),
+    ):  # fmt: skip
         self.ops, self.side, self.level, self.cfg = ops, side, level, cfg
         rows = slice(0, TEAM_SIZE) if side > 0 else slice(TEAM_SIZE, 2 * TEAM_SIZE)
         self.rows = rows
@@ -81,6 +84,10 @@ class BuiltinTeam:
         self.defender_row = ops.asarray([0.0] + [1.0] * 4 + [0.0] * 6).reshape(col)
         self.forward_row = ops.asarray([0.0] * 8 + [1.0] * 3).reshape(col)
         self.index = ops.asarray(list(range(TEAM_SIZE))).reshape(col)
+        # the side's learning players (their intents are the agents'): never picked to chase
+        self.learning_row = ops.asarray([1.0 if p in learning else 0.0 for p in range(rows.start, rows.stop)]).reshape(
+            col
+        )
 
     def home(self, s: MatchState) -> tuple[Array, Array]:
         """Team-frame home positions ``(11, B)``: the formation shifted with the ball, forwards
@@ -131,6 +138,7 @@ class BuiltinTeam:
         # the set-play taker leaves the ball to the others (a second touch would be a foul)
         taker = ops.to_float(self.index + rows.start == s.taker) * ops.to_float(s.mode == _PLAY_ON)
         cost = dist + 1e3 * (1.0 - standing) + 1e3 * self.goalie_row * (1.0 - own_area) + 1e3 * taker
+        cost = cost + 1e3 * self.learning_row
         first = cost.argmin(0)
         is_first = ops.to_float(self.index == first)
         second = (cost + 1e4 * is_first).argmin(0)

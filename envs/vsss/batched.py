@@ -46,7 +46,7 @@ class VSSSBatchedEnv(BatchedEnvBase):
         check_arguments(kwargs, extra=("backend",))
         self.config = make_config(**kwargs)
         super().__init__(num_envs, device, backend)
-        self._sim = VSSSSimulation(self._ops, self.config, num_envs)
+        self._sim = VSSSSimulation(self._ops, self.config, self.num_envs)
         self.agents = list(self.config.controlled)
         self.num_agents = len(self.agents)
         self.single_observation_space = observation_box(self.config)
