@@ -21,7 +21,9 @@ A full match in the style of the RoboCup 3D Soccer Simulation league: the enviro
 which the BahiaRT team of *Learning by Demonstration of Coordinated Plans in Multiagent
 Systems* played its 100-match series, with its built-in opponents at three strengths. Eleven
 NAO-class humanoids per side play two halves of `half_time_s` (300 s) on the league's
-30 x 20 m pitch in 20 ms cycles (30,000 per match); the teams change ends at half time.
+30 x 20 m pitch in 20 ms cycles (30,000 per match); the teams change ends at half time (as in
+football; rcssserver3d keeps them on their sides, which on the symmetric pitch differs only
+in the picture). Players stay within 1 m of the touch and goal lines.
 
 Players are modelled at skill level, as a RoboCup team's behaviour layer sees them (the
 same parameters and functions as `corner_kick_v0`, in `soccerzoo.envs.core.skills`): an
@@ -53,9 +55,11 @@ free kicks are indirect (a goal from them without another touch gives a goal kic
 at a kick-off everybody stays in their half and the other team outside the centre circle; at
 the other set plays the ball is held for 1 s and opponents closer than 2 m are moved to
 2.5 m (out of the area at a goal kick). The taker may not touch the ball again before
-another player (free kick to the opponents); a set play nobody takes in 15 s is a drop ball;
-a team with more than 3 players in its own penalty area has the ones who entered moved out;
-a player lying longer than 15 s (goalkeeper 30 s) is beamed off the pitch. Offside and the
+another player (free kick to the opponents); a corner or goal kick sent straight into the
+taker's own goal is no goal (a corner for the other team); a set play still on after 15 s is
+a drop ball; a team with more than 3 players in its own penalty area has the ones who
+entered moved out (a field player, if the goalkeeper was the one too many); a player lying
+longer than 15 s (goalkeeper 30 s) is beamed off the pitch. Offside and the
 optional pass mode are off, as in the league. Each rule is a function in
 `soccerzoo.envs.full_match.referee`; every event is counted in `infos`.
 
@@ -79,16 +83,16 @@ the seed's Table 1 (BahiaRT before learning against a weaker, a similar and a st
 
 | medium against | W | D | L | goals for | goals against | seed's Table 1 |
 |---|---|---|---|---|---|---|
-| weak | 59 | 37 | 4 | 0.96 | 0.13 | WITS-FC: W59 D41 L0, 0.87 - 0.00 |
-| medium | 28 | 53 | 19 | 0.38 | 0.32 | ITAndroids: W16 D58 L26, 0.31 - 0.41 |
-| strong | 0 | 0 | 100 | 0.23 | 6.75 | magmaOffenburg: W0 D0 L100, 0.01 - 5.64 |
+| weak | 64 | 34 | 2 | 0.91 | 0.06 | WITS-FC: W59 D41 L0, 0.87 - 0.00 |
+| medium | 27 | 56 | 17 | 0.45 | 0.33 | ITAndroids: W16 D58 L26, 0.31 - 0.41 |
+| strong | 0 | 0 | 100 | 0.22 | 5.91 | magmaOffenburg: W0 D0 L100, 0.01 - 5.64 |
 
 The shape of the seed's table is reproduced (medium wins most matches against weak and
 concedes little, draws most against its equal with well under a goal a side, loses every
-match against strong by several goals); it concedes a little more against weak (0.13 a
-match, 4 losses) and scores a little more against strong (0.23) than BahiaRT did. Most goals
-come from long lofted kicks and clearances from 13-18 m rather than from close-range shots
-(0.7 shots a match per side between medium teams). The levels' parameters are in
+match against strong by several goals); it concedes a little against weak (0.06 a match, 2
+losses, where BahiaRT conceded none) and scores a little more against strong (0.22) than
+BahiaRT did. Most goals come from long lofted kicks and clearances from 13-18 m rather than
+from close-range shots (under one shot a match per side between medium teams). The levels' parameters are in
 `soccerzoo.envs.full_match.config.LEVELS`: weak players move at 0.5 of NAO's speeds with
 3 x the kick errors and 3.6 x the kick setup time, decide every 10 cycles and do not pass;
 medium at 0.6, 3 x, 1.5 x, every 4 cycles, no open-play passes; strong at 1.4, 0.6 x, 0.6 x,
@@ -138,7 +142,9 @@ truncation. Every step, `infos[agent]` holds `reward_terms`, `play_mode`, `score
 theirs), `events` (the rule events of the step, e.g. `["kick_in"]`) and, for discrete actions,
 `action_mask`. At the end it also holds `match`: goals, possession, shots, passes and event
 counts of both teams, and `ball_positions`, the ball's (x, y) every 0.1 s in the left team's
-attacking frame, for heat maps like the seed's Figure 6.
+attacking frame, for heat maps like the seed's Figure 6. The batched API reports each step's
+rule events and, for matches that end, their statistics in `info["final"]` (see
+`soccerzoo.envs.full_match.batched`).
 
 ### Arguments
 
