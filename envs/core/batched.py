@@ -53,6 +53,21 @@ class BatchedEnvBase:
         self.num_envs = num_envs = int(num_envs)
         self.device, self.backend, self._ops = select_backend(device, backend)
         self._torch = torch
+        self._renderer = None
+
+    def _new_renderer(self) -> Any:
+        """The environment's renderer (an object with ``frame(state, world)``)."""
+        raise NotImplementedError
+
+    def render(self, world: int = 0) -> np.ndarray:
+        """An RGB image ``(H, W, 3)`` of world ``world``."""
+        self._check_world(world)
+        if self._renderer is None:
+            self._renderer = self._new_renderer()
+        return self._renderer.frame(self._sim.state, world)
+
+    def close(self) -> None:
+        self._renderer = None
 
     def _check_world(self, world: Any) -> None:
         if isinstance(world, bool) or not isinstance(world, int) or not 0 <= world < self.num_envs:

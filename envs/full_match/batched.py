@@ -55,7 +55,6 @@ class FullMatchBatchedEnv(BatchedEnvBase):
         self._discrete = self.config.action_type == "discrete"
         self._rng = None
         self._episode_return = self._ops.zeros((self.num_agents, num_envs))
-        self._renderer = None
 
     # -- Gymnasium-style vector API ---------------------------------------------------------
     def reset(self, seed: int | None = None) -> tuple[Any, dict[str, Any]]:
@@ -148,17 +147,10 @@ class FullMatchBatchedEnv(BatchedEnvBase):
         self._check_world(world)
         return self._sim.statistics(world)
 
-    def render(self, world: int = 0) -> np.ndarray:
-        """An RGB image of world ``world``."""
-        self._check_world(world)
-        if self._renderer is None:
-            from .rendering import MatchRenderer
+    def _new_renderer(self) -> Any:
+        from .rendering import MatchRenderer
 
-            self._renderer = MatchRenderer(self.config)
-        return self._renderer.frame(self._sim.state, world)
-
-    def close(self) -> None:
-        self._renderer = None
+        return MatchRenderer(self.config)
 
 
 def final_statistics(ops: Any, s: Any, done: Any) -> dict[str, Any]:

@@ -55,7 +55,6 @@ class VSSSBatchedEnv(BatchedEnvBase):
         self._rng = None
         self._difficulty = self._ops.full((num_envs,), self.config.difficulty)
         self._episode_return = self._ops.zeros((self.num_agents, num_envs))
-        self._renderer = None
 
     # -- Gymnasium-style vector API ---------------------------------------------------------
     def reset(self, seed: int | None = None) -> tuple[Any, dict[str, Any]]:
@@ -106,17 +105,10 @@ class VSSSBatchedEnv(BatchedEnvBase):
         """Global state of every world, ``(num_envs, 47)`` (see the vsss_v0 docs)."""
         return self._tensor(self._sim.global_state()).T
 
-    def render(self, world: int = 0) -> np.ndarray:
-        """An RGB image of world ``world``."""
-        self._check_world(world)
-        if self._renderer is None:
-            from .rendering import FieldRenderer
+    def _new_renderer(self) -> Any:
+        from .rendering import FieldRenderer
 
-            self._renderer = FieldRenderer(self.config)
-        return self._renderer.frame(self._sim.state, world)
-
-    def close(self) -> None:
-        self._renderer = None
+        return FieldRenderer(self.config)
 
     # -- curriculum -------------------------------------------------------------------------
     @property
