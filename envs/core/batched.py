@@ -8,6 +8,7 @@ their memory) and on torch on CUDA; ``backend="torch"`` forces torch on a CPU to
 
 from __future__ import annotations
 
+import abc
 import numbers
 from typing import Any
 
@@ -40,7 +41,7 @@ def select_backend(device: Any, backend: str) -> tuple[Any, str, ArrayOps]:
     return device, backend, ops
 
 
-class BatchedEnvBase:
+class BatchedEnvBase(abc.ABC):
     """Base of the batched environments: backend selection and the tensor views they return."""
 
     num_envs: int
@@ -55,9 +56,9 @@ class BatchedEnvBase:
         self._torch = torch
         self._renderer = None
 
+    @abc.abstractmethod
     def _new_renderer(self) -> Any:
         """The environment's renderer (an object with ``frame(state, world)``)."""
-        raise NotImplementedError
 
     def render(self, world: int = 0) -> np.ndarray:
         """An RGB image ``(H, W, 3)`` of world ``world``."""

@@ -112,7 +112,6 @@ LONG_KICK = KickSpec(
 # kick kinds by code (0 is no kick): short pass, long pass, shot; the continuous action's free
 # kick uses the short pass's errors with any distance
 KICKS = (SHORT_KICK, LONG_KICK, CONTROLLED_KICK)
-KICK_NAMES = ("none", "short", "long", "shot")
 
 # Discrete skills (action_type="discrete"), in action-index order.
 SKILLS = (

@@ -57,6 +57,8 @@ class FullMatchSimulation:
             BuiltinTeam(ops, -1, cfg.levels[cfg.opponent], self.pp, cfg, learning),
         )
         self.rows = list(learning)
+        # whether a side has built-in players at all (else its team never decides)
+        self._builtin = {t.side: any(r not in learning for r in range(t.rows.start, t.rows.stop)) for t in self.teams}
         self.frames = AgentFrames(ops, self.rows) if self.rows else None
         self.observer = Observer(ops, self.rows, cfg, self.kicks.reach) if self.rows else None
         eye = ops.zeros((len(PlayMode), len(PlayMode)))
@@ -132,7 +134,7 @@ class FullMatchSimulation:
         ops, s, cfg, t, k = self.ops, self.state, self.cfg, self.tables, self.idx
         it = self.intents
         for team in self.teams:
-            if self.cycle % team.level.reaction_cycles == 0 and self._has_builtin(team):
+            if self.cycle % team.level.reaction_cycles == 0 and self._builtin[team.side]:
                 dive = team.decide(s, t, it)
                 keeper = team.rows.start
                 if keeper not in self.rows and ops.any_positive(ops.abs(dive)):  # a learning keeper dives itself
@@ -158,9 +160,6 @@ class FullMatchSimulation:
             self._count_kick(kicker, vel, fired, kind)
         toucher = move_ball(ops, s, it, kicker, vel, fired, free, k, cfg)
         return referee_cycle(ops, s, t, toucher, cfg)
-
-    def _has_builtin(self, team: BuiltinTeam) -> bool:
-        return any(r not in self.rows for r in range(team.rows.start, team.rows.stop))
 
     def _count_kick(self, kicker: Array, vel: tuple, fired: Array, kind: Array) -> None:
         """Shots (kicks of kind shot, or aimed between the posts from within 12 m) and passes."""

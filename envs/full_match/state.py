@@ -158,8 +158,3 @@ class Intents:
         """Stand still where each player is."""
         zeros = [ops.zeros(state.x.shape) for _ in range(9)]  # separate arrays: rows are written in place
         return cls(ops.copy(state.x), ops.copy(state.y), ops.copy(state.h), *zeros)
-
-    def overwrite(self, other: Intents, rows: Array) -> None:
-        """Take ``other``'s intents for the players ``rows`` (an index array), in place."""
-        for f in fields(self):
-            getattr(self, f.name)[rows] = getattr(other, f.name)[rows]

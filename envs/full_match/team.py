@@ -47,8 +47,6 @@ _CORNER_KICK_LEFT = int(PlayMode.CORNER_KICK_LEFT)
 _CORNER_KICK_RIGHT = int(PlayMode.CORNER_KICK_RIGHT)
 _GOAL_KICK_LEFT = int(PlayMode.GOAL_KICK_LEFT)
 _GOAL_KICK_RIGHT = int(PlayMode.GOAL_KICK_RIGHT)
-_KICK_OFF_LEFT = int(PlayMode.KICK_OFF_LEFT)
-_KICK_OFF_RIGHT = int(PlayMode.KICK_OFF_RIGHT)
 _PLAY_ON = int(PlayMode.PLAY_ON)
 SHORT_PASS_MAX = 8.0  # m: passes up to this long go along the ground
 PASS_MAX = 14.0
@@ -113,7 +111,7 @@ class BuiltinTeam:
         sg, dh = team_frame(self.side)
         pitch = cfg.pitch
         rows, them = self.rows, self.them
-        ux, uy, uh = s.x[rows] * sg, s.y[rows] * sg, s.h[rows] + dh
+        ux, uy = s.x[rows] * sg, s.y[rows] * sg
         ox, oy = s.x[them] * sg, s.y[them] * sg
         bx, by = s.bx * sg, s.by * sg
         bvx, bvy = s.bvx * sg, s.bvy * sg
@@ -123,7 +121,6 @@ class BuiltinTeam:
         ours = set_play * ops.to_float(mode_team > 0)
         theirs = set_play * ops.to_float(mode_team < 0)
         paused = 1.0 - t.in_play[s.mode]  # before kick-off, goal, game over
-        kick_off = ops.to_float(s.mode == _KICK_OFF_LEFT) + ops.to_float(s.mode == _KICK_OFF_RIGHT)
         indirect = t.is_indirect[s.mode] * ours
         corner = (ops.to_float(s.mode == _CORNER_KICK_LEFT) + ops.to_float(s.mode == _CORNER_KICK_RIGHT)) * ours
         goal_kick = (ops.to_float(s.mode == _GOAL_KICK_LEFT) + ops.to_float(s.mode == _GOAL_KICK_RIGHT)) * ours
@@ -252,7 +249,6 @@ class BuiltinTeam:
             tx = tx + dribble * (bx + 1.0 * dirx - tx)
             ty = ty + dribble * (by + 1.0 * diry - ty)
             speed = speed * (1.0 - dribble) + dribble * self.walk
-        del kick_off
 
         # the goalkeeper dives at a shot that would pass beside it
         dive = ops.zeros(bx.shape)
@@ -277,7 +273,6 @@ class BuiltinTeam:
         out.kick[rows] = kick
         out.kick_dir[rows] = kick_dir
         out.kick_dist[rows] = kick_dist
-        del uh
         return dive * sg
 
 
