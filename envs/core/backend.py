@@ -130,7 +130,7 @@ def numpy_ops(dtype: Any = np.float64) -> ArrayOps:
         clamp_max=lambda x, hi: clip(x, -inf, hi),
         unit_sign=lambda x: np.copysign(1.0, x),
         positive=lambda x: (x > 0).astype(x.dtype),  # float: a bool mask times a Python float is float64
-        any_positive=lambda x: x.size > 4096 or bool(x.max() > 0),
+        any_positive=_numpy_any_positive,
         take_along=_numpy_take_along,
         nonzero=np.nonzero,
         scatter_add=np.add.at,
@@ -145,6 +145,16 @@ def numpy_ops(dtype: Any = np.float64) -> ArrayOps:
         uniform=uniform,
         normal=lambda rng, shape: rng.standard_normal(shape).astype(dt, copy=False),
     )
+
+
+def _numpy_any_positive(x: np.ndarray) -> bool:
+    """Whether some element is > 0 (always True for large arrays; see ``ArrayOps.any_positive``).
+
+    A one-world quantity is a single number: reading it costs a tenth of a reduction.
+    """
+    if x.size == 1:
+        return x.item() > 0
+    return x.size > 4096 or bool(x.max() > 0)
 
 
 @lru_cache(maxsize=64)
