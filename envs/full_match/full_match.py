@@ -157,10 +157,10 @@ full_match_v0.parallel_env(controlled="left", action_type="discrete", opponent="
 ### Speed
 
 `python -m soccerzoo.benchmark.throughput full_match` on a 2-core AMD EPYC VM, one thread
-(2026-12-14): the ParallelEnv runs 750 steps/s with 22 agents taking random skills (950 with
-continuous actions); the batched API 59,000-61,000 env-steps/s at 1,024 worlds with 11
-learning players (NumPy; 24,000 on torch on the CPU); a 10-minute match of two built-in
-teams takes 23.5 s on one world. These fall short of the targets SoccerZoo set itself (3,000
+(2026-12-14): the ParallelEnv runs 750-790 steps/s with 22 agents taking random skills
+(930-950 with continuous actions); the batched API about 60,000 env-steps/s at 1,024 worlds
+with 11 learning players (NumPy; 24,000 on torch on the CPU); a 10-minute match of two
+built-in teams takes 22-23 s on one world. These fall short of the targets SoccerZoo set itself (3,000
 steps/s, 300,000 env-steps/s, under 10 s): every step is about 1,300 small NumPy calls on one
 world; in large batches the per-agent k-nearest sort and skill translation dominate.
 
