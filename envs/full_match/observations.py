@@ -30,6 +30,7 @@ score left / 5, right / 5: 6 + 154 + 21 + 2 + 2 = 185 floats.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from ..core.backend import ArrayOps
@@ -123,7 +124,7 @@ class Observer:
         n, B = len(rows), s.bx.shape[0]
         px, py = s.x * 1.0, s.y * 1.0  # (22, B)
         x, y = px[rows] * sg, py[rows] * sg
-        h = s.h[rows] + (1.0 - sg) * 1.5707963267948966
+        h = s.h[rows] + (1.0 - sg) * (math.pi / 2)  # the right team sees the world turned by pi
         vx, vy = s.vx[rows] * sg, s.vy[rows] * sg
         standing = ops.to_float(s.down <= 0.0)
         bx, by = s.bx * sg, s.by * sg

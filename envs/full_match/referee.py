@@ -15,6 +15,7 @@ lie too long (15 s, goalkeepers 30 s) beamed off the pitch.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from ..core.backend import ArrayOps
@@ -123,8 +124,10 @@ def ball_free(ops: ArrayOps, s: MatchState, t: RuleTables, cfg: FullMatchConfig)
     return t.in_play[s.mode] * (1.0 - pinned)
 
 
-def start_mode(ops: ArrayOps, s: MatchState, mask: Array, mode: Array | int, spot_x: Array, spot_y: Array) -> None:
-    """Where ``mask`` is 1: enter ``mode`` with the ball still at ``(spot_x, spot_y)``."""
+def start_mode(
+    ops: ArrayOps, s: MatchState, mask: Array, mode: Array | int, spot_x: Array, spot_y: Array, radius: float
+) -> None:
+    """Where ``mask`` is 1: enter ``mode`` with the ball (of ``radius``) still on the ground at ``(spot_x, spot_y)``."""
     on = mask > 0
     keep = 1.0 - mask
     s.mode = ops.where(on, mode, s.mode)
@@ -132,7 +135,7 @@ def start_mode(ops: ArrayOps, s: MatchState, mask: Array, mode: Array | int, spo
     s.spot_x = s.spot_x * keep + spot_x * mask
     s.spot_y = s.spot_y * keep + spot_y * mask
     s.bx, s.by = s.bx * keep + spot_x * mask, s.by * keep + spot_y * mask
-    s.bz = s.bz * keep + 0.042 * mask
+    s.bz = s.bz * keep + radius * mask
     for name in ("bvx", "bvy", "bvz", "bwx", "bwy"):
         setattr(s, name, getattr(s, name) * keep)
     s.taker = ops.where(on, -1, s.taker)
@@ -140,7 +143,7 @@ def start_mode(ops: ArrayOps, s: MatchState, mask: Array, mode: Array | int, spo
     s.since_touch = s.since_touch * keep
 
 
-def kick_off(ops: ArrayOps, s: MatchState, t: RuleTables, mask: Array, team: Array) -> None:
+def kick_off(ops: ArrayOps, s: MatchState, t: RuleTables, mask: Array, team: Array, radius: float) -> None:
     """Where ``mask`` is 1: players beamed to their kick-off places, ball at the centre, KickOff for ``team``."""
     on = mask > 0
     kicking = ops.to_float(t.team_col * team > 0)  # (22, B): players of the kicking team
@@ -148,11 +151,11 @@ def kick_off(ops: ArrayOps, s: MatchState, t: RuleTables, mask: Array, team: Arr
     ty = t.kick_off_y * kicking + t.defend_y * (1.0 - kicking)
     keep = 1.0 - mask
     s.x, s.y = s.x * keep + tx * mask, s.y * keep + ty * mask
-    heading = (1.0 - t.team_col) * 1.5707963267948966  # 0 for left, pi for right
+    heading = (1.0 - t.team_col) * (math.pi / 2)  # 0 for left, pi for right
     s.h = s.h * keep + heading * mask
     for name in ("vx", "vy", "down", "down_time", "kick_left", "kick_kind"):
         setattr(s, name, getattr(s, name) * keep)
-    start_mode(ops, s, mask, _mode_code(team, _KICK_OFF_LEFT, _KICK_OFF_RIGHT, ops), 0.0 * mask, 0.0 * mask)
+    start_mode(ops, s, mask, _mode_code(team, _KICK_OFF_LEFT, _KICK_OFF_RIGHT, ops), 0.0 * mask, 0.0 * mask, radius)
     s.last_team = s.last_team * keep
     s.last_player = ops.where(on, -1, s.last_player)
 
@@ -210,7 +213,7 @@ def check_double_touch(ops: ArrayOps, s: MatchState, t: RuleTables, toucher: Arr
     corner_y = ops.unit_sign(s.by) * pitch.penalty_width / 2
     sx = s.bx * (1.0 - in_area) + corner_x * in_area
     sy = s.by * (1.0 - in_area) + corner_y * in_area
-    start_mode(ops, s, foul, _mode_code(team, _FREE_KICK_LEFT, _FREE_KICK_RIGHT, ops), sx, sy)
+    start_mode(ops, s, foul, _mode_code(team, _FREE_KICK_LEFT, _FREE_KICK_RIGHT, ops), sx, sy, cfg.ball.radius)
     return foul
 
 
@@ -238,16 +241,16 @@ def check_goal(
     counted = ops.abs(scored)
     s.score_left = s.score_left + ops.clamp_min(scored, 0.0)
     s.score_right = s.score_right + ops.clamp_min(-scored, 0.0)
-    start_mode(ops, s, counted, _mode_code(scored, _GOAL_LEFT, _GOAL_RIGHT, ops), s.bx, s.by)
+    start_mode(ops, s, counted, _mode_code(scored, _GOAL_LEFT, _GOAL_RIGHT, ops), s.bx, s.by, r)
     # a goal kick for the defenders: the right team defends +x
     defender = -(left - right)
     gx = (left - right) * GOAL_KICK_X
-    start_mode(ops, s, no_goal, _mode_code(defender, _GOAL_KICK_LEFT, _GOAL_KICK_RIGHT, ops), gx, 0.0 * gx)
+    start_mode(ops, s, no_goal, _mode_code(defender, _GOAL_KICK_LEFT, _GOAL_KICK_RIGHT, ops), gx, 0.0 * gx, r)
     if ops.any_positive(own):
         cx, cy = corner_spot(pitch, r, 1.0, 1.0)
         side = ops.unit_sign(s.by)
         start_mode(ops, s, own, _mode_code(attacker, _CORNER_KICK_LEFT, _CORNER_KICK_RIGHT, ops), attacker * cx,
-                   side * cy)  # fmt: skip
+                   side * cy, r)  # fmt: skip
     return scored, no_goal, own
 
 
@@ -273,16 +276,16 @@ def check_out(ops: ArrayOps, s: MatchState, cfg: FullMatchConfig, in_play: Array
     # kick-in: for the other team, on the touch line
     kx = ops.clip(s.bx, -(pitch.half_length - r), pitch.half_length - r)
     ky = ops.unit_sign(s.by) * (pitch.half_width - r)
-    start_mode(ops, s, side, _mode_code(-last, _KICK_IN_LEFT, _KICK_IN_RIGHT, ops), kx, ky)
+    start_mode(ops, s, side, _mode_code(-last, _KICK_IN_LEFT, _KICK_IN_RIGHT, ops), kx, ky, r)
     # goal line: the attacker of that end touched last -> goal kick, else corner
     attacker_last = end * ops.to_float(last * attack > 0)
     corner = end * (1.0 - attacker_last)
     cx, cy = corner_spot(pitch, r, 1.0, 1.0)
     csx = attack * cx
     csy = ops.unit_sign(s.by) * cy
-    start_mode(ops, s, corner, _mode_code(attack, _CORNER_KICK_LEFT, _CORNER_KICK_RIGHT, ops), csx, csy)
+    start_mode(ops, s, corner, _mode_code(attack, _CORNER_KICK_LEFT, _CORNER_KICK_RIGHT, ops), csx, csy, r)
     start_mode(ops, s, attacker_last, _mode_code(-attack, _GOAL_KICK_LEFT, _GOAL_KICK_RIGHT, ops),
-               attack * GOAL_KICK_X, 0.0 * attack)  # fmt: skip
+               attack * GOAL_KICK_X, 0.0 * attack, r)  # fmt: skip
     return side, corner, attacker_last
 
 
@@ -386,7 +389,7 @@ def check_drop_ball(ops: ArrayOps, s: MatchState, t: RuleTables, cfg: FullMatchC
     left the area): the ball is dropped where it is (play on)."""
     drop = t.is_set_play[s.mode] * ops.to_float(s.mode_time >= cfg.drop_ball_s)
     if ops.any_positive(drop):
-        start_mode(ops, s, drop, _PLAY_ON, s.bx, s.by)
+        start_mode(ops, s, drop, _PLAY_ON, s.bx, s.by, cfg.ball.radius)
     return drop
 
 
@@ -404,12 +407,12 @@ def check_time(ops: ArrayOps, s: MatchState, t: RuleTables, cfg: FullMatchConfig
     resume = resume * (1.0 - half) * (1.0 - over)
     if ops.any_positive(resume):
         conceded = ops.where(s.mode == _GOAL_LEFT, -1.0, 1.0)
-        kick_off(ops, s, t, resume, conceded)
+        kick_off(ops, s, t, resume, conceded, cfg.ball.radius)
     if ops.any_positive(half):
         s.second_half = s.second_half + half
-        kick_off(ops, s, t, half, -s.first_kick_off)
+        kick_off(ops, s, t, half, -s.first_kick_off, cfg.ball.radius)
     if ops.any_positive(over):
-        start_mode(ops, s, over, _GAME_OVER, s.bx, s.by)
+        start_mode(ops, s, over, _GAME_OVER, s.bx, s.by, cfg.ball.radius)
     return resume, half, over
 
 
@@ -432,7 +435,7 @@ def referee_cycle(
         before = ops.to_float(s.mode == _BEFORE_KICK_OFF)
         s.play_cycles = s.play_cycles + ((s.mode != _BEFORE_KICK_OFF) & (s.mode != _GAME_OVER))
         if ops.any_positive(before):
-            kick_off(ops, s, t, before, s.first_kick_off)
+            kick_off(ops, s, t, before, s.first_kick_off, r)
             events["kick_off"] = before
     else:
         s.play_cycles = s.play_cycles + 1

@@ -86,7 +86,7 @@ class FullMatchSimulation:
         toss = ops.uniform(rng, (n,), 0.0, 1.0)
         fresh.first_kick_off = ops.where(toss <= 0.5, 1.0, -1.0) + fresh.bx
         all_worlds = fresh.bx * 0.0 + 1.0
-        kick_off(ops, fresh, self.tables, all_worlds, fresh.first_kick_off)
+        kick_off(ops, fresh, self.tables, all_worlds, fresh.first_kick_off, self.cfg.ball.radius)
         fresh.mode = fresh.mode * 0 + _BEFORE_KICK_OFF
         if worlds is None:
             self.state = fresh
