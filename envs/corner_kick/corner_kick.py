@@ -164,11 +164,11 @@ crosser reward:
 
 | scene | scripted | random |
 |---|---|---|
-| no opponents | 93.2% [90.6, 95.1], 1.37, -1.01 | 14.2% [11.4, 17.5], -0.08, -2.29 |
-| no opponents, tap-in | 90.6% [87.7, 92.9], 1.31, -1.01 | 10.8% [8.4, 13.8], -0.15, -2.29 |
-| goalkeeper, d = 0.5 | 18.4% [15.2, 22.0], -0.13, -1.00 | 4.2% [2.8, 6.3], -0.33, -2.27 |
-| goalkeeper + 2 defenders, d = 0.5 | 3.0% [1.8, 4.9], -0.44, -1.50 | 1.8% [0.9, 3.4], -0.44, -2.39 |
-| goalkeeper + 4 defenders, d = 1 | 1.4% [0.7, 2.9], -0.47, -1.52 | 1.4% [0.7, 2.9], -0.45, -2.41 |
+| no opponents | 93.2% [90.6, 95.1], 1.37, -1.01 | 14.0% [11.2, 17.3], -0.09, -2.29 |
+| no opponents, tap-in | 90.6% [87.7, 92.9], 1.31, -1.01 | 11.0% [8.5, 14.0], -0.14, -2.29 |
+| goalkeeper, d = 0.5 | 18.4% [15.2, 22.0], -0.13, -1.00 | 5.0% [3.4, 7.3], -0.32, -2.27 |
+| goalkeeper + 2 defenders, d = 0.5 | 3.0% [1.8, 4.9], -0.44, -1.50 | 1.6% [0.8, 3.1], -0.45, -2.39 |
+| goalkeeper + 4 defenders, d = 1 | 1.6% [0.8, 3.1], -0.47, -1.52 | 1.6% [0.8, 3.1], -0.45, -2.41 |
 | continuous mode, no opponents | 94.4% [92.0, 96.1], 1.39, -0.75 | 0.0% [0.0, 0.8], -0.50, -5.73 |
 
 The scripted set play does not try to beat a goalkeeper (who claims its cross); a defended
@@ -176,7 +176,7 @@ corner is for learners. Falls end 5-7% of macro episodes.
 
 Speed (`python -m soccerzoo.benchmark.throughput corner_kick`, one core of a 2-core AMD EPYC
 VM, runs on a quiet host): 116-117 macro episodes/s with random actions and 104-105 with the
-scripted set play (no opponents), 67 with the tap-in (the walk through the ball runs in
+scripted set play (no opponents), 63-67 with the tap-in (the walk through the ball runs in
 pybullet), 44-52 with a goalkeeper and four defenders; continuous mode 12,900-13,100 steps/s
 (8,700-8,800 with five opponents). An episode has 350-460 cycles of 20 ms; pybullet's
 `stepSimulation` takes about 2.5% of the time, the skill, rule and bookkeeping code in Python
