@@ -27,9 +27,10 @@ in the picture). Players stay within 1 m of the touch and goal lines.
 
 Players are modelled at skill level, as a RoboCup team's behaviour layer sees them (the
 same parameters and functions as `corner_kick_v0`, in `soccerzoo.envs.core.skills`): an
-omnidirectional walk (0.7 m/s forward without risk, runs up to 1.2 m/s with a growing chance
-of falling, 0.4 m/s sideways and backward, 1.5 m/s^2, 2 rad/s), a dribble that keeps the ball
-at the feet at 60% of the speed, kicks with a setup time and errors that grow with distance
+omnidirectional walk (NAO: 0.7 m/s forward without risk, runs up to 1.2 m/s with a growing
+chance of falling, 0.4 m/s sideways and backward, 1.5 m/s^2, 2 rad/s; each level scales the
+speeds), a dribble that keeps the ball at the feet at up to 60% of the walk speed, kicks of a
+ball within reach in front of the player, with a setup time and errors that grow with distance
 (short pass along the ground, lofted long pass, shot; at most 14 m), falls from kicks, runs
 and hard contacts (1.5 s on the ground, a get-up may fail), contacts between players (pushed
 apart) and between players and the ball (restitution 0.8). The ball is 2.5-D: on the ground
