@@ -47,7 +47,16 @@ import numpy as np  # noqa: E402
 from gymnasium import spaces  # noqa: E402
 from pettingzoo import ParallelEnv  # noqa: E402
 
-__all__ = ["FloorEnv", "bench_parallel", "bench_batched", "bench_macro", "pybullet_share", "full_match_time", "main"]
+__all__ = [
+    "FloorEnv",
+    "bench_parallel",
+    "bench_batched",
+    "bench_macro",
+    "pybullet_share",
+    "full_match_simulation_rate",
+    "full_match_time",
+    "main",
+]
 
 
 class FloorEnv(ParallelEnv):
@@ -258,6 +267,25 @@ def run_corner_kick(seconds: float) -> list[dict[str, Any]]:
     return rows
 
 
+def full_match_simulation_rate(num_worlds: int, seconds: float, seed: int = 0) -> float:
+    """World-steps per second of the bare full-match simulation with two built-in teams (NumPy)."""
+    from soccerzoo.envs.core.backend import numpy_ops
+    from soccerzoo.envs.full_match.config import FullMatchConfig
+    from soccerzoo.envs.full_match.simulation import FullMatchSimulation
+
+    ops = numpy_ops(np.float32)
+    sim = FullMatchSimulation(ops, FullMatchConfig(controlled=()), num_worlds)
+    rng = ops.make_rng(seed)
+    sim.reset(rng)
+    for _ in range(20):  # past the kick-off
+        sim.step(rng)
+    steps, start = 0, time.perf_counter()
+    while time.perf_counter() - start < seconds or steps < 5:
+        sim.step(rng)
+        steps += 1
+    return steps * num_worlds / (time.perf_counter() - start)
+
+
 def full_match_time(half_time_s: float = 300.0, seed: int = 0) -> tuple[float, dict[str, Any]]:
     """Seconds one match of two built-in medium teams takes (one world, NumPy), and its statistics."""
     from soccerzoo.envs.core.backend import numpy_ops
@@ -347,6 +375,9 @@ def run_full_match(
             rate = bench_batched(lambda k, b=backend: full_match_v0.batched_env(k, backend=b), n, seconds, skills=16)
             rows.append({"name": f"batched_env 11 agents, backend={backend}", "batch": n, "rate": rate,
                          "unit": "env-steps/s"})  # fmt: skip
+    for n in batch_sizes:
+        rows.append({"name": "simulation only, built-in teams, NumPy", "batch": n,
+                     "rate": full_match_simulation_rate(n, seconds), "unit": "env-steps/s"})  # fmt: skip
     took, stats = full_match_time(half_time_s)
     score = f"{stats['goals']['left']}-{stats['goals']['right']}"
     name = f"one match of two {half_time_s:g} s halves, built-in medium v medium ({score})"

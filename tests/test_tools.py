@@ -43,6 +43,7 @@ def test_full_match_throughput_reports_rates_the_match_and_time_shares(tmp_path,
     rows = {row["name"]: row for row in json.loads(out.read_text())["results"]}
     assert rows["parallel_env, 22 agents, random skills"]["rate"] > 0
     assert rows["batched_env 11 agents, backend=numpy"]["unit"] == "env-steps/s"
+    assert rows["simulation only, built-in teams, NumPy"]["rate"] > 0
     match = [r for n, r in rows.items() if n.startswith("one match of two 2 s halves")]
     assert len(match) == 1 and match[0]["unit"] == "s" and match[0]["rate"] > 0
     shares = [r["rate"] for n, r in rows.items() if n.startswith("22 agents, time in")]
