@@ -149,19 +149,8 @@ FORMATION = (
     (-1.0, 0.0),
     (-2.0, 6.0),
 )
-KICK_OFF_FORMATION = (
-    (-14.2, 0.0),
-    (-10.0, -6.0),
-    (-11.0, -2.0),
-    (-11.0, 2.0),
-    (-10.0, 6.0),
-    (-6.0, -4.0),
-    (-6.5, 0.0),
-    (-6.0, 4.0),
-    (-3.0, -6.0),
-    (-0.35, 0.0),  # the kick-off taker, at the ball
-    (-3.0, 6.0),
-)
+# at the kick-off the forwards stand back, the centre forward (the taker) at the ball
+KICK_OFF_FORMATION = FORMATION[:8] + ((-3.0, -6.0), (-0.35, 0.0), (-3.0, 6.0))
 
 
 @dataclass(frozen=True)

@@ -13,6 +13,7 @@ skipped where the backend can tell cheaply.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from types import SimpleNamespace
 from typing import Any
 
 from ..core.backend import ArrayOps
@@ -129,6 +130,11 @@ def kick_table(ops: ArrayOps) -> KickTable:
     return KickTable(**{n: column(n) for n in names}, reach=max(k.reach for k in KICKS))
 
 
+def _kind_index(ops: ArrayOps, kind: Array) -> Array:
+    """Kick kind codes (stored as floats) as integer indices into a :class:`KickTable`."""
+    return kind.long() if ops.name == "torch" else kind.astype("int64")
+
+
 def _pick(ops: ArrayOps, score: Array, cols: Array) -> tuple[Array, Array]:
     """Per world, the player with the smallest ``score`` ``(22, B)``, and that score."""
     idx = score.argmin(0)
@@ -165,11 +171,10 @@ def move_players(
     in_front = ops.to_float(dbx * ops.cos(s.h) + dby * ops.sin(s.h) > 0.0)  # KickSpec.reach: in front of the body
 
     # a new kick starts where asked, allowed, the player is free and the ball within reach
-    start = ops.positive(it.kick) * standing * (1.0 - kicking) * may_kick * ops.to_float(dist <= reach) * low_ball
-    start = start * in_front
+    ready = standing * (1.0 - kicking) * may_kick * low_ball * in_front
+    start = ops.positive(it.kick) * ready * ops.to_float(dist <= reach)
     if ops.any_positive(start):
-        kind = it.kick.long() if ops.name == "torch" else it.kick.astype("int64")
-        s.kick_left = s.kick_left + start * kt.setup_time[kind] * pp.kick_setup
+        s.kick_left = s.kick_left + start * kt.setup_time[_kind_index(ops, it.kick)] * pp.kick_setup
         s.kick_kind = s.kick_kind * (1.0 - start) + start * it.kick
         s.kick_dir = s.kick_dir * (1.0 - start) + start * it.kick_dir
         s.kick_dist = s.kick_dist * (1.0 - start) + start * it.kick_dist
@@ -191,9 +196,9 @@ def move_players(
             fired_world = ops.to_float(best < 1e5)
             kind = s.kick_kind[idx, cols]
             fired_kind = kind * fired_world
-            kind_i = kind.long() if ops.name == "torch" else kind.astype("int64")
+            kind_i = _kind_index(ops, kind)
             err = pp.kick_error[idx, 0]
-            spec = _KickRow(
+            spec = SimpleNamespace(  # the KickSpec fields launch_velocity reads, per world
                 overshoot=kt.overshoot[kind_i],
                 max_distance=kt.max_distance[kind_i],
                 direction_sigma=kt.direction_sigma[kind_i] * err,
@@ -245,13 +250,6 @@ def move_players(
     s.vx, s.vy = s.vx * still, s.vy * still
     s.kick_left = s.kick_left * still  # a fall ends a kick setup
     return kicker, vel, fired_world, fired_kind
-
-
-class _KickRow:
-    """Kick parameters gathered per world (the fields :func:`launch_velocity` reads)."""
-
-    def __init__(self, **kw: Array):
-        self.__dict__.update(kw)
 
 
 def _player_contacts(
