@@ -1,6 +1,7 @@
 """The ``soccerzoo`` command.
 
     soccerzoo demo [--worlds N] [--difficulties D ...] [--seed S]
+    soccerzoo setplays generate|cluster|check ...   (see soccerzoo.envs.full_match.setplays.commands)
 
 ``demo`` runs the VSSS attacker with the scripted attacker and with uniformly random
 actions at several difficulties, and the corner kick's scripted set play and random actions
@@ -23,7 +24,12 @@ def main(argv: list[str] | None = None) -> int:
     demo.add_argument("--worlds", type=int, default=100, help="episodes per row (policy and difficulty or defence)")
     demo.add_argument("--difficulties", type=float, nargs="+", default=[0.0, 0.25, 0.55, 1.0])
     demo.add_argument("--seed", type=int, default=0)
+    from ..envs.full_match.setplays import commands as setplays
+
+    setplays.add_parser(commands)
     args = parser.parse_args(argv)
+    if args.command == "setplays":
+        return setplays.run(args, parser)
     if args.command == "demo":
         from .demo import run_demo
 

@@ -62,10 +62,13 @@ def random_setplay(rng: np.random.Generator, name: str = "sp") -> Setplay:
     n_steps = int(rng.integers(1, 5))
     steps = []
     for k in range(n_steps):
-        chosen = [r for r in ours if rng.random() < 0.7] or [ours[0]]
+        # the first step places every role (a role must stand somewhere to be bound to a player)
+        chosen = list(ours) if k == 0 else [r for r in ours if rng.random() < 0.7] or [ours[0]]
         placed = tuple(Placement(r, float(rng.uniform(-14, 14)), float(rng.uniform(-9, 9))) for r in chosen)
         them = tuple(
-            Placement(r, float(rng.uniform(-14, 14)), float(rng.uniform(-9, 9))) for r in theirs if rng.random() < 0.6
+            Placement(r, float(rng.uniform(-14, 14)), float(rng.uniform(-9, 9)))
+            for r in theirs
+            if k == 0 or rng.random() < 0.6
         )
         acts = []
         for p in placed:

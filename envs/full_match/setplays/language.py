@@ -595,6 +595,12 @@ def check_setplay(sp: Any, source: str | None = None) -> Setplay:
         unreachable = [i for i in ids if i not in seen]
         if unreachable:
             raise SetplayError("steps", f"steps {unreachable} are never reached from the first step")
+        # a role is bound to a player by where it first stands: every role must stand somewhere
+        for side, roles in (("our_players", sp.our_players), ("their_players", sp.their_players)):
+            placed = {p.role for st in sp.steps for p in (st.ours if side == "our_players" else st.theirs)}
+            missing = [r for r in roles if r not in placed]
+            if missing:
+                raise SetplayError(side, f"roles {missing} are never placed in a step, so no player can take them")
     except SetplayError as err:
         if source is not None and err.source is None:
             raise SetplayError(err.where, err.message, source) from None
