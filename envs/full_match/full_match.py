@@ -181,7 +181,7 @@ from gymnasium import spaces
 from ..core.backend import numpy_ops
 from ..core.batched import check_keywords
 from ..core.parallel import SoccerParallelEnv, aec_constructors
-from ..core.validation import check_action_keys, check_seed, named_actions
+from ..core.validation import check_action_keys, check_choice, check_seed, named_actions
 from .actions import CONTINUOUS_SIZE, NUM_SKILLS
 from .config import AGENTS, SKILLS, TEAM_SIZE, FullMatchConfig, PlayMode
 from .observations import STATE_SIZE
@@ -418,8 +418,20 @@ class FullMatchParallelEnv(SoccerParallelEnv):
         return MODE_NAMES[int(self._sim.state.mode[0])]
 
 
-def parallel_env(**kwargs: Any) -> FullMatchParallelEnv:
-    """The PettingZoo Parallel environment (see the module docs for the arguments)."""
+def parallel_env(**kwargs: Any) -> SoccerParallelEnv:
+    """The PettingZoo Parallel environment (see the module docs for the arguments).
+
+    ``control="players"`` (the default) gives per-player control (:class:`FullMatchParallelEnv`);
+    ``control="setplay"`` set-play selection (:class:`~.selection.SetplaySelectionEnv`).
+    """
+    control = kwargs.get("control", "players")
+    check_choice("control", control, ("players", "setplay"))
+    if control == "setplay":
+        from .selection import SetplaySelectionEnv, check_selection_arguments
+
+        check_selection_arguments(kwargs)
+        return SetplaySelectionEnv(**kwargs)
+    kwargs.pop("control", None)
     return FullMatchParallelEnv(**kwargs)
 
 

@@ -10,6 +10,7 @@ worlds on NumPy or torch.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -71,6 +72,9 @@ class FullMatchSimulation:
         # one world's ball positions every trace_every cycles (the PettingZoo env's heat-map data)
         self.trace_every = 0
         self.ball_trace: list[tuple[float, float]] = []
+        # called every cycle after the built-in teams decided, before the physics: set plays
+        # (setplays.executor) rewrite the intents of the players in a play here
+        self.intent_hooks: list[Callable[[FullMatchSimulation], None]] = []
         self._team_sign_rows = ops.asarray([1.0 if r < TEAM_SIZE else -1.0 for r in self.rows]).reshape(-1, 1)
 
     # -- episodes -------------------------------------------------------------------------------
@@ -144,6 +148,8 @@ class FullMatchSimulation:
                     s.vx[keeper] = s.vx[keeper] * (1.0 - diving)
                     s.vy[keeper] = s.vy[keeper] * (1.0 - diving)
                     s.kick_left[keeper] = s.kick_left[keeper] * (1.0 - diving)
+        for hook in self.intent_hooks:
+            hook(self)
         self.cycle += 1
         if self.trace_every and self.cycle % self.trace_every == 0:
             self.ball_trace.append((float(s.bx[0]), float(s.by[0])))

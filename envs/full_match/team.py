@@ -86,6 +86,11 @@ class BuiltinTeam:
         self.learning_row = ops.asarray([1.0 if p in learning else 0.0 for p in range(rows.start, rows.stop)]).reshape(
             col
         )
+        # set plays (setplays.executor) in progress: ``reserved`` (11, B) marks the players in a
+        # play (never picked to chase), ``hands_off`` (B,) the worlds where a play of this side
+        # handles the ball (nobody else chases it or takes the set piece); None: no plays
+        self.reserved: Array | None = None
+        self.hands_off: Array | None = None
 
     def home(self, s: MatchState) -> tuple[Array, Array]:
         """Team-frame home positions ``(11, B)``: the formation shifted with the ball, forwards
@@ -136,6 +141,11 @@ class BuiltinTeam:
         taker = ops.to_float(self.index + rows.start == s.taker) * ops.to_float(s.mode == _PLAY_ON)
         cost = dist + 1e3 * (1.0 - standing) + 1e3 * self.goalie_row * (1.0 - own_area) + 1e3 * taker
         cost = cost + 1e3 * self.learning_row
+        if self.reserved is not None:
+            cost = cost + 1e3 * self.reserved
+            paused_or_played = ops.clamp_max(paused + self.hands_off, 1.0)
+        else:
+            paused_or_played = paused
         first = cost.argmin(0)
         is_first = ops.to_float(self.index == first)
         second = (cost + 1e4 * is_first).argmin(0)
@@ -176,11 +186,11 @@ class BuiltinTeam:
             ty = ty + close * (my + ody / od - ty)
 
         # the second chaser covers behind the ball
-        cover = is_second * (1.0 - paused)
+        cover = is_second * (1.0 - paused_or_played)
         tx = tx + cover * (px - 2.0 * dirx - tx)
         ty = ty + cover * (py - 2.0 * diry - ty)
         # the first goes for the ball, except at the other team's set play
-        chase = is_first * (1.0 - theirs) * (1.0 - paused)
+        chase = is_first * (1.0 - theirs) * (1.0 - paused_or_played)
         tx = tx + chase * (chase_x - tx)
         ty = ty + chase * (chase_y - ty)
         th = th + chase * (ball_heading - th)
@@ -191,7 +201,7 @@ class BuiltinTeam:
         ty = ty + paused * (self.kick_off_y - ty)
 
         # the ball carrier's decision (shoot, pass, dribble or clear) where the ball is in reach
-        carrier = is_first * ops.to_float(dist <= 0.3) * (1.0 - theirs) * (1.0 - paused)
+        carrier = is_first * ops.to_float(dist <= 0.3) * (1.0 - theirs) * (1.0 - paused_or_played)
         kick = ops.zeros(ux.shape)
         kick_dir = ops.zeros(ux.shape)
         kick_dist = ops.zeros(ux.shape)

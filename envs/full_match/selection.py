@@ -1,0 +1,489 @@
+"""
+# Full match: set-play selection
+
+| Import | `from soccerzoo.envs import full_match_v0` |
+|---|---|
+| Creation | `full_match_v0.parallel_env(control="setplay", setplays=FILE)` |
+| Actions | Discrete |
+| Parallel API | Yes |
+| Manual Control | No |
+| Agents | `agents= ['left_selector']` (`self_play=True`: also `'right_selector'`) |
+| Agents | 1 (2 with self-play) |
+| Action Shape | () |
+| Action Values | Discrete(C*): the cluster id (C* = 33 for the shipped library) |
+| Observation Shape | (71,) |
+| Observation Values | [-1, 1] |
+
+The learning problem of *Learning by Demonstration of Coordinated Plans in Multiagent
+Systems* (the seed's section 3.3): a team's *selector* picks, at each decision point, one
+cluster of the organised set-play library (the seed's Equation 1, `A = {1, ..., C*}`, here
+numbered from 0); case-based reasoning then picks the set play of that cluster that best
+fits the situation (`soccerzoo.envs.full_match.setplays.casebase`), and the team's built-in
+players execute it (`soccerzoo.envs.full_match.setplays.executor`). Between decisions the
+match runs with both teams built in (the full match of `full_match_v0`, same physics,
+referee and levels).
+
+The library is a clustering artefact (`setplays=FILE`, written by `soccerzoo setplays
+cluster`); by default the shipped one, the organised synthetic dataset of 382
+demonstrations (`soccerzoo.envs.full_match.setplays`: the thesis's demonstrations are not
+public, so SoccerZoo generates spectators' demonstrations of 16 documented play ideas).
+
+### Decision points
+
+A selector decides when its team, with no set play of its own running:
+
+* is awarded a restart (kick-off, kick-in, corner, goal kick, free kick): an offensive
+  play of that mode;
+* sees the other team awarded one: a defensive play of that mode;
+* wins the ball in play (its team touches it after the other did): an offensive `play_on`
+  play; loses it: a defensive `play_on` play; both at least `min_decision_interval_s` (3 s)
+  after its last play ended or its last decision;
+
+and only where some cluster holds an applicable play (of that kind and play mode): the
+cluster ids that do are `infos[agent]["action_mask"]`. A step of the environment runs
+from one decision of any selector to the next (or the end of the match).
+
+### Actions
+
+`Discrete(C*)`: the cluster. An id outside `[0, C*)`, or not an integer, raises
+`ValueError`. A masked-out cluster (none of its plays applies) runs no play: the team plays
+on built in and the step's reward is 0. With `self_play=True` both teams have a selector;
+an agent that is not at a decision point in a step (`infos[agent]["deciding"]` False, an
+all-zero `action_mask`) must still send a valid id, which is ignored. With
+`selection="case_based"` the actions are ignored and case-based reasoning chooses among the
+whole library (the seed's team before learning), a reference for the leaderboards (the other
+reference is a uniformly random valid cluster).
+
+### Observations
+
+In the selector's team frame (attacking `+x`), scaled into [-1, 1], as the seed lists them:
+the positions of our 11 and their 11 players (x / 16 m, y / 11 m; 44), the ball's position
+(2), the play mode (11, one-hot: our or their kick-off, kick-in, corner, goal kick, free kick,
+or play on), the ball's field zone (the toolkit's 6 horizontal and 6 vertical bands, one-hot
+each; 12), and the kind of decision (offensive, defensive; 2).
+
+### Rewards
+
+The seed's Equation 2, for each set play when it ends, to the selector that chose it:
+
+`r = dx/|dx| x 2^|dx| x [1 + 10 (GS + GC) + 3 SS + FS / 2]`
+
+with `dx` the ball's x (m, the team attacking `+x`) at the end of the play minus at the
+decision (0 gives 0), GS / GC whether the team scored / conceded during the play, SS / FS
+whether the play succeeded / failed (`soccerzoo.envs.full_match.setplay_reward`). Returns
+range over many orders of magnitude (2^30 for a 30 m move); `reward_dx_scale` multiplies
+`dx` before the formula (e.g. 0.2: a 30 m move gives 2^6), 1.0 (the default) is the seed's
+exact form. Each step's reward sums the plays of that selector that ended in the step. The
+seed's training episodes are single set plays; here the PettingZoo episode is the match and
+each step one decision, so a discount of 0 reproduces the seed's setting.
+
+A play *succeeds* when its last step's transition fires, its team scores or (defensive) its
+team wins a restart; it *fails* on its abort condition, a step's abort time, 30 s, a goal
+against or a new restart for the other team; half time and the end of the match interrupt
+it (neither flag). See `soccerzoo.envs.full_match.setplays.executor`.
+
+### Episodes and infos
+
+One match (two halves of `half_time_s`), terminated at GameOver. Every step, `infos[agent]`
+holds `action_mask`, `deciding`, `decision` (kind and play mode, or None), `play_mode`,
+`score` (ours, theirs) and `setplays`: the plays of that selector that ended in the step
+(name, idea, cluster, outcome, reason, duration, dx, flags, reward). At the end, `match`
+holds the full match's statistics (goals, possession, shots, passes, events, ball positions
+every 0.1 s for the seed's Figure 6 heat maps), the `result` (win, draw, loss) and
+`setplay_stats` (decisions, plays started, succeeded, failed, interrupted, uses per cluster).
+
+### Arguments
+
+``` python
+full_match_v0.parallel_env(control="setplay", setplays=None, opponent="medium", team="medium",
+                           half_time_s=300.0, selection="policy", self_play=False,
+                           min_decision_interval_s=3.0, reward_dx_scale=1.0,
+                           keep_case_history=False, render_mode=None)
+```
+
+`keep_case_history=True` keeps the case base's success histories from one match to the next
+(the default starts every match afresh, so that `reset(seed)` replays exactly).
+
+### Version History
+
+* v0: first release.
+"""
+
+from __future__ import annotations
+
+import numbers
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+
+from ..core.backend import numpy_ops
+from ..core.batched import check_keywords
+from ..core.parallel import SoccerParallelEnv
+from ..core.validation import check_action_keys, check_choice, check_finite_number, check_seed
+from .config import TEAM_SIZE, FullMatchConfig, PlayMode
+from .setplays.artefact import SetplayClustering, load_clustering
+from .setplays.casebase import CaseBase, Decision
+from .setplays.executor import Outcome, SetplayExecutor, mode_name, situation
+from .setplays.language import HORIZONTAL_ZONES, VERTICAL_ZONES, field_zone
+from .setplays.reward import setplay_reward
+from .simulation import FullMatchSimulation
+
+__all__ = ["SetplaySelectionEnv", "setplay_reward", "SELECTION_ARGUMENTS", "OBSERVATION_SIZE"]
+
+_RESTARTS = ("kick_off", "kick_in", "corner", "goal_kick", "free_kick")
+OBSERVATION_SIZE = 4 * TEAM_SIZE + 2 + 2 * len(_RESTARTS) + 1 + len(HORIZONTAL_ZONES) + len(VERTICAL_ZONES) + 2
+_GAME_OVER = int(PlayMode.GAME_OVER)
+_PLAY_ON = int(PlayMode.PLAY_ON)
+BALL_SAMPLE_CYCLES = 5
+
+
+SELECTION_ARGUMENTS = (
+    "control",
+    "setplays",
+    "opponent",
+    "team",
+    "half_time_s",
+    "selection",
+    "self_play",
+    "min_decision_interval_s",
+    "reward_dx_scale",
+    "keep_case_history",
+)
+
+
+@dataclass
+class _Selector:
+    """One side's selector: its pending decision, running play and statistics."""
+
+    side: int
+    agent: str | None  # None: the side has no selector
+    decision: Decision | None = None
+    mask: np.ndarray | None = None
+    running: dict | None = None  # the play in progress: index, cluster, ball_x0, ...
+    last_end_cycle: int = -(10**9)
+    ended: list | None = None
+
+    def __post_init__(self) -> None:
+        self.ended = []
+
+
+class SetplaySelectionEnv(SoccerParallelEnv):
+    """Set-play selection in the full match (PettingZoo Parallel API); see the module docs."""
+
+    metadata = {"name": "full_match_setplay_v0", "render_modes": ["human", "rgb_array"], "render_fps": 50,
+                "is_parallelizable": True}  # fmt: skip
+
+    def __init__(
+        self,
+        render_mode: str | None = None,
+        *,
+        control: str = "setplay",
+        setplays: Any = None,
+        opponent: str = "medium",
+        team: str = "medium",
+        half_time_s: float = 300.0,
+        selection: str = "policy",
+        self_play: bool = False,
+        min_decision_interval_s: float = 3.0,
+        reward_dx_scale: float = 1.0,
+        keep_case_history: bool = False,
+    ):
+        super().__init__(render_mode)
+        check_choice("control", control, ("setplay",))
+        check_choice("selection", selection, ("policy", "case_based"))
+        for name, value in (("self_play", self_play), ("keep_case_history", keep_case_history)):
+            if not isinstance(value, bool):
+                raise ValueError(f"{name} must be True or False, got {value!r}")
+        self.min_interval = check_finite_number("min_decision_interval_s", min_decision_interval_s)
+        if not 0.0 <= self.min_interval <= 600.0:
+            raise ValueError(f"min_decision_interval_s must lie in [0, 600], got {min_decision_interval_s!r}")
+        self.dx_scale = check_finite_number("reward_dx_scale", reward_dx_scale)
+        if not 0.0 < self.dx_scale <= 10.0:
+            raise ValueError(f"reward_dx_scale must lie in (0, 10], got {reward_dx_scale!r}")
+        self.selection, self.self_play, self.keep_case_history = selection, self_play, keep_case_history
+        self.clustering: SetplayClustering = (
+            setplays if isinstance(setplays, SetplayClustering) else load_clustering(setplays)
+        )
+        self.num_clusters = self.clustering.num_clusters
+        self.config = FullMatchConfig(controlled=(), opponent=opponent, team=team, half_time_s=half_time_s)
+        self._ops = numpy_ops()
+        self._sim = FullMatchSimulation(self._ops, self.config, 1)
+        self._sim.trace_every = BALL_SAMPLE_CYCLES
+        self._members = [self.clustering.members(c) for c in range(self.num_clusters)]
+        self._labels = np.asarray(self.clustering.clusters)
+        self._selectors = [_Selector(1, "left_selector"), _Selector(-1, "right_selector" if self_play else None)]
+        self._case_bases = {sel.side: CaseBase(self.clustering.setplays) for sel in self._selectors if sel.agent}
+        self._executors = {side: SetplayExecutor(self._sim, side).attach() for side in self._case_bases}
+        self.possible_agents = [sel.agent for sel in self._selectors if sel.agent]
+        self.agents: list[str] = []
+        box = spaces.Box(-1.0, 1.0, (OBSERVATION_SIZE,), np.float32)
+        self.observation_spaces = {a: box for a in self.possible_agents}
+        self.action_spaces = {a: spaces.Discrete(self.num_clusters) for a in self.possible_agents}
+        self._rng = None
+        self._renderer = None
+        self._stats: dict[str, dict] = {}
+        self._prev_last_team = 0.0
+        self._prev_ball = {1: 0.0, -1: 0.0}
+
+    # -- PettingZoo API -----------------------------------------------------------------------
+    def reset(self, seed: int | None = None, options: dict | None = None):
+        self._reset_options(options, ())
+        seed = check_seed(seed)
+        if seed is not None or self._rng is None:
+            self._rng = self._ops.make_rng(seed)
+        self._sim.reset(self._rng)
+        for side, ex in self._executors.items():
+            ex.clear()
+            if not self.keep_case_history:
+                self._case_bases[side].reset_history()
+        for sel in self._selectors:
+            sel.decision, sel.mask, sel.running, sel.ended = None, None, None, []
+            sel.last_end_cycle = -(10**9)
+        self._stats = {a: _empty_stats(self.num_clusters) for a in self.possible_agents}
+        self._prev_mode = int(self._sim.state.mode[0])
+        self._prev_last_team = float(self._sim.state.last_team[0])
+        self.agents = list(self.possible_agents)
+        done = self._advance()
+        return self._observations(), self._infos(done)
+
+    def step(self, actions: dict[str, Any]):
+        if not self.agents:
+            raise RuntimeError("step() called on a finished episode (or before reset()); call reset() first")
+        check_action_keys(actions, self.agents)
+        chosen = {a: self._cluster(a, actions[a]) for a in self.agents}
+        for sel in self._selectors:
+            if sel.agent is None or sel.decision is None:
+                continue
+            self._stats[sel.agent]["decisions"] += 1
+            self._start(sel, chosen[sel.agent])
+            sel.decision, sel.mask = None, None
+        for sel in self._selectors:
+            sel.ended = []
+        done = self._advance()
+        rewards = {a: 0.0 for a in self.agents}
+        for sel in self._selectors:
+            if sel.agent is not None:
+                rewards[sel.agent] = float(sum(e["reward"] for e in sel.ended))
+        observations = self._observations()
+        infos = self._infos(done)
+        terminations = dict.fromkeys(self.agents, done)
+        truncations = dict.fromkeys(self.agents, False)
+        if done:
+            self.agents = []
+        if self.render_mode == "human":
+            self.render()
+        return observations, rewards, terminations, truncations, infos
+
+    def state(self) -> np.ndarray:
+        return self._sim.global_state()[:, 0].astype(np.float32)
+
+    def _frame(self) -> np.ndarray:
+        if self._renderer is None:
+            from .rendering import MatchRenderer
+
+            self._renderer = MatchRenderer(self.config)
+        return self._renderer.frame(self._sim.state, 0)
+
+    # -- decisions -----------------------------------------------------------------------------
+    def _cluster(self, agent: str, action: Any) -> int:
+        if isinstance(action, np.ndarray) and action.shape == ():
+            action = action.item()
+        if isinstance(action, (bool, np.bool_)) or not isinstance(action, numbers.Integral):
+            raise ValueError(f"action for agent {agent!r} must be an integer cluster id, got {action!r}")
+        if not 0 <= int(action) < self.num_clusters:
+            raise ValueError(
+                f"action for agent {agent!r} must be a cluster id in [0, {self.num_clusters}), got {action!r}"
+            )
+        return int(action)
+
+    def _start(self, sel: _Selector, cluster: int) -> None:
+        """Start the play case-based reasoning picks in ``cluster`` (or the whole library)."""
+        sit = situation(self._sim.state, sel.side)
+        cases = self._case_bases[sel.side]
+        if self.selection == "case_based":
+            choice = cases.choose(sel.decision, sit)
+        elif sel.mask[cluster]:
+            choice = cases.choose(sel.decision, sit, self._members[cluster])
+        else:
+            choice = None  # a masked-out cluster: no play, the team plays on
+        if choice is None:
+            self._stats[sel.agent]["no_play"] += 1
+            return
+        self._executors[sel.side].start(choice.oriented)
+        sp = choice.oriented.setplay
+        sel.running = {
+            "index": choice.index,
+            "cluster": int(self._labels[choice.index]),
+            "name": sp.name,
+            "idea": sp.idea,
+            "ball_x0": sit.ball[0],
+            "similarity": choice.similarity,
+        }
+        stats = self._stats[sel.agent]
+        stats["started"] += 1
+        stats["cluster_uses"][sel.running["cluster"]] += 1
+
+    def _advance(self) -> bool:
+        """Run cycles until a selector has a decision to make or the match is over; ``True`` at the end."""
+        sim = self._sim
+        s = sim.state
+        while True:
+            if int(s.mode[0]) == _GAME_OVER:
+                return True
+            for sel in self._selectors:
+                if sel.agent is not None:
+                    self._prev_ball[sel.side] = float(s.bx[0]) * sel.side
+            sim.step(self._rng)
+            s = sim.state
+            for sel in self._selectors:
+                if sel.agent is not None and sel.running is not None:
+                    outcome = self._executors[sel.side].update()
+                    if outcome is not None:
+                        self._finish(sel, outcome)
+            pending = self._detect_decisions()
+            if pending or int(s.mode[0]) == _GAME_OVER:
+                if int(s.mode[0]) == _GAME_OVER:  # plays still running end with the match
+                    for sel in self._selectors:
+                        if sel.running is not None:
+                            outcome = self._executors[sel.side].update()
+                            if outcome is not None:
+                                self._finish(sel, outcome)
+                    return True
+                return False
+
+    def _finish(self, sel: _Selector, outcome: Outcome) -> None:
+        run, sel.running = sel.running, None
+        s = self._sim.state
+        ball_x = float(s.bx[0]) * sel.side
+        if abs(ball_x - self._prev_ball[sel.side]) > 3.0:  # the referee moved the ball this cycle
+            ball_x = self._prev_ball[sel.side]
+        dx = ball_x - run["ball_x0"]
+        reward = setplay_reward(dx, outcome.goal_scored, outcome.goal_conceded, outcome.succeeded, outcome.failed,
+                                dx_scale=self.dx_scale)  # fmt: skip
+        self._case_bases[sel.side].record(run["index"], outcome.succeeded, outcome.failed)
+        sel.last_end_cycle = self._sim.cycle
+        entry = {
+            "name": run["name"],
+            "idea": run["idea"],
+            "cluster": run["cluster"],
+            "outcome": outcome.result,
+            "reason": outcome.reason,
+            "duration_s": outcome.duration_s,
+            "steps_done": outcome.steps_done,
+            "delta_x": dx,
+            "goal_scored": outcome.goal_scored,
+            "goal_conceded": outcome.goal_conceded,
+            "reward": reward,
+        }
+        sel.ended.append(entry)
+        stats = self._stats[sel.agent]
+        stats[outcome.result] += 1
+        stats["reward"] += reward
+
+    def _detect_decisions(self) -> bool:
+        """Mark the selectors at a decision point this cycle (see the module docs)."""
+        s = self._sim.state
+        mode = int(s.mode[0])
+        last_team = float(s.last_team[0])
+        new_mode = mode != self._prev_mode
+        won_by = 0
+        if mode == _PLAY_ON and last_team != 0.0 and last_team != self._prev_last_team and self._prev_last_team != 0:
+            won_by = int(last_team)
+        self._prev_mode, self._prev_last_team = mode, last_team
+        name, team = mode_name(mode)
+        pending = False
+        interval = round(self.min_interval / 0.02)
+        for sel in self._selectors:
+            if sel.agent is None or sel.running is not None:
+                continue
+            decision = None
+            if new_mode and name in _RESTARTS:
+                decision = Decision("offensive" if team == sel.side else "defensive", name)
+            elif won_by and self._sim.cycle - sel.last_end_cycle >= interval:
+                decision = Decision("offensive" if won_by == sel.side else "defensive", "play_on")
+            if decision is None:
+                continue
+            applicable = self._case_bases[sel.side].applicable(decision)
+            mask = np.zeros(self.num_clusters, dtype=np.int8)
+            mask[np.unique(self._labels[applicable])] = 1
+            if not mask.any():
+                continue
+            sel.decision, sel.mask = decision, mask
+            sel.last_end_cycle = self._sim.cycle  # the interval also runs from a decision
+            pending = True
+        return pending
+
+    # -- observations and infos ----------------------------------------------------------------
+    def _observations(self) -> dict[str, np.ndarray]:
+        return {sel.agent: self._observe(sel) for sel in self._selectors if sel.agent is not None}
+
+    def _observe(self, sel: _Selector) -> np.ndarray:
+        sit = situation(self._sim.state, sel.side)
+        obs = np.zeros(OBSERVATION_SIZE, dtype=np.float32)
+        scale = np.asarray([16.0, 11.0])
+        k = 0
+        obs[k : k + 22] = (sit.ours / scale).ravel()
+        k += 22
+        obs[k : k + 22] = (sit.theirs / scale).ravel()
+        k += 22
+        obs[k : k + 2] = np.asarray(sit.ball) / scale
+        k += 2
+        if sit.mode in _RESTARTS:
+            obs[k + _RESTARTS.index(sit.mode) + (0 if sit.mode_team > 0 else len(_RESTARTS))] = 1.0
+        elif sit.mode == "play_on":
+            obs[k + 2 * len(_RESTARTS)] = 1.0
+        k += 2 * len(_RESTARTS) + 1
+        h, v = field_zone(*sit.ball)
+        obs[k + h] = 1.0
+        obs[k + len(HORIZONTAL_ZONES) + v] = 1.0
+        k += len(HORIZONTAL_ZONES) + len(VERTICAL_ZONES)
+        if sel.decision is not None:
+            obs[k + (0 if sel.decision.kind == "offensive" else 1)] = 1.0
+        return np.clip(obs, -1.0, 1.0)
+
+    def _infos(self, done: bool) -> dict[str, dict]:
+        s = self._sim.state
+        left, right = int(s.score_left[0]), int(s.score_right[0])
+        from .full_match import MODE_NAMES
+
+        infos = {}
+        for sel in self._selectors:
+            if sel.agent is None:
+                continue
+            ours, theirs = (left, right) if sel.side > 0 else (right, left)
+            info: dict[str, Any] = {
+                "action_mask": sel.mask if sel.mask is not None else np.zeros(self.num_clusters, dtype=np.int8),
+                "deciding": sel.decision is not None,
+                "decision": None if sel.decision is None else {"kind": sel.decision.kind, "mode": sel.decision.mode},
+                "play_mode": MODE_NAMES[int(s.mode[0])],
+                "score": (ours, theirs),
+                "setplays": list(sel.ended),
+            }
+            if done:
+                match = self._sim.statistics(0)
+                match["ball_positions"] = np.asarray(self._sim.ball_trace, dtype=np.float32).reshape(-1, 2)
+                match["result"] = "win" if ours > theirs else ("loss" if ours < theirs else "draw")
+                match["setplay_stats"] = self._stats[sel.agent]
+                info["match"] = match
+            infos[sel.agent] = info
+        return infos
+
+
+def _empty_stats(num_clusters: int) -> dict[str, Any]:
+    return {
+        "decisions": 0,
+        "started": 0,
+        "no_play": 0,
+        "succeeded": 0,
+        "failed": 0,
+        "interrupted": 0,
+        "reward": 0.0,
+        "cluster_uses": [0] * num_clusters,
+    }
+
+
+def check_selection_arguments(kwargs: dict[str, Any]) -> None:
+    """``TypeError`` naming any keyword the selection environment does not take."""
+    check_keywords("full_match_v0 (control='setplay')", kwargs, SELECTION_ARGUMENTS + ("render_mode",), ())

@@ -1,0 +1,580 @@
+"""Executing set plays in the full match: roles, steps, behaviours, transitions, outcomes.
+
+A :class:`SetplayExecutor` runs one side's set plays in one world of a
+:class:`~soccerzoo.envs.full_match.simulation.FullMatchSimulation`, the way BahiaRT runs the
+FCPortugal framework's plays:
+
+* **start** (:meth:`SetplayExecutor.start`): the play is *oriented* to the situation
+  (:func:`orient`): mirrored across the x axis when it is invertible and the ball is on the
+  other side from the demonstration, and shifted by the ball's offset from the demonstrated
+  scene (every placement, point and box region; named zones stay where they are). Each of our
+  roles is bound to the nearest standing player to the role's first position (the goalkeeper
+  only for a position in its own area), each of their roles to the nearest opponent.
+* **every cycle** (the simulation's intent hook, after the built-in team decided): the
+  players of the current step walk to their positions; ``wait_time`` s after the step began
+  they perform their behaviours (:data:`~.language.ACTIONS`; a kicker first walks round to
+  the back of the ball, so that a pass backward does not run through its body); the teammate a pass was
+  played to goes to meet the ball (FCPortugal's ActReceiveBall). Players of the play are never
+  picked to chase by the built-in team, and during an offensive play nobody else goes for the
+  ball or takes the set piece. Roles not in the current step are left to the built-in team.
+* **after every cycle** (:meth:`SetplayExecutor.update`): once ``wait_time`` has passed and
+  the step's condition holds, the play moves to the next step or *finishes*.
+
+Outcomes (:class:`Outcome`):
+
+* **succeeded**: the last step's transition fired, our team scored, or (defensive plays)
+  our team was awarded a restart;
+* **failed**: the abort condition held, a step lasted longer than its ``abort_time``, the
+  play ran longer than :data:`MAX_SETPLAY_S`, the other team scored, or the other team was
+  awarded a (new) restart;
+* **interrupted** (neither): half time, the end of the match, or a restart of one's own
+  during an offensive play.
+
+Conditions are evaluated on the world in the team's frame: the ball's *owner* is the
+nearest standing player within :data:`OWNER_RADIUS` of a low ball; ``can_shoot`` needs the
+role to own the ball within :data:`SHOOT_RANGE` of the goal; ``can_pass`` needs it to own the
+ball, the receiver standing 2.5-14 m away and no opponent within 1 m of the line between
+them; ``time_after`` counts from the step's start; ``play_mode`` names the restart from the
+play's point of view (an offensive play's ``corner`` is ours, a defensive one's theirs).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..config import TEAM_SIZE, PlayMode
+from ..team import PASS_MAX, SHORT_PASS_MAX
+from .language import Behaviour, Condition, Region, Setplay, Step
+
+__all__ = [
+    "SetplayExecutor",
+    "Situation",
+    "Outcome",
+    "orient",
+    "Oriented",
+    "situation",
+    "mode_name",
+    "bind_roles",
+    "OWNER_RADIUS",
+    "SHOOT_RANGE",
+    "MAX_SETPLAY_S",
+]
+
+OWNER_RADIUS = 0.5  # m: the nearest standing player this close to a low ball owns it
+SHOOT_RANGE = 9.0  # m: can_shoot within this distance of the goal's centre
+MAX_SETPLAY_S = 30.0  # s: a play still running after this long has failed
+PASS_MIN = 2.5
+MARK_DISTANCE = 1.0  # m goal-side of the marked opponent
+X_LIMIT, Y_LIMIT = 14.8, 9.8  # positions are clipped into the pitch
+CYCLE_S = 0.02
+
+# play mode code -> (name in PLAY_MODES, team: +1 left, -1 right, 0 none)
+_MODE = {
+    PlayMode.KICK_OFF_LEFT: ("kick_off", 1),
+    PlayMode.KICK_OFF_RIGHT: ("kick_off", -1),
+    PlayMode.KICK_IN_LEFT: ("kick_in", 1),
+    PlayMode.KICK_IN_RIGHT: ("kick_in", -1),
+    PlayMode.CORNER_KICK_LEFT: ("corner", 1),
+    PlayMode.CORNER_KICK_RIGHT: ("corner", -1),
+    PlayMode.GOAL_KICK_LEFT: ("goal_kick", 1),
+    PlayMode.GOAL_KICK_RIGHT: ("goal_kick", -1),
+    PlayMode.FREE_KICK_LEFT: ("free_kick", 1),
+    PlayMode.FREE_KICK_RIGHT: ("free_kick", -1),
+    PlayMode.PLAY_ON: ("play_on", 0),
+}
+MODE_TABLE = {int(k): v for k, v in _MODE.items()}
+_GOAL_LEFT, _GOAL_RIGHT = int(PlayMode.GOAL_LEFT), int(PlayMode.GOAL_RIGHT)
+_PLAY_ON = int(PlayMode.PLAY_ON)
+
+
+def mode_name(code: int) -> tuple[str | None, int]:
+    """``(play mode name, team)`` of a simulation play-mode code (``None`` for pauses)."""
+    return MODE_TABLE.get(int(code), (None, 0))
+
+
+@dataclass
+class Situation:
+    """One world seen by one side, in the side's frame (attacking ``+x``)."""
+
+    side: int  # +1 left, -1 right
+    mode: str | None  # PLAY_MODES name of the current mode (None: a pause)
+    mode_team: int  # +1 the mode is ours, -1 theirs, 0 play on / none
+    ball: tuple[float, float]
+    ball_z: float
+    ours: np.ndarray  # (11, 2)
+    theirs: np.ndarray  # (11, 2)
+    ours_standing: np.ndarray  # (11,) bool
+    theirs_standing: np.ndarray
+
+    @property
+    def kind(self) -> str:
+        """The kind of play that fits: defensive at their restart, otherwise offensive."""
+        return "defensive" if self.mode_team < 0 else "offensive"
+
+
+def _numpy(v: Any) -> np.ndarray:
+    return v.cpu().numpy() if hasattr(v, "cpu") else np.asarray(v)
+
+
+def situation(state: Any, side: int, w: int = 0) -> Situation:
+    """The :class:`Situation` of world ``w`` of a :class:`~..state.MatchState` for ``side``."""
+    x, y, down = _numpy(state.x[:, w]), _numpy(state.y[:, w]), _numpy(state.down[:, w])
+    sg = float(side)
+    us = slice(0, TEAM_SIZE) if side > 0 else slice(TEAM_SIZE, 2 * TEAM_SIZE)
+    them = slice(TEAM_SIZE, 2 * TEAM_SIZE) if side > 0 else slice(0, TEAM_SIZE)
+    name, team = mode_name(int(state.mode[w]))
+    return Situation(
+        side=side,
+        mode=name,
+        mode_team=team * side,
+        ball=(float(state.bx[w]) * sg, float(state.by[w]) * sg),
+        ball_z=float(state.bz[w]),
+        ours=np.stack([x[us], y[us]], 1) * sg,
+        theirs=np.stack([x[them], y[them]], 1) * sg,
+        ours_standing=down[us] <= 0.0,
+        theirs_standing=down[them] <= 0.0,
+    )
+
+
+@dataclass(frozen=True)
+class Oriented:
+    """A set play turned to a situation: ``setplay`` (mirrored if needed) shifted by ``offset``."""
+
+    setplay: Setplay
+    offset: tuple[float, float]
+    mirrored: bool
+
+    def point(self, p: tuple[float, float]) -> tuple[float, float]:
+        return (
+            min(max(p[0] + self.offset[0], -X_LIMIT), X_LIMIT),
+            min(max(p[1] + self.offset[1], -Y_LIMIT), Y_LIMIT),
+        )
+
+    def region(self, r: Region) -> Region:
+        if r.zone is not None:  # a named part of the pitch stays where it is
+            return r
+        dx, dy = self.offset
+        return Region(r.x_min + dx, r.x_max + dx, r.y_min + dy, r.y_max + dy)
+
+
+def orient(sp: Setplay, ball: tuple[float, float]) -> Oriented:
+    """``sp`` turned to a ball at ``ball`` (team frame): mirrored when it is invertible and the
+    ball is on the other side of the x axis (by more than 0.5 m), then shifted so that the
+    demonstrated ball lies on the ball."""
+    mirrored = sp.invertible and abs(ball[1]) > 0.5 and abs(sp.ball[1]) > 0.5 and (ball[1] > 0) != (sp.ball[1] > 0)
+    if mirrored:
+        sp = sp.mirrored()
+    return Oriented(sp, (ball[0] - sp.ball[0], ball[1] - sp.ball[1]), mirrored)
+
+
+@dataclass
+class Outcome:
+    """How a set play ended."""
+
+    result: str  # "succeeded", "failed" or "interrupted"
+    reason: str  # "finished", "goal_scored", "won_restart", "abort_condition", "abort_time", ...
+    duration_s: float
+    steps_done: int
+    goal_scored: bool
+    goal_conceded: bool
+
+    @property
+    def succeeded(self) -> bool:
+        return self.result == "succeeded"
+
+    @property
+    def failed(self) -> bool:
+        return self.result == "failed"
+
+
+@dataclass
+class _Run:
+    oriented: Oriented
+    roles: dict[str, int]  # our role -> team index (0..10)
+    opponents: dict[str, int]  # their role -> index in the other team (0..10)
+    step: Step
+    step_began: int  # simulation cycle
+    began: int
+    score: tuple[int, int]  # ours, theirs at the start
+    mode: int  # the play mode code at the last update
+    half: int  # 1 in the second half
+    steps_done: int = 0
+    kicking: set[str] = field(default_factory=set)  # roles whose kick is being set up
+    done: set[str] = field(default_factory=set)  # roles whose ball action of this step is over
+    receiving: set[str] = field(default_factory=set)  # roles a pass of this step was played to
+
+
+class SetplayExecutor:
+    """One side's set plays in world ``world`` of a simulation (see the module docs).
+
+    Register it with the simulation (:meth:`attach`), :meth:`start` a play, and call
+    :meth:`update` after every cycle: it returns the :class:`Outcome` when the play ends.
+    """
+
+    def __init__(self, sim: Any, side: int, world: int = 0):
+        self.sim, self.side, self.world = sim, side, world
+        self.team = sim.teams[0] if side > 0 else sim.teams[1]
+        self.rows = range(0, TEAM_SIZE) if side > 0 else range(TEAM_SIZE, 2 * TEAM_SIZE)
+        self.other = range(TEAM_SIZE, 2 * TEAM_SIZE) if side > 0 else range(0, TEAM_SIZE)
+        self.sg = float(side)
+        self.dh = 0.0 if side > 0 else math.pi
+        self.run: _Run | None = None
+        self._walk = _numpy(sim.pp.walk_speed[self.rows.start : self.rows.stop, 0]).astype(float)
+        self._speed = _numpy(sim.pp.run_speed[self.rows.start : self.rows.stop, 0]).astype(float)
+        self._ensure_masks()
+
+    # -- wiring --------------------------------------------------------------------------------
+    def _ensure_masks(self) -> None:
+        ops, b = self.sim.ops, self.sim.num_worlds
+        if self.team.reserved is None or tuple(self.team.reserved.shape) != (TEAM_SIZE, b):
+            self.team.reserved = ops.zeros((TEAM_SIZE, b))
+            self.team.hands_off = ops.zeros((b,))
+
+    def attach(self) -> SetplayExecutor:
+        """Add the intent hook to the simulation (once)."""
+        if self._hook not in self.sim.intent_hooks:
+            self.sim.intent_hooks.append(self._hook)
+        return self
+
+    @property
+    def active(self) -> bool:
+        return self.run is not None
+
+    def clear(self) -> None:
+        """Drop the running play (a new match)."""
+        self.run = None
+        self._ensure_masks()
+        self.team.reserved[:, self.world] = 0.0
+        self.team.hands_off[self.world] = 0.0
+
+    # -- starting ------------------------------------------------------------------------------
+    def start(self, oriented: Oriented) -> None:
+        """Start ``oriented`` (from :func:`orient`) now: bind the roles (see the module docs)."""
+        s = self.sim.state
+        sit = situation(s, self.side, self.world)
+        sp = oriented.setplay
+        first_place: dict[str, tuple[float, float]] = {}
+        first_theirs: dict[str, tuple[float, float]] = {}
+        for step in sp.steps:
+            for p in step.ours:
+                first_place.setdefault(p.role, oriented.point((p.x, p.y)))
+            for p in step.theirs:
+                first_theirs.setdefault(p.role, oriented.point((p.x, p.y)))
+        roles = bind_roles(first_place, sit.ours, sit.ours_standing, keeper_only_in_area=True)
+        opponents = bind_roles(first_theirs, sit.theirs, sit.theirs_standing, keeper_only_in_area=False)
+        ours, theirs = self._score()
+        self.run = _Run(oriented, roles, opponents, sp.steps[0], self.sim.cycle, self.sim.cycle, (ours, theirs),
+                        int(s.mode[self.world]), int(s.second_half[self.world]))  # fmt: skip
+        self._ensure_masks()
+        self._reserve_step()
+        self.team.hands_off[self.world] = 1.0 if sp.kind == "offensive" else 0.0
+
+    def _score(self) -> tuple[int, int]:
+        s, w = self.sim.state, self.world
+        left, right = int(s.score_left[w]), int(s.score_right[w])
+        return (left, right) if self.side > 0 else (right, left)
+
+    # -- after each cycle ----------------------------------------------------------------------
+    def update(self) -> Outcome | None:
+        """Follow the running play one cycle on; its :class:`Outcome` when it ended, else ``None``."""
+        run = self.run
+        if run is None:
+            return None
+        s, w = self.sim.state, self.world
+        sp = run.oriented.setplay
+        ours, theirs = self._score()
+        scored, conceded = ours > run.score[0], theirs > run.score[1]
+        mode = int(s.mode[w])
+        name, team = mode_name(mode)
+        new_mode = mode != run.mode
+        run.mode = mode
+        elapsed = (self.sim.cycle - run.began) * CYCLE_S
+        if scored:
+            return self._end("succeeded", "goal_scored", True, False)
+        if conceded:
+            return self._end("failed", "goal_conceded", False, True)
+        if int(s.second_half[w]) != run.half:  # the referee went straight to the second half's kick-off
+            return self._end("interrupted", "half_time", False, False)
+        if name is None and mode not in (_GOAL_LEFT, _GOAL_RIGHT):  # before a kick-off, game over
+            return self._end("interrupted", "pause", False, False)
+        if new_mode and name is not None and name != "play_on":
+            mine = team * self.side > 0
+            if sp.kind == "defensive":
+                return (
+                    self._end("succeeded", "won_restart", False, False)
+                    if mine
+                    else self._end("failed", "their_restart", False, False)
+                )
+            return (
+                self._end("interrupted", "own_restart", False, False)
+                if mine
+                else self._end("failed", "their_restart", False, False)
+            )
+        if elapsed > MAX_SETPLAY_S:
+            return self._end("failed", "too_long", False, False)
+        sit = situation(s, self.side, w)
+        step_elapsed = (self.sim.cycle - run.step_began) * CYCLE_S
+        if self._holds(sp.abort, sit, step_elapsed):
+            return self._end("failed", "abort_condition", False, False)
+        if run.step.abort_time > 0.0 and step_elapsed > run.step.abort_time:
+            return self._end("failed", "abort_time", False, False)
+        self._track_kicks()
+        if step_elapsed >= run.step.wait_time and self._holds(run.step.condition, sit, step_elapsed):
+            run.steps_done += 1
+            if run.step.next_step is None:
+                return self._end("succeeded", "finished", False, False)
+            run.step = sp.step(run.step.next_step)
+            run.step_began = self.sim.cycle
+            run.kicking, run.done, run.receiving = set(), set(), set()
+            self._reserve_step()
+        return None
+
+    def _reserve_step(self) -> None:
+        """Only the current step's players stay reserved; the others return to the team."""
+        run = self.run
+        reserved = np.zeros(TEAM_SIZE)
+        for p in run.step.ours:
+            reserved[run.roles[p.role]] = 1.0
+        self.team.reserved[:, self.world] = self.sim.ops.asarray(reserved)
+
+    def _track_kicks(self) -> None:
+        """A ball action (pass, shot) is over once the kick it set up has fired (or failed)."""
+        run, s, w = self.run, self.sim.state, self.world
+        for role in list(run.roles):
+            row = self.rows.start + run.roles[role]
+            if float(s.kick_left[row, w]) > 0.0:
+                run.kicking.add(role)
+            elif role in run.kicking:
+                run.kicking.discard(role)
+                run.done.add(role)
+                passes = [b.target for b in run.step.behaviours if b.role == role and b.action == "pass_to"]
+                run.receiving.update(t for t in passes if t is not None)
+
+    def _end(self, result: str, reason: str, scored: bool, conceded: bool) -> Outcome:
+        run = self.run
+        out = Outcome(result, reason, (self.sim.cycle - run.began) * CYCLE_S, run.steps_done, scored, conceded)
+        self.clear()
+        return out
+
+    # -- conditions ----------------------------------------------------------------------------
+    def owner(self, sit: Situation) -> tuple[int, int] | None:
+        """``(team, index)`` of the ball's owner (team +1 ours, -1 theirs), or ``None``."""
+        if sit.ball_z > 0.3:
+            return None
+        bx, by = sit.ball
+        best, who = OWNER_RADIUS, None
+        for team, pos, standing in ((1, sit.ours, sit.ours_standing), (-1, sit.theirs, sit.theirs_standing)):
+            d = np.hypot(pos[:, 0] - bx, pos[:, 1] - by)
+            d[~standing] = np.inf
+            i = int(d.argmin())
+            if d[i] <= best:
+                best, who = float(d[i]), (team, i)
+        return who
+
+    def _role_position(self, role: str, sit: Situation) -> tuple[float, float] | None:
+        run = self.run
+        if role in run.roles:
+            return tuple(sit.ours[run.roles[role]])
+        if role in run.opponents:
+            return tuple(sit.theirs[run.opponents[role]])
+        return None
+
+    def _holds(self, c: Condition, sit: Situation, step_elapsed: float) -> bool:
+        op = c.op
+        if op == "and":
+            return all(self._holds(k, sit, step_elapsed) for k in c.children)
+        if op == "or":
+            return any(self._holds(k, sit, step_elapsed) for k in c.children)
+        if op == "not":
+            return not self._holds(c.children[0], sit, step_elapsed)
+        if op == "true":
+            return True
+        if op == "false":
+            return False
+        run = self.run
+        if op == "time_after":
+            return step_elapsed >= c.value
+        if op == "play_mode":
+            return sit.mode == c.mode and (c.mode == "play_on" or sit.kind == run.oriented.setplay.kind)
+        if op == "ball_in":
+            return run.oriented.region(c.region).contains(*sit.ball)
+        if op == "player_in":
+            pos = self._role_position(c.role, sit)
+            return pos is not None and run.oriented.region(c.region).contains(*pos)
+        owner = self.owner(sit)
+        if op == "ball_owner":
+            if owner is None:
+                return False
+            if c.target in ("us", "them"):
+                return owner[0] == (1 if c.target == "us" else -1)
+            return owner == (1, run.roles.get(c.target, -1))
+        if op == "can_shoot":
+            if owner != (1, run.roles.get(c.role, -1)):
+                return False
+            return math.hypot(15.0 - sit.ball[0], sit.ball[1]) <= SHOOT_RANGE
+        if op == "can_pass":
+            if owner != (1, run.roles.get(c.role, -1)) or c.target not in run.roles:
+                return False
+            i = run.roles[c.target]
+            rx, ry = sit.ours[i]
+            bx, by = sit.ball
+            d = math.hypot(rx - bx, ry - by)
+            if not (PASS_MIN <= d <= PASS_MAX) or not sit.ours_standing[i]:
+                return False
+            return _lane_free((bx, by), (rx, ry), sit.theirs)
+        raise AssertionError(f"unchecked condition {op!r}")  # check_setplay admits only the ops above
+
+    # -- intents (the simulation's hook) -------------------------------------------------------
+    def _hook(self, sim: Any) -> None:
+        run = self.run
+        if run is None:
+            return
+        s, w, it = sim.state, self.world, sim.intents
+        sit = situation(s, self.side, w)
+        step = run.step
+        acting = (sim.cycle - run.step_began) * CYCLE_S >= step.wait_time
+        behaviours = {b.role: b for b in step.behaviours} if acting else {}
+        for p in step.ours:
+            i = run.roles[p.role]
+            target = run.oriented.point((p.x, p.y))
+            b = behaviours.get(p.role)
+            if p.role in run.receiving:  # a pass is on its way: go and meet the ball
+                b = Behaviour(p.role, "intercept")
+            plan = self._plan(b, i, target, sit) if b is not None else _Plan(*target, *self._face_ball(i, sit))
+            row = self.rows.start + i
+            it.tx[row, w] = plan.x * self.sg
+            it.ty[row, w] = plan.y * self.sg
+            it.th[row, w] = plan.heading - self.dh
+            near = math.hypot(plan.x - sit.ours[i, 0], plan.y - sit.ours[i, 1]) < 1.0
+            it.speed[row, w] = float(self._walk[i] if (plan.walk or near) else self._speed[i])
+            it.direct[row, w] = 0.0
+            it.dribble[row, w] = 1.0 if plan.dribble else 0.0
+            it.kick[row, w] = float(plan.kick)
+            it.kick_dir[row, w] = plan.kick_dir + self.dh
+            it.kick_dist[row, w] = plan.kick_dist
+
+    def _face_ball(self, i: int, sit: Situation) -> tuple[float]:
+        x, y = sit.ours[i]
+        return (math.atan2(sit.ball[1] - y, sit.ball[0] - x),)
+
+    def _plan(self, b: Behaviour, i: int, place: tuple[float, float], sit: Situation) -> _Plan:
+        """Team-frame intents of our player ``i`` doing behaviour ``b`` (``place``: its position)."""
+        run = self.run
+        bx, by = sit.ball
+        x, y = sit.ours[i]
+        a = b.action
+        if a in ("pass_to", "shoot"):
+            if b.role in run.done:  # the ball has gone: stay and watch
+                return _Plan(x, y, *self._face_ball(i, sit), walk=True)
+            if a == "shoot":
+                keeper_y = sit.theirs[0, 1]
+                tx, ty = 15.0, -math.copysign(1.0, keeper_y if keeper_y != 0 else 1.0) * (1.05 - 0.45)
+                kind = 3
+            else:
+                if b.target is not None:
+                    tx, ty = sit.ours[run.roles[b.target]]  # every role is placed (check_setplay), so bound
+                else:
+                    tx, ty = run.oriented.point(b.point)
+                kind = 1 if math.hypot(tx - bx, ty - by) <= SHORT_PASS_MAX else 2
+            direction = math.atan2(ty - by, tx - bx)
+            dist = min(math.hypot(tx - bx, ty - by), PASS_MAX)
+            ux, uy = math.cos(direction), math.sin(direction)
+            if _behind(x, y, bx, by, ux, uy):
+                return _Plan(bx - 0.2 * ux, by - 0.2 * uy, direction, kick=kind, kick_dir=direction, kick_dist=dist)
+            return _Plan(*_around(x, y, bx, by, ux, uy), direction)  # get behind the ball first
+        if a == "dribble":
+            px, py = run.oriented.point(b.point)
+            direction = math.atan2(py - by, px - bx)
+            if math.hypot(bx - x, by - y) <= 0.35:
+                return _Plan(px, py, direction, walk=True, dribble=True)
+            return _Plan(bx - 0.2 * math.cos(direction), by - 0.2 * math.sin(direction), direction)
+        if a == "hold":
+            direction = math.atan2(-by, 15.0 - bx)
+            return _Plan(bx - 0.2 * math.cos(direction), by - 0.2 * math.sin(direction), direction, walk=True)
+        if a == "move_to":
+            px, py = run.oriented.point(b.point)
+            return _Plan(px, py, math.atan2(by - py, bx - px))
+        if a == "mark":
+            j = run.opponents.get(b.target)
+            if j is None:
+                return _Plan(*place, *self._face_ball(i, sit))
+            ox, oy = sit.theirs[j]
+            gx, gy = -15.0 - ox, -oy
+            g = max(math.hypot(gx, gy), 1e-6)
+            return _Plan(ox + MARK_DISTANCE * gx / g, oy + MARK_DISTANCE * gy / g, math.atan2(oy - y, ox - x))
+        if a == "intercept":
+            direction = math.atan2(-by, 15.0 - bx)
+            return _Plan(bx - 0.2 * math.cos(direction), by - 0.2 * math.sin(direction), direction)
+        # wait: hold the step's position, facing the ball
+        return _Plan(*place, *self._face_ball(i, sit), walk=True)
+
+
+def _behind(x: float, y: float, bx: float, by: float, ux: float, uy: float) -> bool:
+    """Whether a player at ``(x, y)`` stands behind the ball for a kick along ``(ux, uy)``:
+    within 0.6 m and within 35 degrees of the kick's line (a kick from elsewhere would send the
+    ball back through the kicker's body)."""
+    dx, dy = bx - x, by - y
+    d = math.hypot(dx, dy)
+    return d < 0.6 and (dx * ux + dy * uy) > math.cos(math.radians(35.0)) * d
+
+
+def _around(x: float, y: float, bx: float, by: float, ux: float, uy: float) -> tuple[float, float]:
+    """Where to walk to get behind the ball for a kick along ``(ux, uy)``: 0.4 m behind it, by
+    way of its side (0.5 m off the line) when the player is in front of the ball."""
+    back_x, back_y = bx - 0.4 * ux, by - 0.4 * uy
+    if (bx - x) * ux + (by - y) * uy < 0.0:  # in front: pass the ball on the nearer side
+        side = 1.0 if (x - bx) * -uy + (y - by) * ux > 0.0 else -1.0
+        return back_x - 0.5 * side * uy, back_y + 0.5 * side * ux
+    return back_x, back_y
+
+
+@dataclass
+class _Plan:
+    x: float
+    y: float
+    heading: float
+    walk: bool = False
+    dribble: bool = False
+    kick: int = 0
+    kick_dir: float = 0.0
+    kick_dist: float = 0.0
+
+
+def _lane_free(a: tuple[float, float], b: tuple[float, float], opponents: np.ndarray, width: float = 1.0) -> bool:
+    """Whether no opponent stands within ``width`` of the segment from ``a`` to ``b``."""
+    ax, ay = a
+    dx, dy = b[0] - ax, b[1] - ay
+    length2 = max(dx * dx + dy * dy, 1e-9)
+    t = np.clip(((opponents[:, 0] - ax) * dx + (opponents[:, 1] - ay) * dy) / length2, 0.0, 1.0)
+    px, py = ax + t * dx, ay + t * dy
+    return bool(np.all(np.hypot(opponents[:, 0] - px, opponents[:, 1] - py) > width))
+
+
+def bind_roles(
+    places: dict[str, tuple[float, float]], players: np.ndarray, standing: np.ndarray, keeper_only_in_area: bool
+) -> dict[str, int]:
+    """Roles to the nearest players, greedily by distance (a fallen player costs 5 m more; the
+    goalkeeper, index 0, takes only a position inside its own penalty area when asked, unless
+    every field player is taken)."""
+    if not places:
+        return {}
+    roles = list(places)
+    target = np.asarray([places[r] for r in roles], dtype=float).reshape(len(roles), 2)
+    d = np.hypot(target[:, None, 0] - players[None, :, 0], target[:, None, 1] - players[None, :, 1])
+    d = d + 5.0 * (~standing)[None, :]
+    if keeper_only_in_area:
+        in_area = (target[:, 0] < -15.0 + 1.8 + 0.5) & (np.abs(target[:, 1]) < 3.0 + 0.5)
+        d[~in_area, 0] += 1e6  # last resort only
+    taken = np.zeros(d.shape, dtype=bool)
+    out: dict[str, int] = {}
+    for _ in roles:
+        k = int(np.argmin(np.where(taken, np.inf, d)))
+        r, p = divmod(k, d.shape[1])
+        out[roles[r]] = p
+        taken[r, :] = True
+        taken[:, p] = True
+    return out
