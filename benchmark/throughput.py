@@ -5,6 +5,12 @@
     python -m soccerzoo.benchmark.throughput corner_kick [--seconds 3] [--json FILE]
     python -m soccerzoo.benchmark.throughput full_match [--seconds 3] [--batch-sizes 64 1024]
                                                         [--backends numpy torch] [--json FILE]
+    python -m soccerzoo.benchmark.throughput setplays [--seconds 3] [--half-time-s 300] [--json FILE]
+
+For ``setplays``: how long generating the 382 synthetic demonstrations, organising them (the
+seed's two-level fuzzy clustering with its search over C, 10 restarts each) and loading the
+shipped artefact take; decisions per second of the set-play selection environment with
+uniformly random valid clusters; and how long one match with set-play selection takes.
 
 For ``full_match``: steps per second of the ParallelEnv with 22 and with 11 learning players
 (random skills, and random continuous actions), environment steps per second of the batched
@@ -387,17 +393,77 @@ def run_full_match(
     return rows
 
 
+def selection_rate(seconds: float, seed: int = 0, **kwargs: Any) -> tuple[float, float]:
+    """``(decisions/s, cycles/s)`` of the set-play selection environment, random valid clusters."""
+    from soccerzoo.envs import full_match_v0
+
+    env = full_match_v0.parallel_env(control="setplay", **kwargs)
+    rng = np.random.default_rng(seed)
+    _, infos = env.reset(seed=seed)
+    decisions, cycles, episode = 0, 0, 0
+    start = time.perf_counter()
+    while time.perf_counter() - start < seconds:
+        if not env.agents:
+            cycles += env._sim.cycle
+            episode += 1
+            _, infos = env.reset(seed=seed + episode)
+        mask = infos["left_selector"]["action_mask"]
+        action = int(rng.choice(np.flatnonzero(mask))) if mask.any() else 0
+        _, _, _, _, infos = env.step({"left_selector": action})
+        decisions += 1
+    took = time.perf_counter() - start
+    return decisions / took, (cycles + env._sim.cycle) / took
+
+
+def run_setplays(seconds: float, half_time_s: float) -> list[dict[str, Any]]:
+    from soccerzoo.envs import full_match_v0
+    from soccerzoo.envs.full_match.setplays.artefact import load_clustering
+    from soccerzoo.envs.full_match.setplays.generator import generate_demonstrations
+    from soccerzoo.envs.full_match.setplays.organise import organise
+
+    rows = []
+    start = time.perf_counter()
+    plays = generate_demonstrations(382, 0)
+    rows.append({"name": "generate 382 demonstrations", "batch": 1, "rate": time.perf_counter() - start, "unit": "s"})
+    plays.sort(key=lambda sp: sp.name)  # the order `soccerzoo setplays cluster` reads a folder in
+    start = time.perf_counter()
+    clustering = organise(plays)
+    took = time.perf_counter() - start
+    name = f"organise 382 set plays (two levels, C search, 10 restarts): C* = {clustering.num_clusters}"
+    rows.append({"name": name, "batch": 1, "rate": took, "unit": "s"})
+    start = time.perf_counter()
+    load_clustering()
+    rows.append({"name": "load the shipped artefact", "batch": 1, "rate": time.perf_counter() - start, "unit": "s"})
+    decisions, cycles = selection_rate(seconds)
+    name = "selection env, random clusters"
+    rows.append({"name": f"{name}: decisions", "batch": 1, "rate": decisions, "unit": "steps/s"})
+    rows.append({"name": f"{name}: match cycles", "batch": 1, "rate": cycles, "unit": "cycles/s"})
+    env = full_match_v0.parallel_env(control="setplay", half_time_s=half_time_s)
+    rng = np.random.default_rng(0)
+    start = time.perf_counter()
+    _, infos = env.reset(seed=0)
+    steps = 0
+    while env.agents:
+        mask = infos["left_selector"]["action_mask"]
+        _, _, _, _, infos = env.step({"left_selector": int(rng.choice(np.flatnonzero(mask))) if mask.any() else 0})
+        steps += 1
+    took = time.perf_counter() - start
+    name = f"one match of two {half_time_s:g} s halves with set-play selection ({steps} decisions)"
+    rows.append({"name": name, "batch": 1, "rate": took, "unit": "s"})
+    return rows
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="python -m soccerzoo.benchmark.throughput", description=__doc__.splitlines()[0]
     )
-    parser.add_argument("env", choices=["vsss", "corner_kick", "full_match"], help="environment to measure")
+    parser.add_argument("env", choices=["vsss", "corner_kick", "full_match", "setplays"], help="what to measure")
     parser.add_argument("--seconds", type=float, default=3.0, help="time per measurement (default 3)")
     parser.add_argument("--batch-sizes", type=int, nargs="+", help="batch sizes (default: vsss 1 64 1024 4096 "
                         "16384, full_match 64 1024 4096)")  # fmt: skip
     parser.add_argument("--backends", nargs="+", default=["numpy", "torch"], choices=["numpy", "torch"])
     parser.add_argument("--half-time-s", type=float, default=300.0,
-                        help="full_match: length of each half of the timed built-in match (default 300)")  # fmt: skip
+                        help="full_match, setplays: length of each half of the timed match (default 300)")  # fmt: skip
     parser.add_argument("--json", type=Path, help="also write the results to this JSON file")
     args = parser.parse_args(argv)
     if args.batch_sizes is None:
@@ -415,6 +481,10 @@ def main(argv: list[str] | None = None) -> int:
         if not args.half_time_s > 0:
             parser.error("--half-time-s must be positive")
         rows = run_full_match(args.seconds, args.batch_sizes, args.backends, args.half_time_s)
+    elif args.env == "setplays":
+        if not args.half_time_s > 0:
+            parser.error("--half-time-s must be positive")
+        rows = run_setplays(args.seconds, args.half_time_s)
     else:
         rows = run_corner_kick(args.seconds)
     width = max(len(r["name"]) for r in rows)
