@@ -1355,3 +1355,137 @@ def test_control_players_still_gives_the_per_player_env():
     assert isinstance(full_match_v0.parallel_env(half_time_s=6.0), FullMatchParallelEnv)
     with pytest.raises(TypeError):
         full_match_v0.parallel_env(control="players", setplays=idea_library())
+
+
+# ================================================================================================
+# 5. Review findings (each fixed; these tests keep them fixed)
+# ================================================================================================
+def test_named_areas_stay_where_they_are_when_a_play_moves():
+    """Fixed areas (our penalty area, the halves) are named zones: orienting a play to a ball far
+    from its demonstrated scene moves its boxes, never its named areas."""
+    area = Region.named("our_area")
+    assert (area.x_min, area.x_max, area.y_min, area.y_max) == (-16.0, -13.2, -3.0, 3.0)
+    assert Region.named("their_half").mirrored() == Region.named("their_half")
+    sp = one_step_play({"a": (0.0, 0.0)}, abort=leaf("ball_in", region=area), ball=(0.0, 0.0))
+    moved = orient(sp, (6.0, -3.0))
+    assert moved.offset == (6.0, -3.0)
+    assert moved.region(area) == area
+    box = Region(-1.0, 1.0, -1.0, 1.0)
+    assert moved.region(box) == Region(5.0, 7.0, -4.0, -2.0)
+
+
+def test_a_box_around_a_clipped_point_moves_with_the_point():
+    """A region around a point that clipping keeps inside the pitch moves as the point does, so
+    a ``player_in`` condition on it can still hold."""
+    sp = one_step_play({"a": (10.0, 0.0)}, ball=(0.0, 0.0))
+    moved = orient(sp, (8.0, 0.0))  # the play's point (10, 0) would go to (18, 0): clipped to 14.8
+    around = Region.around(10.0, 0.0, 0.5)
+    region = moved.region(around)
+    assert region.contains(*moved.point((10.0, 0.0)))
+
+
+def test_the_goalkeeper_stays_in_its_area_during_a_play():
+    """A goalkeeper bound to a role that goes for the ball at a corner stays in its penalty area."""
+    s0 = step(0, {"near_post": (-14.6, 2.0)}, [("near_post", "intercept", {})], FALSE)
+    sp = play([s0], ["near_post"], kind="defensive", mode="corner", ball=(-14.958, 5.483))
+    sim, rng = make_sim(PM.CORNER_KICK_RIGHT, (-14.958, 5.483), ours={0: (-14.5, 0.5)}, last_team=1.0)
+    ex = start(sim, sp)
+    assert ex.run.roles == {"near_post": 0}
+    for _ in range(200):
+        sim.step(rng)
+        assert ex.update() is None
+        assert float(sim.intents.tx[0, 0]) <= -15.0 + 1.8 + 1e-9 and abs(float(sim.intents.ty[0, 0])) <= 3.0 + 1e-9
+    assert abs(float(sim.state.y[0, 0])) < 3.2
+
+
+def test_at_its_own_kick_off_the_team_keeps_to_its_half():
+    """A sideways kick-off pass: the taker gets behind the ball without crossing into the other
+    half (the referee would move it back), then passes to the teammate beside it."""
+    s0 = step(0, {"taker": (-0.35, 0.0), "pivot": (-0.5, 2.5)}, [("taker", "pass_to", {"target": "pivot"})],
+              owner("pivot"), wait=0.3)  # fmt: skip
+    sp = play([s0], ["taker", "pivot"], mode="kick_off")
+    sim, rng = make_sim(PM.KICK_OFF_LEFT, (0.0, 0.0), ours={9: (-0.35, 0.0), 7: (-0.5, 2.5)})
+    ex = start(sim, sp)
+    out = None
+    for _ in range(600):
+        sim.step(rng)
+        if int(sim.state.mode[0]) == int(PM.KICK_OFF_LEFT):
+            assert float(sim.intents.tx[9, 0]) <= 0.0 and float(sim.intents.tx[7, 0]) <= 0.0
+        out = ex.update()
+        if out is not None:
+            break
+    assert sim.state.events["free_kick"][0] == 0  # no double touch by the taker
+    assert out is not None and out.result == "succeeded" and out.reason == "finished"
+
+
+def test_a_pass_into_space_has_a_receiver():
+    """A pass to a point: the teammate placed nearest the point goes to meet the ball."""
+    s0 = step(0, {"a": (0.0, 0.0), "b": (5.0, 3.0), "c": (-3.0, -4.0)}, [("a", "pass_to", {"point": (6.0, 2.0)})],
+              owner("b"))  # fmt: skip
+    sim, rng = make_sim(PM.PLAY_ON, (0.2, 0.0), ours={9: (0.0, 0.0), 8: (5.0, 3.0), 7: (-3.0, -4.0)}, last_team=1.0)
+    sim.state.h[9, 0] = 0.0
+    ex = start(sim, play([s0], ["a", "b", "c"]))
+    assert ex._receiver("a", (6.0, 2.0)) == "b"
+    received = False
+    for _ in range(400):
+        sim.step(rng)
+        if ex.run is not None and "b" in ex.run.receiving:
+            received = True
+        if ex.update() is not None:
+            break
+    assert received
+
+
+def test_the_reward_takes_the_ball_where_play_left_it():
+    """At a goal kick the referee places the ball on the spot (14, 0); the play's dx is measured
+    where the ball crossed the line, not at the spot."""
+    env = make_env(half_time_s=30.0)
+    env.reset(seed=0)
+    sim = env._sim
+    sel = env._selectors[0]
+    sel.running = {"decision_step": 0, "index": 0, "cluster": 0, "name": "x", "idea": "x", "ball_x0": 14.5,
+                   "similarity": 1.0}  # fmt: skip
+    sim.ball_before_referee = (np.array([15.03]), np.array([0.5]))  # crossed the goal line
+    sim.state.bx[:] = 14.0  # ... and placed on the goal-kick spot
+    from soccerzoo.envs.full_match.setplays.executor import Outcome
+
+    env._finish(sel, Outcome("failed", "their_restart", 1.0, 0, False, False))
+    entry = sel.ended[-1]
+    assert entry["delta_x"] == pytest.approx(0.53)
+    assert entry["reward"] == pytest.approx(setplay_reward(0.53, False, False, False, True))
+
+
+def test_no_open_play_decision_when_a_restart_is_taken():
+    """Taking a kick-in is not winning the ball in play: no play_on decision fires in that cycle."""
+    env = make_env(half_time_s=60.0)
+    env.reset(seed=0)
+    s = env._sim.state
+    env._prev_mode, env._prev_last_team = int(PM.KICK_IN_LEFT), -1.0
+    s.mode[:] = int(PM.PLAY_ON)
+    s.last_team[:] = 1.0  # the kick-in taker's touch
+    for sel in env._selectors:
+        sel.running, sel.decision = None, None
+    assert not env._detect_decisions()
+    assert env._won is None
+
+
+def test_a_ball_won_in_play_is_decided_once_controlled():
+    """The other team's touch starts a pending win; the decision comes when a player of the
+    winning team has the ball at its feet, not while the ball is still flying."""
+    env = make_env(half_time_s=60.0)
+    env.reset(seed=0)
+    s = env._sim.state
+    for sel in env._selectors:
+        sel.running, sel.decision, sel.last_end_cycle = None, None, -(10**9)
+    env._prev_mode, env._prev_last_team = int(PM.PLAY_ON), -1.0
+    s.mode[:] = int(PM.PLAY_ON)
+    s.last_team[:] = 1.0
+    s.bx[:], s.by[:], s.bz[:] = 3.0, 0.0, R
+    s.bvx[:], s.bvy[:] = 4.0, 0.0  # deflected, still fast
+    s.x[5, 0], s.y[5, 0], s.down[5, 0] = 3.2, 0.0, 0.0
+    assert not env._detect_decisions()
+    assert env._won is not None and env._won[0] == 1
+    s.bvx[:] = 0.5  # now under control at player 5's feet
+    assert env._detect_decisions()
+    left = env._selectors[0]
+    assert left.decision is not None and left.decision.kind == "offensive" and left.decision.mode == "play_on"

@@ -155,6 +155,10 @@ full_match_v0.parallel_env(controlled="left", action_type="discrete", opponent="
                            goal_reward=1.0, cycles_per_step=1, render_mode=None)
 ```
 
+`control="players"` (the default) gives this environment; `control="setplay"` the set-play
+selection environment of the seed's section 3.3 (one selector per team picks clusters of an
+organised set-play library), documented in `soccerzoo.envs.full_match.selection`.
+
 ### Speed
 
 `python -m soccerzoo.benchmark.throughput full_match` on a 2-core AMD EPYC VM, one thread

@@ -10,7 +10,7 @@
 | Agents | `agents= ['left_selector']` (`self_play=True`: also `'right_selector'`) |
 | Agents | 1 (2 with self-play) |
 | Action Shape | () |
-| Action Values | Discrete(C*): the cluster id (C* = 33 for the shipped library) |
+| Action Values | Discrete(C*): the cluster id (C* = 54 for the shipped library) |
 | Observation Shape | (71,) |
 | Observation Values | [-1, 1] |
 
@@ -26,7 +26,7 @@ referee and levels).
 The library is a clustering artefact (`setplays=FILE`, written by `soccerzoo setplays
 cluster`); by default the shipped one, the organised synthetic dataset of 382
 demonstrations (`soccerzoo.envs.full_match.setplays`: the thesis's demonstrations are not
-public, so SoccerZoo generates spectators' demonstrations of 16 documented play ideas).
+public, so SoccerZoo generates spectators' demonstrations of 14 documented play ideas).
 
 ### Decision points
 
@@ -35,9 +35,10 @@ A selector decides when its team, with no set play of its own running:
 * is awarded a restart (kick-off, kick-in, corner, goal kick, free kick): an offensive
   play of that mode;
 * sees the other team awarded one: a defensive play of that mode;
-* wins the ball in play (its team touches it after the other did): an offensive `play_on`
-  play; loses it: a defensive `play_on` play; both at least `min_decision_interval_s` (3 s)
-  after its last play ended or its last decision;
+* wins the ball in play (its team touches it after the other did, in play, and has it at a
+  player's feet within 2 s): an offensive `play_on` play; loses it that way: a defensive
+  `play_on` play; both at least `min_decision_interval_s` (3 s) after its last play ended or
+  its last decision;
 
 and only where some cluster holds an applicable play (of that kind and play mode): the
 cluster ids that do are `infos[agent]["action_mask"]`. A step of the environment runs
@@ -79,15 +80,20 @@ each step one decision, so a discount of 0 reproduces the seed's setting.
 
 A play *succeeds* when its last step's transition fires, its team scores or (defensive) its
 team wins a restart; it *fails* on its abort condition, a step's abort time, 30 s, a goal
-against or a new restart for the other team; half time and the end of the match interrupt
-it (neither flag). See `soccerzoo.envs.full_match.setplays.executor`.
+against or a new restart for the other team; half time, the end of the match and (an
+offensive play) a new restart of its own team interrupt it (neither flag). `dx` is taken
+where play left the ball in the cycle the play ended, before the referee placed it for a
+restart. See `soccerzoo.envs.full_match.setplays.executor`.
 
 ### Episodes and infos
 
 One match (two halves of `half_time_s`), terminated at GameOver. Every step, `infos[agent]`
 holds `action_mask`, `deciding`, `decision` (kind and play mode, or None), `play_mode`,
-`score` (ours, theirs) and `setplays`: the plays of that selector that ended in the step
-(name, idea, cluster, outcome, reason, duration, dx, flags, reward). At the end, `match`
+`score` (ours, theirs) and `setplays`: the plays of that selector that ended in the step,
+each a dict with `decision_step` (the step whose action chose it: in self-play a play can end
+in a later step than the one it was chosen in), `name`, `idea`, `cluster`, `outcome`
+(`succeeded`, `failed`, `interrupted`), `reason`, `duration_s`, `steps_done`, `delta_x`,
+`goal_scored`, `goal_conceded` and `reward`. At the end, `match`
 holds the full match's statistics (goals, possession, shots, passes, events, ball positions
 every 0.1 s for the seed's Figure 6 heat maps), the `result` (win, draw, loss) and
 `setplay_stats` (decisions, plays started, succeeded, failed, interrupted, uses per cluster).
@@ -125,7 +131,7 @@ from ..core.validation import check_action_keys, check_choice, check_finite_numb
 from .config import TEAM_SIZE, FullMatchConfig, PlayMode
 from .setplays.artefact import SetplayClustering, load_clustering
 from .setplays.casebase import CaseBase, Decision
-from .setplays.executor import Outcome, SetplayExecutor, mode_name, situation
+from .setplays.executor import OWNER_RADIUS, Outcome, SetplayExecutor, mode_name, situation
 from .setplays.language import HORIZONTAL_ZONES, VERTICAL_ZONES, field_zone
 from .setplays.reward import setplay_reward
 from .simulation import FullMatchSimulation
@@ -137,6 +143,7 @@ OBSERVATION_SIZE = 4 * TEAM_SIZE + 2 + 2 * len(_RESTARTS) + 1 + len(HORIZONTAL_Z
 _GAME_OVER = int(PlayMode.GAME_OVER)
 _PLAY_ON = int(PlayMode.PLAY_ON)
 BALL_SAMPLE_CYCLES = 5
+WIN_WAIT_S = 2.0  # s: how long a team that won the ball in play has to bring it under control
 
 
 SELECTION_ARGUMENTS = (
@@ -225,7 +232,8 @@ class SetplaySelectionEnv(SoccerParallelEnv):
         self._renderer = None
         self._stats: dict[str, dict] = {}
         self._prev_last_team = 0.0
-        self._prev_ball = {1: 0.0, -1: 0.0}
+        self._won: tuple[int, int] | None = None  # (team, cycle) that won the ball in play, until it controls it
+        self._steps = 0
 
     # -- PettingZoo API -----------------------------------------------------------------------
     def reset(self, seed: int | None = None, options: dict | None = None):
@@ -244,6 +252,7 @@ class SetplaySelectionEnv(SoccerParallelEnv):
         self._stats = {a: _empty_stats(self.num_clusters) for a in self.possible_agents}
         self._prev_mode = int(self._sim.state.mode[0])
         self._prev_last_team = float(self._sim.state.last_team[0])
+        self._won, self._steps = None, 0
         self.agents = list(self.possible_agents)
         done = self._advance()
         return self._observations(), self._infos(done)
@@ -261,6 +270,7 @@ class SetplaySelectionEnv(SoccerParallelEnv):
             sel.decision, sel.mask = None, None
         for sel in self._selectors:
             sel.ended = []
+        self._steps += 1
         done = self._advance()
         rewards = {a: 0.0 for a in self.agents}
         for sel in self._selectors:
@@ -314,6 +324,7 @@ class SetplaySelectionEnv(SoccerParallelEnv):
         self._executors[sel.side].start(choice.oriented)
         sp = choice.oriented.setplay
         sel.running = {
+            "decision_step": self._steps,
             "index": choice.index,
             "cluster": int(self._labels[choice.index]),
             "name": sp.name,
@@ -332,9 +343,6 @@ class SetplaySelectionEnv(SoccerParallelEnv):
         while True:
             if int(s.mode[0]) == _GAME_OVER:
                 return True
-            for sel in self._selectors:
-                if sel.agent is not None:
-                    self._prev_ball[sel.side] = float(s.bx[0]) * sel.side
             sim.step(self._rng)
             s = sim.state
             for sel in self._selectors:
@@ -355,16 +363,15 @@ class SetplaySelectionEnv(SoccerParallelEnv):
 
     def _finish(self, sel: _Selector, outcome: Outcome) -> None:
         run, sel.running = sel.running, None
-        s = self._sim.state
-        ball_x = float(s.bx[0]) * sel.side
-        if abs(ball_x - self._prev_ball[sel.side]) > 3.0:  # the referee moved the ball this cycle
-            ball_x = self._prev_ball[sel.side]
+        # the ball where play left it this cycle, before the referee placed it for a restart
+        ball_x = float(self._sim.ball_before_referee[0][0]) * sel.side
         dx = ball_x - run["ball_x0"]
         reward = setplay_reward(dx, outcome.goal_scored, outcome.goal_conceded, outcome.succeeded, outcome.failed,
                                 dx_scale=self.dx_scale)  # fmt: skip
         self._case_bases[sel.side].record(run["index"], outcome.succeeded, outcome.failed)
         sel.last_end_cycle = self._sim.cycle
         entry = {
+            "decision_step": run["decision_step"],
             "name": run["name"],
             "idea": run["idea"],
             "cluster": run["cluster"],
@@ -388,9 +395,20 @@ class SetplaySelectionEnv(SoccerParallelEnv):
         mode = int(s.mode[0])
         last_team = float(s.last_team[0])
         new_mode = mode != self._prev_mode
+        # the ball changes hands in play: a touch by the other team than the last one, in a cycle
+        # that was already in play (not the taking of a restart); the decision waits until the
+        # new team controls the ball (a low, slow ball at a player's feet), at most WIN_WAIT_S
+        if mode != _PLAY_ON or new_mode:
+            self._won = None
+        elif last_team != 0.0 and self._prev_last_team != 0.0 and last_team != self._prev_last_team:
+            self._won = (int(last_team), self._sim.cycle)
         won_by = 0
-        if mode == _PLAY_ON and last_team != 0.0 and last_team != self._prev_last_team and self._prev_last_team != 0:
-            won_by = int(last_team)
+        if self._won is not None:
+            team, since = self._won
+            if last_team != team or self._sim.cycle - since > round(WIN_WAIT_S / 0.02):
+                self._won = None
+            elif _controls(s, team):
+                won_by, self._won = team, None
         self._prev_mode, self._prev_last_team = mode, last_team
         name, team = mode_name(mode)
         pending = False
@@ -469,6 +487,17 @@ class SetplaySelectionEnv(SoccerParallelEnv):
                 info["match"] = match
             infos[sel.agent] = info
         return infos
+
+
+def _controls(s: Any, team: int) -> bool:
+    """Whether a standing player of ``team`` (+1 left) has the ball at its feet (world 0):
+    within the executor's owner radius of a low ball slower than 1.5 m/s."""
+    if float(s.bz[0]) > 0.3 or float(s.bvx[0]) ** 2 + float(s.bvy[0]) ** 2 > 1.5**2:
+        return False
+    rows = slice(0, TEAM_SIZE) if team > 0 else slice(TEAM_SIZE, 2 * TEAM_SIZE)
+    dx, dy = s.x[rows, 0] - s.bx[0], s.y[rows, 0] - s.by[0]
+    near = (dx * dx + dy * dy <= OWNER_RADIUS**2) & (s.down[rows, 0] <= 0.0)
+    return bool(near.any())
 
 
 def _empty_stats(num_clusters: int) -> dict[str, Any]:

@@ -75,6 +75,7 @@ class FullMatchSimulation:
         # called every cycle after the built-in teams decided, before the physics: set plays
         # (setplays.executor) rewrite the intents of the players in a play here
         self.intent_hooks: list[Callable[[FullMatchSimulation], None]] = []
+        self.ball_before_referee: tuple[Array, Array] | None = None  # (bx, by) of the last cycle, before the rules
         self._team_sign_rows = ops.asarray([1.0 if r < TEAM_SIZE else -1.0 for r in self.rows]).reshape(-1, 1)
 
     # -- episodes -------------------------------------------------------------------------------
@@ -165,6 +166,8 @@ class FullMatchSimulation:
         if ops.any_positive(fired):
             self._count_kick(kicker, vel, fired, kind)
         toucher = move_ball(ops, s, it, kicker, vel, fired, free, k, cfg)
+        # where the ball is before the referee may place it for a restart (set plays' rewards)
+        self.ball_before_referee = (ops.copy(s.bx), ops.copy(s.by))
         return referee_cycle(ops, s, t, toucher, cfg)
 
     def _count_kick(self, kicker: Array, vel: tuple, fired: Array, kind: Array) -> None:

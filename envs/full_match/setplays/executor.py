@@ -13,10 +13,13 @@ FCPortugal framework's plays:
 * **every cycle** (the simulation's intent hook, after the built-in team decided): the
   players of the current step walk to their positions; ``wait_time`` s after the step began
   they perform their behaviours (:data:`~.language.ACTIONS`; a kicker first walks round to
-  the back of the ball, so that a pass backward does not run through its body); the teammate a pass was
-  played to goes to meet the ball (FCPortugal's ActReceiveBall). Players of the play are never
+  the back of the ball, so that a pass backward does not run through its body); the teammate
+  a pass was played to (for a pass into space, the step's teammate placed nearest the point)
+  goes to meet the ball where it will be (FCPortugal's ActReceiveBall). Players of the play are never
   picked to chase by the built-in team, and during an offensive play nobody else goes for the
   ball or takes the set piece. Roles not in the current step are left to the built-in team.
+  A goalkeeper in a play never leaves its penalty area, and at the team's own kick-off the
+  players keep to their half (the referee would move them back).
 * **after every cycle** (:meth:`SetplayExecutor.update`): once ``wait_time`` has passed and
   the step's condition holds, the play moves to the next step or *finishes*.
 
@@ -67,6 +70,7 @@ __all__ = [
 OWNER_RADIUS = 0.5  # m: the nearest standing player this close to a low ball owns it
 SHOOT_RANGE = 9.0  # m: can_shoot within this distance of the goal's centre
 MAX_SETPLAY_S = 30.0  # s: a play still running after this long has failed
+KEEPER_AREA = (1.8, 3.0)  # m: depth and half width of the penalty area the goalkeeper stays in
 PASS_MIN = 2.5
 MARK_DISTANCE = 1.0  # m goal-side of the marked opponent
 X_LIMIT, Y_LIMIT = 14.8, 9.8  # positions are clipped into the pitch
@@ -109,6 +113,7 @@ class Situation:
     theirs: np.ndarray  # (11, 2)
     ours_standing: np.ndarray  # (11,) bool
     theirs_standing: np.ndarray
+    ball_velocity: tuple[float, float] = (0.0, 0.0)
 
     @property
     def kind(self) -> str:
@@ -133,6 +138,7 @@ def situation(state: Any, side: int, w: int = 0) -> Situation:
         mode_team=team * side,
         ball=(float(state.bx[w]) * sg, float(state.by[w]) * sg),
         ball_z=float(state.bz[w]),
+        ball_velocity=(float(state.bvx[w]) * sg, float(state.bvy[w]) * sg),
         ours=np.stack([x[us], y[us]], 1) * sg,
         theirs=np.stack([x[them], y[them]], 1) * sg,
         ours_standing=down[us] <= 0.0,
@@ -157,7 +163,11 @@ class Oriented:
     def region(self, r: Region) -> Region:
         if r.zone is not None:  # a named part of the pitch stays where it is
             return r
-        dx, dy = self.offset
+        # moved as its centre is (clipped into the pitch), so a region around a point stays
+        # reachable where the point was clipped
+        cx, cy = r.centre
+        px, py = self.point((cx, cy))
+        dx, dy = px - cx, py - cy
         return Region(r.x_min + dx, r.x_max + dx, r.y_min + dy, r.y_max + dy)
 
 
@@ -351,8 +361,26 @@ class SetplayExecutor:
             elif role in run.kicking:
                 run.kicking.discard(role)
                 run.done.add(role)
-                passes = [b.target for b in run.step.behaviours if b.role == role and b.action == "pass_to"]
-                run.receiving.update(t for t in passes if t is not None)
+                for b in run.step.behaviours:
+                    if b.role == role and b.action == "pass_to":
+                        receiver = b.target if b.target is not None else self._receiver(role, b.point)
+                        if receiver != role:  # a pass into space with nobody to meet it
+                            run.receiving.add(receiver)
+
+    def _receiver(self, passer: str, point: tuple[float, float]) -> str:
+        """Who meets a pass into space: the step's teammate placed nearest the point (or whose
+        move_to target is nearest it)."""
+        run = self.run
+        px, py = point
+        best, who = math.inf, passer
+        targets = {b.role: b.point for b in run.step.behaviours if b.action in ("move_to", "dribble")}
+        for p in run.step.ours:
+            if p.role == passer:
+                continue
+            for q in (targets.get(p.role), (p.x, p.y)):
+                if q is not None and math.hypot(q[0] - px, q[1] - py) < best:
+                    best, who = math.hypot(q[0] - px, q[1] - py), p.role
+        return who
 
     def _end(self, result: str, reason: str, scored: bool, conceded: bool) -> Outcome:
         run = self.run
@@ -438,6 +466,7 @@ class SetplayExecutor:
         step = run.step
         acting = (sim.cycle - run.step_began) * CYCLE_S >= step.wait_time
         behaviours = {b.role: b for b in step.behaviours} if acting else {}
+        own_kick_off = sit.mode == "kick_off" and sit.mode_team > 0
         for p in step.ours:
             i = run.roles[p.role]
             target = run.oriented.point((p.x, p.y))
@@ -445,6 +474,11 @@ class SetplayExecutor:
             if p.role in run.receiving:  # a pass is on its way: go and meet the ball
                 b = Behaviour(p.role, "intercept")
             plan = self._plan(b, i, target, sit) if b is not None else _Plan(*target, *self._face_ball(i, sit))
+            if i == 0:  # the goalkeeper never leaves its penalty area for a play
+                plan.x = min(max(plan.x, -15.0), -15.0 + KEEPER_AREA[0])
+                plan.y = min(max(plan.y, -KEEPER_AREA[1]), KEEPER_AREA[1])
+            if own_kick_off:  # the kicking team keeps to its own half until the ball is played
+                plan.x = min(plan.x, 0.0)
             row = self.rows.start + i
             it.tx[row, w] = plan.x * self.sg
             it.ty[row, w] = plan.y * self.sg
@@ -506,9 +540,13 @@ class SetplayExecutor:
             gx, gy = -15.0 - ox, -oy
             g = max(math.hypot(gx, gy), 1e-6)
             return _Plan(ox + MARK_DISTANCE * gx / g, oy + MARK_DISTANCE * gy / g, math.atan2(oy - y, ox - x))
-        if a == "intercept":
-            direction = math.atan2(-by, 15.0 - bx)
-            return _Plan(bx - 0.2 * math.cos(direction), by - 0.2 * math.sin(direction), direction)
+        if a == "intercept":  # meet the ball where it will be (PositionBallGoal's lead)
+            lead = min(math.hypot(bx - x, by - y) / max(float(self._speed[i]), 0.3), 1.5)
+            vx, vy = sit.ball_velocity
+            px = min(max(bx + vx * lead, -X_LIMIT), X_LIMIT)
+            py = min(max(by + vy * lead, -Y_LIMIT), Y_LIMIT)
+            direction = math.atan2(-py, 15.0 - px)
+            return _Plan(px - 0.2 * math.cos(direction), py - 0.2 * math.sin(direction), direction)
         # wait: hold the step's position, facing the ball
         return _Plan(*place, *self._face_ball(i, sit), walk=True)
 

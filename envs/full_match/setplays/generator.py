@@ -32,7 +32,7 @@ supporting player or opponent, an extra or a skipped step; weights in :data:`PLA
 | overlap | play_on | offensive | 3 (4) / 1 (2) | 3 | full-back overlaps the winger, crosses |
 | switch_of_play | play_on | offensive | 3 (4) / 2 (3) | 2 (3) | via a central pivot to the far winger |
 | through_ball | play_on | offensive | 2 (3) / 2 (1, 3) | 3 | run behind the defence, ball into space, shot |
-| kick_off_long_ball | kick_off | offensive | 3 (4) / 0 (1) | 2 (3) | back pass, long ball down the flank |
+| kick_off_long_ball | kick_off | offensive | 3 (4) / 0 (1) | 2 (3) | sideways pass, long ball down the flank |
 | goal_kick_to_wing | goal_kick | offensive | 3 (4) / 1 (2) | 2 (3) | short to a wide full-back, up the line |
 | free_kick_layoff | free_kick | offensive | 2 (3) / 3 (4) | 2 | lay-off sideways, shot past the wall |
 | free_kick_cross | free_kick | offensive | 3 (4) / 3 (2) | 2 | wide free kick crossed to a runner, shot |
@@ -58,8 +58,10 @@ In more words:
   ball to the free winger on the far side (who may then dribble on).
 * **through_ball**: the passer holds the ball in midfield while a forward runs onto the
   shoulder of the last defenders; the ball goes into the space behind them and he shoots.
-* **kick_off_long_ball**: the taker rolls the kick-off back to a midfielder, who lofts it to
-  a winger running down the flank (who may then dribble in); the opponents are in their half.
+* **kick_off_long_ball**: the taker rolls the kick-off sideways to a midfielder beside him
+  (at a kick-off the kicking team keeps to its own half, so a pass back is impossible), who
+  lofts it to a winger running down the flank (who may then dribble in); the opponents are
+  in their half.
 * **goal_kick_to_wing**: the goalkeeper plays the goal kick short to a full-back who has
   dropped wide of the area; he passes up the line to the winger (who may carry it on).
 * **free_kick_layoff**: a free kick in front of goal is laid off sideways (free kicks are
@@ -152,11 +154,11 @@ MAX_PASS = 13.5  # m: under the longest kick (14 m)
 THEIR_BACK = Region.named("their_back")
 OUR_BACK = Region.named("our_back")
 OUR_MIDDLE = Region.named("our_middle")
-OUR_HALF_DEEP = Region(-16.0, -3.0, -11.0, 11.0)
-OUR_AREA = Region(-16.0, -13.2, -3.0, 3.0)
-OUR_GOAL_MOUTH = Region(-16.0, -14.4, -1.3, 1.3)
-OUR_GOAL_MOUTH_WIDE = Region(-16.0, -14.2, -1.6, 1.6)
-THEIR_HALF = Region(0.0, 16.0, -11.0, 11.0)
+# fixed areas are named, so that they stay where they are when a play is moved to the ball
+OUR_HALF = Region.named("our_half")
+OUR_AREA = Region.named("our_area")
+OUR_GOAL_MOUTH = Region.named("our_goal_mouth")
+THEIR_HALF = Region.named("their_half")
 
 
 @dataclass(frozen=True)
@@ -186,7 +188,7 @@ PLAY_IDEAS: tuple[PlayIdea, ...] = (
     PlayIdea("overlap", "play_on", "offensive", 0.07, "the full-back overlaps the winger and crosses"),
     PlayIdea("switch_of_play", "play_on", "offensive", 0.06, "via a central pivot to the free far winger"),
     PlayIdea("through_ball", "play_on", "offensive", 0.09, "ball into the space behind the defence, shot"),
-    PlayIdea("kick_off_long_ball", "kick_off", "offensive", 0.05, "back pass, long ball to a winger down the flank"),
+    PlayIdea("kick_off_long_ball", "kick_off", "offensive", 0.05, "sideways pass, long ball to a winger"),
     PlayIdea(
         "goal_kick_to_wing", "goal_kick", "offensive", 0.05, "short to a wide full-back, up the line to the winger"
     ),
@@ -737,7 +739,9 @@ def _through_ball(d: _Demo) -> Condition:
 def _kick_off_long_ball(d: _Demo) -> Condition:
     d.ball = (0.0, 0.0)
     d.our("taker", -0.35, 0.0, spread=0.1)
-    d.our("pivot", d.u(-4.5, -3.5), d.u(-1.0, 1.0))
+    # the pivot stands beside the taker: at a kick-off the kicking team keeps to its own half,
+    # so the first pass goes sideways (a pass back would need the taker in the other half)
+    d.our("pivot", d.u(-0.8, -0.3), d.u(2.0, 3.0))  # on the winger's side (half the plays are mirrored)
     d.our("winger", d.u(-3.5, -2.0), d.u(5.5, 7.0))
     if d.extra():
         d.our("far_winger", d.u(-3.5, -2.0), -d.u(5.5, 7.0))
@@ -855,7 +859,7 @@ def _pressing(d: _Demo) -> Condition:
 
     d.step(0.0, [_move("presser", close)] + cover(), d.arrived("presser", close))
     d.step(0.0, [_intercept("presser")] + cover(), d.won(), ball_at=d.ball, at_least=d.u(4.0, 6.0))
-    return d.abort(_or(_ball_in(OUR_MIDDLE), _ball_in(OUR_BACK)), _ball_in(OUR_HALF_DEEP))
+    return d.abort(_or(_ball_in(OUR_MIDDLE), _ball_in(OUR_BACK)), _ball_in(OUR_HALF))
 
 
 def _zonal_block(d: _Demo) -> Condition:
@@ -881,7 +885,7 @@ def _zonal_block(d: _Demo) -> Condition:
         ex, ey = d.ours["edge"]
         react.append(_move("edge", d.point(ex - 0.5, ey + 0.5, 0.3)))
     d.step(0.0, react, d.won(), at_least=d.u(8.0, 12.0))
-    return d.abort(_ball_in(OUR_GOAL_MOUTH), _ball_in(OUR_GOAL_MOUTH_WIDE))
+    return d.abort(_ball_in(OUR_GOAL_MOUTH), _ball_in(OUR_AREA))
 
 
 def _man_marking(d: _Demo) -> Condition:

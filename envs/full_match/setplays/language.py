@@ -42,6 +42,7 @@ __all__ = [
     "CONDITION_LEAVES",
     "CONDITION_OPS",
     "HORIZONTAL_ZONES",
+    "AREAS",
     "VERTICAL_ZONES",
     "LIMITS",
     "Region",
@@ -93,6 +94,16 @@ CONDITION_OPS = ("and", "or", "not")
 HORIZONTAL_ZONES = ("our_back", "our_middle", "our_front", "their_front", "their_middle", "their_back")
 VERTICAL_ZONES = ("far_right", "middle_right", "center_right", "center_left", "middle_left", "far_left")
 HALF_LENGTH, HALF_WIDTH = 15.0, 10.0  # the league's pitch (geometry.ROBOCUP_3D)
+# fixed areas of the pitch (the league's penalty areas 1.8 m x 6 m, the mouths of the goals,
+# the halves), named so that a play moved to the ball's position leaves them where they are
+AREAS = {
+    "our_area": (-HALF_LENGTH - 1, -HALF_LENGTH + 1.8, -3.0, 3.0),
+    "their_area": (HALF_LENGTH - 1.8, HALF_LENGTH + 1, -3.0, 3.0),
+    "our_goal_mouth": (-HALF_LENGTH - 1, -HALF_LENGTH + 0.8, -1.6, 1.6),
+    "their_goal_mouth": (HALF_LENGTH - 0.8, HALF_LENGTH + 1, -1.6, 1.6),
+    "our_half": (-HALF_LENGTH - 1, 0.0, -HALF_WIDTH - 1, HALF_WIDTH + 1),
+    "their_half": (0.0, HALF_LENGTH + 1, -HALF_WIDTH - 1, HALF_WIDTH + 1),
+}
 
 # Sizes a set play may not exceed (a hostile or broken file stops here, not deep inside).
 LIMITS = {
@@ -128,10 +139,13 @@ class Region:
 
     @classmethod
     def named(cls, zone: str) -> Region:
-        """A toolkit region: ``"field"``, a horizontal band (``"their_back"``), a vertical band
-        (``"far_left"``), or both joined by ``/`` (``"their_back/center_left"``)."""
+        """A named region: ``"field"``, a fixed area of :data:`AREAS` (``"our_area"``, the
+        penalty area), a horizontal band of the toolkit (``"their_back"``), a vertical band
+        (``"far_left"``), or both bands joined by ``/`` (``"their_back/center_left"``)."""
         if not isinstance(zone, str):
             raise SetplayError("", f"a zone must be a string, got {zone!r}")
+        if zone in AREAS:
+            return cls(*AREAS[zone], zone)
         x0, x1, y0, y1 = -HALF_LENGTH - 1, HALF_LENGTH + 1, -HALF_WIDTH - 1, HALF_WIDTH + 1
         across = along = False  # a zone names at most one band of each direction
         if zone != "field":
@@ -151,8 +165,8 @@ class Region:
                 else:
                     raise SetplayError(
                         "",
-                        f"unknown zone {zone!r}: use 'field', one of {list(HORIZONTAL_ZONES)}, one of "
-                        f"{list(VERTICAL_ZONES)}, or 'horizontal/vertical'",
+                        f"unknown zone {zone!r}: use 'field', an area of {list(AREAS)}, one of "
+                        f"{list(HORIZONTAL_ZONES)}, one of {list(VERTICAL_ZONES)}, or 'horizontal/vertical'",
                     )
         return cls(x0, x1, y0, y1, zone)
 
