@@ -70,7 +70,7 @@ CSV_NAMES = (
 PNG_NAMES = tuple(name.replace(".csv", ".png") for name in CSV_NAMES)
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 # the documented floors of the shipped artefact's agreement with the 14 play ideas (shipped: about
-# 0.495 / 0.963 / 0.911)
+# 0.535 / 0.966 / 0.869)
 FLOOR_ARI, FLOOR_PURITY, FLOOR_LEVEL1_PURITY = 0.45, 0.93, 0.85
 FAST = OrganiseConfig(restarts=3)  # for the tests that organise several times
 

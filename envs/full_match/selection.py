@@ -10,7 +10,7 @@
 | Agents | `agents= ['left_selector']` (`self_play=True`: also `'right_selector'`) |
 | Agents | 1 (2 with self-play) |
 | Action Shape | () |
-| Action Values | Discrete(C*): the cluster id (C* = 54 for the shipped library) |
+| Action Values | Discrete(C*): the cluster id (C* = 48 for the shipped library) |
 | Observation Shape | (71,) |
 | Observation Values | [-1, 1] |
 
