@@ -67,7 +67,10 @@ def test_registry_and_spaces():
     assert cont.possible_agents == list(AGENTS) and cont.action_space("right_4").shape == (6,)
     assert cont.observation_space("right_4").shape == (42 + 12,)
     assert full_match_v0.parallel_env(controlled="right").possible_agents == list(AGENTS[11:])
-    assert full_match_v0.__doc__.count("| Agents |") == 2  # the PettingZoo table opens the docs
+    # the PettingZoo tables open the docs of both environments (per-player control, set-play selection)
+    assert full_match_v0.__doc__.count("| Agents |") == 4
+    assert full_match_v0.__doc__.count("# Full match (11 v 11)") == 1
+    assert full_match_v0.__doc__.count("# Full match: set-play selection") == 1
 
 
 def test_observations_and_state_in_bounds():
