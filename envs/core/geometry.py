@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 from .validation import check_fields
 
-__all__ = ["Pitch", "VSSS_3V3", "ROBOCUP_3D"]
+__all__ = ["Pitch", "Box", "VSSS_3V3", "ROBOCUP_3D"]
 
 
 @dataclass(frozen=True)
@@ -118,3 +118,35 @@ ROBOCUP_3D = Pitch(
     goal_height=0.8,
     post_radius=0.05,
 )
+
+
+@dataclass(frozen=True)
+class Box:
+    """An axis-aligned rectangle of the pitch, m: the corner kick's action regions and the set
+    plays' regions are boxes."""
+
+    x_min: float
+    x_max: float
+    y_min: float
+    y_max: float
+
+    def contains(self, x: float, y: float) -> bool:
+        return self.x_min <= x <= self.x_max and self.y_min <= y <= self.y_max
+
+    @property
+    def centre(self) -> tuple[float, float]:
+        return (0.5 * (self.x_min + self.x_max), 0.5 * (self.y_min + self.y_max))
+
+    def map(self, ax: float, ay: float) -> tuple[float, float]:
+        """The point of the box that ``[-1, 1]^2`` coordinates name (an affine map)."""
+        return (
+            self.x_min + (ax + 1.0) * 0.5 * (self.x_max - self.x_min),
+            self.y_min + (ay + 1.0) * 0.5 * (self.y_max - self.y_min),
+        )
+
+    def unmap(self, x: float, y: float) -> tuple[float, float]:
+        """Inverse of :meth:`map` (the action that names a point)."""
+        return (
+            2.0 * (x - self.x_min) / (self.x_max - self.x_min) - 1.0,
+            2.0 * (y - self.y_min) / (self.y_max - self.y_min) - 1.0,
+        )

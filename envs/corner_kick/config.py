@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from ..core.ball import ROBOCUP_BALL, BallModel
-from ..core.geometry import ROBOCUP_3D, Pitch
+from ..core.geometry import ROBOCUP_3D, Box, Pitch
 from ..core.league import CYCLE, corner_spot
 from ..core.skills import CONTROLLED_KICK, NAO, SHORT_KICK, KickSpec, PlayerSpec
 from ..core.validation import check_choice, check_finite_number, check_int
@@ -45,27 +45,8 @@ def check_side(side: object) -> int | None:
     return side
 
 
-@dataclass(frozen=True)
-class Region:
-    """An axis-aligned rectangle; :meth:`map` sends ``[-1, 1]^2`` onto it affinely."""
-
-    x_min: float
-    x_max: float
-    y_min: float
-    y_max: float
-
-    def map(self, ax: float, ay: float) -> tuple[float, float]:
-        return (
-            self.x_min + (ax + 1.0) * 0.5 * (self.x_max - self.x_min),
-            self.y_min + (ay + 1.0) * 0.5 * (self.y_max - self.y_min),
-        )
-
-    def unmap(self, x: float, y: float) -> tuple[float, float]:
-        """Inverse of :meth:`map` (the action that names a point)."""
-        return (
-            2.0 * (x - self.x_min) / (self.x_max - self.x_min) - 1.0,
-            2.0 * (y - self.y_min) / (self.y_max - self.y_min) - 1.0,
-        )
+# an axis-aligned rectangle; ``map`` sends [-1, 1]^2 onto it affinely (the shared geometry.Box)
+Region = Box
 
 
 @dataclass(frozen=True)

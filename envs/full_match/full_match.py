@@ -315,7 +315,22 @@ def skill_indices(actions: dict[str, Any], agents: list[str]) -> np.ndarray:
     return np.array([[skill_index(a, v)] for a, v in zip(agents, values)], dtype=np.int64)
 
 
-class FullMatchParallelEnv(SoccerParallelEnv):
+class MatchViews:
+    """The global state and the rendered frame of a one-world full match (``self._sim``,
+    ``self.config``, ``self._renderer``): shared by both full-match environments."""
+
+    def state(self) -> np.ndarray:
+        return self._sim.global_state()[:, 0].astype(np.float32)
+
+    def _frame(self) -> np.ndarray:
+        if self._renderer is None:
+            from .rendering import MatchRenderer
+
+            self._renderer = MatchRenderer(self.config)
+        return self._renderer.frame(self._sim.state, 0)
+
+
+class FullMatchParallelEnv(MatchViews, SoccerParallelEnv):
     """The full match (PettingZoo Parallel API); see the module docs."""
 
     metadata = {"name": "full_match_v0", "render_modes": ["human", "rgb_array"], "render_fps": RENDER_FPS,
@@ -405,16 +420,6 @@ class FullMatchParallelEnv(SoccerParallelEnv):
                 info["match"] = match
             infos[a] = info
         return infos
-
-    def state(self) -> np.ndarray:
-        return self._sim.global_state()[:, 0].astype(np.float32)
-
-    def _frame(self) -> np.ndarray:
-        if self._renderer is None:
-            from .rendering import MatchRenderer
-
-            self._renderer = MatchRenderer(self.config)
-        return self._renderer.frame(self._sim.state, 0)
 
     @property
     def play_mode(self) -> str:

@@ -129,6 +129,7 @@ from ..core.batched import check_keywords
 from ..core.parallel import SoccerParallelEnv
 from ..core.validation import check_action_keys, check_choice, check_finite_number, check_seed
 from .config import TEAM_SIZE, FullMatchConfig, PlayMode
+from .full_match import MODE_NAMES, MatchViews
 from .setplays.artefact import SetplayClustering, load_clustering
 from .setplays.casebase import CaseBase, Decision
 from .setplays.executor import OWNER_RADIUS, Outcome, SetplayExecutor, mode_name, situation
@@ -176,7 +177,7 @@ class _Selector:
         self.ended = []
 
 
-class SetplaySelectionEnv(SoccerParallelEnv):
+class SetplaySelectionEnv(MatchViews, SoccerParallelEnv):
     """Set-play selection in the full match (PettingZoo Parallel API); see the module docs."""
 
     metadata = {"name": "full_match_setplay_v0", "render_modes": ["human", "rgb_array"], "render_fps": 50,
@@ -285,16 +286,6 @@ class SetplaySelectionEnv(SoccerParallelEnv):
         if self.render_mode == "human":
             self.render()
         return observations, rewards, terminations, truncations, infos
-
-    def state(self) -> np.ndarray:
-        return self._sim.global_state()[:, 0].astype(np.float32)
-
-    def _frame(self) -> np.ndarray:
-        if self._renderer is None:
-            from .rendering import MatchRenderer
-
-            self._renderer = MatchRenderer(self.config)
-        return self._renderer.frame(self._sim.state, 0)
 
     # -- decisions -----------------------------------------------------------------------------
     def _cluster(self, agent: str, action: Any) -> int:
@@ -464,8 +455,6 @@ class SetplaySelectionEnv(SoccerParallelEnv):
     def _infos(self, done: bool) -> dict[str, dict]:
         s = self._sim.state
         left, right = int(s.score_left[0]), int(s.score_right[0])
-        from .full_match import MODE_NAMES
-
         infos = {}
         for sel in self._selectors:
             if sel.agent is None:

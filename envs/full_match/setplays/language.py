@@ -35,6 +35,8 @@ import re
 from dataclasses import dataclass, field
 from typing import Any
 
+from ...core.geometry import Box
+
 __all__ = [
     "PLAY_MODES",
     "KINDS",
@@ -128,13 +130,10 @@ class SetplayError(ValueError):
 
 
 @dataclass(frozen=True)
-class Region:
-    """An axis-aligned box of the pitch in the team's frame, m; ``zone`` names a toolkit region."""
+class Region(Box):
+    """An axis-aligned box of the pitch in the team's frame, m (:class:`~...core.geometry.Box`);
+    ``zone`` names it when it is a named region (:meth:`named`)."""
 
-    x_min: float
-    x_max: float
-    y_min: float
-    y_max: float
     zone: str | None = None
 
     @classmethod
@@ -175,9 +174,6 @@ class Region:
         """The square of half-side ``radius`` around a point (FCPortugal's point regions)."""
         return cls(x - radius, x + radius, y - radius, y + radius)
 
-    def contains(self, x: float, y: float) -> bool:
-        return self.x_min <= x <= self.x_max and self.y_min <= y <= self.y_max
-
     def mirrored(self) -> Region:
         """The region reflected across the x axis (an inverted set play)."""
         zone = self.zone
@@ -188,10 +184,6 @@ class Region:
             ]
             return Region.named("/".join(parts))
         return Region(self.x_min, self.x_max, 0.0 - self.y_max, 0.0 - self.y_min)  # 0.0 - y: never -0.0
-
-    @property
-    def centre(self) -> tuple[float, float]:
-        return (0.5 * (self.x_min + self.x_max), 0.5 * (self.y_min + self.y_max))
 
 
 def field_zone(x: float, y: float) -> tuple[int, int]:
