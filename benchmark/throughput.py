@@ -490,7 +490,8 @@ def main(argv: list[str] | None = None) -> int:
     width = max(len(r["name"]) for r in rows)
     print(f"{'what':<{width}}  {'batch':>6}  {'rate':>12}  unit")
     for r in rows:
-        rate = f"{r['rate']:>12.3f}" if r["unit"] in ("fraction", "s") else f"{r['rate']:>12,.0f}"
+        small = r["unit"] in ("fraction", "s") or r["rate"] < 100  # e.g. decisions/s: keep the decimals
+        rate = f"{r['rate']:>12.3f}" if small else f"{r['rate']:>12,.0f}"
         extra = ""
         if "cycles" in r:
             extra = (f"   per episode: {r['cycles']:.0f} cycles, {r['bullet_steps']:.0f} pybullet steps, "

@@ -98,6 +98,35 @@ holds the full match's statistics (goals, possession, shots, passes, events, bal
 every 0.1 s for the seed's Figure 6 heat maps), the `result` (win, draw, loss) and
 `setplay_stats` (decisions, plays started, succeeded, failed, interrupted, uses per cluster).
 
+### Reference policies, measured
+
+`python -m soccerzoo.benchmark.setplay_selection --matches 20` (2 x 300 s, the medium team
+with its selector on the left, the shipped library, seeds 0-19, a 2-core AMD EPYC,
+2026-12-14), next to the medium team without set plays (`full_match_levels`, 100 matches)
+and the seed's Table 1 (BahiaRT before learning):
+
+| medium against | random cluster | case-based, whole library | no set plays | seed's Table 1 |
+|---|---|---|---|---|
+| weak | W5 D12 L3, 0.35 - 0.30 | W9 D10 L1, 0.65 - 0.15 | W64 D34 L2, 0.91 - 0.06 | W59 D41 L0, 0.87 - 0.00 |
+| medium | W1 D13 L6, 0.10 - 0.35 | W1 D12 L7, 0.15 - 0.50 | W27 D56 L17, 0.45 - 0.33 | W16 D58 L26, 0.31 - 0.41 |
+| strong | W0 D0 L20, 0.15 - 10.20 | W0 D0 L20, 0.20 - 9.75 | W0 D0 L100, 0.22 - 5.91 | W0 D0 L100, 0.01 - 5.64 |
+
+About 30 (weak, medium) to 56 (strong) plays a match start; 12-35% succeed, 63-86% fail. With
+the shipped synthetic library and the medium team's players (0.6 of NAO's speed, 3 x the kick
+errors) most offensive open-play and corner plays are lost before their last step, while the
+defensive ones (pressing, man marking, zonal block) mostly succeed; chosen at random, or by
+case-based reasoning alone, set plays make the team weaker than its built-in play. A
+selector has to learn which clusters help where: there is room between the reference rows
+and the built-in team. 20 matches per row: the counts are rough (a goal a match is about
++-0.2 at this size).
+
+### Speed
+
+`python -m soccerzoo.benchmark.throughput setplays` (same machine): a match with set-play
+selection takes 24.7 s (about 33 decisions, 1.4 decisions/s, 1,300-1,400 match cycles/s);
+organising the 382 set plays takes 9.0 s, generating them 0.14 s, loading the shipped library
+0.12 s.
+
 ### Arguments
 
 ``` python
