@@ -18,8 +18,6 @@ What is tested:
 * ``write_figures``: the CSV data of the seed's Figures 4 and 5 (consistent with the artefact) and the
   PNG plots, and CSV only without matplotlib;
 * the ``soccerzoo setplays generate | check | cluster`` commands and their errors.
-
-Tests marked ``xfail(strict=True)`` expose bugs found in the code under test (see their reasons).
 """
 
 from __future__ import annotations

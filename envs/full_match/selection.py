@@ -509,7 +509,8 @@ class SetplaySelectionEnv(MatchViews, SoccerParallelEnv):
 
 def _controls(s: Any, team: int) -> bool:
     """Whether a standing player of ``team`` (+1 left) has the ball at its feet (world 0):
-    within the executor's owner radius of a low ball slower than 1.5 m/s."""
+    within the executor's owner radius of a low ball slower than 1.5 m/s (a player of the other
+    team may be as close: a contested ball counts)."""
     if float(s.bz[0]) > 0.3 or float(s.bvx[0]) ** 2 + float(s.bvy[0]) ** 2 > 1.5**2:
         return False
     rows = slice(0, TEAM_SIZE) if team > 0 else slice(TEAM_SIZE, 2 * TEAM_SIZE)

@@ -62,6 +62,7 @@ __all__ = [
     "situation",
     "mode_name",
     "bind_roles",
+    "ball_owner",
     "OWNER_RADIUS",
     "SHOOT_RANGE",
     "MAX_SETPLAY_S",
@@ -391,17 +392,7 @@ class SetplayExecutor:
     # -- conditions ----------------------------------------------------------------------------
     def owner(self, sit: Situation) -> tuple[int, int] | None:
         """``(team, index)`` of the ball's owner (team +1 ours, -1 theirs), or ``None``."""
-        if sit.ball_z > 0.3:
-            return None
-        bx, by = sit.ball
-        best, who = OWNER_RADIUS, None
-        for team, pos, standing in ((1, sit.ours, sit.ours_standing), (-1, sit.theirs, sit.theirs_standing)):
-            d = np.hypot(pos[:, 0] - bx, pos[:, 1] - by)
-            d[~standing] = np.inf
-            i = int(d.argmin())
-            if d[i] <= best:
-                best, who = float(d[i]), (team, i)
-        return who
+        return ball_owner(sit)
 
     def _role_position(self, role: str, sit: Situation) -> tuple[float, float] | None:
         run = self.run
@@ -580,6 +571,22 @@ class _Plan:
     kick: int = 0
     kick_dir: float = 0.0
     kick_dist: float = 0.0
+
+
+def ball_owner(sit: Situation) -> tuple[int, int] | None:
+    """``(team, index)`` of the ball's owner in ``sit`` (team +1 the situation's side, -1 the
+    other), or ``None``: the nearest standing player within :data:`OWNER_RADIUS` of a low ball."""
+    if sit.ball_z > 0.3:
+        return None
+    bx, by = sit.ball
+    best, who = OWNER_RADIUS, None
+    for team, pos, standing in ((1, sit.ours, sit.ours_standing), (-1, sit.theirs, sit.theirs_standing)):
+        d = np.hypot(pos[:, 0] - bx, pos[:, 1] - by)
+        d[~standing] = np.inf
+        i = int(d.argmin())
+        if d[i] <= best:
+            best, who = float(d[i]), (team, i)
+    return who
 
 
 def _lane_free(a: tuple[float, float], b: tuple[float, float], opponents: np.ndarray, width: float = 1.0) -> bool:
