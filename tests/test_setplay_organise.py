@@ -215,7 +215,9 @@ def test_search_range_of_generated_matrices(plays80):
     params = DistanceParams(mirror=True)
     d1 = level1_matrix(plays80, params)
     k = distinct_count(d1)
-    assert 1 < k <= 80
+    # the 14 ideas' variants give many distinct level-1 objects, but fewer than the plays: identical
+    # signatures repeat, which is why search_range stops below the distinct count (23 for seed 0)
+    assert 10 <= k < 80
     assert list(search_range(d1)) == [c for c in c_range(80) if c < k]
     # identical plays are one object, whatever their names
     twice = level2_matrix([plays80[0], dataclasses.replace(plays80[0], name="copy")] + list(plays80[1:4]), params)

@@ -147,7 +147,7 @@ full_match_v0.parallel_env(control="setplay", setplays=None, opponent="medium", 
 from __future__ import annotations
 
 import numbers
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -176,20 +176,6 @@ BALL_SAMPLE_CYCLES = 5
 WIN_WAIT_S = 2.0  # s: how long a team that won the ball in play has to bring it under control
 
 
-SELECTION_ARGUMENTS = (
-    "control",
-    "setplays",
-    "opponent",
-    "team",
-    "half_time_s",
-    "selection",
-    "self_play",
-    "min_decision_interval_s",
-    "reward_dx_scale",
-    "keep_case_history",
-)
-
-
 @dataclass
 class _Selector:
     """One side's selector: its pending decision, running play and statistics."""
@@ -200,10 +186,7 @@ class _Selector:
     mask: np.ndarray | None = None
     running: dict | None = None  # the play in progress: index, cluster, ball_x0, ...
     last_end_cycle: int = -(10**9)
-    ended: list | None = None
-
-    def __post_init__(self) -> None:
-        self.ended = []
+    ended: list = field(default_factory=list)  # the plays that ended in the current step
 
 
 class SetplaySelectionEnv(MatchViews, SoccerParallelEnv):
@@ -530,6 +513,10 @@ def _empty_stats(num_clusters: int) -> dict[str, Any]:
         "reward": 0.0,
         "cluster_uses": [0] * num_clusters,
     }
+
+
+# the environment's keyword arguments, as its constructor declares them
+SELECTION_ARGUMENTS = tuple(SetplaySelectionEnv.__init__.__kwdefaults__)
 
 
 def check_selection_arguments(kwargs: dict[str, Any]) -> None:

@@ -91,8 +91,7 @@ class OrganiseConfig:
             raise ValueError(f"distances must be a DistanceParams, got {type(self.distances).__name__}")
 
     def as_dict(self) -> dict[str, Any]:
-        d = asdict(self)
-        return d
+        return asdict(self)
 
 
 def c_range(n: int) -> range:
