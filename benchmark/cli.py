@@ -2,6 +2,8 @@
 
     soccerzoo demo [--worlds N] [--difficulties D ...] [--seed S]
     soccerzoo setplays generate|cluster|check ...   (see soccerzoo.envs.full_match.setplays.commands)
+    soccerzoo train --env ENV --algo ALGO ...        (see soccerzoo.baselines.commands)
+    soccerzoo evaluate CHECKPOINT | --policy random|scripted --env ENV ...
 
 ``demo`` runs the VSSS attacker with the scripted attacker and with uniformly random
 actions at several difficulties, and the corner kick's scripted set play and random actions
@@ -27,9 +29,14 @@ def main(argv: list[str] | None = None) -> int:
     from ..envs.full_match.setplays import commands as setplays
 
     setplays.add_parser(commands)
+    from ..baselines import commands as baselines
+
+    baselines.add_parsers(commands)
     args = parser.parse_args(argv)
     if args.command == "setplays":
         return setplays.run(args, parser)
+    if args.command in ("train", "evaluate"):
+        return baselines.run(args, parser)
     if args.command == "demo":
         from .demo import run_demo
 

@@ -10,7 +10,8 @@ Each environment is a module with PettingZoo's conventions (``parallel_env``, ``
   Soccer Simulation league, with built-in teams at three strengths and per-player control.
 
 Importing this package registers the environments in PettingZoo's registry, e.g.
-``pettingzoo.make("parallel", "soccerzoo/vsss-v0")``.
+``pettingzoo.make("parallel", "soccerzoo/vsss-v0")``, and their single-agent configurations in
+Gymnasium's (:mod:`soccerzoo.envs.gymnasium_envs`), e.g. ``gymnasium.make("soccerzoo/VSSSAttacker-v0")``.
 
 Shared parts live in :mod:`soccerzoo.envs.core` (array backend, pitch geometry, league rules,
 ball model, humanoid skills, 2-D physics, rendering, input validation); each environment's own
@@ -18,8 +19,10 @@ parts in its folder.
 """
 
 from . import corner_kick_v0, full_match_v0, vsss_v0
+from .gymnasium_envs import register_gymnasium
 from .registration import register_all
 
 register_all()
+register_gymnasium()
 
 __all__ = ["vsss_v0", "corner_kick_v0", "full_match_v0"]

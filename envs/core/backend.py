@@ -71,6 +71,15 @@ class ArrayOps:
     uniform: Callable
     normal: Callable  # normal(rng, shape): standard normal draws
 
+    def __reduce__(self) -> tuple:
+        # pickled as the call that builds it (the functions and modules cannot be pickled),
+        # so a simulation can be saved to resume training
+        if self.name == "numpy":
+            return numpy_ops, (self.dtype,)
+        if self.name == "torch":
+            return torch_ops, (str(self.device), self.dtype)
+        return scalar_ops, ()
+
 
 def _numpy_atan2(y: np.ndarray, x: np.ndarray) -> np.ndarray:
     """``np.arctan2``, or torch's on the same memory for large arrays when torch is installed.

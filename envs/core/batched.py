@@ -56,6 +56,19 @@ class BatchedEnvBase(abc.ABC):
         self._torch = torch
         self._renderer = None
 
+    def __getstate__(self) -> dict[str, Any]:
+        # picklable (to save a run for resuming): the torch module and a window are not
+        state = self.__dict__.copy()
+        state["_torch"] = None
+        state["_renderer"] = None
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        import torch
+
+        self.__dict__.update(state)
+        self._torch = torch
+
     @abc.abstractmethod
     def _new_renderer(self) -> Any:
         """The environment's renderer (an object with ``frame(state, world)``)."""

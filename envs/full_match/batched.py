@@ -98,6 +98,14 @@ class FullMatchBatchedEnv(BatchedEnvBase):
         terminated = self._tensor(done > 0)
         return self._batch_first(obs), self._tensor(res.reward).T, terminated, self._torch.zeros_like(terminated), info
 
+    def action_mask(self) -> Any:
+        """The current action masks, ``(num_envs, A, 16)`` (discrete actions only; 1 = allowed)."""
+        if not self._discrete:
+            raise ValueError("action masks exist for action_type='discrete' only")
+        if self._rng is None:
+            raise RuntimeError("action_mask() called before reset()")
+        return self._tensor(self._sim.masks()).permute(2, 0, 1)
+
     def _check_actions(self, actions: Any) -> Any:
         """The actions as the simulation's arrays, or a ``ValueError`` that names the problem.
 

@@ -1,0 +1,159 @@
+"""``soccerzoo train`` and ``soccerzoo evaluate``.
+
+    soccerzoo train --env ENV --algo ALGO [--env-arg KEY=VALUE ...] [--config FILE]
+                    [--set SECTION.KEY=VALUE ...] [--seed N] [--steps N] [--device cpu|cuda]
+                    [--out DIR] [--resume] [--print-config] [--no-progress]
+    soccerzoo evaluate CHECKPOINT [--episodes N] [--opponent LEVEL] [--seed N] [--json]
+    soccerzoo evaluate --policy random|scripted --env ENV [--env-arg KEY=VALUE ...] [--episodes N] ...
+
+``train`` reads the shipped config of (ENV, ALGO) unless ``--config`` names another, applies
+the overrides (``--seed``, ``--steps`` and ``--device`` are shorthands for ``--set
+train.seed=...`` and so on) and trains into ``--out`` (default ``runs/<env>_<algo>_seed<N>``).
+``evaluate`` plays held-out episodes (seeds from 1,000,000 unless ``--seed``) and prints the
+standard metrics.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any
+
+__all__ = ["add_parsers", "run"]
+
+
+def add_parsers(commands: Any) -> None:
+    """Add ``train`` and ``evaluate`` to the ``soccerzoo`` command's subparsers."""
+    train = commands.add_parser("train", help="train a baseline (dqn, ddpg, td3, sac, ppo) on an environment")
+    train.add_argument("--env", choices=("vsss", "corner_kick", "full_match"), help="the environment")
+    train.add_argument("--algo", choices=("dqn", "ddpg", "td3", "sac", "ppo"), help="the algorithm")
+    train.add_argument("--config", help="a config file (default: the shipped one of --env and --algo)")
+    train.add_argument("--env-arg", action="append", default=[], metavar="KEY=VALUE", help="an environment argument")
+    train.add_argument(
+        "--set", action="append", default=[], metavar="SECTION.KEY=VALUE", help="override a config value"
+    )
+    train.add_argument("--seed", type=int, help="shorthand for --set train.seed=N")
+    train.add_argument("--steps", type=int, help="environment steps (shorthand for --set train.steps=N)")
+    train.add_argument("--device", help="cpu or cuda (shorthand for --set train.device=...)")
+    train.add_argument("--out", help="the run's folder (default runs/<env>_<algo>_seed<N>)")
+    train.add_argument("--resume", action="store_true", help="carry on the run in --out from its last checkpoint")
+    train.add_argument("--print-config", action="store_true", help="print the resolved config and exit")
+    train.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+    evaluate = commands.add_parser("evaluate", help="standard metrics of a checkpoint or a reference policy")
+    evaluate.add_argument("checkpoint", nargs="?", help="a checkpoint written by soccerzoo train")
+    evaluate.add_argument("--policy", choices=("random", "scripted"), help="a reference policy instead of a checkpoint")
+    evaluate.add_argument("--env", choices=("vsss", "corner_kick", "full_match"), help="with --policy: the environment")
+    evaluate.add_argument("--env-arg", action="append", default=[], metavar="KEY=VALUE")
+    evaluate.add_argument("--episodes", type=int, default=10)
+    evaluate.add_argument("--opponent", help="full_match: the opponent's level (weak, medium, strong)")
+    evaluate.add_argument("--seed", type=int, default=1_000_000, help="seed of the first episode (held out)")
+    evaluate.add_argument("--json", action="store_true", help="print the metrics as JSON")
+
+
+def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+    from .common.checkpoint import CheckpointError
+    from .common.config import ConfigError
+
+    try:
+        if args.command == "train":
+            return _train(args, parser)
+        return _evaluate(args, parser)
+    except (ConfigError, CheckpointError) as err:
+        print(f"soccerzoo {args.command}: error: {err}", file=sys.stderr)
+        return 2
+
+
+def _train(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+    from .common.config import load_config, to_toml
+    from .common.envs import check_applicable
+    from .common.run import Interrupted
+    from .train import train
+
+    if args.config is None and (args.env is None or args.algo is None):
+        parser.error("train needs --env and --algo (or --config FILE)")
+    if args.config is None:
+        from .common.envs import env_info
+
+        env_args = dict(_pairs(args.env_arg))
+        info = env_info(args.env, env_args)
+        if args.algo not in info.algorithms:  # say which fit before looking for a config file
+            check_applicable(args.env, args.algo, env_args)
+    overrides = list(args.set)
+    for name in ("seed", "steps", "device"):
+        value = getattr(args, name)
+        if value is not None:
+            overrides.append(f"train.{name}={value!r}" if name != "device" else f'train.device="{value}"')
+    config = load_config(args.config, env=args.env, algo=args.algo, overrides=overrides, env_args=args.env_arg)
+    check_applicable(config.env, config.algo, config.env_args)
+    if args.print_config:
+        print(to_toml(config), end="")
+        return 0
+    out = args.out or f"runs/{config.env}_{config.algo}_seed{config.train.seed}"
+    try:
+        result = train(config, out, resume=args.resume, progress=not args.no_progress)
+    except Interrupted as err:  # pragma: no cover - only with stop_after
+        print(err, file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print(f"\ninterrupted: carry on with soccerzoo train ... --out {out} --resume", file=sys.stderr)
+        return 130
+    print(_format(result["metrics"], f"{config.algo} on {config.env}, {result['steps']} steps, {out}"))
+    return 0
+
+
+def _evaluate(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+    from .common.evaluation import evaluate, reference_policy
+    from .common.policy import load_policy
+    from .common.scripted import scripted_env_args
+
+    if args.episodes < 1:
+        parser.error("--episodes must be at least 1")
+    env_args = dict(_pairs(args.env_arg))
+    if (args.checkpoint is None) == (args.policy is None):
+        parser.error("evaluate takes a CHECKPOINT or --policy random|scripted (one of them)")
+    if args.checkpoint is not None:
+        policy, meta = load_policy(args.checkpoint)
+        env, env_args = meta["env"], {**meta["env_args"], **env_args}
+        make_policy, label = (lambda e: policy), f"{args.checkpoint} ({meta['config']['algo']} on {env})"
+    else:
+        if args.env is None:
+            parser.error("--policy needs --env")
+        env = args.env
+        if args.policy == "scripted":
+            env_args = scripted_env_args(env, env_args)
+        make_policy, label = reference_policy(args.policy), f"{args.policy} policy on {env}"
+    if args.opponent is not None:
+        if env != "full_match":
+            parser.error("--opponent applies to full_match only")
+        env_args["opponent"] = args.opponent
+    try:
+        metrics = evaluate(env, env_args, make_policy, episodes=args.episodes, seed=args.seed)
+    except (TypeError, ValueError) as err:
+        print(f"soccerzoo evaluate: error: {err}", file=sys.stderr)
+        return 2
+    print(json.dumps(metrics, indent=2) if args.json else _format(metrics, label))
+    return 0
+
+
+def _pairs(items: list[str]) -> list[tuple[str, Any]]:
+    from .common.config import ConfigError, parse_override
+
+    out = []
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise ConfigError(f"--env-arg takes KEY=VALUE, got {item!r}")
+        out.append((key.strip(), parse_override(value.strip())))
+    return out
+
+
+def _format(metrics: dict[str, Any], title: str) -> str:
+    lines = [title]
+    for key, value in metrics.items():
+        if key == "step":
+            continue
+        shown = f"{value:.4g}" if isinstance(value, float) else str(value)
+        lines.append(f"  {key:<20} {shown}")
+    return "\n".join(lines)

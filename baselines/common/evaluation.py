@@ -1,0 +1,182 @@
+"""Evaluation: a policy plays whole episodes of the PettingZoo environment on held-out seeds.
+
+One code path for trained policies and the reference policies (``random``, ``scripted``),
+for training's periodic evaluations, ``soccerzoo evaluate`` and the leaderboard. Episode
+``i`` is ``env.reset(seed=seed + i)``; training never uses these seeds (its environments
+are seeded from ``train.seed``, evaluation from ``train.eval_seed``, one million apart by
+default).
+
+What an episode's record holds (:class:`~soccerzoo.baselines.metrics.EpisodeRecord`):
+
+| env | return | success | time to goal | goals |
+|---|---|---|---|---|
+| vsss | mean over learning robots | their team scored | s to that goal | |
+| corner_kick | kicker + crosser (each also in `extra`) | a goal | s from the start | |
+| full_match players | mean over learning players | won the match | s to the first goal for | for, against |
+| full_match setplay | the selector's | won the match | | for, against |
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from ..metrics import EpisodeRecord, summarise_episodes
+from .envs import env_info, make_parallel_env
+
+__all__ = ["Policy", "run_episodes", "evaluate", "random_policy", "scripted_policy", "reference_policy"]
+
+Policy = Callable[[dict[str, np.ndarray], dict[str, dict]], dict[str, Any]]
+
+STEP_SECONDS = {"vsss": 0.025}  # full match: cycles_per_step x 20 ms (below)
+
+
+def run_episodes(
+    env_name: str,
+    env_args: dict[str, Any],
+    make_policy: Callable[[Any], Policy],
+    *,
+    episodes: int,
+    seed: int,
+    keep_ball_positions: bool = False,
+) -> list[EpisodeRecord]:
+    """Play ``episodes`` episodes with seeds ``seed, seed + 1, ...``; one record each.
+
+    ``make_policy(env)`` builds the policy for the environment instance (reference policies
+    need its spaces or configuration).
+    """
+    info = env_info(env_name, env_args)
+    env = make_parallel_env(env_name, env_args)
+    try:
+        policy = make_policy(env)
+        return [_episode(env, info.kind, policy, seed + i, keep_ball_positions) for i in range(episodes)]
+    finally:
+        env.close()
+
+
+def evaluate(
+    env_name: str,
+    env_args: dict[str, Any],
+    make_policy: Callable[[Any], Policy],
+    *,
+    episodes: int,
+    seed: int,
+    final_difficulty: float | None = None,
+) -> dict[str, Any]:
+    """The standard per-run metrics (:func:`~soccerzoo.baselines.metrics.summarise_episodes`)."""
+    records = run_episodes(env_name, env_args, make_policy, episodes=episodes, seed=seed)
+    return summarise_episodes(records, final_difficulty=final_difficulty)
+
+
+def _episode(env: Any, kind: str, policy: Policy, seed: int, keep_ball_positions: bool) -> EpisodeRecord:
+    obs, infos = env.reset(seed=seed)
+    agents = list(env.agents)
+    returns = dict.fromkeys(agents, 0.0)
+    steps, goal_time, last_infos = 0, None, infos
+    dt = _step_seconds(env, kind)
+    while env.agents:
+        actions = policy(obs, infos)
+        obs, rewards, terminations, truncations, infos = env.step(actions)
+        steps += 1
+        for agent, reward in rewards.items():
+            returns[agent] += float(reward)
+        if infos:
+            last_infos = infos
+        if goal_time is None:
+            goal_time = _goal_time(kind, infos, steps, dt)
+        if all(terminations.get(a, False) or truncations.get(a, False) for a in agents):
+            break
+    return _record(kind, agents, returns, steps, goal_time, last_infos, keep_ball_positions)
+
+
+def _step_seconds(env: Any, kind: str) -> float | None:
+    if kind == "attacker":
+        return STEP_SECONDS["vsss"]
+    if kind == "match":
+        return 0.02 * env.unwrapped.config.cycles_per_step
+    return None
+
+
+def _goal_time(kind: str, infos: dict[str, dict], steps: int, dt: float | None) -> float | None:
+    first = next(iter(infos.values()), {})
+    if kind == "attacker" and first.get("scored", 0) > 0:
+        return steps * dt
+    if kind == "corner" and first.get("outcome") == "goal":
+        return float(first["time"])
+    if kind == "match" and first.get("score", (0, 0))[0] > 0:
+        return steps * dt
+    return None
+
+
+def _record(
+    kind: str,
+    agents: list[str],
+    returns: dict[str, float],
+    steps: int,
+    goal_time: float | None,
+    infos: dict[str, dict],
+    keep_ball_positions: bool,
+) -> EpisodeRecord:
+    first = infos.get(agents[0], {}) if infos else {}
+    extra = {f"return_{a}": r for a, r in returns.items()} if len(agents) > 1 else {}
+    if kind == "corner":
+        return EpisodeRecord(
+            ret=sum(returns.values()),
+            length=steps,
+            success=first.get("outcome") == "goal",
+            time_to_goal=goal_time,
+            extra=extra,
+        )
+    mean_return = float(np.mean([returns[a] for a in agents]))
+    if kind == "attacker":
+        return EpisodeRecord(ret=mean_return, length=steps, success=goal_time is not None, time_to_goal=goal_time)
+    ours, theirs = first.get("score", (0, 0))
+    if keep_ball_positions and "match" in first:
+        extra["ball_positions"] = first["match"]["ball_positions"]
+    return EpisodeRecord(
+        ret=mean_return,
+        length=steps,
+        success=ours > theirs,
+        time_to_goal=goal_time,
+        goals_for=int(ours),
+        goals_against=int(theirs),
+        extra=extra,
+    )
+
+
+# -- reference policies --------------------------------------------------------------------
+def random_policy(env: Any, seed: int = 0) -> Policy:
+    """Uniform actions; for discrete actions uniform over the ones the action mask allows."""
+    rng = np.random.default_rng(seed)
+
+    def act(obs: dict[str, np.ndarray], infos: dict[str, dict]) -> dict[str, Any]:
+        out = {}
+        for agent in obs:
+            space = env.action_space(agent)
+            if hasattr(space, "n"):
+                mask = infos.get(agent, {}).get("action_mask")
+                allowed = np.flatnonzero(mask) if mask is not None and np.any(mask) else np.arange(space.n)
+                out[agent] = int(rng.choice(allowed))
+            else:
+                out[agent] = rng.uniform(space.low, space.high).astype(np.float32)
+        return out
+
+    return act
+
+
+def scripted_policy(env: Any) -> Policy:
+    """The environment's hand-written reference (see each environment's docs)."""
+    from . import scripted
+
+    return scripted.for_env(env)
+
+
+def reference_policy(name: str) -> Callable[[Any], Policy]:
+    """``make_policy`` for ``"random"`` or ``"scripted"``."""
+    if name == "random":
+        return random_policy
+    if name == "scripted":
+        return scripted_policy
+    raise ValueError(f"reference policy must be 'random' or 'scripted', got {name!r}")

@@ -1,0 +1,115 @@
+"""A trained network as a PettingZoo policy, and back from a checkpoint.
+
+:class:`Spaces` records what a run's networks were built for (it goes into every checkpoint);
+:class:`TorchPolicy` turns a TorchRL policy module into ``(obs, infos) -> actions`` over the
+PettingZoo environment (deterministic: the mean of SAC's Gaussian, no exploration noise,
+greedy Q-values), which is how evaluation plays.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+import torch
+from torchrl.envs.utils import ExplorationType, set_exploration_type
+
+from .torchrl_env import GROUP
+
+__all__ = ["Spaces", "spaces_of", "TorchPolicy", "load_policy"]
+
+
+@dataclass(frozen=True)
+class Spaces:
+    """The shapes a run's networks take and give (stored in checkpoints)."""
+
+    agents: list[str]
+    obs_size: int
+    discrete: bool
+    action_size: int  # continuous: the (padded) action size; discrete: the number of actions
+    agent_action_sizes: list[int]  # continuous: each agent's own size (<= action_size)
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> Spaces:
+        return cls(**data)
+
+
+def spaces_of(train_env: Any, parallel_env: Any) -> Spaces:
+    """The :class:`Spaces` of a TorchRL training env (and the ParallelEnv it presents)."""
+    obs_spec = train_env.observation_spec[GROUP, "observation"]
+    action_spec = train_env.full_action_spec[GROUP, "action"]
+    agents = list(parallel_env.possible_agents)
+    discrete = not action_spec.dtype.is_floating_point
+    if discrete:
+        size = int(action_spec.space.n)
+        own = [size] * len(agents)
+    else:
+        size = int(action_spec.shape[-1])
+        own = [int(parallel_env.action_space(a).shape[0]) for a in agents]
+    return Spaces(agents, int(obs_spec.shape[-1]), discrete, size, own)
+
+
+class TorchPolicy:
+    """``(obs, infos) -> actions`` of a TorchRL policy module over the PettingZoo env."""
+
+    def __init__(self, module: Any, spaces: Spaces, device: str | torch.device = "cpu"):
+        self.module = module
+        self.spaces = spaces
+        self.device = torch.device(device)
+
+    def __call__(self, obs: dict[str, np.ndarray], infos: dict[str, dict]) -> dict[str, Any]:
+        agents = self.spaces.agents
+        missing = [a for a in obs if a not in agents]
+        if missing:
+            raise ValueError(f"the policy was trained for agents {agents}, not {missing}")
+        stacked = np.stack([np.asarray(obs.get(a, np.zeros(self.spaces.obs_size)), np.float32) for a in agents])
+        group = {"observation": torch.as_tensor(stacked, device=self.device).unsqueeze(0)}
+        if self.spaces.discrete:
+            masks = [infos.get(a, {}).get("action_mask") for a in agents]
+            mask = np.stack([np.ones(self.spaces.action_size) if m is None or not np.any(m) else m for m in masks])
+            group["action_mask"] = torch.as_tensor(mask > 0, device=self.device).unsqueeze(0)
+        from tensordict import TensorDict
+
+        td = TensorDict({GROUP: TensorDict(group, batch_size=(1, len(agents)))}, batch_size=(1,))
+        with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
+            td = self.module(td)
+        action = td.get((GROUP, "action"))[0].cpu().numpy()
+        out = {}
+        for i, agent in enumerate(agents):
+            if agent not in obs:
+                continue
+            if self.spaces.discrete:
+                out[agent] = int(action[i])
+            else:
+                out[agent] = action[i, : self.spaces.agent_action_sizes[i]].astype(np.float32)
+        return out
+
+
+def load_policy(path: str, *, env: str | None = None) -> tuple[TorchPolicy, dict[str, Any]]:
+    """The policy of a checkpoint, rebuilt by its algorithm, and the checkpoint's metadata."""
+    from ..registry import algorithm_module
+    from .checkpoint import CheckpointError, load_checkpoint
+    from .config import ConfigError, RunConfig
+
+    payload = load_checkpoint(path, env=env)
+    meta = payload["metadata"]
+    try:
+        config = RunConfig.from_dict(meta["config"], source=f"{path} (metadata)")
+        spaces = Spaces.from_dict(meta["spaces"])
+    except (ConfigError, TypeError) as err:
+        raise CheckpointError(
+            f"{path}: its metadata does not describe a run this SoccerZoo can rebuild: {err}"
+        ) from None
+    module = algorithm_module(config.algo).build_policy(spaces, config)
+    try:
+        module.load_state_dict(payload["state"]["policy"])
+    except (RuntimeError, KeyError) as err:
+        raise CheckpointError(
+            f"{path}: the policy weights do not fit the network its config describes: {err}"
+        ) from None
+    module.eval()
+    return TorchPolicy(module, spaces), meta

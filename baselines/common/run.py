@@ -1,0 +1,381 @@
+"""One training run: its folder, training env, log, evaluations, checkpoints and resuming.
+
+Every algorithm module builds its networks and loss, then hands them to a :class:`Run`,
+which owns everything that is the same for all of them. A run's folder::
+
+    OUT/config.toml           the resolved config (every hyperparameter)
+    OUT/log.jsonl, scalars.csv, tensorboard/   scalars (see run_log)
+    OUT/checkpoints/step_000050000.pt, final.pt   policy checkpoints (weights_only loadable)
+    OUT/resume.pt             the whole training state at the last checkpoint (for --resume)
+    OUT/result.json           final metrics, learning curve, wall time, versions (written last)
+
+**Resuming.** Checkpoints are taken between collector batches. ``resume.pt`` holds the
+networks, optimisers, target networks, the replay buffer, the random number generators, the
+curriculum and the step counters, and for batched environments the worlds themselves and the
+collector's current observation. ``--resume`` loads it, cuts the logs back to that step and
+carries on, so a killed run ends where an uninterrupted one would, with the same weights on
+batched environments (tested). The PettingZoo-only environments (corner kick, set-play
+selection) cannot save their worlds mid-episode; there the episodes in progress when the
+run was saved start again after a resume (same budget and schedule, different samples).
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import pickle
+import platform
+import random
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from torchrl.collectors import Collector
+from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
+
+from soccerzoo.envs.core.atomic import atomic_write_bytes, atomic_write_text
+
+from .checkpoint import git_commit, package_versions, save_checkpoint
+from .config import ConfigError, RunConfig, to_toml
+from .envs import check_applicable, make_parallel_env, make_train_env
+from .evaluation import evaluate
+from .policy import TorchPolicy, spaces_of
+from .run_log import RunLog
+from .torchrl_env import GROUP, BatchedTorchRLEnv
+
+__all__ = ["Run", "Interrupted", "RESULT_VERSION"]
+
+RESULT_VERSION = 1
+
+
+class Interrupted(RuntimeError):
+    """Raised by ``stop_after`` (tests): the run stops as if killed, after its last checkpoint."""
+
+
+@dataclass
+class _Progress:
+    steps: int = 0
+    batches: int = 0
+    updates: int = 0
+    next_eval: int = 0
+    next_checkpoint: int = 0
+
+
+class Run:
+    """A training run in folder ``out`` (see the module docs).
+
+    Args:
+        config: the resolved run config.
+        out: the run's folder (created).
+        resume: carry on from ``out/resume.pt``.
+        progress: show the progress bar.
+        stop_after: stop (raise :class:`Interrupted`) once this many environment steps are
+            done, without a final checkpoint: a stand-in for a killed run.
+    """
+
+    def __init__(self, config: RunConfig, out: str | Path, *, resume: bool = False, progress: bool = True,
+                 stop_after: int | None = None):  # fmt: skip
+        self.config = config
+        self.out = Path(out)
+        self.info = check_applicable(config.env, config.algo, config.env_args)
+        train = config.train
+        self.device = torch.device(train.device)
+        if self.device.type == "cuda" and not torch.cuda.is_available():
+            raise ConfigError("train.device is cuda but torch sees no CUDA device")
+        torch.set_num_threads(train.threads)
+        self.stop_after = stop_after
+        self.resume_state: dict[str, Any] | None = None
+        if resume:
+            path = self.out / "resume.pt"
+            if not path.is_file():
+                raise ConfigError(f"--resume: {path} does not exist (nothing to resume)")
+            self.resume_state = torch.load(path, map_location="cpu", weights_only=False)  # our own file: trusted
+            saved = RunConfig.from_dict(self.resume_state["config"]).to_dict()
+            if saved != config.to_dict():
+                raise ConfigError(f"--resume: {path} was saved by a run with another config; resume with the same one")
+        elif (self.out / "resume.pt").exists() or (self.out / "result.json").exists():
+            raise ConfigError(f"{self.out} already holds a run; use --resume to continue it or choose another --out")
+        self.total_steps = -(-train.steps // train.frames_per_batch) * train.frames_per_batch  # whole batches
+        self.progress = _Progress(next_eval=train.eval_every or self.total_steps,
+                                  next_checkpoint=train.checkpoint_every or self.total_steps)  # fmt: skip
+        if self.resume_state is not None:
+            self.progress = _Progress(**self.resume_state["progress"])
+        _seed_everything(train.seed)
+        env_args = dict(config.env_args)
+        if self.curriculum_enabled:
+            env_args.setdefault("difficulty", 0.0)
+        reseed = train.seed + (self.progress.steps if self.resume_state is not None else 0)
+        self.env = make_train_env(config.env, env_args, num_envs=train.num_envs, device=train.device, seed=reseed)
+        probe = make_parallel_env(config.env, config.env_args)
+        self.spaces = spaces_of(self.env, probe)
+        probe.close()
+        self.curriculum = self._make_curriculum()
+        if self.resume_state is not None and self.curriculum is not None:
+            self.curriculum = pickle.loads(self.resume_state["curriculum"])
+            self.env.set_difficulty(self.curriculum.difficulty)
+        self.out.mkdir(parents=True, exist_ok=True)
+        atomic_write_text(self.out / "config.toml", to_toml(config))
+        self.log = RunLog(self.out, self.total_steps, resume_step=self.progress.steps, progress=progress)
+        self.curve: list[dict[str, Any]] = list(self.resume_state["curve"]) if self.resume_state else []
+        self.wall = float(self.resume_state["wall"]) if self.resume_state else 0.0
+
+    # -- pieces the algorithms use ------------------------------------------------------------
+    @property
+    def curriculum_enabled(self) -> bool:
+        return self.config.curriculum.enabled
+
+    def collector(self, policy: Any) -> Collector:
+        """TorchRL's ``Collector`` for the rest of the run's budget (random actions first)."""
+        train = self.config.train
+        if self.resume_state is not None and isinstance(self.env, BatchedTorchRLEnv):
+            self.env.restore(self.resume_state["env"], self.resume_state["carrier"])
+        done = self.progress.steps
+        return Collector(
+            self.env,
+            policy,
+            frames_per_batch=train.frames_per_batch,
+            total_frames=self.total_steps - done,
+            init_random_frames=max(0, train.init_random_frames - done) or None,
+            device=self.device,
+            storing_device=self.device,
+            trust_policy=True,
+        )
+
+    def replay_buffer(self, size: int, batch_size: int) -> TensorDictReplayBuffer:
+        """A uniform replay buffer of ``size`` transitions, sampling ``batch_size``."""
+        return TensorDictReplayBuffer(
+            storage=LazyTensorStorage(size, device=self.device), batch_size=batch_size, prefetch=None
+        )
+
+    # -- the off-policy loop -----------------------------------------------------------------
+    def train_off_policy(
+        self,
+        collector: Collector,
+        buffer: TensorDictReplayBuffer,
+        update: Callable[[Any], dict[str, float]],
+        *,
+        policy: Any,
+        modules: dict[str, Any],
+        explore: Any = None,
+    ) -> dict[str, Any]:
+        """Collect, store, update, evaluate and checkpoint until the budget is spent.
+
+        ``update(sample)`` does one gradient update (and the target-network update that goes
+        with it) and returns its losses; ``modules`` are everything with a ``state_dict`` that
+        resuming must restore (networks, losses with their target networks, optimisers,
+        exploration schedules); ``policy`` is the deterministic policy evaluation plays.
+        """
+        train, progress = self.config.train, self.progress
+        if self.resume_state is not None:
+            self._load_resume(modules, buffer)
+        started = time.perf_counter()
+        try:
+            batch_start = time.perf_counter()
+            for batch in collector:
+                frames = batch.numel()
+                progress.steps += frames
+                progress.batches += 1
+                buffer.extend(batch.reshape(-1))
+                if explore is not None:
+                    explore.step(frames)
+                scalars = self._episode_scalars(batch)
+                updates_start, losses = time.perf_counter(), []
+                if len(buffer) >= max(train.init_random_frames, buffer.batch_size):
+                    for _ in range(train.updates_per_batch):
+                        losses.append(update(buffer.sample()))
+                    progress.updates += train.updates_per_batch
+                collector.update_policy_weights_()
+                now = time.perf_counter()
+                if losses:
+                    names = sorted({k for d in losses for k in d})  # TD3's actor loss comes every other update
+                    scalars.update({f"loss/{k}": float(np.mean([d[k] for d in losses if k in d])) for k in names})
+                    scalars["speed/updates_per_s"] = len(losses) / max(now - updates_start, 1e-9)
+                scalars["speed/frames_per_s"] = frames / max(now - batch_start, 1e-9)
+                scalars["train/updates"] = progress.updates
+                self.after_batch(scalars, policy, lambda: self._off_policy_state(modules, buffer, collector))
+                batch_start = time.perf_counter()
+        finally:
+            self.wall += time.perf_counter() - started
+            collector.shutdown()
+        return self.finish(policy, modules)
+
+    # -- shared by every algorithm -------------------------------------------------------------
+    def after_batch(self, scalars: dict[str, float], policy: Any, loop_state: Callable[[], dict[str, Any]]) -> None:
+        """Evaluate, log and checkpoint as the schedule says; ``loop_state()`` is what the loop
+        adds to the resume state (networks, optimisers, buffer, environment, ...)."""
+        train, progress = self.config.train, self.progress
+        if progress.steps >= progress.next_eval and progress.steps < self.total_steps:
+            scalars.update(self.evaluate(policy))
+            progress.next_eval += train.eval_every or self.total_steps
+        if progress.batches % train.log_every == 0 or any(k.startswith("eval/") for k in scalars):
+            self.log.log(progress.steps, scalars)
+        else:
+            self.log.progress(progress.steps)
+        if progress.steps >= progress.next_checkpoint and progress.steps < self.total_steps:
+            progress.next_checkpoint += train.checkpoint_every or self.total_steps
+            self.checkpoint(policy, loop_state())
+        if self.stop_after is not None and progress.steps >= self.stop_after:
+            raise Interrupted(f"stopped after {progress.steps} steps (stop_after)")
+
+    def _episode_scalars(self, batch: Any) -> dict[str, float]:
+        """Returns of the episodes that ended in ``batch``; feeds the curriculum."""
+        done = batch.get(("next", "done")).reshape(-1)
+        if not bool(done.any()):
+            return {}
+        returns = batch.get(("next", GROUP, "episode_reward")).reshape(done.shape[0], -1)[done].mean(-1)
+        values = [float(r) for r in returns]
+        scalars = {"train/episode_return": float(np.mean(values)), "train/episodes": len(values)}
+        if self.curriculum is not None:
+            for value in values:
+                difficulty = self.curriculum.update(value)
+            self.env.set_difficulty(difficulty)
+            scalars["train/difficulty"] = difficulty
+        return scalars
+
+    def evaluate(self, policy: Any) -> dict[str, float]:
+        """The standard metrics of ``policy`` on the held-out seeds, as ``eval/...`` scalars."""
+        train = self.config.train
+        env_args = dict(self.config.env_args)
+        if self.curriculum is not None:
+            env_args["difficulty"] = self.config.curriculum.eval_difficulty
+        policy.eval()
+        try:
+            metrics = evaluate(
+                self.config.env,
+                env_args,
+                lambda env: TorchPolicy(policy, self.spaces, self.device),
+                episodes=train.eval_episodes,
+                seed=train.eval_seed,
+                final_difficulty=self.curriculum.difficulty if self.curriculum is not None else None,
+            )
+        finally:
+            policy.train()
+        entry = {"step": self.progress.steps, **metrics}
+        self.curve.append(entry)
+        return {f"eval/{k}": v for k, v in metrics.items() if isinstance(v, (int, float)) and not isinstance(v, bool)}
+
+    def metadata(self) -> dict[str, Any]:
+        return {
+            "env": self.config.env,
+            "env_id": self.info.env_id,
+            "env_args": self.config.env_args,
+            "config": self.config.to_dict(),
+            "spaces": self.spaces.to_dict(),
+            "steps": self.progress.steps,
+            "seed": self.config.train.seed,
+            "versions": package_versions(),
+            "commit": git_commit(),
+        }
+
+    def checkpoint(self, policy: Any, loop_state: dict[str, Any]) -> None:
+        """A policy checkpoint at this step, and the resume state (``loop_state`` and the run's own)."""
+        folder = self.out / "checkpoints"
+        save_checkpoint(folder / f"step_{self.progress.steps:09d}.pt", {"policy": policy.state_dict()}, self.metadata())
+        state = {
+            "config": self.config.to_dict(),
+            "progress": vars(self.progress).copy(),
+            "rng": rng_state(),
+            "curriculum": pickle.dumps(self.curriculum),
+            "curve": list(self.curve),
+            "wall": self.wall,
+            **loop_state,
+        }
+        data = io.BytesIO()
+        torch.save(state, data)
+        atomic_write_bytes(self.out / "resume.pt", data.getvalue())
+
+    def _off_policy_state(self, modules: dict[str, Any], buffer: Any, collector: Any) -> dict[str, Any]:
+        batched = isinstance(self.env, BatchedTorchRLEnv)
+        return {
+            "modules": {name: m.state_dict() for name, m in modules.items()},
+            "buffer": _buffer_state(buffer),
+            "env": self.env.snapshot() if batched else None,
+            "carrier": collector._carrier.clone() if batched else None,  # the collector's current observation
+        }
+
+    def _load_resume(self, modules: dict[str, Any], buffer: Any) -> None:
+        state = self.resume_state
+        for name, module in modules.items():
+            module.load_state_dict(state["modules"][name])
+        _load_buffer_state(buffer, state["buffer"])
+        set_rng_state(state["rng"])
+
+    def finish(self, policy: Any, modules: dict[str, Any]) -> dict[str, Any]:
+        """Final evaluation, final checkpoint and ``result.json``; returns the result."""
+        scalars = self.evaluate(policy)
+        self.log.log(self.progress.steps, scalars)
+        self.log.close()
+        save_checkpoint(self.out / "checkpoints" / "final.pt", {"policy": policy.state_dict()}, self.metadata())
+        result = {
+            "version": RESULT_VERSION,
+            "env": self.config.env,
+            "env_id": self.info.env_id,
+            "algo": self.config.algo,
+            "seed": self.config.train.seed,
+            "steps": self.progress.steps,
+            "updates": self.progress.updates,
+            "config": self.config.to_dict(),
+            "metrics": self.curve[-1],
+            "learning_curve": self.curve,
+            "wall_time_s": round(self.wall, 3),
+            "hardware": {"machine": platform.machine(), "processor": platform.processor() or "unknown",
+                         "cpus": os.cpu_count(), "device": str(self.device), "threads": self.config.train.threads},
+            "versions": package_versions(),
+            "commit": git_commit(),
+        }  # fmt: skip
+        atomic_write_text(self.out / "result.json", json.dumps(result, indent=2, default=_jsonable) + "\n")
+        return result
+
+    def _make_curriculum(self) -> Any:
+        settings = self.config.curriculum
+        if not settings.enabled:
+            return None
+        if self.config.env != "vsss":
+            raise ConfigError("the curriculum is the VSSS attacker's; set curriculum.enabled = false for other envs")
+        from soccerzoo.envs.vsss import Curriculum
+
+        curriculum = Curriculum(lam=settings.lam, window=settings.window)
+        self.env.set_difficulty(curriculum.difficulty)
+        return curriculum
+
+
+def _buffer_state(buffer: TensorDictReplayBuffer) -> dict[str, Any]:
+    """The filled part of the buffer and the write cursor (the storage is allocated at full size)."""
+    size = len(buffer)
+    data = buffer.storage.get(torch.arange(size)).clone() if size else None
+    return {"data": data, "cursor": int(buffer._writer._cursor)}
+
+
+def _load_buffer_state(buffer: TensorDictReplayBuffer, state: dict[str, Any]) -> None:
+    if state["data"] is not None:
+        buffer.extend(state["data"])  # written to slots 0..n-1, where they were
+    buffer._writer._cursor = state["cursor"]
+
+
+def _seed_everything(seed: int) -> None:
+    random.seed(seed)
+    np.random.seed(seed % 2**32)
+    torch.manual_seed(seed)
+
+
+def rng_state() -> dict[str, Any]:
+    return {"python": random.getstate(), "numpy": np.random.get_state(), "torch": torch.get_rng_state()}
+
+
+def set_rng_state(state: dict[str, Any]) -> None:
+    random.setstate(state["python"])
+    np.random.set_state(state["numpy"])
+    torch.set_rng_state(state["torch"])
+
+
+def _jsonable(value: Any) -> Any:
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    raise TypeError(f"cannot write {type(value).__name__} to JSON")

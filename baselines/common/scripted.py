@@ -1,0 +1,94 @@
+"""The scripted reference policy of each environment: the top of the leaderboards' score scale.
+
+| env | scripted reference |
+|---|---|
+| vsss | `vsss_v0`'s `scripted_attacker` (egocentric observations) for every learning robot |
+| corner_kick macro | `corner_kick_v0.scripted_actions`: the FC Portugal set play |
+| corner_kick continuous | `corner_kick_v0.scripted_continuous_actions`, the same plan cycle by cycle |
+| full_match players, discrete | :func:`skill_policy` below, from the observations and action masks |
+| full_match setplay | case-based reasoning over the library (`selection="case_based"`): the seed's team untrained |
+
+Continuous full-match control has no scripted reference (the built-in team decides in terms
+of intents, not of the continuous action box); asking for one is an error.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+__all__ = ["for_env", "skill_policy", "scripted_env_args"]
+
+
+def scripted_env_args(env_name: str, env_args: dict[str, Any]) -> dict[str, Any]:
+    """Environment arguments the scripted reference needs (set-play selection: case-based)."""
+    if env_name == "full_match" and env_args.get("control", "players") == "setplay":
+        return {**env_args, "selection": "case_based"}
+    return dict(env_args)
+
+
+def for_env(env: Any) -> Any:
+    """The scripted policy ``(obs, infos) -> actions`` of ``env`` (a SoccerZoo ParallelEnv)."""
+    name = env.metadata.get("name", "")
+    base = env.unwrapped
+    if name.startswith("vsss"):
+        from soccerzoo.envs.vsss.control import scripted_attacker
+
+        config = base.config
+        if config.obs != "egocentric":
+            raise ValueError("the scripted VSSS attacker needs obs='egocentric'")
+        return lambda obs, infos: {a: scripted_attacker(o, config) for a, o in obs.items()}
+    if name.startswith("corner_kick"):
+        from soccerzoo.envs.corner_kick.scripted import scripted_actions, scripted_continuous_actions
+
+        config = base.config
+        if config.mode == "macro":
+            return lambda obs, infos: scripted_actions(obs, config)
+        return lambda obs, infos: scripted_continuous_actions(obs, config)
+    if name.startswith("full_match") and hasattr(base, "num_clusters"):
+        if getattr(base, "selection", None) != "case_based":
+            raise ValueError("the scripted set-play reference runs with selection='case_based' (scripted_env_args)")
+        return lambda obs, infos: {a: int(np.argmax(infos[a]["action_mask"])) for a in obs}  # ignored by the env
+    if name.startswith("full_match"):
+        if base.config.action_type != "discrete":
+            raise ValueError("continuous full-match control has no scripted reference; use action_type='discrete'")
+        return lambda obs, infos: {a: skill_policy(o, infos[a]["action_mask"]) for a, o in obs.items()}
+    raise ValueError(f"no scripted reference for environment {name!r}")
+
+
+# full-match observation layout (soccerzoo.envs.full_match.observations)
+_BALL_REL = slice(8, 10)  # relative x / 30, y / 20
+_BALL_X = 10  # ball x / 15 in the team frame
+_TEAMMATES = 16  # k nearest teammates: (relative x / 30, y / 20, standing) each
+SKILL = {
+    name: i
+    for i, name in enumerate(
+        ("idle", "move_e", "move_ne", "move_n", "move_nw", "move_w", "move_sw", "move_s", "move_se")
+        + ("chase_ball", "dribble", "short_pass", "long_pass", "shoot", "mark", "formation")
+    )
+}
+
+
+def skill_policy(obs: np.ndarray, mask: np.ndarray, k_nearest: int = 4) -> int:
+    """A hand-written player: the nearest of its teammates to the ball chases it, the others
+    keep their formation places; with the ball it shoots within 10 m of goal, else passes long
+    when its own half, else dribbles forward."""
+    from soccerzoo.envs.full_match.config import SKILLS
+
+    assert tuple(SKILLS) == tuple(SKILL), "the skill table changed: update skill_policy"
+    ball = obs[_BALL_REL] * np.array([30.0, 20.0])
+    kickable = mask[SKILL["shoot"]] > 0
+    if kickable:
+        ball_x = obs[_BALL_X] * 15.0
+        if ball_x > 5.0:
+            return SKILL["shoot"]
+        return SKILL["long_pass"] if ball_x < 0.0 else SKILL["dribble"]
+    mates = obs[_TEAMMATES : _TEAMMATES + 3 * k_nearest].reshape(k_nearest, 3)
+    mate_pos = mates[:, :2] * np.array([30.0, 20.0])
+    my_distance = float(np.hypot(*ball))
+    mate_distances = np.hypot(*(ball - mate_pos).T)
+    standing = mates[:, 2] > 0.5
+    if not np.any(standing & (mate_distances < my_distance)):
+        return SKILL["chase_ball"]
+    return SKILL["formation"]
