@@ -144,6 +144,7 @@ class Run:
             device=self.device,
             storing_device=self.device,
             trust_policy=True,
+            auto_register_policy_transforms=False,  # our policies are stateless MLPs: no InitTracker needed
         )
 
     def replay_buffer(self, size: int, batch_size: int) -> TensorDictReplayBuffer:
