@@ -66,26 +66,24 @@ def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
 
 
 def _train(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
-    from .common.config import load_config, to_toml
+    from .common.config import ConfigError, load_config, to_toml
     from .common.envs import check_applicable
     from .common.run import Interrupted
     from .train import train
 
     if args.config is None and (args.env is None or args.algo is None):
         parser.error("train needs --env and --algo (or --config FILE)")
-    if args.config is None:
-        from .common.envs import env_info
-
-        env_args = dict(_pairs(args.env_arg))
-        info = env_info(args.env, env_args)
-        if args.algo not in info.algorithms:  # say which fit before looking for a config file
-            check_applicable(args.env, args.algo, env_args)
     overrides = list(args.set)
     for name in ("seed", "steps", "device"):
         value = getattr(args, name)
         if value is not None:
             overrides.append(f"train.{name}={value!r}" if name != "device" else f'train.device="{value}"')
-    config = load_config(args.config, env=args.env, algo=args.algo, overrides=overrides, env_args=args.env_arg)
+    try:
+        config = load_config(args.config, env=args.env, algo=args.algo, overrides=overrides, env_args=args.env_arg)
+    except ConfigError:
+        if args.config is None:  # no shipped config: say which algorithms fit, if that is why
+            check_applicable(args.env, args.algo, dict(_pairs(args.env_arg)))
+        raise
     check_applicable(config.env, config.algo, config.env_args)
     if args.print_config:
         print(to_toml(config), end="")

@@ -26,7 +26,7 @@ from .common.config import ConfigError, RunConfig
 from .common.networks import q_network
 from .common.policy import Spaces
 from .common.run import Run
-from .common.torchrl_env import GROUP
+from .common.torchrl_env import GROUP, group_keys
 
 __all__ = ["Config", "build_policy", "train"]
 
@@ -77,12 +77,8 @@ def train(run: Run) -> dict[str, Any]:
     # -- loss and target network -----------------------------------------------------------
     loss = DQNLoss(policy, action_space=action_spec, delay_value=True, double_dqn=cfg.double_dqn, loss_function="l2")
     loss.set_keys(
-        action_value=(GROUP, "action_value"),
-        action=(GROUP, "action"),
         value=(GROUP, "chosen_action_value"),
-        reward=(GROUP, "reward"),
-        done=(GROUP, "done"),
-        terminated=(GROUP, "terminated"),
+        **group_keys("action_value", "action", "reward", "done", "terminated"),
     )
     loss.make_value_estimator(ValueEstimators.TD0, gamma=cfg.gamma)
     if cfg.target_update == "hard":

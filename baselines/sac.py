@@ -22,7 +22,7 @@ from .common.config import RunConfig
 from .common.networks import gaussian_actor, q_critic
 from .common.policy import Spaces
 from .common.run import Run
-from .common.torchrl_env import GROUP
+from .common.torchrl_env import GROUP, group_keys
 
 __all__ = ["Config", "build_policy", "train"]
 
@@ -73,12 +73,8 @@ def train(run: Run) -> dict[str, Any]:
         target_entropy=-float(spaces.action_size) if cfg.target_entropy == "auto" else float(cfg.target_entropy),
     )
     loss.set_keys(
-        state_action_value=(GROUP, "state_action_value"),
-        action=(GROUP, "action"),
         log_prob=(GROUP, "action_log_prob"),
-        reward=(GROUP, "reward"),
-        done=(GROUP, "done"),
-        terminated=(GROUP, "terminated"),
+        **group_keys("state_action_value", "action", "reward", "done", "terminated"),
     )
     loss.make_value_estimator(ValueEstimators.TD0, gamma=cfg.gamma)
     target = SoftUpdate(loss, eps=cfg.target_update)

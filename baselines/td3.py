@@ -15,14 +15,13 @@ from typing import Any
 
 import torch
 from tensordict.nn import TensorDictSequential
-from torchrl.modules import AdditiveGaussianModule
 from torchrl.objectives import SoftUpdate, TD3Loss, ValueEstimators
 
 from .common.config import RunConfig
-from .common.networks import deterministic_actor, q_critic
+from .common.networks import deterministic_actor, gaussian_noise, q_critic
 from .common.policy import Spaces
 from .common.run import Run
-from .common.torchrl_env import GROUP
+from .common.torchrl_env import GROUP, group_keys
 
 __all__ = ["Config", "build_policy", "train"]
 
@@ -71,25 +70,15 @@ def train(run: Run) -> dict[str, Any]:
         noise_clip=cfg.noise_clip,
         loss_function="l2",
     )
-    loss.set_keys(  # the nested action key must be set (FACTS F.5)
-        state_action_value=(GROUP, "state_action_value"),
-        action=(GROUP, "action"),
-        reward=(GROUP, "reward"),
-        done=(GROUP, "done"),
-        terminated=(GROUP, "terminated"),
-    )
+    # the nested action key must be set too (else TD3Loss fails in its target noise)
+    loss.set_keys(**group_keys("state_action_value", "action", "reward", "done", "terminated"))
     loss.make_value_estimator(ValueEstimators.TD0, gamma=cfg.gamma)
     target = SoftUpdate(loss, eps=cfg.target_update)
     actor_optim = torch.optim.Adam(loss.actor_network_params.flatten_keys().values(), lr=cfg.actor_lr)
     critic_optim = torch.optim.Adam(loss.qvalue_network_params.flatten_keys().values(), lr=cfg.critic_lr)
 
     # -- exploration: constant Gaussian noise, clipped to the action box ----------------------
-    noise = AdditiveGaussianModule(
-        spec=action_spec,
-        sigma_init=cfg.exploration_noise,
-        sigma_end=cfg.exploration_noise,
-        action_key=(GROUP, "action"),
-    )
+    noise = gaussian_noise(action_spec, cfg.exploration_noise)
     explore = TensorDictSequential(actor, noise)
 
     # -- collector and replay buffer -------------------------------------------------------

@@ -116,8 +116,12 @@ def load_checkpoint(path: str | Path, *, env: str | None = None, algo: str | Non
     missing = [k for k in REQUIRED_METADATA if k not in meta]
     if missing:
         raise CheckpointError(f"{path}: metadata lacks {missing}")
-    if not isinstance(payload.get("state"), dict) or "policy" not in payload["state"]:
-        raise CheckpointError(f"{path} holds no policy weights")
+    for key in ("config", "spaces", "env_args"):
+        if not isinstance(meta[key], dict):
+            raise CheckpointError(f"{path}: metadata {key!r} must be a table, got {type(meta[key]).__name__}")
+    state = payload.get("state")
+    if not isinstance(state, dict) or not isinstance(state.get("policy"), dict):
+        raise CheckpointError(f"{path} holds no policy weights (a state dict under state/policy)")
     if env is not None and meta["env"] != env:
         raise CheckpointError(f"{path} was trained on {meta['env']!r}, not {env!r}")
     if algo is not None and meta["config"].get("algo") != algo:

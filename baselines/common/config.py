@@ -28,8 +28,9 @@ is an example; ``soccerzoo train --print-config`` prints the resolved one)::
     [curriculum]                 # the VSSS curriculum (Eq. 5 of the VSSS seed), CurriculumSettings
     enabled = false
 
-Every table is checked against its dataclass: an unknown key, a missing table or a value of
-the wrong type raises :class:`ConfigError` naming the file and the key. Overrides
+Every table is checked against its dataclass: an unknown key or a value of the wrong type
+raises :class:`ConfigError` naming the file and the key; a key or table left out takes the
+dataclass's default (the shipped configs write every one out). Overrides
 (``--set train.steps=5000``, ``--set sac.lr=1e-4``, ``--env-arg difficulty=0.5``) take TOML values (``1e-4``,
 ``true``, ``[256, 256]``, ``"text"``); a bare word is read as a string.
 """
@@ -38,6 +39,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import json
 import math
 import tomllib
 import types
@@ -200,6 +202,8 @@ def load_config(
     for name, given in (("env", env), ("algo", algo)):
         if given is not None and data.get(name) != given:
             raise ConfigError(f"{path}: the file is for {name} {data.get(name)!r}, not {given!r}")
+    if not isinstance(data.get("env_args", {}), dict):
+        raise ConfigError(f"{path}: env_args must be a table ([env_args] with key = value lines)")
     env_table = dict(data.get("env_args", {}))
     for item in env_args:
         key, value = _split(item, "--env-arg")
@@ -360,9 +364,15 @@ def to_toml(config: RunConfig) -> str:
     tables += [(name, data[name]) for name in ("network", "multiagent", "curriculum")]
     for name, table in tables:
         lines.append(f"[{name}]")
-        lines += [f"{key} = {_toml_value(value)}" for key, value in table.items()]
+        lines += [f"{_toml_key(key)} = {_toml_value(value)}" for key, value in table.items()]
         lines.append("")
     return "\n".join(lines)
+
+
+def _toml_key(key: str) -> str:
+    """A bare key where TOML allows one, else a quoted one."""
+    bare = key and all(c.isascii() and (c.isalnum() or c in "_-") for c in key)
+    return key if bare else json.dumps(key, ensure_ascii=False)
 
 
 def _toml_value(value: Any) -> str:
@@ -371,11 +381,11 @@ def _toml_value(value: Any) -> str:
     if isinstance(value, (int, float)):
         return repr(value)
     if isinstance(value, str):
-        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+        return json.dumps(value, ensure_ascii=False)  # a JSON string is a TOML basic string (same escapes)
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(_toml_value(v) for v in value) + "]"
     if isinstance(value, dict):
-        return "{ " + ", ".join(f"{k} = {_toml_value(v)}" for k, v in value.items()) + " }"
+        return "{ " + ", ".join(f"{_toml_key(k)} = {_toml_value(v)}" for k, v in value.items()) + " }"
     if value is None:
         raise ConfigError("TOML has no null: leave the key out instead")
     raise ConfigError(f"cannot write {type(value).__name__} to TOML")

@@ -12,12 +12,12 @@ from __future__ import annotations
 import torch
 from tensordict.nn import NormalParamExtractor, TensorDictModule, TensorDictSequential
 from torch import nn
-from torchrl.modules import MultiAgentMLP, ProbabilisticActor, TanhDelta, TanhNormal
+from torchrl.modules import AdditiveGaussianModule, MultiAgentMLP, ProbabilisticActor, TanhDelta, TanhNormal
 
 from .config import MultiAgentSettings, NetworkSettings
 from .torchrl_env import GROUP
 
-__all__ = ["mlp", "deterministic_actor", "gaussian_actor", "q_critic", "q_network", "ACTIVATIONS"]
+__all__ = ["mlp", "deterministic_actor", "gaussian_noise", "gaussian_actor", "q_critic", "q_network", "ACTIVATIONS"]
 
 ACTIVATIONS = {"relu": nn.ReLU, "tanh": nn.Tanh, "elu": nn.ELU}
 
@@ -56,6 +56,11 @@ def deterministic_actor(
         distribution_kwargs={"low": -1.0, "high": 1.0},
         return_log_prob=False,
     )
+
+
+def gaussian_noise(action_spec, sigma: float) -> AdditiveGaussianModule:
+    """DDPG/TD3's exploration: constant Gaussian noise of std ``sigma`` on the actions, clipped to the box."""
+    return AdditiveGaussianModule(spec=action_spec, sigma_init=sigma, sigma_end=sigma, action_key=ACTION)
 
 
 def gaussian_actor(

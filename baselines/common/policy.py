@@ -100,14 +100,14 @@ def load_policy(path: str, *, env: str | None = None) -> tuple[TorchPolicy, dict
     try:
         config = RunConfig.from_dict(meta["config"], source=f"{path} (metadata)")
         spaces = Spaces.from_dict(meta["spaces"])
-    except (ConfigError, TypeError) as err:
+    except (ConfigError, TypeError, ValueError, AttributeError) as err:
         raise CheckpointError(
             f"{path}: its metadata does not describe a run this SoccerZoo can rebuild: {err}"
         ) from None
     module = algorithm_module(config.algo).build_policy(spaces, config)
     try:
         module.load_state_dict(payload["state"]["policy"])
-    except (RuntimeError, KeyError) as err:
+    except (RuntimeError, KeyError, TypeError, AttributeError) as err:
         raise CheckpointError(
             f"{path}: the policy weights do not fit the network its config describes: {err}"
         ) from None

@@ -27,9 +27,14 @@ from tensordict import TensorDict, TensorDictBase
 from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
-__all__ = ["BatchedTorchRLEnv", "GROUP"]
+__all__ = ["BatchedTorchRLEnv", "GROUP", "group_keys"]
 
 GROUP = "agents"  # the one agent group, as PettingZooWrapper names an all-in-one group
+
+
+def group_keys(*names: str) -> dict[str, tuple[str, str]]:
+    """``{name: ("agents", name)}``: a TorchRL loss's ``set_keys`` for per-agent data."""
+    return {name: (GROUP, name) for name in names}
 
 
 class BatchedTorchRLEnv(EnvBase):
