@@ -112,7 +112,7 @@ def _evaluate(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     if (args.checkpoint is None) == (args.policy is None):
         parser.error("evaluate takes a CHECKPOINT or --policy random|scripted (one of them)")
     if args.checkpoint is not None:
-        policy, meta = load_policy(args.checkpoint)
+        policy, meta = load_policy(args.checkpoint, env=args.env)  # --env, if given, must be the checkpoint's
         env, env_args = meta["env"], {**meta["env_args"], **env_args}
         make_policy, label = (lambda e: policy), f"{args.checkpoint} ({meta['config']['algo']} on {env})"
     else:

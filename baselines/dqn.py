@@ -85,7 +85,7 @@ def train(run: Run) -> dict[str, Any]:
         target = HardUpdate(loss, value_network_update_interval=cfg.target_update_interval)
     else:
         target = SoftUpdate(loss, eps=cfg.target_update_eps)
-    optimiser = torch.optim.Adam(loss.parameters(), lr=cfg.lr)
+    optimiser = torch.optim.Adam(loss.parameters(), lr=cfg.lr, fused=True)
 
     # -- exploration: epsilon-greedy over the allowed actions --------------------------------
     greedy = EGreedyModule(

@@ -79,9 +79,9 @@ def train(run: Run) -> dict[str, Any]:
     loss.make_value_estimator(ValueEstimators.TD0, gamma=cfg.gamma)
     target = SoftUpdate(loss, eps=cfg.target_update)
     optimisers = {
-        "actor": torch.optim.Adam(loss.actor_network_params.flatten_keys().values(), lr=cfg.lr),
-        "qvalue": torch.optim.Adam(loss.qvalue_network_params.flatten_keys().values(), lr=cfg.lr),
-        "alpha": torch.optim.Adam([loss.log_alpha], lr=cfg.lr),
+        "actor": torch.optim.Adam(loss.actor_network_params.flatten_keys().values(), lr=cfg.lr, fused=True),
+        "qvalue": torch.optim.Adam(loss.qvalue_network_params.flatten_keys().values(), lr=cfg.lr, fused=True),
+        "alpha": torch.optim.Adam([loss.log_alpha], lr=cfg.lr, fused=True),
     }
 
     # -- collector and replay buffer -------------------------------------------------------

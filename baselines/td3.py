@@ -74,8 +74,8 @@ def train(run: Run) -> dict[str, Any]:
     loss.set_keys(**group_keys("state_action_value", "action", "reward", "done", "terminated"))
     loss.make_value_estimator(ValueEstimators.TD0, gamma=cfg.gamma)
     target = SoftUpdate(loss, eps=cfg.target_update)
-    actor_optim = torch.optim.Adam(loss.actor_network_params.flatten_keys().values(), lr=cfg.actor_lr)
-    critic_optim = torch.optim.Adam(loss.qvalue_network_params.flatten_keys().values(), lr=cfg.critic_lr)
+    actor_optim = torch.optim.Adam(loss.actor_network_params.flatten_keys().values(), lr=cfg.actor_lr, fused=True)
+    critic_optim = torch.optim.Adam(loss.qvalue_network_params.flatten_keys().values(), lr=cfg.critic_lr, fused=True)
 
     # -- exploration: constant Gaussian noise, clipped to the action box ----------------------
     noise = gaussian_noise(action_spec, cfg.exploration_noise)

@@ -302,7 +302,7 @@ def check_dataclass_values(cls: type, table: dict[str, Any], where: str) -> None
     hints = typing.get_type_hints(cls)
     for name, value in table.items():
         if not _fits(hints[name], value):
-            raise ConfigError(f"{where}: {name} = {value!r} is not a {_describe(hints[name])}")
+            raise ConfigError(f"{where}: {name} = {value!r} is not of type {_describe(hints[name])}")
 
 
 def _fits(hint: Any, value: Any) -> bool:
@@ -330,7 +330,9 @@ def _fits(hint: Any, value: Any) -> bool:
 
 
 def _describe(hint: Any) -> str:
-    return getattr(hint, "__name__", None) or str(hint).replace("typing.", "")
+    if typing.get_origin(hint) is None and hasattr(hint, "__name__"):
+        return hint.__name__
+    return str(hint).replace("typing.", "")
 
 
 def _check_train(train: TrainSettings, source: str) -> None:
@@ -372,7 +374,7 @@ def to_toml(config: RunConfig) -> str:
 def _toml_key(key: str) -> str:
     """A bare key where TOML allows one, else a quoted one."""
     bare = key and all(c.isascii() and (c.isalnum() or c in "_-") for c in key)
-    return key if bare else json.dumps(key, ensure_ascii=False)
+    return key if bare else _toml_value(key)
 
 
 def _toml_value(value: Any) -> str:
@@ -381,7 +383,8 @@ def _toml_value(value: Any) -> str:
     if isinstance(value, (int, float)):
         return repr(value)
     if isinstance(value, str):
-        return json.dumps(value, ensure_ascii=False)  # a JSON string is a TOML basic string (same escapes)
+        # a JSON string is a TOML basic string (same escapes), except that TOML also forbids a raw DEL
+        return json.dumps(value, ensure_ascii=False).replace("\x7f", "\\u007F")
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(_toml_value(v) for v in value) + "]"
     if isinstance(value, dict):

@@ -66,6 +66,12 @@ class TorchPolicy:
         missing = [a for a in obs if a not in agents]
         if missing:
             raise ValueError(f"the policy was trained for agents {agents}, not {missing}")
+        for agent, value in obs.items():
+            if np.shape(value) != (self.spaces.obs_size,):
+                raise ValueError(
+                    f"the policy was trained on observations of shape ({self.spaces.obs_size},); "
+                    f"{agent}'s has shape {np.shape(value)} (different environment arguments?)"
+                )
         stacked = np.stack([np.asarray(obs.get(a, np.zeros(self.spaces.obs_size)), np.float32) for a in agents])
         group = {"observation": torch.as_tensor(stacked, device=self.device).unsqueeze(0)}
         if self.spaces.discrete:

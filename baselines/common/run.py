@@ -94,6 +94,8 @@ class Run:
             path = self.out / "resume.pt"
             if not path.is_file():
                 raise ConfigError(f"--resume: {path} does not exist (nothing to resume)")
+            if (self.out / "result.json").exists():
+                raise ConfigError(f"--resume: the run in {self.out} has finished (result.json); nothing to resume")
             self.resume_state = torch.load(path, map_location="cpu", weights_only=False)  # our own file: trusted
             saved = RunConfig.from_dict(self.resume_state["config"]).to_dict()
             if saved != config.to_dict():
@@ -212,13 +214,15 @@ class Run:
         train, progress = self.config.train, self.progress
         if progress.steps >= progress.next_eval and progress.steps < self.total_steps:
             scalars.update(self.evaluate(policy))
-            progress.next_eval += train.eval_every or self.total_steps
+            while progress.next_eval <= progress.steps:  # an interval shorter than a batch: once per batch
+                progress.next_eval += train.eval_every or self.total_steps
         if progress.batches % train.log_every == 0 or any(k.startswith("eval/") for k in scalars):
             self.log.log(progress.steps, scalars)
         else:
             self.log.progress(progress.steps)
         if progress.steps >= progress.next_checkpoint and progress.steps < self.total_steps:
-            progress.next_checkpoint += train.checkpoint_every or self.total_steps
+            while progress.next_checkpoint <= progress.steps:
+                progress.next_checkpoint += train.checkpoint_every or self.total_steps
             self.checkpoint(policy, loop_state())
         if self.stop_after is not None and progress.steps >= self.stop_after:
             raise Interrupted(f"stopped after {progress.steps} steps (stop_after)")

@@ -1,0 +1,275 @@
+"""Checkpoints (soccerzoo.baselines.common.checkpoint): what they hold, and every way to get a bad one."""
+
+from __future__ import annotations
+
+import copy
+import os
+import pickle
+
+import pytest
+
+torch = pytest.importorskip("torch")
+pytest.importorskip("torchrl")
+
+from soccerzoo.baselines.common.checkpoint import (  # noqa: E402
+    FORMAT,
+    REQUIRED_METADATA,
+    VERSION,
+    CheckpointError,
+    load_checkpoint,
+    save_checkpoint,
+)
+from soccerzoo.baselines.common.config import load_config  # noqa: E402
+from soccerzoo.baselines.common.policy import load_policy  # noqa: E402
+from soccerzoo.baselines.train import train  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory):
+    """A finished tiny SAC run on VSSS: its config, folder and final checkpoint."""
+    out = tmp_path_factory.mktemp("ckpt") / "run"
+    config = load_config(
+        env="vsss",
+        algo="sac",
+        overrides=[
+            "train.steps=128",
+            "train.num_envs=4",
+            "train.frames_per_batch=64",
+            "train.init_random_frames=64",
+            "train.updates_per_batch=1",
+            "train.eval_episodes=1",
+            "train.eval_every=0",
+            "train.checkpoint_every=0",
+            "network.hidden=[16, 16]",
+            "sac.buffer_size=500",
+            "sac.batch_size=16",
+            "train.seed=7",
+        ],
+        env_args=["max_cycles=30", "difficulty=0.3"],
+    )
+    train(config, out, progress=False)
+    return config, out, out / "checkpoints" / "final.pt"
+
+
+@pytest.fixture
+def payload(trained):
+    return torch.load(trained[2], weights_only=True)
+
+
+def resave(tmp_path, payload, name="edited.pt"):
+    path = tmp_path / name
+    torch.save(payload, path)
+    return path
+
+
+# -- what a checkpoint holds ------------------------------------------------------------------
+def test_metadata(trained, payload):
+    config, _, path = trained
+    assert payload["format"] == FORMAT and payload["version"] == VERSION
+    meta = payload["metadata"]
+    assert set(REQUIRED_METADATA) <= set(meta)
+    assert meta["env"] == "vsss" and meta["env_id"] == "soccerzoo/vsss-v0"
+    assert meta["env_args"] == {"max_cycles": 30, "difficulty": 0.3}
+    assert meta["config"] == config.to_dict()
+    assert meta["seed"] == 7 and meta["steps"] == 128
+    for package in ("soccerzoo", "torch", "torchrl", "tensordict", "numpy", "python"):
+        assert isinstance(meta["versions"][package], str) and meta["versions"][package]
+    assert (
+        meta["versions"]["torch"] == torch.__version__.split("+")[0] or meta["versions"]["torch"] in torch.__version__
+    )
+    assert isinstance(meta["commit"], str) and meta["commit"]
+    assert meta["spaces"]["agents"] == ["blue_0"] and meta["spaces"]["obs_size"] == 21
+    assert isinstance(meta["written"], str)
+    assert set(payload["state"]) >= {"policy"}
+    assert all(isinstance(v, torch.Tensor) for v in payload["state"]["policy"].values())
+
+
+def test_load_checkpoint_and_policy(trained):
+    _, _, path = trained
+    loaded = load_checkpoint(path, env="vsss", algo="sac")
+    assert loaded["metadata"]["env"] == "vsss"
+    policy, meta = load_policy(str(path), env="vsss")
+    assert meta["steps"] == 128
+    import numpy as np
+
+    action = policy({"blue_0": np.zeros(21, np.float32)}, {})["blue_0"]
+    assert action.shape == (2,) and np.all(np.abs(action) <= 1)
+
+
+def test_periodic_checkpoints_are_checkpoints_too(tmp_path):
+    config = load_config(
+        env="vsss",
+        algo="td3",
+        overrides=[
+            "train.steps=192",
+            "train.num_envs=2",
+            "train.frames_per_batch=32",
+            "train.init_random_frames=32",
+            "train.updates_per_batch=1",
+            "train.eval_episodes=1",
+            "train.eval_every=0",
+            "train.checkpoint_every=64",
+            "network.hidden=[8]",
+            "td3.buffer_size=500",
+            "td3.batch_size=16",
+        ],
+        env_args=["max_cycles=30"],
+    )
+    train(config, tmp_path / "run", progress=False)
+    names = sorted(p.name for p in (tmp_path / "run" / "checkpoints").iterdir())
+    assert names == ["final.pt", "step_000000064.pt", "step_000000128.pt"]  # the last step: final.pt only
+    assert load_checkpoint(tmp_path / "run" / "checkpoints" / "step_000000064.pt")["metadata"]["steps"] == 64
+
+
+# -- files that are not checkpoints -----------------------------------------------------------
+def test_missing_file(tmp_path):
+    with pytest.raises(CheckpointError, match="does not exist"):
+        load_checkpoint(tmp_path / "nope.pt")
+    with pytest.raises(CheckpointError, match="does not exist"):
+        load_policy(str(tmp_path / "nope.pt"))
+
+
+@pytest.mark.parametrize("kind", ["truncated", "half", "random", "empty", "text"])
+def test_unreadable_files(tmp_path, trained, kind):
+    data = trained[2].read_bytes()
+    content = {
+        "truncated": data[: len(data) - 100],
+        "half": data[: len(data) // 2],
+        "random": os.urandom(4096),
+        "empty": b"",
+        "text": b"not a checkpoint\n",
+    }[kind]
+    path = tmp_path / "bad.pt"
+    path.write_bytes(content)
+    with pytest.raises(CheckpointError, match="not a readable checkpoint") as err:
+        load_checkpoint(path)
+    assert str(path) in str(err.value)
+    with pytest.raises(CheckpointError):
+        load_policy(str(path))
+
+
+class _Evil:
+    def __reduce__(self):
+        return (print, ("code ran while loading",))
+
+
+@pytest.mark.filterwarnings("ignore:Detected pickle protocol")
+def test_a_pickle_with_code_is_refused(tmp_path, capsys):
+    path = tmp_path / "evil.pt"
+    torch.save({"format": FORMAT, "version": VERSION, "payload": _Evil()}, path)
+    with pytest.raises(CheckpointError, match="not a readable checkpoint"):
+        load_checkpoint(path)
+    assert "code ran" not in capsys.readouterr().out
+    plain = tmp_path / "plain.pkl"
+    plain.write_bytes(pickle.dumps({"format": FORMAT}))
+    with pytest.raises(CheckpointError):
+        load_checkpoint(plain)
+
+
+@pytest.mark.parametrize(
+    "obj",
+    [{"model": torch.zeros(3)}, torch.zeros(3), [1, 2, 3], {"format": "other-checkpoint", "version": 1}],
+    ids=["state-dict", "tensor", "list", "foreign-format"],
+)
+def test_a_torch_file_that_is_not_ours(tmp_path, obj):
+    path = resave(tmp_path, obj)
+    with pytest.raises(CheckpointError, match="not a SoccerZoo checkpoint"):
+        load_checkpoint(path)
+
+
+@pytest.mark.parametrize("version", [0, 2, "1", None])
+def test_wrong_version(tmp_path, payload, version):
+    payload["version"] = version
+    with pytest.raises(CheckpointError, match="version") as err:
+        load_checkpoint(resave(tmp_path, payload))
+    assert repr(version) in str(err.value)
+
+
+@pytest.mark.parametrize("key", REQUIRED_METADATA)
+def test_missing_metadata_key(tmp_path, payload, key):
+    del payload["metadata"][key]
+    with pytest.raises(CheckpointError, match="metadata lacks") as err:
+        load_checkpoint(resave(tmp_path, payload))
+    assert key in str(err.value)
+
+
+def test_no_metadata_or_no_weights(tmp_path, payload):
+    broken = copy.deepcopy(payload)
+    del broken["metadata"]
+    with pytest.raises(CheckpointError, match="no metadata"):
+        load_checkpoint(resave(tmp_path, broken))
+    broken = copy.deepcopy(payload)
+    broken["state"] = {"critic": {}}
+    with pytest.raises(CheckpointError, match="no policy weights"):
+        load_checkpoint(resave(tmp_path, broken))
+
+
+def test_save_refuses_incomplete_metadata(tmp_path):
+    with pytest.raises(CheckpointError, match="lacks"):
+        save_checkpoint(tmp_path / "x.pt", {"policy": {}}, {"env": "vsss"})
+    assert not (tmp_path / "x.pt").exists()
+
+
+# -- checkpoints that do not fit what is asked ------------------------------------------------
+def test_env_and_algo_mismatch(trained):
+    path = trained[2]
+    with pytest.raises(CheckpointError, match="corner_kick"):
+        load_checkpoint(path, env="corner_kick")
+    with pytest.raises(CheckpointError, match="'vsss'"):
+        load_policy(str(path), env="full_match")
+    with pytest.raises(CheckpointError, match="td3"):
+        load_checkpoint(path, algo="td3")
+
+
+@pytest.mark.parametrize(
+    "edit",
+    [
+        lambda m: m["config"]["network"].update(hidden=[32, 32]),  # wider than the weights
+        lambda m: m["config"]["network"].update(hidden=[16]),  # fewer layers
+        lambda m: m["spaces"].update(obs_size=40),  # another observation size
+        lambda m: m["config"].update(algo="td3", algo_config={}),  # another algorithm's network
+    ],
+    ids=["wider", "shallower", "obs-size", "other-algo"],
+)
+def test_weights_that_do_not_fit_the_config(tmp_path, payload, edit):
+    edit(payload["metadata"])
+    path = resave(tmp_path, payload)
+    load_checkpoint(path)  # the file itself is fine
+    with pytest.raises(CheckpointError, match="do not fit"):
+        load_policy(str(path))
+
+
+@pytest.mark.parametrize(
+    "edit",
+    [
+        lambda m: m["config"]["train"].update(steps="many"),
+        lambda m: m["config"].update(algo="a2c"),
+        lambda m: m["spaces"].pop("obs_size"),
+        lambda m: m["spaces"].update(colour="red"),
+    ],
+    ids=["bad-config-value", "unknown-algo", "spaces-missing-key", "spaces-extra-key"],
+)
+def test_metadata_that_cannot_be_rebuilt(tmp_path, payload, edit):
+    edit(payload["metadata"])
+    with pytest.raises(CheckpointError, match="metadata does not describe"):
+        load_policy(str(resave(tmp_path, payload)))
+
+
+def test_saved_weights_are_on_the_cpu_and_detached(payload):
+    for tensor in payload["state"]["policy"].values():
+        assert tensor.device.type == "cpu" and not tensor.requires_grad
+
+
+def test_metadata_config_that_is_not_a_table(tmp_path, payload):
+    payload["metadata"]["config"] = "sac on vsss"
+    path = resave(tmp_path, payload)
+    with pytest.raises(CheckpointError):
+        load_checkpoint(path, algo="sac")
+    with pytest.raises(CheckpointError):
+        load_policy(str(path))
+
+
+def test_policy_weights_that_are_not_a_state_dict(tmp_path, payload):
+    payload["state"]["policy"] = torch.zeros(3)
+    with pytest.raises(CheckpointError):
+        load_policy(str(resave(tmp_path, payload)))
