@@ -5,5 +5,8 @@
   attacker per difficulty (the basis of the curriculum's default lambda);
 * ``python -m soccerzoo.benchmark.contact_overlap``: how far bodies overlap in contact (the
   documented tolerance);
-* ``soccerzoo demo``: the short VSSS demo of the README.
+* ``python -m soccerzoo.benchmark.training``: frames/s and updates/s of the SAC and PPO
+  baselines on the batched VSSS attacker, side by side with Stable-Baselines3's SAC;
+* ``soccerzoo demo``: the short VSSS demo of the README; ``soccerzoo train`` / ``evaluate``:
+  the baselines (:mod:`soccerzoo.baselines.commands`).
 """

@@ -51,17 +51,27 @@ Measure on an otherwise idle machine: the start prints ``os.cpu_count()`` and th
 average, and warns when the machine is busy. Stable-Baselines3 is optional
 (``pip install 'soccerzoo[bench]'``); without it its rows are skipped.
 
-Measured (``python -m soccerzoo.benchmark.training``, defaults):
+Measured on a 2-core AMD EPYC VM (torch 2.14.1 CPU, torchrl 0.15.0, rsl-rl-lib 5.5.1,
+stable-baselines3 2.9.2), 2026-12-15, ``python -m soccerzoo.benchmark.training`` (defaults;
+the 1-minute load was 1.8 at the start, from the test run before it, so the 2-thread row in
+particular is rough):
 
 | row | threads | updates/frame | frames/s | updates/s | ms/update |
 |---|---|---|---|---|---|
-| soccerzoo-sac | 1 | 0.25 | (to be measured) | (to be measured) | (to be measured) |
-| soccerzoo-sac-2threads | 2 | 0.25 | (to be measured) | (to be measured) | (to be measured) |
-| ppo | 1 | 0.013 | (to be measured) | (to be measured) | - |
-| sb3-sac | 1 | 0.25 | (to be measured) | (to be measured) | (to be measured) |
-| sb3-sac-vec16 | 1 | 0.25 | (to be measured) | (to be measured) | (to be measured) |
+| soccerzoo-sac | 1 | 0.25 | 208 | 52.0 | 18.7 |
+| soccerzoo-sac-2threads | 2 | 0.25 | 282 | 70.4 | 13.7 |
+| ppo | 1 | 0.013 | 3,879 | 50.5 | - |
+| sb3-sac | 1 | 0.25 | 197 | 49.2 | 16.2 |
+| sb3-sac-vec16 | 1 | 0.25 | 221 | 55.2 | 16.0 |
 
-Machine: (to be measured). SoccerZoo SAC / SB3 SAC frames/s: (to be measured).
+SoccerZoo SAC / SB3 SAC frames/s: 1.06x on one thread (1.43x with two): the 2x target is
+**not met**. With ``--updates-per-frame 0.0625`` (load 0.7): SoccerZoo 768 frames/s, SB3
+503 (one env) and 644 (16 envs): 1.53x, not met either. At these update rates both SACs
+spend most of their time in gradient updates, and TorchRL's ``SACLoss`` update (18.7 ms at
+batch 256 and 256 x 256 networks, one thread) is slower than SB3's (16.2 ms) by its fixed
+overhead (tensordict parameter swapping and ``vmap`` over the two Q-networks; the matrix
+products alone take about 8 ms). SoccerZoo's collection costs about 0.16 ms a frame against
+SB3's 1 ms or so, which is where the lead at lower update rates comes from.
 """
 
 from __future__ import annotations
