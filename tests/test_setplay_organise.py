@@ -436,13 +436,39 @@ def test_shipped_figure_data_matches_artefact(shipped, tmp_path, monkeypatch):
         assert (FIGURES / name).read_bytes().startswith(PNG_SIGNATURE)
 
 
+def check_rebuild_matches_shipped(rebuilt: SetplayClustering, shipped: SetplayClustering) -> None:
+    """A rebuild of the shipped artefact on this machine finds the same organisation.
+
+    Not byte for byte: the fuzzy clustering's restarts iterate to one of many nearby local
+    optima, and the last bits of float arithmetic differ between CPUs (SIMD paths), which can
+    tip a restart to another optimum. Measured: byte-identical on the AMD EPYC that built the
+    artefact; on an Intel Xeon the same C(1) = 15 with level-1 silhouette 0.8596 for 0.8588,
+    C* = 51 for 48, and an adjusted Rand index of 0.94 against the shipped clusters.
+    """
+    assert rebuilt.level1["c_values"] == shipped.level1["c_values"]
+    assert rebuilt.level1["c_best"] == shipped.level1["c_best"]
+    best = max(x for x in shipped.level1["silhouette"] if x is not None)
+    assert max(x for x in rebuilt.level1["silhouette"] if x is not None) == pytest.approx(best, abs=0.01)
+    assert abs(rebuilt.num_clusters - shipped.num_clusters) <= 6
+    assert adjusted_rand_index(rebuilt.clusters, shipped.clusters) >= 0.85
+    a = rebuilt.agreement
+    assert a["adjusted_rand_index"] >= FLOOR_ARI
+    assert a["purity"] >= FLOOR_PURITY
+    assert a["level1_purity"] >= FLOOR_LEVEL1_PURITY
+
+
 def test_organise_reproduces_shipped_artefact(shipped, tmp_path):
-    """One full-size run (about 9 s): the shipped file is exactly what organise writes today."""
+    """One full-size run (5-9 s): organise today finds the shipped organisation again, and
+    writes it byte for byte the same on a second run (deterministic on one machine)."""
     started = time.perf_counter()
     cl = organise(shipped.setplays)
     print(f"organise(382 plays): {time.perf_counter() - started:.1f} s")
+    check_rebuild_matches_shipped(cl, shipped)
     save_clustering(cl, tmp_path / "again.json")
-    assert (tmp_path / "again.json").read_bytes() == DEFAULT_CLUSTERING.read_bytes()
+    if (tmp_path / "again.json").read_bytes() != DEFAULT_CLUSTERING.read_bytes():
+        # another CPU's optimum: the same machine must still reproduce its own result exactly
+        save_clustering(organise(shipped.setplays), tmp_path / "twice.json")
+        assert (tmp_path / "twice.json").read_bytes() == (tmp_path / "again.json").read_bytes()
 
 
 @pytest.mark.slow
@@ -456,13 +482,15 @@ def test_cli_regenerates_shipped_artefact_and_figures(tmp_path, capsys):
     )
     done = time.perf_counter()
     assert len(list((tmp_path / "plays").glob("*.json"))) == 382
-    assert out.read_bytes() == DEFAULT_CLUSTERING.read_bytes()
-    for name in CSV_NAMES:
-        assert (tmp_path / "f" / name).read_bytes() == (FIGURES / name).read_bytes(), name
+    rebuilt = load_clustering(out)
+    check_rebuild_matches_shipped(rebuilt, load_clustering())
+    if out.read_bytes() == DEFAULT_CLUSTERING.read_bytes():  # the CPU that built the artefact
+        for name in CSV_NAMES:
+            assert (tmp_path / "f" / name).read_bytes() == (FIGURES / name).read_bytes(), name
     for name in PNG_NAMES:
         assert (tmp_path / "f" / name).read_bytes().startswith(PNG_SIGNATURE), name
     printed = capsys.readouterr().out
-    assert f"C* = {load_clustering().num_clusters}" in printed
+    assert f"C* = {rebuilt.num_clusters}" in printed
     with capsys.disabled():
         print(f"\n  generate: {generated - started:.1f} s, cluster: {done - generated:.1f} s")
 
