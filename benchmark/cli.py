@@ -4,6 +4,7 @@
     soccerzoo setplays generate|cluster|check ...   (see soccerzoo.envs.full_match.setplays.commands)
     soccerzoo train --env ENV --algo ALGO ...        (see soccerzoo.baselines.commands)
     soccerzoo evaluate CHECKPOINT | --policy random|scripted --env ENV ...
+    soccerzoo leaderboard [--suite S] [--tracks ...] [--algos ...] ...   (see soccerzoo.leaderboards.commands)
 
 ``demo`` runs the VSSS attacker with the scripted attacker and with uniformly random
 actions at several difficulties, and the corner kick's scripted set play and random actions
@@ -32,11 +33,16 @@ def main(argv: list[str] | None = None) -> int:
     from ..baselines import commands as baselines
 
     baselines.add_parsers(commands)
+    from ..leaderboards import commands as leaderboard
+
+    leaderboard.add_parser(commands)
     args = parser.parse_args(argv)
     if args.command == "setplays":
         return setplays.run(args, parser)
     if args.command in ("train", "evaluate"):
         return baselines.run(args, parser)
+    if args.command == "leaderboard":
+        return leaderboard.run(args, parser)
     if args.command == "demo":
         from .demo import run_demo
 

@@ -1,0 +1,182 @@
+"""``soccerzoo leaderboard``: run a suite into result files and tables.
+
+    soccerzoo leaderboard [--suite smoke|standard|full] [--tracks T ...] [--algos A ...] [--seeds N]
+                          [--backend local|ray] [--workers N] [--address ADDR] [--out DIR]
+    soccerzoo leaderboard add FILE [--out DIR] [--force]    an external submission, validated first
+    soccerzoo leaderboard validate FILE ...                  check result files against the schema
+    soccerzoo leaderboard tables [--suite S] [--out DIR]     rewrite the tables from the result files
+
+The first form plans every (track, method, seed) of the suite, skips the finished ones, runs
+the rest with an overall progress bar and a status line per run, then writes the tables and
+plots into ``--out`` (default ``runs/leaderboard/<suite>``): ``README.md``, one page per track,
+``seeds.md`` and ``plots/``. ``leaderboards/`` in the repository holds the committed ones.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+__all__ = ["add_parser", "run"]
+
+
+def add_parser(commands: Any) -> None:
+    """Add ``leaderboard`` to the ``soccerzoo`` command's subparsers."""
+    p = commands.add_parser("leaderboard", help="run the baselines on the tracks of a suite and write leaderboards")
+    p.add_argument("action", nargs="?", default="run", choices=("run", "add", "validate", "tables"),
+                   help="run (default), add an external result, validate files, rewrite the tables")  # fmt: skip
+    p.add_argument("files", nargs="*", help="result files (add, validate)")
+    p.add_argument("--suite", default="smoke", help="smoke (default), standard or full")
+    p.add_argument("--tracks", nargs="+", metavar="TRACK", help="only these tracks (default all)")
+    p.add_argument("--algos", nargs="+", metavar="ALGO", help="only these baselines (references always run)")
+    p.add_argument("--seeds", type=int, help="seeds per baseline (default: the suite's)")
+    p.add_argument("--backend", default="local", choices=("local", "ray"), help="local processes or Ray tasks")
+    p.add_argument("--workers", type=int, default=1, help="runs at once (local processes or Ray CPUs)")
+    p.add_argument("--address", help="with --backend ray: the address of an existing Ray cluster")
+    p.add_argument("--out", help="output folder (default runs/leaderboard/<suite>)")
+    p.add_argument("--force", action="store_true", help="add: replace an existing result of the same method and seed")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+    from .results import ResultError
+    from .suites import get_suite
+
+    try:
+        suite = get_suite(args.suite)
+    except ValueError as err:
+        parser.error(str(err))
+    out = Path(args.out or f"runs/leaderboard/{suite.name}")
+    try:
+        if args.action == "validate":
+            return _validate(args.files, parser)
+        if args.action == "add":
+            return _add(args.files, out, args.force, parser)
+        if args.files:
+            parser.error(f"leaderboard {args.action} takes no files")
+        if args.action == "tables":
+            return 0 if _tables(out, suite.name) else 1
+        return _run(args, suite, out, parser)
+    except ResultError as err:
+        print(f"soccerzoo leaderboard: error: {err}", file=sys.stderr)
+        return 2
+
+
+def _run(args: argparse.Namespace, suite: Any, out: Path, parser: argparse.ArgumentParser) -> int:
+    from .runner import hardware, plan, run_suite
+
+    if args.address and args.backend != "ray":
+        parser.error("--address needs --backend ray")
+    try:
+        specs = plan(suite, out, tracks=args.tracks, algos=args.algos, seeds=args.seeds)
+    except ValueError as err:
+        parser.error(str(err))
+    if args.workers < 1:
+        parser.error("--workers must be at least 1")
+    print(f"suite {suite.name}: {len(specs)} runs on {len({s.track for s in specs})} tracks into {out} "
+          f"({args.backend}, {args.workers} worker{'s' if args.workers > 1 else ''})", flush=True)  # fmt: skip
+    bar = _progress(len(specs), disabled=args.no_progress)
+    counts = {"done": 0, "skipped": 0, "failed": 0}
+
+    def on_status(status: dict[str, Any]) -> None:
+        counts[status["status"]] += 1
+        spec = status["spec"]
+        score = "" if status["score"] is None else f"  score {status['score']:.4g}"
+        error = f"  {status['error']}" if status["status"] == "failed" else ""
+        line = f"{status['status']:<7} {spec['track']} {spec['method']} seed{spec['seed']}  " \
+               f"{status['wall_time_s']:.1f} s{score}{error}"  # fmt: skip
+        bar.write(line)
+        bar.update(1)
+        bar.set_postfix(counts)
+
+    started = time.perf_counter()
+    try:
+        run_suite(specs, backend=args.backend, workers=args.workers, address=args.address, on_status=on_status)
+    except KeyboardInterrupt:
+        bar.close()
+        print("\ninterrupted: rerun the same command to carry on (finished runs are kept)", file=sys.stderr)
+        return 130
+    bar.close()
+    wall = time.perf_counter() - started
+    machine = hardware()
+    summary = {"suite": suite.name, "runs": len(specs), **counts, "wall_time_s": round(wall, 1),
+               "backend": args.backend, "workers": args.workers, "hardware": machine}  # fmt: skip
+    if counts["done"]:
+        from soccerzoo.envs.core.atomic import atomic_write_text
+
+        atomic_write_text(out / "leaderboard.json", json.dumps(summary, indent=1) + "\n")
+    print(f"{counts['done']} run, {counts['skipped']} already finished, {counts['failed']} failed in {wall:.1f} s")
+    if not _tables(out, suite.name):
+        return 1
+    return 1 if counts["failed"] else 0
+
+
+def _progress(total: int, disabled: bool) -> Any:
+    """The overall progress bar (tqdm; to stderr, so that status lines and results stay readable)."""
+    from tqdm import tqdm
+
+    return tqdm(total=total, desc="runs", unit="run", disable=disabled, dynamic_ncols=True)
+
+
+def _tables(out: Path, suite_name: str) -> bool:
+    """Write the tables and plots of ``suite_name``'s results (and external ones) under ``out``."""
+    from .plots import write_plots
+    from .results import load_results
+    from .tables import write_tables
+
+    results = [r for r in load_results(out) if r["suite"] in (suite_name, "external")]
+    if not any(r["suite"] == suite_name for r in results):
+        print(f"no results of suite {suite_name!r} in {out}/results: nothing to tabulate", file=sys.stderr)
+        return False
+    wall, machine = None, None
+    summary_file = out / "leaderboard.json"
+    if summary_file.exists():
+        summary = json.loads(summary_file.read_text(encoding="utf-8"))
+        if summary.get("suite") == suite_name and summary.get("done") == summary.get("runs"):
+            wall = summary["wall_time_s"]  # only an invocation that ran the whole suite says how long it takes
+            hw = summary["hardware"]
+            machine = f"{hw['cpu']}, {hw['cpus']} cores; {summary['backend']} backend, {summary['workers']} workers"
+    written = write_tables(results, out, suite_name=suite_name, wall_time_s=wall, hardware=machine)
+    written += write_plots(results, out)
+    print(f"tables: {out / 'README.md'} and {len(written) - 1} more files")
+    return True
+
+
+def _validate(files: list[str], parser: argparse.ArgumentParser) -> int:
+    from .results import ResultError, load_result
+
+    if not files:
+        parser.error("leaderboard validate takes one or more result files")
+    bad = 0
+    for name in files:
+        try:
+            data = load_result(name)
+        except ResultError as err:
+            print(f"invalid: {err}")
+            bad += 1
+            continue
+        print(f"valid:   {name} ({data['track']}, {data['method']}, seed {data['seed']})")
+    return 1 if bad else 0
+
+
+def _add(files: list[str], out: Path, force: bool, parser: argparse.ArgumentParser) -> int:
+    from soccerzoo.envs.core.atomic import atomic_write_text
+
+    from .results import ResultError, load_result, result_path
+
+    if len(files) != 1:
+        parser.error("leaderboard add takes one result file")
+    data = load_result(files[0])
+    if data["kind"] != "external":
+        raise ResultError(f"{files[0]}: kind: an added result must be 'external' (built-in methods are run, not added)")
+    target = result_path(out, data["track"], data["method"], data["seed"])
+    if target.exists() and not force:
+        raise ResultError(f"{target} exists: {data['method']} seed {data['seed']} is on the board (--force replaces)")
+    atomic_write_text(target, Path(files[0]).read_text(encoding="utf-8"))
+    print(f"added {data['method']} (seed {data['seed']}) on {data['track']}: {target}")
+    print(f"rewrite the tables with: soccerzoo leaderboard tables --suite SUITE --out {out}")
+    return 0

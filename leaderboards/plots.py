@@ -1,0 +1,212 @@
+"""The leaderboard's PNG plots, made from validated result files.
+
+:func:`write_plots` writes, under ``out_dir/plots/``, for each track with results:
+
+* ``<track slug>-curves.png`` (:func:`learning_curves`), where a method has a learning curve:
+  per trained method, the mean over seeds of the evaluation return against environment
+  steps, with a 95% band (mean ± 1.96 standard errors over seeds; the min-max range with
+  fewer than 3 seeds), and the ``random`` and ``scripted`` references' mean returns as
+  dashed lines;
+* ``<track slug>-wdl.png`` (:func:`wdl_bars`), on match tracks: each method's wins, draws and
+  losses as stacked fractions of its matches;
+* ``<track slug>-heatmap.png`` (:func:`heatmaps`), on match tracks with ball heat maps: the
+  ball's position before learning (the ``random`` reference, else ``scripted``) beside after
+  learning (the best baseline by IQM), each averaged over seeds, attack to the right: the
+  full-match seed's Figure 6.
+
+Which plots a track gets is :func:`soccerzoo.leaderboards.tables.planned_plots`, which the
+track pages of :mod:`soccerzoo.leaderboards.tables` link. matplotlib is
+imported only when a plot is drawn (``pip install 'soccerzoo[plots]'``), and every file is
+written atomically.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from soccerzoo.envs.core.atomic import atomic_write_bytes
+
+from .tables import curve_on_grid, planned_plots, plot_path, rank, summarise
+from .tracks import TRACKS, Track
+
+__all__ = ["learning_curves", "wdl_bars", "heatmaps", "write_plots"]
+
+_REFERENCE_STYLE = {"random": "0.45", "scripted": "black"}
+
+
+def _figure(width: float, height: float) -> Any:
+    """A figure on the Agg canvas, outside pyplot's global state (so plotting leaves no open figures)."""
+    try:
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
+    except ImportError as err:  # pragma: no cover - depends on the install
+        raise ImportError("the leaderboard's plots need matplotlib: pip install 'soccerzoo[plots]'") from err
+    fig = Figure(figsize=(width, height))
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def _save(fig: Any, path: str | os.PathLike[str]) -> Path:
+    data = io.BytesIO()
+    fig.savefig(data, format="png", dpi=110)
+    path = Path(path)
+    atomic_write_bytes(path, data.getvalue())
+    return path
+
+
+def _one_track(results_of_track: Sequence[dict[str, Any]]) -> Track:
+    tracks = sorted({r["track"] for r in results_of_track}) if results_of_track else []
+    if len(tracks) != 1:
+        raise ValueError(f"expected the results of one track, got {len(results_of_track)} results of tracks {tracks}")
+    return TRACKS[tracks[0]]
+
+
+def _by_method(results_of_track: Sequence[dict[str, Any]]) -> dict[str, list[dict[str, Any]]]:
+    grouped: dict[str, list[dict[str, Any]]] = {}
+    for r in sorted(results_of_track, key=lambda d: (d["method"], d["seed"])):
+        grouped.setdefault(r["method"], []).append(r)
+    return grouped
+
+
+def _has_curve(runs: Sequence[dict[str, Any]]) -> bool:
+    return any(r["learning_curve"] for r in runs)
+
+
+def _average_heatmap(runs: Sequence[dict[str, Any]]) -> np.ndarray | None:
+    maps = [np.asarray(r["ball_heatmap"], dtype=np.float64) for r in runs if r.get("ball_heatmap") is not None]
+    if not maps:
+        return None
+    if len({m.shape for m in maps}) != 1:
+        raise ValueError(f"{runs[0]['track']} / {runs[0]['method']}: heat maps of different shapes")
+    return np.mean(maps, axis=0)
+
+
+def learning_curves(results_of_track: Sequence[dict[str, Any]], path: str | os.PathLike[str]) -> Path:
+    """Plot the track's learning curves (see the module docstring) to the PNG ``path``.
+
+    ``ValueError`` if the results are not of one track or no method has a learning curve.
+    """
+    track = _one_track(results_of_track)
+    summarise(results_of_track)  # validates them
+    methods = _by_method(results_of_track)
+    trained = {m: runs for m, runs in methods.items() if _has_curve(runs)}
+    if not trained:
+        raise ValueError(f"{track.name}: no method has a learning curve")
+    fig = _figure(6.4, 4.0)
+    ax = fig.subplots()
+    for method, runs in trained.items():
+        grid = curve_on_grid(runs, "return_mean")
+        assert grid is not None
+        steps, values = grid
+        n = values.shape[0]
+        mean = values.mean(axis=0)
+        if n >= 3:  # a normal-approximation 95% band of the mean over seeds
+            half = 1.96 * values.std(axis=0, ddof=1) / np.sqrt(n)
+            low, high = mean - half, mean + half
+        else:  # too few seeds for a standard error: show their range
+            low, high = values.min(axis=0), values.max(axis=0)
+        (line,) = ax.plot(
+            steps, mean, label=f"{method} ({n} seed{'s' if n != 1 else ''})", marker="." if len(steps) < 3 else None
+        )
+        ax.fill_between(steps, low, high, color=line.get_color(), alpha=0.2, linewidth=0)
+    for ref in ("random", "scripted"):
+        if ref in methods:
+            value = float(np.mean([r["metrics"]["return_mean"] for r in methods[ref]]))
+            ax.axhline(value, linestyle="--", color=_REFERENCE_STYLE[ref], linewidth=1.0, label=ref)
+    ax.set_xlabel("environment steps")
+    ax.set_ylabel("evaluation return (mean over seeds)")
+    band = "95% band: mean ± 1.96 SE over seeds (min–max with fewer than 3 seeds)"
+    ax.set_title(f"{track.name}\n{band}", fontsize=9)
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def wdl_bars(results_of_track: Sequence[dict[str, Any]], path: str | os.PathLike[str]) -> Path:
+    """Plot each method's wins, draws and losses as stacked fractions of its matches (a match track) to ``path``.
+
+    Methods are in the track table's order, best at the top. ``ValueError`` for a track that is not a match.
+    """
+    track = _one_track(results_of_track)
+    if track.kind != "match":
+        raise ValueError(f"{track.name} is not a match track: no wins, draws and losses")
+    ordered = rank(summarise(results_of_track)[track.name])
+    fig = _figure(6.4, 1.2 + 0.45 * len(ordered))
+    ax = fig.subplots()
+    labels = [f"{s.method} ({s.matches} matches)" for s in ordered]
+    y = np.arange(len(ordered))[::-1]  # best at the top
+    left = np.zeros(len(ordered))
+    for name, colour in (("wins", "tab:green"), ("draws", "0.7"), ("losses", "tab:red")):
+        share = np.array([getattr(s, name) / s.matches for s in ordered])
+        ax.barh(y, share, left=left, color=colour, label=name, height=0.6)
+        left += share
+    ax.set_yticks(y, labels)
+    ax.set_xlim(0, 1)
+    ax.set_xlabel("fraction of matches (summed over seeds)")
+    ax.set_title(track.name, fontsize=10)
+    ax.legend(fontsize=8, loc="center left", bbox_to_anchor=(1.01, 0.5), frameon=False)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def _heatmap_pair(results_of_track: Sequence[dict[str, Any]]) -> dict[str, np.ndarray] | None:
+    """``{"before learning: <ref>": map, "after learning: <baseline>": map}``, or None if either is missing."""
+    track = _one_track(results_of_track)
+    methods = _by_method(results_of_track)
+    before = None
+    # the seed's team before learning chose set plays by case-based reasoning: the scripted reference
+    order = ("scripted", "random") if track.env_args.get("control") == "setplay" else ("random", "scripted")
+    for ref in order:
+        if ref in methods and (m := _average_heatmap(methods[ref])) is not None:
+            before = (ref, m)
+            break
+    after = None
+    for s in rank(summarise(results_of_track)[track.name]):
+        if s.kind == "baseline" and (m := _average_heatmap(methods[s.method])) is not None:
+            after = (s.method, m)
+            break
+    if before is None or after is None:
+        return None
+    return {f"before learning: {before[0]}": before[1], f"after learning: {after[0]} (best baseline)": after[1]}
+
+
+def heatmaps(results_of_track: Sequence[dict[str, Any]], path: str | os.PathLike[str]) -> Path:
+    """Draw the ball's position before and after learning side by side (a match track) to ``path``.
+
+    ``ValueError`` if the track is not a match or lacks a reference or a baseline with heat maps.
+    """
+    from soccerzoo.envs.core.geometry import ROBOCUP_3D
+    from soccerzoo.envs.core.heatmap import save_heatmaps
+
+    track = _one_track(results_of_track)
+    if track.kind != "match":
+        raise ValueError(f"{track.name} is not a match track: no ball heat maps")
+    pair = _heatmap_pair(results_of_track)
+    if pair is None:
+        raise ValueError(f"{track.name}: heat maps need a reference and a baseline with ball_heatmap data")
+    return save_heatmaps(pair, ROBOCUP_3D, path, title=f"{track.name}: ball position (attack to the right)")
+
+
+def write_plots(results: Sequence[dict[str, Any]], out_dir: str | os.PathLike[str]) -> list[Path]:
+    """Write every applicable plot of every track under ``out_dir/plots/``; returns their paths, sorted.
+
+    ``ValueError`` for no results or an invalid one.
+    """
+    summarise(results)  # validates, and rejects an empty list
+    grouped: dict[str, list[dict[str, Any]]] = {}
+    for r in results:
+        grouped.setdefault(r["track"], []).append(r)
+    written = []
+    draw = {"curves": learning_curves, "wdl": wdl_bars, "heatmap": heatmaps}
+    for name in sorted(grouped):
+        runs = grouped[name]
+        for kind in planned_plots(runs):  # the plots the track pages link
+            written.append(draw[kind](runs, plot_path(out_dir, name, kind)))
+    return sorted(written)

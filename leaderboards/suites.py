@@ -1,0 +1,154 @@
+"""Suites: which tracks, how many seeds and what budget each baseline run gets.
+
+| suite | seeds | baseline budget | evaluation | purpose |
+|---|---|---|---|---|
+| `smoke` | 1 | a few batches, tiny networks, short episodes | 1-2 episodes | the machinery runs (CI) |
+| `standard` | 5 | 200k steps; 20k corner kicks; 2k set-play decisions | 50-100 episodes, 4-10 matches | results |
+| `full` | 10 | the shipped configs' budgets (the seeds' experiment sizes) | 100 episodes, 10-20 matches | the seeds |
+
+A baseline run takes its shipped config (``soccerzoo/baselines/configs/<env>_<algo>.toml``),
+then the track's overrides, then the suite's. The smoke suite also shortens episodes
+(``env_overrides``: 100-cycle VSSS episodes, 2 x 2 s and 2 x 20 s matches), so its numbers
+check the machinery and say nothing about the methods; its tables say so.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from .tracks import Track
+
+__all__ = ["Suite", "SUITES", "get_suite"]
+
+
+@dataclass(frozen=True)
+class Suite:
+    """A suite: seeds, per-environment budgets (config overrides) and evaluation episodes."""
+
+    name: str
+    seeds: int
+    description: str
+    budgets: dict[str, tuple[str, ...]]  # key: env name, "full_match/setplay" or "<env>/<algo>"; --set strings
+    eval_episodes: dict[str, int]  # key: track kind (attacker | corner | match) or "full_match/setplay"
+    env_overrides: dict[str, dict[str, Any]] = field(default_factory=dict)  # key: env or "full_match/setplay"
+    expected_wall_time: str = ""
+
+    def _lookup(self, table: dict[str, Any], track: Track, algo: str | None = None) -> Any:
+        setplay = track.env_args.get("control") == "setplay"
+        keys = ["full_match/setplay"] if setplay else []  # set-play selection is a task of its own
+        keys += [f"{track.env}/{algo}"] if algo else []
+        keys += [track.env, track.kind]
+        for key in keys:
+            if key in table:
+                return table[key]
+        return None
+
+    def train_overrides(self, track: Track, algo: str) -> list[str]:
+        """``--set`` overrides of one baseline run: the track's, then the suite's budget."""
+        budget = self._lookup(self.budgets, track, algo) or ()
+        return [*track.train_overrides, *budget]
+
+    def episodes(self, track: Track) -> int:
+        """Evaluation episodes per run on ``track``."""
+        found = self._lookup(self.eval_episodes, track)
+        if found is None:
+            raise ValueError(f"suite {self.name!r} gives no evaluation episodes for track {track.name!r}")
+        return int(found)
+
+    def env_args(self, track: Track, method: str, *, evaluation: bool = False) -> dict[str, Any]:
+        """The track's environment arguments for ``method`` with the suite's overrides on top."""
+        return {**track.env_args_for(method, evaluation=evaluation), **(self._lookup(self.env_overrides, track) or {})}
+
+
+def _tiny(steps: int, num_envs: int, frames: int) -> tuple[str, ...]:
+    """A run of seconds: a few batches, two updates each, a 16-16 network."""
+    return (
+        f"train.steps={steps}",
+        f"train.num_envs={num_envs}",
+        f"train.frames_per_batch={frames}",
+        f"train.init_random_frames={frames}",
+        "train.updates_per_batch=2",
+        "train.eval_every=0",
+        "train.checkpoint_every=0",
+        "network.hidden=[16, 16]",
+    )
+
+
+def _ppo(steps: int, num_envs: int, frames: int, epochs: int = 1, minibatches: int = 1) -> tuple[str, ...]:
+    return (
+        f"train.steps={steps}",
+        f"train.num_envs={num_envs}",
+        f"train.frames_per_batch={frames}",
+        f"ppo.num_steps_per_env={frames // num_envs}",
+        f"ppo.num_learning_epochs={epochs}",
+        f"ppo.num_mini_batches={minibatches}",
+    )
+
+
+def _small_buffer(algo: str) -> tuple[str, ...]:
+    return (f"{algo}.buffer_size=1000", f"{algo}.batch_size=16")
+
+
+_SMOKE_BUDGETS: dict[str, tuple[str, ...]] = {
+    **{f"vsss/{a}": (*_tiny(256, 4, 64), *_small_buffer(a)) for a in ("sac", "ddpg", "td3")},
+    "vsss/ppo": (*_ppo(256, 4, 32), "network.hidden=[16, 16]"),
+    **{f"corner_kick/{a}": (*_tiny(16, 1, 8), *_small_buffer(a)) for a in ("sac", "ddpg", "td3")},
+    **{f"full_match/{a}": (*_tiny(128, 2, 32), *_small_buffer(a)) for a in ("dqn", "sac", "ddpg", "td3")},
+    "full_match/ppo": (*_ppo(128, 2, 32), "network.hidden=[16, 16]"),
+    "full_match/setplay": (*_tiny(8, 1, 4), *_small_buffer("dqn")),
+}
+
+_STANDARD_BUDGETS: dict[str, tuple[str, ...]] = {
+    "vsss": ("train.steps=200000", "train.eval_every=50000", "train.checkpoint_every=50000"),
+    "vsss/ppo": ("train.steps=1000000", "train.eval_every=250000", "train.checkpoint_every=250000"),
+    "corner_kick": ("train.steps=20000", "train.eval_every=5000", "train.checkpoint_every=5000"),
+    "full_match": ("train.steps=200000", "train.eval_every=50000", "train.checkpoint_every=50000"),
+    "full_match/ppo": ("train.steps=1000000", "train.eval_every=250000", "train.checkpoint_every=250000"),
+    "full_match/setplay": ("train.steps=2000", "train.eval_every=1000", "train.checkpoint_every=500"),
+}
+
+SUITES: dict[str, Suite] = {
+    "smoke": Suite(
+        "smoke",
+        seeds=1,
+        description="every track and method with tiny budgets and shortened episodes: a check of the machinery, "
+        "not a result",
+        budgets=_SMOKE_BUDGETS,
+        eval_episodes={"attacker": 2, "corner": 2, "match": 1},
+        env_overrides={
+            "vsss": {"max_cycles": 100},
+            "full_match": {"half_time_s": 2.0},
+            "full_match/setplay": {"half_time_s": 20.0},
+        },  # fmt: skip
+        expected_wall_time="about 3 minutes with 2 workers on a 2-core machine (measured: see leaderboards/README.md)",
+    ),
+    "standard": Suite(
+        "standard",
+        seeds=5,
+        description="budgets that separate the methods: 200k environment steps on VSSS and full-match control, "
+        "20k corner kicks, 2k set-play decisions; 5 seeds",
+        budgets=_STANDARD_BUDGETS,
+        eval_episodes={"attacker": 50, "corner": 100, "full_match/setplay": 10, "match": 4},
+        expected_wall_time="not yet run; estimated from the measured rates of python -m "
+        "soccerzoo.benchmark.training and .throughput (one core): about 10 min per VSSS off-policy run, "
+        "25 min per set-play selection run, 1-2 h per full-match run; 205 runs, days on one machine: "
+        "spread it with --backend ray",
+    ),
+    "full": Suite(
+        "full",
+        seeds=10,
+        description="the shipped configs' budgets (the seeds' experiment sizes); 10 seeds",
+        budgets={},
+        eval_episodes={"attacker": 100, "corner": 100, "full_match/setplay": 20, "match": 10},
+        expected_wall_time="weeks of CPU time; meant for a cluster or GPUs",
+    ),
+}
+
+
+def get_suite(name: str) -> Suite:
+    """The suite called ``name``; ``ValueError`` listing the suites otherwise."""
+    try:
+        return SUITES[name]
+    except KeyError:
+        raise ValueError(f"unknown suite {name!r}; suites are {sorted(SUITES)}") from None
