@@ -147,7 +147,7 @@ def train(run: Run) -> dict[str, Any]:
     per_iteration = vec_env.num_worlds * cfg.num_steps_per_env
     total_iterations = math.ceil(run.total_steps / per_iteration)
     chunk = max(1, min(train_cfg.eval_every or 10**12, train_cfg.checkpoint_every or 10**12) // per_iteration)
-    started = time.perf_counter()
+    run.start_clock()
     try:
         while progress.updates < total_iterations:
             n = min(chunk, total_iterations - progress.updates)
@@ -162,7 +162,7 @@ def train(run: Run) -> dict[str, Any]:
             }
             run.after_batch(scalars, policy, lambda: _resume_state(runner, vec_env))
     finally:
-        run.wall += time.perf_counter() - started
+        run.stop_clock()
     return run.finish(policy, {})
 
 

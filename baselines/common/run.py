@@ -38,6 +38,7 @@ import torch
 from torchrl.collectors import Collector
 from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 
+from soccerzoo.benchmark.machine import cpu_model
 from soccerzoo.envs.core.atomic import atomic_write_bytes, atomic_write_text
 
 from .checkpoint import git_commit, package_versions, save_checkpoint
@@ -124,7 +125,8 @@ class Run:
         atomic_write_text(self.out / "config.toml", to_toml(config))
         self.log = RunLog(self.out, self.total_steps, resume_step=self.progress.steps, progress=progress)
         self.curve: list[dict[str, Any]] = list(self.resume_state["curve"]) if self.resume_state else []
-        self.wall = float(self.resume_state["wall"]) if self.resume_state else 0.0
+        self.wall = float(self.resume_state["wall"]) if self.resume_state else 0.0  # training seconds so far
+        self._clock: float | None = None  # when the running piece of training started
 
     # -- pieces the algorithms use ------------------------------------------------------------
     @property
@@ -176,7 +178,7 @@ class Run:
         train, progress = self.config.train, self.progress
         if self.resume_state is not None:
             self._load_resume(modules, buffer)
-        started = time.perf_counter()
+        self.start_clock()
         try:
             batch_start = time.perf_counter()
             for batch in collector:
@@ -203,11 +205,26 @@ class Run:
                 self.after_batch(scalars, policy, lambda: self._off_policy_state(modules, buffer, collector))
                 batch_start = time.perf_counter()
         finally:
-            self.wall += time.perf_counter() - started
+            self.stop_clock()
             collector.shutdown()
         return self.finish(policy, modules)
 
     # -- shared by every algorithm -------------------------------------------------------------
+    def start_clock(self) -> None:
+        """Training (this piece of it) starts: its seconds count into :attr:`elapsed`."""
+        self._clock = time.perf_counter()
+
+    def stop_clock(self) -> None:
+        """Training stops (finished or interrupted): add this piece's seconds to ``wall``."""
+        if self._clock is not None:
+            self.wall += time.perf_counter() - self._clock
+            self._clock = None
+
+    @property
+    def elapsed(self) -> float:
+        """Training seconds so far, over every resumed piece and the running one."""
+        return self.wall + (time.perf_counter() - self._clock if self._clock is not None else 0.0)
+
     def after_batch(self, scalars: dict[str, float], policy: Any, loop_state: Callable[[], dict[str, Any]]) -> None:
         """Evaluate, log and checkpoint as the schedule says; ``loop_state()`` is what the loop
         adds to the resume state (networks, optimisers, buffer, environment, ...)."""
@@ -287,7 +304,7 @@ class Run:
             "rng": rng_state(),
             "curriculum": pickle.dumps(self.curriculum),
             "curve": list(self.curve),
-            "wall": self.wall,
+            "wall": self.elapsed,  # with this piece's time so far: a resumed run keeps its whole wall time
             **loop_state,
         }
         data = io.BytesIO()
@@ -328,7 +345,7 @@ class Run:
             "metrics": self.curve[-1],
             "learning_curve": self.curve,
             "wall_time_s": round(self.wall, 3),
-            "hardware": {"machine": platform.machine(), "processor": platform.processor() or "unknown",
+            "hardware": {"machine": platform.machine(), "processor": cpu_model(),
                          "cpus": os.cpu_count(), "device": str(self.device), "threads": self.config.train.threads},
             "versions": package_versions(),
             "commit": git_commit(),
