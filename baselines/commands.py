@@ -66,7 +66,7 @@ def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
 
 
 def _train(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
-    from .common.config import ConfigError, load_config, to_toml
+    from .common.config import ConfigError, load_config, parse_env_args, to_toml
     from .common.envs import check_applicable
     from .common.run import Interrupted
     from .train import train
@@ -82,7 +82,7 @@ def _train(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         config = load_config(args.config, env=args.env, algo=args.algo, overrides=overrides, env_args=args.env_arg)
     except ConfigError:
         if args.config is None:  # no shipped config: say which algorithms fit, if that is why
-            check_applicable(args.env, args.algo, dict(_pairs(args.env_arg)))
+            check_applicable(args.env, args.algo, parse_env_args(args.env_arg))
         raise
     check_applicable(config.env, config.algo, config.env_args)
     if args.print_config:
@@ -102,49 +102,29 @@ def _train(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
 
 
 def _evaluate(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
-    from .common.evaluation import evaluate, reference_policy
-    from .common.policy import load_policy
-    from .common.scripted import scripted_env_args
+    from .common.config import parse_env_args
+    from .common.evaluation import evaluate, resolve_policy
 
     if args.episodes < 1:
         parser.error("--episodes must be at least 1")
-    env_args = dict(_pairs(args.env_arg))
     if (args.checkpoint is None) == (args.policy is None):
         parser.error("evaluate takes a CHECKPOINT or --policy random|scripted (one of them)")
-    if args.checkpoint is not None:
-        policy, meta = load_policy(args.checkpoint, env=args.env)  # --env, if given, must be the checkpoint's
-        env, env_args = meta["env"], {**meta["env_args"], **env_args}
-        make_policy, label = (lambda e: policy), f"{args.checkpoint} ({meta['config']['algo']} on {env})"
-    else:
-        if args.env is None:
-            parser.error("--policy needs --env")
-        env = args.env
-        if args.policy == "scripted":
-            env_args = scripted_env_args(env, env_args)
-        make_policy, label = reference_policy(args.policy), f"{args.policy} policy on {env}"
+    if args.policy is not None and args.env is None:
+        parser.error("--policy needs --env")
+    source = resolve_policy(args.env, checkpoint=args.checkpoint, policy=args.policy,
+                            env_args=parse_env_args(args.env_arg))  # fmt: skip
+    env_args = dict(source.env_args)
     if args.opponent is not None:
-        if env != "full_match":
+        if source.env != "full_match":
             parser.error("--opponent applies to full_match only")
         env_args["opponent"] = args.opponent
     try:
-        metrics = evaluate(env, env_args, make_policy, episodes=args.episodes, seed=args.seed)
+        metrics = evaluate(source.env, env_args, source.make_policy, episodes=args.episodes, seed=args.seed)
     except (TypeError, ValueError) as err:
         print(f"soccerzoo evaluate: error: {err}", file=sys.stderr)
         return 2
-    print(json.dumps(metrics, indent=2) if args.json else _format(metrics, label))
+    print(json.dumps(metrics, indent=2) if args.json else _format(metrics, source.label))
     return 0
-
-
-def _pairs(items: list[str]) -> list[tuple[str, Any]]:
-    from .common.config import ConfigError, parse_override
-
-    out = []
-    for item in items:
-        key, sep, value = item.partition("=")
-        if not sep or not key.strip():
-            raise ConfigError(f"--env-arg takes KEY=VALUE, got {item!r}")
-        out.append((key.strip(), parse_override(value.strip())))
-    return out
 
 
 def _format(metrics: dict[str, Any], title: str) -> str:

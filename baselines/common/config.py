@@ -59,6 +59,7 @@ __all__ = [
     "load_config",
     "default_config_path",
     "parse_override",
+    "parse_env_args",
     "check_dataclass_values",
     "to_toml",
 ]
@@ -227,6 +228,12 @@ def parse_override(text: str) -> Any:
         return tomllib.loads(f"v = {text}")["v"]
     except tomllib.TOMLDecodeError:
         return text
+
+
+def parse_env_args(items: typing.Iterable[str], flag: str = "--env-arg") -> dict[str, Any]:
+    """``KEY=VALUE`` strings (``--env-arg difficulty=0.5``) as a dict of TOML-parsed values."""
+    pairs = (_split(item, flag) for item in items)
+    return {key: parse_override(value) for key, value in pairs}
 
 
 def _split(item: str, flag: str) -> tuple[str, str]:

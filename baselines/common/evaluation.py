@@ -19,14 +19,26 @@ What an episode's record holds (:class:`~soccerzoo.baselines.metrics.EpisodeReco
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from ..metrics import EpisodeRecord, summarise_episodes
+from .config import ENVS
 from .envs import env_info, make_parallel_env
 
-__all__ = ["Policy", "run_episodes", "evaluate", "random_policy", "scripted_policy", "reference_policy"]
+__all__ = [
+    "Policy",
+    "PolicySource",
+    "run_episodes",
+    "evaluate",
+    "random_policy",
+    "scripted_policy",
+    "reference_policy",
+    "resolve_policy",
+]
 
 Policy = Callable[[dict[str, np.ndarray], dict[str, dict]], dict[str, Any]]
 
@@ -180,3 +192,43 @@ def reference_policy(name: str) -> Callable[[Any], Policy]:
     if name == "scripted":
         return scripted_policy
     raise ValueError(f"reference policy must be 'random' or 'scripted', got {name!r}")
+
+
+@dataclass(frozen=True)
+class PolicySource:
+    """A policy to play with: the environment (a baselines name), its arguments, ``make_policy``."""
+
+    env: str
+    env_args: dict[str, Any]
+    make_policy: Callable[[Any], Any]
+    label: str
+
+
+def resolve_policy(
+    env: str | None, *, checkpoint: str | None = None, policy: str | None = None, env_args: dict | None = None
+) -> PolicySource:
+    """The policy of a checkpoint (its environment and arguments, ``env_args`` on top) or a
+    reference policy (``"random"``, ``"scripted"``) on ``env``, as ``soccerzoo evaluate`` builds them.
+
+    Raises ``ValueError`` naming what is missing or contradictory (and the baselines'
+    ``CheckpointError`` for a checkpoint that cannot be loaded).
+    """
+    from .scripted import scripted_env_args
+
+    env_args = dict(env_args or {})
+    if checkpoint is not None and policy is not None:
+        raise ValueError("give a checkpoint or a reference policy, not both")
+    if checkpoint is not None:
+        from .policy import load_policy
+
+        loaded, meta = load_policy(checkpoint, env=env)  # env, if given, must be the checkpoint's
+        return PolicySource(meta["env"], {**meta["env_args"], **env_args}, lambda e: loaded,
+                            f"{Path(checkpoint).name} ({meta['config']['algo']} on {meta['env']})")  # fmt: skip
+    policy = policy or "scripted"
+    if env is None:
+        raise ValueError(f"the {policy} policy needs an environment (--env {'|'.join(ENVS)})")
+    if env not in ENVS:
+        raise ValueError(f"env must be one of {list(ENVS)}, got {env!r}")
+    if policy == "scripted":
+        env_args = scripted_env_args(env, env_args)
+    return PolicySource(env, env_args, reference_policy(policy), f"{policy} policy on {env}")

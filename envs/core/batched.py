@@ -69,6 +69,12 @@ class BatchedEnvBase(abc.ABC):
         self.__dict__.update(state)
         self._torch = torch
 
+    @property
+    def simulation(self) -> Any:
+        """The simulation of all worlds (its ``_sim``), for renderers and recorders
+        (:mod:`soccerzoo.envs.recording`): read its state, never step it or write into it."""
+        return self._sim
+
     @abc.abstractmethod
     def _new_renderer(self) -> Any:
         """The environment's renderer (an object with ``frame(state, world)``)."""

@@ -3,7 +3,8 @@ rendering to an array or a window, closing, and the AEC constructors.
 
 An environment subclasses :class:`SoccerParallelEnv`, sets ``metadata`` (``name``,
 ``render_fps``), the dicts ``observation_spaces`` and ``action_spaces``, and implements
-:meth:`SoccerParallelEnv._frame` (an RGB image of the current world).
+:meth:`SoccerParallelEnv._frame` (an RGB image of the current world); it keeps its simulation in
+``_sim``, which :attr:`SoccerParallelEnv.simulation` shows read-only.
 """
 
 from __future__ import annotations
@@ -53,6 +54,12 @@ class SoccerParallelEnv(ParallelEnv, abc.ABC):
 
     def action_space(self, agent: str) -> gymnasium.Space:
         return self.action_spaces[agent]
+
+    @property
+    def simulation(self) -> Any:
+        """The simulation behind the environment (its ``_sim``), for renderers and recorders
+        (:mod:`soccerzoo.envs.recording`): read its state, never step it or write into it."""
+        return self._sim
 
     def _reset_options(self, options: dict | None, known: Iterable[str]) -> dict:
         """The known reset options; others warn (PettingZoo's API test passes arbitrary ones)."""

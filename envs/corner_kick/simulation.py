@@ -17,6 +17,7 @@ every contact.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
@@ -128,6 +129,9 @@ class CornerKickSimulation:
         self._quiet = False
         self._settled = True
         self.counters = {"cycles": 0, "bullet_steps": 0, "rolled_steps": 0, "idle_cycles": 0}
+        # called with the simulation at the end of every cycle: read-only observers (the recorder
+        # of soccerzoo.envs.recording), which must not change the state or draw random numbers
+        self.cycle_hooks: list[Callable[[CornerKickSimulation], None]] = []
         # the ball is surely on the pitch inside these bounds (a quick test before the rules')
         hl, hw = cfg.pitch.half_length, cfg.pitch.half_width
         self._inside_x = (-hl + 1e-6, hl)
@@ -235,11 +239,13 @@ class CornerKickSimulation:
             self.t = t + CYCLE
             if self.t >= cfg.time_limit - 1e-9:
                 self._end("timeout")
-            return
-        self._physics(starts)
-        self.t = t + CYCLE
-        if ref.outcome is None:
-            self._apply_rules()
+        else:
+            self._physics(starts)
+            self.t = t + CYCLE
+            if ref.outcome is None:
+                self._apply_rules()
+        for hook in self.cycle_hooks:
+            hook(self)
 
     # -- skills ---------------------------------------------------------------------------------
     def ball_in_reach(self, p: Player, reach: float, cone: float = KICK_CONE) -> bool:
