@@ -5,6 +5,9 @@
     soccerzoo train --env ENV --algo ALGO ...        (see soccerzoo.baselines.commands)
     soccerzoo evaluate CHECKPOINT | --policy random|scripted --env ENV ...
     soccerzoo leaderboard [--suite S] [--tracks ...] [--algos ...] ...   (see soccerzoo.leaderboards.commands)
+    soccerzoo watch --env ENV [--checkpoint FILE | --policy random|scripted] [--save FILE.rrd] ...
+    soccerzoo replay FILE.rrd [--summary]
+    soccerzoo heatmap SOURCE [SOURCE] [--env ENV] [--out FILE.png] ...   (see soccerzoo.benchmark.watch)
 
 ``demo`` runs the VSSS attacker with the scripted attacker and with uniformly random
 actions at several difficulties, and the corner kick's scripted set play and random actions
@@ -36,6 +39,9 @@ def main(argv: list[str] | None = None) -> int:
     from ..leaderboards import commands as leaderboard
 
     leaderboard.add_parser(commands)
+    from . import watch
+
+    watch.add_parsers(commands)
     args = parser.parse_args(argv)
     if args.command == "setplays":
         return setplays.run(args, parser)
@@ -43,6 +49,8 @@ def main(argv: list[str] | None = None) -> int:
         return baselines.run(args, parser)
     if args.command == "leaderboard":
         return leaderboard.run(args, parser)
+    if args.command in ("watch", "replay", "heatmap"):
+        return watch.run(args, parser)
     if args.command == "demo":
         from .demo import run_demo
 

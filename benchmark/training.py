@@ -377,13 +377,9 @@ def machine_info() -> dict[str, Any]:
     """CPU, cores, load average and the versions of what is measured."""
     from importlib import metadata
 
-    cpu = platform.processor() or platform.machine()
-    with contextlib.suppress(OSError):
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    info: dict[str, Any] = {"cpu": cpu, "cores": os.cpu_count(), "python": platform.python_version()}
+    from .machine import cpu_model
+
+    info: dict[str, Any] = {"cpu": cpu_model(), "cores": os.cpu_count(), "python": platform.python_version()}
     with contextlib.suppress(OSError, AttributeError):
         info["load_average"] = [round(x, 2) for x in os.getloadavg()]
     for package in ("torch", "torchrl", "tensordict", "rsl-rl-lib", "stable-baselines3", "gymnasium"):

@@ -5,6 +5,8 @@
     soccerzoo leaderboard add FILE [--out DIR] [--force]    an external submission, validated first
     soccerzoo leaderboard validate FILE ...                  check result files against the schema
     soccerzoo leaderboard tables [--suite S] [--out DIR]     rewrite the tables from the result files
+    soccerzoo leaderboard record TRACK METHOD [--seed N] [--episodes N] [--save FILE.rrd] [--suite S] [--out DIR]
+                                                             record a run's evaluation episodes (rerun)
 
 The first form plans every (track, method, seed) of the suite, skips the finished ones, runs
 the rest with an overall progress bar and a status line per run, then writes the tables and
@@ -15,6 +17,7 @@ plots into ``--out`` (default ``runs/leaderboard/<suite>``): ``README.md``, one 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 import time
@@ -27,9 +30,9 @@ __all__ = ["add_parser", "run"]
 def add_parser(commands: Any) -> None:
     """Add ``leaderboard`` to the ``soccerzoo`` command's subparsers."""
     p = commands.add_parser("leaderboard", help="run the baselines on the tracks of a suite and write leaderboards")
-    p.add_argument("action", nargs="?", default="run", choices=("run", "add", "validate", "tables"),
+    p.add_argument("action", nargs="?", default="run", choices=("run", "add", "validate", "tables", "record"),
                    help="run (default), add an external result, validate files, rewrite the tables")  # fmt: skip
-    p.add_argument("files", nargs="*", help="result files (add, validate)")
+    p.add_argument("files", nargs="*", help="result files (add, validate); TRACK METHOD (record)")
     p.add_argument("--suite", default="smoke", help="smoke (default), standard or full")
     p.add_argument("--tracks", nargs="+", metavar="TRACK", help="only these tracks (default all)")
     p.add_argument("--algos", nargs="+", metavar="ALGO", help="only these baselines (references always run)")
@@ -40,6 +43,9 @@ def add_parser(commands: Any) -> None:
     p.add_argument("--out", help="output folder (default runs/leaderboard/<suite>)")
     p.add_argument("--force", action="store_true", help="add: replace an existing result of the same method and seed")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--seed", type=int, default=0, help="record: the run's training seed")
+    p.add_argument("--episodes", type=int, help="record: episodes (default: the protocol's)")
+    p.add_argument("--save", help="record: the .rrd file (default OUT/recordings/<track>-<method>-seed<N>.rrd)")
 
 
 def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
@@ -56,6 +62,8 @@ def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
             return _validate(args.files, parser)
         if args.action == "add":
             return _add(args.files, out, args.force, parser)
+        if args.action == "record":
+            return _record(args, suite, out, parser)
         if args.files:
             parser.error(f"leaderboard {args.action} takes no files")
         if args.action == "tables":
@@ -179,4 +187,43 @@ def _add(files: list[str], out: Path, force: bool, parser: argparse.ArgumentPars
     atomic_write_text(target, Path(files[0]).read_text(encoding="utf-8"))
     print(f"added {data['method']} (seed {data['seed']}) on {data['track']}: {target}")
     print(f"rewrite the tables with: soccerzoo leaderboard tables --suite SUITE --out {out}")
+    return 0
+
+
+def _record(args: argparse.Namespace, suite: Any, out: Path, parser: argparse.ArgumentParser) -> int:
+    """Record the evaluation episodes of one run (its final policy, or a reference policy) with rerun."""
+    from .runner import RunSpec, protocol_of
+    from .tracks import get_track
+
+    if len(args.files) != 2:
+        parser.error("leaderboard record takes TRACK METHOD")
+    name, method = args.files
+    try:
+        track = get_track(name)
+    except ValueError as err:
+        parser.error(str(err))
+    if method not in track.methods:
+        parser.error(f"{method!r} does not run on {name}; its methods are {list(track.methods)}")
+    spec = RunSpec(suite.name, name, method, args.seed, str(out.resolve()))
+    protocol = protocol_of(suite, track, method)
+    episodes = protocol["episodes"] if args.episodes is None else args.episodes
+    if episodes < 1:
+        parser.error("--episodes must be at least 1")
+    from soccerzoo.baselines.common.evaluation import resolve_policy
+
+    if spec.kind == "reference":
+        source = resolve_policy(track.env, policy=method, env_args=protocol["env_args"])
+    else:
+        checkpoint = spec.run_dir / "checkpoints" / "final.pt"
+        if not checkpoint.exists():
+            print(f"soccerzoo leaderboard: error: {checkpoint} does not exist: run the suite first", file=sys.stderr)
+            return 2
+        source = resolve_policy(track.env, checkpoint=str(checkpoint))
+        source = dataclasses.replace(source, env_args=protocol["env_args"])  # played on the protocol's env
+    from soccerzoo.benchmark.watch import record_episodes
+
+    save = Path(args.save) if args.save else out / "recordings" / f"{track.slug}-{method}-seed{args.seed}.rrd"
+    path = record_episodes(source.env, source.env_args, source.make_policy, episodes=episodes,
+                           seed=protocol["eval_seed"], path=save)  # fmt: skip
+    print(f"recorded {episodes} evaluation episode(s) of {method} on {name}: {path} (soccerzoo replay {path})")
     return 0

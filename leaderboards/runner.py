@@ -23,10 +23,12 @@ policies are evaluated once (seed 0): they do not train. The output folder::
 from __future__ import annotations
 
 import contextlib
+import logging
 import os
 import platform
 import shutil
 import time
+import warnings
 from collections.abc import Callable, Iterable
 from dataclasses import asdict, dataclass
 from datetime import UTC, datetime
@@ -132,7 +134,10 @@ def execute(spec: RunSpec, progress: bool = False) -> dict[str, Any]:
         return {"spec": asdict(spec), "status": "skipped", "wall_time_s": 0.0, "score": None}
     started = time.perf_counter()
     try:
-        data = _run_reference(spec) if spec.kind == "reference" else _run_baseline(spec, progress)
+        with warnings.catch_warnings():  # keep the status lines readable: TorchRL's notices, not the run's
+            warnings.filterwarnings("ignore", message="PettingZoo in TorchRL is tested")
+            warnings.filterwarnings("ignore", message="init_random_frames")
+            data = _run_reference(spec) if spec.kind == "reference" else _run_baseline(spec, progress)
     except Exception as err:  # one broken run must not take the suite down; it is reported and not counted
         return {"spec": asdict(spec), "status": "failed", "wall_time_s": time.perf_counter() - started,
                 "score": None, "error": f"{type(err).__name__}: {err}"}  # fmt: skip
@@ -226,7 +231,11 @@ def _run_baseline(spec: RunSpec, progress: bool) -> dict[str, Any]:
         resume = (run_dir / "resume.pt").exists() and not finished.exists() and _same_config(run_dir, config)
         if run_dir.exists() and not resume:
             shutil.rmtree(run_dir)  # killed before its first checkpoint, or another config: nothing to keep
-        trained = train(config, run_dir, resume=resume, progress=progress)
+        run_dir.mkdir(parents=True, exist_ok=True)
+        # what the learners print (rsl-rl's iteration tables, TorchRL's notices) goes to the run's folder
+        with open(run_dir / "stdout.log", "a", encoding="utf-8") as log, contextlib.redirect_stdout(log):
+            logging.getLogger("torchrl").setLevel(logging.WARNING)
+            trained = train(config, run_dir, resume=resume, progress=progress)
     policy, _ = load_policy(str(run_dir / "checkpoints" / "final.pt"), env=track.env)
     evaluation_started = time.perf_counter()
     evaluated = _evaluate(track, protocol, lambda env: policy)
@@ -280,13 +289,9 @@ def _result(spec: RunSpec, config: dict[str, Any], protocol: dict[str, Any], eva
 
 def hardware() -> dict[str, Any]:
     """The machine a run ran on: CPU model, cores, accelerator."""
-    cpu = platform.processor() or platform.machine()
-    with contextlib.suppress(OSError):
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    return {"machine": platform.machine(), "cpu": cpu, "cpus": os.cpu_count(), "device": "cpu", "threads": 1}
+    from soccerzoo.benchmark.machine import cpu_model
+
+    return {"machine": platform.machine(), "cpu": cpu_model(), "cpus": os.cpu_count(), "device": "cpu", "threads": 1}
 
 
 # -- many runs -------------------------------------------------------------------------------------------------------

@@ -439,7 +439,9 @@ def _readme(
     if hardware:
         lines.append(f"Hardware: {hardware}.")
     if wall_time_s is not None:
-        lines.append(f"Wall time of the suite: {_duration(float(wall_time_s))} ({_f(float(wall_time_s))} s).")
+        seconds = float(wall_time_s)
+        exact = f" ({_f(seconds)} s)" if seconds >= 60 else ""  # a duration under a minute is already in seconds
+        lines.append(f"Wall time of the suite: {_duration(seconds)}{exact}.")
     if hardware or wall_time_s is not None:
         lines.append("")
     lines += [

@@ -245,12 +245,18 @@ def test_a_run_killed_midway_resumes_and_ends_as_an_uninterrupted_one(tmp_path, 
     with pytest.raises(Interrupted):
         train(baseline_config(killed), killed.run_dir, progress=False, stop_after=128)
     assert (killed.run_dir / "resume.pt").exists() and not killed.result_file.exists()
+    import torch
+
+    piece = torch.load(killed.run_dir / "resume.pt", weights_only=False)["wall"]
+    assert piece > 0  # the checkpoint keeps the training time of the piece it ends
     assert execute(killed)["status"] == "done"
     a, b = load_result(whole.result_file), load_result(killed.result_file)
     assert b["env_steps"] == a["env_steps"] == 256
     assert b["episode_returns"] == a["episode_returns"]
     assert b["metrics"] == a["metrics"]
     assert [p["step"] for p in b["learning_curve"]] == [p["step"] for p in a["learning_curve"]]
+    trained = json.loads((killed.run_dir / "result.json").read_text())
+    assert trained["wall_time_s"] > piece and b["wall_time_s"] >= trained["wall_time_s"]  # both pieces counted
 
 
 def test_a_run_killed_before_its_first_checkpoint_starts_again(tmp_path):
@@ -318,6 +324,27 @@ def test_leaderboard_add_validate_and_tables(tmp_path, capsys, good):
     bad.write_text(json.dumps({**sub, "seed": "zero"}))
     assert main(["leaderboard", "validate", str(path), str(bad)]) == 1
     assert "seed: must be int" in capsys.readouterr().out
+
+
+def test_leaderboard_records_a_run_s_evaluation_episodes(smoke_fast, capsys):
+    pytest.importorskip("rerun")
+    from soccerzoo.envs.recording import read_recording
+
+    out, specs, _ = smoke_fast
+    args = ["leaderboard", "record", FAST_TRACK, "td3", "--suite", "smoke", "--out", str(out)]
+    assert main(args) == 0
+    path = out / "recordings" / "corner_kick-macro-td3-seed0.rrd"
+    assert str(path) in capsys.readouterr().out
+    episodes = read_recording(path)
+    assert len(episodes) == SMOKE.episodes(get_track(FAST_TRACK)) and episodes[0].frames > 10
+    assert main(["leaderboard", "record", FAST_TRACK, "scripted", "--episodes", "1", "--save", str(out / "s.rrd"),
+                 "--out", str(out)]) == 0  # fmt: skip
+    assert len(read_recording(out / "s.rrd")) == 1
+    assert main(["leaderboard", "record", FAST_TRACK, "sac", "--seed", "7", "--out", str(out)]) == 2
+    assert "does not exist: run the suite first" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["leaderboard", "record", FAST_TRACK, "dqn", "--out", str(out)])
+    assert "does not run on corner_kick/macro" in capsys.readouterr().err
 
 
 def test_leaderboard_command_errors(tmp_path, capsys):
