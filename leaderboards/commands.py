@@ -86,7 +86,8 @@ def _run(args: argparse.Namespace, suite: Any, out: Path, parser: argparse.Argum
     if args.workers < 1:
         parser.error("--workers must be at least 1")
     print(f"suite {suite.name}: {len(specs)} runs on {len({s.track for s in specs})} tracks into {out} "
-          f"({args.backend}, {args.workers} worker{'s' if args.workers > 1 else ''})", flush=True)  # fmt: skip
+          f"({args.backend}, {args.workers} worker{'s' if args.workers > 1 else ''}); expected: "
+          f"{suite.expected_wall_time}", flush=True)  # fmt: skip
     bar = _progress(len(specs), disabled=args.no_progress)
     counts = {"done": 0, "skipped": 0, "failed": 0}
 
@@ -98,6 +99,7 @@ def _run(args: argparse.Namespace, suite: Any, out: Path, parser: argparse.Argum
         line = f"{status['status']:<7} {spec['track']} {spec['method']} seed{spec['seed']}  " \
                f"{status['wall_time_s']:.1f} s{score}{error}"  # fmt: skip
         bar.write(line)
+        sys.stdout.flush()  # status lines as they happen, also into a file
         bar.update(1)
         bar.set_postfix(counts)
 

@@ -121,7 +121,7 @@ SUITES: dict[str, Suite] = {
             "full_match": {"half_time_s": 2.0},
             "full_match/setplay": {"half_time_s": 20.0},
         },  # fmt: skip
-        expected_wall_time="about 3 minutes with 2 workers on a 2-core machine (measured: see leaderboards/README.md)",
+        expected_wall_time="about 30 s with 2 workers on a 2-core Intel Xeon (measured: leaderboards/README.md)",
     ),
     "standard": Suite(
         "standard",
@@ -130,10 +130,9 @@ SUITES: dict[str, Suite] = {
         "20k corner kicks, 2k set-play decisions; 5 seeds",
         budgets=_STANDARD_BUDGETS,
         eval_episodes={"attacker": 50, "corner": 100, "full_match/setplay": 10, "match": 4},
-        expected_wall_time="not yet run; estimated from the measured rates of python -m "
-        "soccerzoo.benchmark.training and .throughput (one core): about 10 min per VSSS off-policy run, "
-        "25 min per set-play selection run, 1-2 h per full-match run; 205 runs, days on one machine: "
-        "spread it with --backend ray",
+        expected_wall_time="measured per run on a 2-core Intel Xeon with two runs at once (2026-12-15): "
+        "corner-kick TD3 11 min, SAC 17 min; VSSS SAC 14-17 min; the whole suite (200 runs) about 60 CPU-hours "
+        "by that rate, set-play selection and full-match control not measured: spread it with --backend ray",
     ),
     "full": Suite(
         "full",
@@ -141,7 +140,8 @@ SUITES: dict[str, Suite] = {
         description="the shipped configs' budgets (the seeds' experiment sizes); 10 seeds",
         budgets={},
         eval_episodes={"attacker": 100, "corner": 100, "full_match/setplay": 20, "match": 10},
-        expected_wall_time="weeks of CPU time; meant for a cluster or GPUs",
+        expected_wall_time="not measured: the configs' budgets are 10 times the standard suite's and more (2M "
+        "steps on VSSS), weeks of CPU time; meant for a cluster",
     ),
 }
 
