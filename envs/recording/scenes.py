@@ -20,6 +20,7 @@ change ends at half time, the corner kick is mirrored onto the side it is taken 
 
 from __future__ import annotations
 
+import abc
 import json
 import math
 from collections import deque
@@ -90,7 +91,7 @@ def pitch_strips(pitch: Pitch) -> tuple[list[np.ndarray], list[np.ndarray]]:
     return lines, goals
 
 
-class Scene:
+class Scene(abc.ABC):
     """Base of the scenes: the pitch, bodies, ball and trail, rewards, events and status.
 
     Subclasses set :attr:`env_name`, :attr:`pitch`, :attr:`ball_radius`, :attr:`teams` and
@@ -149,7 +150,7 @@ class Scene:
         self._begin(infos)
         self.frame(force=True)
 
-    def before_step(self, actions: Mapping[str, Any]) -> None:
+    def before_step(self, actions: Mapping[str, Any]) -> None:  # noqa: B027 (a hook: a scene overrides it if it needs it)
         """Called with the actions just before the environment steps."""
 
     def after_step(self, rewards: Mapping[str, float], terms: Mapping[str, Mapping[str, float]],
@@ -183,7 +184,7 @@ class Scene:
         """The episode's log is closed: hooks draw nothing until the next :meth:`open`."""
         self.log = None
 
-    def detach(self) -> None:
+    def detach(self) -> None:  # noqa: B027 (a hook: a scene overrides it if it needs it)
         """Remove any hook the scene put into the simulation."""
 
     def parallel_step_data(self, infos: Mapping[str, Any]) -> tuple[dict[str, dict[str, float]], list[str]]:
@@ -198,9 +199,9 @@ class Scene:
         return terms, []
 
     # -- frames ---------------------------------------------------------------------------------
+    @abc.abstractmethod
     def time(self) -> float:
         """Simulated seconds since the episode started."""
-        raise NotImplementedError
 
     frame_seconds = 0.0  # at least this long between two frames (0: every call draws one)
 
@@ -226,17 +227,17 @@ class Scene:
                 log.strip(ENTITIES["trail"], t, np.stack(self._trail))
         self._extras(t)
 
+    @abc.abstractmethod
     def _snapshot(self) -> tuple[dict[str, tuple], np.ndarray]:
         """``({team: (x, y, yaw, lying)}, ball (3,))`` of the current state, world frame."""
-        raise NotImplementedError
 
-    def _open(self) -> None:
+    def _open(self) -> None:  # noqa: B027 (a hook: a scene overrides it if it needs it)
         """Per-episode set-up before the reset."""
 
-    def _begin(self, infos: Mapping[str, Any]) -> None:
+    def _begin(self, infos: Mapping[str, Any]) -> None:  # noqa: B027 (a hook: a scene overrides it if it needs it)
         """Per-episode set-up from the reset infos."""
 
-    def _extras(self, t: float) -> None:
+    def _extras(self, t: float) -> None:  # noqa: B027 (a hook: a scene overrides it if it needs it)
         """Per-frame extras: status, attack direction, events from the state."""
 
     # -- helpers --------------------------------------------------------------------------------
