@@ -405,7 +405,8 @@ def write_tables(
         atomic_write_text(path, _track_page(TRACKS[name], methods, by_track[name], suite_name))
         written.append(path)
     readme = out / "README.md"
-    atomic_write_text(readme, _readme(summaries, suite_name, suite.description, wall_time_s, hardware))
+    completeness = _completeness(results, suite)
+    atomic_write_text(readme, _readme(summaries, suite_name, suite.description, wall_time_s, hardware, completeness))
     written.append(readme)
     written.append(write_seeds_table(results, out / "seeds.md", suite_name=suite_name))
     return sorted(written)
@@ -428,14 +429,27 @@ def _suite_line(suite_name: str, description: str) -> list[str]:
     return lines
 
 
+def _completeness(results: Sequence[dict[str, Any]], suite: Any) -> str:
+    """Whether the results hold every run of the suite (references once, each baseline ``suite.seeds`` times)."""
+    expected = sum(2 + len(track.algos) * suite.seeds for track in TRACKS.values())
+    found = len({(r["track"], r["method"], r["seed"]) for r in results if r["kind"] != "external"})
+    if found >= expected:
+        return f"Complete: all {expected} runs of the suite."
+    return (
+        f"**Partial**: {found} of the suite's {expected} runs (references once, each baseline {suite.seeds} seeds "
+        "on every track); the tables show how many seeds each method has and which tracks have no results."
+    )
+
+
 def _readme(
     summaries: dict[str, dict[str, MethodSummary]],
     suite_name: str,
     description: str,
     wall_time_s: float | None,
     hardware: str | None,
+    completeness: str,
 ) -> str:
-    lines = ["# SoccerZoo leaderboard", "", *_suite_line(suite_name, description), ""]
+    lines = ["# SoccerZoo leaderboard", "", *_suite_line(suite_name, description), "", completeness, ""]
     if hardware:
         lines.append(f"Hardware: {hardware}.")
     if wall_time_s is not None:

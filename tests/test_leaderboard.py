@@ -290,6 +290,7 @@ def test_leaderboard_command_writes_tables_and_reruns_nothing(tmp_path, capsys):
     assert "5 run, 0 already finished, 0 failed" in printed
     readme = (out / "README.md").read_text()
     assert "smoke" in readme and "`corner_kick/macro`" in readme
+    assert f"**Partial**: 5 of the suite's {len(plan(SMOKE, out))} runs" in readme
     page = (out / "corner_kick" / "macro.md").read_text()
     for method in ("random", "scripted", "td3", "sac", "ddpg"):
         assert f"| {method} |" in page
@@ -383,6 +384,7 @@ def test_smoke_suite_produces_well_formed_tables(smoke_local):
     results = load_results(out)
     assert len(results) == len(plan(SMOKE, out))
     readme = (out / "README.md").read_text()
+    assert f"Complete: all {len(results)} runs of the suite." in readme
     rows = [line for line in readme.splitlines() if line.startswith("| `")]
     assert sorted(row.split("`")[1] for row in rows) == sorted(TRACKS)
     header = next(line for line in readme.splitlines() if line.startswith("| track |"))
