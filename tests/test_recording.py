@@ -84,6 +84,8 @@ def test_vsss_episodes_read_back_with_their_entities_and_frames(tmp_path):
             assert episode.rows[f"field/players/{team}/heading"] == steps + 1
         assert {"field/pitch", "match/info", "field/players/blue"} <= episode.static
         for series in ("rewards/blue_0", "reward_terms/blue_0/move", "reward_terms/blue_0/ball_potential"):
+            # a range, not a count: these series are logged only where their value changes (step lines), so a
+            # series has at least its first value and at most one per step; missing or per-cycle logging fails
             assert 1 <= episode.rows[series] <= steps + 1
         assert episode.rows["field/ball_trail"] >= 1
     verify = subprocess.run([sys.executable, "-m", "rerun_cli", "rrd", "verify", str(path)], capture_output=True)
@@ -279,6 +281,7 @@ def test_spawning_a_viewer_without_a_display_says_so(monkeypatch):
     monkeypatch.delenv("DISPLAY", raising=False)
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
     if not sys.platform.startswith("linux"):
+        # macOS and Windows always have a display server, so no-display is only a Linux (headless) condition
         pytest.skip("the display check is Linux's")
     with pytest.raises(RuntimeError, match="no display"):
         Recorder(spawn=True)
