@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 __all__ = [
+    "excerpt",
     "check_finite_number",
     "check_int",
     "check_fields",
@@ -28,12 +29,37 @@ __all__ = [
 ]
 
 
+EXCERPT_CHARS = 80
+
+
+def excerpt(value: Any, limit: int = EXCERPT_CHARS) -> str:
+    """``repr(value)`` cut to about ``limit`` characters, for error messages.
+
+    A message quotes the offending value so the user can find it, but never the whole of a
+    huge one (a 10 MB string or a million-element list): it shows the start, the end and
+    how much was left out. Large arrays and containers are not converted whole to text.
+    """
+    if isinstance(value, np.ndarray) and value.size > limit:
+        return f"<array of shape {value.shape} and dtype {value.dtype}>"
+    if isinstance(value, (list, tuple, dict, set, frozenset)) and len(value) > limit:
+        return f"<{type(value).__name__} of {len(value)} items>"
+    try:
+        text = repr(value)
+    except Exception:  # a broken __repr__ must not hide the real error
+        return f"<{type(value).__name__} object>"
+    if len(text) <= limit:
+        return text
+    head = max(1, limit * 2 // 3)
+    tail = max(1, limit - head - 5)
+    return f"{text[:head]}...{text[-tail:]} ({len(text)} characters)"
+
+
 def check_finite_number(name: str, value: Any) -> float:
     """``value`` as a float; ``ValueError`` unless it is a finite real number (not a bool)."""
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ValueError(f"{name} must be a number, got {value!r}")
+        raise ValueError(f"{name} must be a number, got {excerpt(value)}")
     if not math.isfinite(value):
-        raise ValueError(f"{name} must be finite, got {value!r}")
+        raise ValueError(f"{name} must be finite, got {excerpt(value)}")
     return float(value)
 
 
@@ -48,13 +74,13 @@ def check_fields(obj: Any, positive: Iterable[str] = (), non_negative: Iterable[
             value = check_finite_number(f"{owner}.{name}", getattr(obj, name))
             if not ok(value):
                 qualifier = "be positive" if word == "positive" else "not be negative"
-                raise ValueError(f"{owner}.{name} must {qualifier}, got {getattr(obj, name)!r}")
+                raise ValueError(f"{owner}.{name} must {qualifier}, got {excerpt(getattr(obj, name))}")
 
 
 def check_int(name: str, value: Any, low: int, high: int) -> int:
     """``value`` if it is an integer (not a bool or a float) in ``[low, high]``, else ``ValueError``."""
     if isinstance(value, bool) or not isinstance(value, numbers.Integral) or not low <= value <= high:
-        raise ValueError(f"{name} must be an integer in {low}..{high}, got {value!r}")
+        raise ValueError(f"{name} must be an integer in {low}..{high}, got {excerpt(value)}")
     return int(value)
 
 
@@ -63,7 +89,7 @@ def check_seed(seed: Any) -> int | None:
     if seed is None:
         return None
     if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
-        raise ValueError(f"seed must be None or a non-negative integer, got {seed!r}")
+        raise ValueError(f"seed must be None or a non-negative integer, got {excerpt(seed)}")
     return int(seed)
 
 
@@ -71,7 +97,7 @@ def check_choice(name: str, value: Any, choices: Iterable[Any]) -> Any:
     """``value`` if it is one of ``choices``, else ``ValueError`` listing them."""
     choices = tuple(choices)
     if value not in choices:
-        raise ValueError(f"{name} must be one of {list(choices)}, got {value!r}")
+        raise ValueError(f"{name} must be one of {list(choices)}, got {excerpt(value)}")
     return value
 
 
@@ -80,7 +106,7 @@ def box_action(agent: str, action: Any, shape: tuple[int, ...], low: float = -1.
     try:
         arr = np.asarray(action, dtype=np.float64)  # float64 first: huge finite values clip, not overflow
     except (TypeError, ValueError, OverflowError) as err:
-        raise ValueError(f"action for agent {agent!r} is not numeric: {action!r}") from err
+        raise ValueError(f"action for agent {agent!r} is not numeric: {excerpt(action)}") from err
     if arr.shape != shape:
         raise ValueError(f"action for agent {agent!r} has shape {arr.shape}, expected {shape}")
     if not np.isfinite(arr).all():
