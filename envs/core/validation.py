@@ -167,3 +167,15 @@ def batched_actions(ops: Any, actions: Any, shape: tuple[int, ...], agents: list
         bad_agents = sorted({agents[j] for j in range(shape[1]) if not bool(bad[:, j].all())})
         raise ValueError(f"actions for agents {bad_agents} contain NaN or infinite values")
     return ops.clip(actions, -1.0, 1.0)
+
+
+def check_in_range(name: str, value: Any, low: float, high: float) -> float:
+    """``value`` as a float if it is a finite real number in ``[low, high]``, else ``ValueError``.
+
+    The message names the parameter, the range and an excerpt of the value:
+    ``"RewardWeights.energy must lie in [0, 1000], got 1e+308"``.
+    """
+    number = check_finite_number(name, value)
+    if not low <= number <= high:
+        raise ValueError(f"{name} must lie in [{low:g}, {high:g}], got {excerpt(value)}")
+    return number
