@@ -3,15 +3,22 @@
 Every number that shapes the simulation lives here, with its source. Constants from rSim
 (robocin/rSim ``vssconfig.h``) and rSoccer (robocin/rSoccer ``vss_gym.py``) are kept so
 that results can be set beside rSoccer's.
+
+Every parameter has a valid range, checked at construction (``ValueError`` naming the
+parameter, the range and the value): each dataclass lists its own in ``BOUNDS`` and says
+where they come from; :class:`VSSSConfig` adds the checks that involve several of them
+(bodies that fit the arena and do not start overlapping, a ball that fits the goal, no
+body passing through another within a physics sub-step).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, fields
+from typing import Any, ClassVar
 
 from ..core.geometry import VSSS_3V3, Pitch
-from ..core.validation import check_choice, check_finite_number
+from ..core.validation import check_choice, check_fields, check_finite_number, check_in_range, check_int, excerpt
 
 __all__ = [
     "ROBOT_NAMES",
@@ -32,9 +39,44 @@ def team_sign(robot: int) -> float:
     return 1.0 if robot < N_ROBOTS // 2 else -1.0
 
 
+Bounds = dict[str, tuple[float, float]]
+
+
+def check_bounds(spec: Any) -> None:
+    """``ValueError`` unless every field of ``spec`` is a finite number, not negative, in its
+    ``BOUNDS`` range (the sign first, so that a negative value is named as such)."""
+    names = [f.name for f in fields(spec)]
+    check_fields(spec, non_negative=names)
+    for name, (low, high) in spec.BOUNDS.items():
+        check_in_range(f"{type(spec).__name__}.{name}", getattr(spec, name), low, high)
+
+
+# Fastest rim speed a robot may be given: three times rSoccer's 1.198 m/s cap (FACTS C.4).
+MAX_WHEEL_SPEED = 3.0 * 1.198
+
+
 @dataclass(frozen=True)
 class RobotSpec:
-    """A VSSS differential-drive robot (rSim ``VSSConfig::Robot``, rSoccer's speed cap)."""
+    """A VSSS differential-drive robot (rSim ``VSSConfig::Robot``, rSoccer's speed cap).
+
+    Valid ranges (:attr:`BOUNDS`, checked by :meth:`check` when a :class:`VSSSConfig` is built):
+    sizes from a quarter of rSim's robot up to the largest that never overlaps another body
+    at the start (bodies start 0.1 m apart, rSoccer's gap, FACTS C.7): radius 0.01-0.05 m, axle half-length 0.01-0.05 m, wheel radius 0.005-0.05 m;
+    440 rpm (rSoccer's cap) within 10-4400 rpm, with a rim speed (:attr:`max_wheel_speed`) of
+    at most :data:`MAX_WHEEL_SPEED` (3.59 m/s, three times rSoccer's); a dead zone of
+    0-0.5 m/s, below the rim speed; acceleration 0.5-80 m/s^2 (about 10 times the default,
+    traction-limited by rSim's wheel friction); mass 0.015-1.5 kg (10 times rSim's 0.15).
+    """
+
+    BOUNDS: ClassVar[Bounds] = {
+        "radius": (0.01, 0.05),
+        "axle_half_length": (0.01, 0.05),
+        "wheel_radius": (0.005, 0.05),
+        "max_rpm": (10.0, 4400.0),
+        "dead_zone": (0.0, 0.5),
+        "acceleration": (0.5, 80.0),
+        "mass": (0.015, 1.5),
+    }
 
     radius: float = 0.0375  # collision disc: half the 0.075 m body (rSim Robot::Radius)
     axle_half_length: float = 0.0375  # wheels on the sides of the body (rSim wheels at +-90 deg)
@@ -45,6 +87,20 @@ class RobotSpec:
     # mu g with rSim's wheel tangent friction 0.8 (the 0.0725 N m motors could give more).
     acceleration: float = 0.8 * 9.81
     mass: float = 0.15  # body 0.120 + two 0.015 wheels
+
+    def check(self) -> None:
+        """``ValueError`` naming the first field out of its range (:class:`VSSSConfig` calls it)."""
+        check_bounds(self)
+        if not self.max_wheel_speed <= MAX_WHEEL_SPEED:
+            raise ValueError(
+                f"RobotSpec: max_rpm {self.max_rpm:g} on wheels of radius {self.wheel_radius:g} m gives a rim "
+                f"speed of {self.max_wheel_speed:.3g} m/s, more than {MAX_WHEEL_SPEED:.3g} m/s"
+            )
+        if not self.dead_zone < self.max_wheel_speed:
+            raise ValueError(
+                f"RobotSpec.dead_zone {self.dead_zone:g} m/s must be below the rim speed "
+                f"{self.max_wheel_speed:.3g} m/s, or the robot never moves"
+            )
 
     @property
     def max_wheel_speed(self) -> float:
@@ -64,7 +120,25 @@ class RobotSpec:
 
 @dataclass(frozen=True)
 class BallSpec:
-    """The orange golf ball (rSim ``VSSConfig::World``)."""
+    """The orange golf ball (rSim ``VSSConfig::World``).
+
+    Valid ranges (:attr:`BOUNDS`, checked by :meth:`check` when a :class:`VSSSConfig` is built):
+    radius 0.005-0.05 m (rSim's 0.0215; with a robot it must fit in the 0.1 m start gap, and
+    it must fit the goal, see :class:`VSSSConfig`); mass
+    0.0043-0.43 kg (a tenth to 10 times rSim's); damping 0-8 /s (10 times rSim's 0.8);
+    rolling friction 0-1 (times m g); stop speed 0-0.1 m/s (10 times rSim's); restitutions
+    0-1.
+    """
+
+    BOUNDS: ClassVar[Bounds] = {
+        "radius": (0.005, 0.05),
+        "mass": (0.0043, 0.43),
+        "damping": (0.0, 8.0),
+        "rolling_friction": (0.0, 1.0),
+        "stop_speed": (0.0, 0.1),
+        "restitution_wall": (0.0, 1.0),
+        "restitution_robot": (0.0, 1.0),
+    }
 
     radius: float = 0.0215
     mass: float = 0.043
@@ -75,25 +149,63 @@ class BallSpec:
     restitution_wall: float = 0.5  # rSim BallBounce
     restitution_robot: float = 0.5
 
+    def check(self) -> None:
+        """``ValueError`` naming the first field out of its range (:class:`VSSSConfig` calls it)."""
+        check_bounds(self)
+
+
+# Largest reward weight: 100 times rSoccer's goal reward 10.
+MAX_REWARD_WEIGHT = 1e3
+
 
 @dataclass(frozen=True)
 class RewardWeights:
-    """Weights of the reward terms (the seed's Eq. 4; defaults are rSoccer's)."""
+    """Weights of the reward terms (the seed's Eq. 4; defaults are rSoccer's).
+
+    Each weight lies in [0, 1000] (:data:`MAX_REWARD_WEIGHT`, 100 times rSoccer's goal
+    reward). The unweighted terms are bounded (gradient and move clipped to +-5, energy at
+    most twice the wheel shaft speed, 2 * 2 pi * 4400 / 60 = 922 rad/s; the goal +-1), so a
+    step's reward stays within +-1e6 and the return of the longest episode
+    (:data:`MAX_CYCLES` steps) within +-3e15: finite in float32.
+    """
+
+    BOUNDS: ClassVar[Bounds] = dict.fromkeys(("ball_potential", "move", "energy", "goal"), (0.0, MAX_REWARD_WEIGHT))
 
     ball_potential: float = 0.8  # W_b
     move: float = 0.2  # W_m
     energy: float = 2e-4  # W_e
     goal: float = 10.0  # G_p
 
+    def check(self) -> None:
+        """``ValueError`` naming the first field out of its range (:class:`VSSSConfig` calls it)."""
+        check_bounds(self)
+
 
 _OBS_MODES = ("egocentric", "rsoccer")
+# Longest episode, steps: 2**31 - 1 (1.7 years at 40 Hz), what a step counter of any
+# backend holds.
+MAX_CYCLES = 2**31 - 1
+# a ball struck by a robot leaves at up to about twice the robot's speed: a robot and a ball
+# close on each other at up to three times a robot's top speed
+_CLOSING_SPEEDS = 3.0
 
 
 @dataclass(frozen=True)
 class VSSSConfig:
     """Everything a ``vsss_v0`` environment is built from (see the module docs).
 
-    Raises ``ValueError`` with the offending name for any invalid value.
+    Raises ``ValueError`` with the offending name for any invalid value. Ranges:
+    ``difficulty`` in [0, 1]; ``max_cycles`` 1 to :data:`MAX_CYCLES`; ``control_dt``
+    0.001-0.1 s (rSoccer's 0.025), ``substeps`` 1-100, ``contact_iterations`` 1-20; the
+    dataclasses' own ranges (:class:`RobotSpec`, :class:`BallSpec`, :class:`RewardWeights`);
+    and, together: every robot and the ball fit inside the walled ``pitch`` at every start
+    position (rSoccer's start box |x| <= 0.65, |y| <= 0.55 and the goalkeepers' spot at
+    |x| = 0.68); a robot and the ball fit in the 0.1 m gap bodies start apart (robot
+    radius + ball radius <= 0.1 m, two robot radii <= 0.1 m), so nothing overlaps at the
+    start; the ball fits the goal mouth and box (diameter below the goal width, radius below
+    the goal depth); and within one physics sub-step a robot at top speed and a ball struck
+    at twice that close by no more than their contact distance, and two robots by no more
+    than theirs, so that no body passes through another.
     """
 
     controlled: tuple[str, ...] = ("blue_0",)
@@ -120,40 +232,61 @@ class VSSSConfig:
             raise ValueError(f"controlled names a robot twice: {list(controlled)}")
         check_difficulty(self.difficulty)
         check_choice("obs", self.obs, _OBS_MODES)
-        if isinstance(self.max_cycles, bool) or not isinstance(self.max_cycles, int) or self.max_cycles < 1:
-            raise ValueError(f"max_cycles must be a positive integer, got {self.max_cycles!r}")
+        if isinstance(self.max_cycles, bool) or not isinstance(self.max_cycles, int) or not 1 <= self.max_cycles <= MAX_CYCLES:
+            raise ValueError(f"max_cycles must be a positive integer (at most 2**31 - 1), got {excerpt(self.max_cycles)}")
+        for name, kind in (("rewards", RewardWeights), ("robot", RobotSpec), ("ball", BallSpec), ("pitch", Pitch)):
+            if not isinstance(getattr(self, name), kind):
+                raise ValueError(f"{name} must be a {kind.__name__}, got {type(getattr(self, name)).__name__}")
         for spec in (self.rewards, self.robot, self.ball):
-            for f in fields(spec):
-                value = getattr(spec, f.name)
-                check_finite_number(f"{type(spec).__name__}.{f.name}", value)
-                if value < 0:
-                    raise ValueError(f"{type(spec).__name__}.{f.name} must not be negative, got {value!r}")
-        for name in ("radius", "axle_half_length", "wheel_radius", "max_rpm", "acceleration", "mass"):
-            if not getattr(self.robot, name) > 0:
-                raise ValueError(f"RobotSpec.{name} must be positive")
-        if not self.ball.radius > 0 or not self.ball.mass > 0:
-            raise ValueError("BallSpec.radius and BallSpec.mass must be positive")
-        for name in ("restitution_wall", "restitution_robot"):
-            if getattr(self.ball, name) > 1:
-                raise ValueError(f"BallSpec.{name} must be in [0, 1]")
-        check_finite_number("control_dt", self.control_dt)
-        if not self.control_dt > 0:
-            raise ValueError(f"control_dt must be positive, got {self.control_dt!r}")
-        if isinstance(self.substeps, bool) or not isinstance(self.substeps, int) or not 1 <= self.substeps <= 100:
-            raise ValueError(f"substeps must be an integer in [1, 100], got {self.substeps!r}")
-        if (
-            isinstance(self.contact_iterations, bool)
-            or not isinstance(self.contact_iterations, int)
-            or not 1 <= self.contact_iterations <= 20
-        ):
-            raise ValueError(f"contact_iterations must be an integer in [1, 20], got {self.contact_iterations!r}")
+            spec.check()
+        check_in_range("control_dt", self.control_dt, 0.001, 0.1)
+        check_int("substeps", self.substeps, 1, 100)
+        check_int("contact_iterations", self.contact_iterations, 1, 20)
         if not self.pitch.walled:
             raise ValueError("the VSSS simulation needs a walled pitch")
+        check_bodies_fit(self)
+        check_no_pass_through(self)
 
     @property
     def dt(self) -> float:
         """Physics sub-step, s."""
         return self.control_dt / self.substeps
+
+
+def check_bodies_fit(cfg: VSSSConfig) -> None:
+    """``ValueError`` unless the robots and the ball fit the arena at their start positions,
+    start apart, and the ball fits the goal (see :class:`VSSSConfig`)."""
+    from .world import FIXED_LAYOUT, MIN_START_GAP, START_REGION  # world imports this module
+
+    r, rb, pitch = cfg.robot.radius, cfg.ball.radius, cfg.pitch
+    if not (2 * r <= MIN_START_GAP and r + rb <= MIN_START_GAP):
+        raise ValueError(
+            f"RobotSpec.radius {r:g} m and BallSpec.radius {rb:g} m: bodies start {MIN_START_GAP:g} m apart, so "
+            f"two robot radii and a robot radius plus the ball radius must not exceed {MIN_START_GAP:g} m"
+        )
+    reach_x = max(max(abs(x) for x, _, _ in FIXED_LAYOUT), START_REGION[0]) + max(r, rb)
+    reach_y = START_REGION[1] + max(r, rb)
+    corner = START_REGION[0] + START_REGION[1] + max(r, rb) * math.sqrt(2.0)
+    if reach_x > pitch.half_length or reach_y > pitch.half_width or corner > pitch.corner_line:
+        raise ValueError(
+            f"robots of radius {r:g} m and a ball of radius {rb:g} m do not fit the pitch at their start "
+            f"positions (|x| <= {START_REGION[0]:g}, goalkeepers at 0.68, |y| <= {START_REGION[1]:g})"
+        )
+    if not (2 * rb < pitch.goal_width and rb < pitch.goal_depth):
+        raise ValueError(
+            f"BallSpec.radius {rb:g} m: the ball must fit the goal ({pitch.goal_width:g} m wide, "
+            f"{pitch.goal_depth:g} m deep)"
+        )
+
+
+def check_no_pass_through(cfg: VSSSConfig) -> None:
+    """``ValueError`` if bodies could pass through each other within one physics sub-step."""
+    r, rb, v, dt = cfg.robot.radius, cfg.ball.radius, cfg.robot.max_wheel_speed, cfg.dt
+    if _CLOSING_SPEEDS * v * dt > r + rb or 2.0 * v * dt > 2.0 * r:
+        raise ValueError(
+            f"physics sub-step {dt:g} s (control_dt / substeps) is too long for robots of radius {r:g} m at "
+            f"{v:.3g} m/s and a ball of radius {rb:g} m: bodies would pass through each other; raise substeps"
+        )
 
 
 def check_difficulty(value: float) -> float:
