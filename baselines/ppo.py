@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import copy
 import math
-import pickle
 import time
 from dataclasses import dataclass
 from typing import Any
@@ -129,18 +128,21 @@ def train(run: Run) -> dict[str, Any]:
     resume = run.resume_state
     if resume is None:
         vec_env = RslRlVecEnv(run.env.batched, critic_state=cfg.critic_state, seed=run.config.train.seed)
-    else:
-        batched = pickle.loads(resume["env"]["batched"])
-        vec_env = RslRlVecEnv(batched, critic_state=cfg.critic_state, restore=resume["vec_env"])
+    else:  # the worlds built from the config, put back where the run was saved
+        with run.restoring("the environment"):
+            run.env.batched.load_state_dict(resume["env"]["batched"])
+            vec_env = RslRlVecEnv(run.env.batched, critic_state=cfg.critic_state, restore=resume["vec_env"])
 
     # -- the runner: rsl-rl builds actor, critic, storage and PPO from train_cfg ---------------
     runner = OnPolicyRunner(vec_env, copy.deepcopy(_train_cfg(cfg, run.config)), log_dir=str(run.out / "rsl_rl"),
                             device=str(run.device))  # fmt: skip
     policy = _policy_module(runner.alg.actor)
     if resume is not None:
-        runner.alg.load(resume["modules"]["ppo"], load_cfg=None, strict=True)
+        with run.restoring("PPO's networks and optimiser"):
+            runner.alg.load(resume["modules"]["ppo"], load_cfg=None, strict=True)
         runner.current_learning_iteration = resume["progress"]["updates"]
-        set_rng_state(resume["rng"])
+        with run.restoring("the random generators"):
+            set_rng_state(resume["rng"])
 
     # -- the loop: learning iterations in chunks, evaluation and checkpoints between them ------
     train_cfg, progress = run.config.train, run.progress
@@ -170,6 +172,6 @@ def _resume_state(runner: Any, vec_env: Any) -> dict[str, Any]:
     """What resuming needs beyond the run's own state: PPO's networks and optimiser, the worlds."""
     return {
         "modules": {"ppo": runner.alg.save()},
-        "env": {"batched": pickle.dumps(vec_env.batched)},
+        "env": {"batched": vec_env.batched.state_dict()},
         "vec_env": vec_env.snapshot(),
     }

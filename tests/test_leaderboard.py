@@ -247,7 +247,7 @@ def test_a_run_killed_midway_resumes_and_ends_as_an_uninterrupted_one(tmp_path, 
     assert (killed.run_dir / "resume.pt").exists() and not killed.result_file.exists()
     import torch
 
-    piece = torch.load(killed.run_dir / "resume.pt", weights_only=False)["wall"]
+    piece = torch.load(killed.run_dir / "resume.pt", weights_only=True)["wall"]
     assert piece > 0  # the checkpoint keeps the training time of the piece it ends
     assert execute(killed)["status"] == "done"
     a, b = load_result(whole.result_file), load_result(killed.result_file)

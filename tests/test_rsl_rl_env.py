@@ -223,7 +223,7 @@ def learn_and_reload(env, tmp_path, iterations):
     runner.learn(iterations)
     last = tmp_path / f"model_{iterations - 1}.pt"
     assert last.is_file() and (tmp_path / "model_0.pt").is_file()
-    saved = torch.load(last, weights_only=False)
+    saved = torch.load(last, weights_only=True)
     fresh = OnPolicyRunner(env, copy.deepcopy(cfg), log_dir=None, device="cpu")
     fresh.load(str(last))
     assert fresh.current_learning_iteration == saved["iter"] == iterations - 1

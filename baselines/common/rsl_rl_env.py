@@ -99,8 +99,8 @@ class RslRlVecEnv(VecEnv):
         critic_state: append the world's global state to the critic's observation.
         seed: seed of the first ``reset`` (the adapter resets the environment on creation,
             since rsl-rl never calls ``reset``).
-        restore: a :meth:`snapshot` of an adapter over the same (unpickled) worlds: carry on
-            without resetting them (resuming a run).
+        restore: a :meth:`snapshot` of an adapter over the same worlds (restored with their
+            ``load_state_dict``): carry on without resetting them (resuming a run).
     """
 
     def __init__(self, batched: Any, *, critic_state: bool = False, seed: int | None = None,
@@ -162,12 +162,35 @@ class RslRlVecEnv(VecEnv):
         if restore is None:
             self.reset(seed)
         else:  # carry on a saved run: the worlds are mid-episode, do not reset them
-            self._obs = restore["obs"].to(self.device)
-            self._world_length = restore["world_length"].to(self.device)
+            self._restore(restore)
 
     def snapshot(self) -> dict[str, Any]:
-        """What ``restore=`` takes to carry on exactly (with the pickled batched env)."""
-        return {"obs": self._obs.clone(), "world_length": self._world_length.clone()}
+        """What ``restore=`` takes to carry on exactly (with the batched env's ``state_dict``):
+        the current observations and episode lengths, as tensors."""
+        return {
+            "policy": self._obs["policy"].clone(),
+            "critic": self._obs["critic"].clone(),
+            "world_length": self._world_length.clone(),
+        }
+
+    def _restore(self, snapshot: Any) -> None:
+        """Put back a :meth:`snapshot`; ``ValueError`` naming what does not fit this adapter."""
+        critic_size = self.observation_size + (self.state_size if self.critic_state else 0)
+        expected = {
+            "policy": ((self.num_envs, self.observation_size), torch.float32),
+            "critic": ((self.num_envs, critic_size), torch.float32),
+            "world_length": ((self.num_worlds,), torch.long),
+        }
+        if not isinstance(snapshot, dict) or set(snapshot) != set(expected):
+            raise ValueError(f"an RslRlVecEnv snapshot must hold {sorted(expected)}")
+        for key, (shape, dtype) in expected.items():
+            value = snapshot[key]
+            if not isinstance(value, torch.Tensor) or tuple(value.shape) != shape or value.dtype != dtype:
+                found = f"{tuple(value.shape)} {value.dtype}" if isinstance(value, torch.Tensor) else type(value).__name__
+                raise ValueError(f"RslRlVecEnv snapshot: {key!r} must be {shape} {dtype}, found {found}")
+        obs = {key: snapshot[key].to(self.device) for key in ("policy", "critic")}
+        self._obs = TensorDict(obs, batch_size=[self.num_envs], device=self.device)
+        self._world_length = snapshot["world_length"].to(self.device)
 
     # -- rsl-rl's VecEnv ------------------------------------------------------------------------
     @property

@@ -6,7 +6,7 @@ which owns everything that is the same for all of them. A run's folder::
     OUT/config.toml           the resolved config (every hyperparameter)
     OUT/log.jsonl, scalars.csv, tensorboard/   scalars (see run_log)
     OUT/checkpoints/step_000050000.pt, final.pt   policy checkpoints (weights_only loadable)
-    OUT/resume.pt             the whole training state at the last checkpoint (for --resume)
+    OUT/resume.pt             the whole training state at the last checkpoint (for --resume; plain data, see resume)
     OUT/result.json           final metrics, learning curve, wall time, versions (written last)
 
 **Resuming.** Checkpoints are taken between collector batches. ``resume.pt`` holds the
@@ -14,20 +14,22 @@ networks, optimisers, target networks, the replay buffer, the random number gene
 curriculum and the step counters, and for batched environments the worlds themselves and the
 collector's current observation. ``--resume`` loads it, cuts the logs back to that step and
 carries on, so a killed run ends where an uninterrupted one would, with the same weights on
-batched environments (tested). The PettingZoo-only environments (corner kick, set-play
+batched environments (tested). The file holds plain data only and is read with
+``torch.load(weights_only=True)`` (:mod:`.resume`): a crafted ``resume.pt`` cannot run code,
+and a damaged one raises :class:`~.resume.ResumeError` naming it. The PettingZoo-only environments (corner kick, set-play
 selection) cannot save their worlds mid-episode; there the episodes in progress when the
 run was saved start again after a resume (same budget and schedule, different samples).
 """
 
 from __future__ import annotations
 
-import io
+import contextlib
 import json
 import os
-import pickle
 import platform
 import random
 import time
+from collections.abc import Iterator
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -39,17 +41,28 @@ from torchrl.collectors import Collector
 from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 
 from soccerzoo.benchmark.machine import cpu_model
-from soccerzoo.envs.core.atomic import atomic_write_bytes, atomic_write_text
+from soccerzoo.envs.core.atomic import atomic_write_text
+from soccerzoo.envs.core.validation import excerpt
 
 from .checkpoint import git_commit, package_versions, save_checkpoint
 from .config import ConfigError, RunConfig, to_toml
 from .envs import check_applicable, make_parallel_env, make_train_env
 from .evaluation import evaluate
 from .policy import TorchPolicy, spaces_of
+from .resume import (
+    MESSAGE_CHARS,
+    ResumeError,
+    read_resume,
+    rng_state,
+    set_rng_state,
+    tensordict_from_state,
+    tensordict_state,
+    write_resume,
+)
 from .run_log import RunLog
 from .torchrl_env import GROUP, BatchedTorchRLEnv
 
-__all__ = ["Run", "Interrupted", "RESULT_VERSION"]
+__all__ = ["Run", "Interrupted", "RESULT_VERSION", "ResumeError", "rng_state", "set_rng_state"]
 
 RESULT_VERSION = 1
 
@@ -91,14 +104,16 @@ class Run:
         torch.set_num_threads(train.threads)
         self.stop_after = stop_after
         self.resume_state: dict[str, Any] | None = None
+        self.resume_path = self.out / "resume.pt"
         if resume:
-            path = self.out / "resume.pt"
+            path = self.resume_path
             if not path.is_file():
                 raise ConfigError(f"--resume: {path} does not exist (nothing to resume)")
             if (self.out / "result.json").exists():
                 raise ConfigError(f"--resume: the run in {self.out} has finished (result.json); nothing to resume")
-            self.resume_state = torch.load(path, map_location="cpu", weights_only=False)  # our own file: trusted
-            saved = RunConfig.from_dict(self.resume_state["config"]).to_dict()
+            self.resume_state = read_resume(path)
+            with self.restoring("its config"):
+                saved = RunConfig.from_dict(self.resume_state["config"], source=f"{path} (config)").to_dict()
             if saved != config.to_dict():
                 raise ConfigError(f"--resume: {path} was saved by a run with another config; resume with the same one")
         elif (self.out / "resume.pt").exists() or (self.out / "result.json").exists():
@@ -119,7 +134,8 @@ class Run:
         probe.close()
         self.curriculum = self._make_curriculum()
         if self.resume_state is not None and self.curriculum is not None:
-            self.curriculum = pickle.loads(self.resume_state["curriculum"])
+            with self.restoring("the curriculum"):
+                self.curriculum.load_state_dict(self.resume_state["curriculum"])
             self.env.set_difficulty(self.curriculum.difficulty)
         self.out.mkdir(parents=True, exist_ok=True)
         atomic_write_text(self.out / "config.toml", to_toml(config))
@@ -133,11 +149,24 @@ class Run:
     def curriculum_enabled(self) -> bool:
         return self.config.curriculum.enabled
 
+    @contextlib.contextmanager
+    def restoring(self, what: str) -> Iterator[None]:
+        """Put back ``what`` from the resume file: any error becomes a :class:`ResumeError`
+        that names the file (a file whose parts do not fit this run)."""
+        try:
+            yield
+        except ResumeError:
+            raise
+        except (KeyError, TypeError, ValueError, RuntimeError, IndexError, AttributeError) as err:
+            raise ResumeError(f"{self.resume_path}: cannot restore {what}: {type(err).__name__}: "
+                              f"{excerpt(str(err), MESSAGE_CHARS)}") from None  # fmt: skip
+
     def collector(self, policy: Any) -> Collector:
         """TorchRL's ``Collector`` for the rest of the run's budget (random actions first)."""
         train = self.config.train
         if self.resume_state is not None and isinstance(self.env, BatchedTorchRLEnv):
-            self.env.restore(self.resume_state["env"], self.resume_state["carrier"])
+            with self.restoring("the environment"):
+                self.env.restore(self.resume_state["env"], self.resume_state["carrier"])
         done = self.progress.steps
         return Collector(
             self.env,
@@ -277,7 +306,7 @@ class Run:
             )
         finally:
             policy.train()
-        entry = {"step": self.progress.steps, **metrics}
+        entry = {"step": self.progress.steps, **{k: _plain(v) for k, v in metrics.items()}}
         self.curve.append(entry)
         return {f"eval/{k}": v for k, v in metrics.items() if isinstance(v, (int, float)) and not isinstance(v, bool)}
 
@@ -302,14 +331,12 @@ class Run:
             "config": self.config.to_dict(),
             "progress": vars(self.progress).copy(),
             "rng": rng_state(),
-            "curriculum": pickle.dumps(self.curriculum),
+            "curriculum": self.curriculum.state_dict() if self.curriculum is not None else None,
             "curve": list(self.curve),
             "wall": self.elapsed,  # with this piece's time so far: a resumed run keeps its whole wall time
             **loop_state,
         }
-        data = io.BytesIO()
-        torch.save(state, data)
-        atomic_write_bytes(self.out / "resume.pt", data.getvalue())
+        write_resume(self.resume_path, state)
 
     def _off_policy_state(self, modules: dict[str, Any], buffer: Any, collector: Any) -> dict[str, Any]:
         batched = isinstance(self.env, BatchedTorchRLEnv)
@@ -317,15 +344,18 @@ class Run:
             "modules": {name: m.state_dict() for name, m in modules.items()},
             "buffer": _buffer_state(buffer),
             "env": self.env.snapshot() if batched else None,
-            "carrier": collector._carrier.clone() if batched else None,  # the collector's current observation
+            "carrier": tensordict_state(collector._carrier) if batched else None,  # the collector's current observation
         }
 
     def _load_resume(self, modules: dict[str, Any], buffer: Any) -> None:
         state = self.resume_state
         for name, module in modules.items():
-            module.load_state_dict(state["modules"][name])
-        _load_buffer_state(buffer, state["buffer"])
-        set_rng_state(state["rng"])
+            with self.restoring(f"{name!r}"):
+                module.load_state_dict(state["modules"][name])
+        with self.restoring("the replay buffer"):
+            _load_buffer_state(buffer, state["buffer"])
+        with self.restoring("the random generators"):
+            set_rng_state(state["rng"])
 
     def finish(self, policy: Any, modules: dict[str, Any]) -> dict[str, Any]:
         """Final evaluation, final checkpoint and ``result.json``; returns the result."""
@@ -367,16 +397,29 @@ class Run:
 
 
 def _buffer_state(buffer: TensorDictReplayBuffer) -> dict[str, Any]:
-    """The filled part of the buffer and the write cursor (the storage is allocated at full size)."""
+    """The filled part of the buffer (its TensorDict's ``state_dict``) and the write cursor.
+
+    Not the buffer's own ``state_dict``: that holds the whole storage as allocated, which for
+    a large buffer early in a run is mostly empty slots.
+    """
     size = len(buffer)
     data = buffer.storage.get(torch.arange(size)).clone() if size else None
-    return {"data": data, "cursor": int(buffer._writer._cursor)}
+    return {"data": tensordict_state(data), "cursor": int(buffer._writer._cursor)}
 
 
 def _load_buffer_state(buffer: TensorDictReplayBuffer, state: dict[str, Any]) -> None:
-    if state["data"] is not None:
-        buffer.extend(state["data"])  # written to slots 0..n-1, where they were
-    buffer._writer._cursor = state["cursor"]
+    """Put back a :func:`_buffer_state` into an empty buffer (``ValueError`` if it does not fit)."""
+    if not isinstance(state, dict) or set(state) != {"data", "cursor"}:
+        raise ValueError(f"the buffer's state must be {{'data': ..., 'cursor': int}}, got {excerpt(state)}")
+    capacity, cursor = buffer.storage.max_size, state["cursor"]
+    if isinstance(cursor, bool) or not isinstance(cursor, int) or not 0 <= cursor < capacity:
+        raise ValueError(f"the buffer's cursor must be an int in [0, {capacity}), got {excerpt(cursor)}")
+    data = tensordict_from_state(state["data"])
+    if data is not None:
+        if data.batch_dims != 1 or not 0 < data.batch_size[0] <= capacity:
+            raise ValueError(f"the buffer's data has batch size {tuple(data.batch_size)}; it holds up to {capacity}")
+        buffer.extend(data)  # written to slots 0..n-1, where they were
+    buffer._writer._cursor = cursor
 
 
 def _seed_everything(seed: int) -> None:
@@ -385,14 +428,9 @@ def _seed_everything(seed: int) -> None:
     torch.manual_seed(seed)
 
 
-def rng_state() -> dict[str, Any]:
-    return {"python": random.getstate(), "numpy": np.random.get_state(), "torch": torch.get_rng_state()}
-
-
-def set_rng_state(state: dict[str, Any]) -> None:
-    random.setstate(state["python"])
-    np.random.set_state(state["numpy"])
-    torch.set_rng_state(state["torch"])
+def _plain(value: Any) -> Any:
+    """NumPy scalars as Python numbers (the curve goes into the resume file and JSON)."""
+    return value.item() if isinstance(value, np.generic) else value
 
 
 def _jsonable(value: Any) -> Any:

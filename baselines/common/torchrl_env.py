@@ -128,19 +128,44 @@ class BatchedTorchRLEnv(EnvBase):
 
     # -- saving and restoring a run ---------------------------------------------------------
     def snapshot(self) -> dict[str, Any]:
-        """Everything needed to carry on exactly: the worlds (pickled) and the pending first observations."""
-        import pickle
+        """Everything needed to carry on exactly, as plain data (tensors, numbers, strings): the
+        worlds' :meth:`~soccerzoo.envs.core.batched.BatchedEnvBase.state_dict` and the pending
+        first observations (a TensorDict's ``state_dict``)."""
+        from .resume import tensordict_state
 
-        return {"batched": pickle.dumps(self.batched), "next_start": self._next_start}
+        return {"batched": self.batched.state_dict(), "next_start": tensordict_state(self._next_start)}
 
-    def restore(self, snapshot: dict[str, Any], current: TensorDictBase) -> None:
-        """Put back a :meth:`snapshot`; the next full reset returns ``current`` (the collector's
-        observation when the run was saved) instead of starting new episodes."""
-        import pickle
+    def restore(self, snapshot: dict[str, Any], current: dict[str, Any]) -> None:
+        """Put back a :meth:`snapshot` into these worlds (built with the same arguments); the
+        next full reset returns ``current`` (the ``state_dict`` of the collector's observation
+        when the run was saved) instead of starting new episodes. ``ValueError`` naming the
+        problem for a snapshot that does not fit, before anything changes."""
+        from .resume import tensordict_from_state
 
-        self.batched = pickle.loads(snapshot["batched"])
-        self._next_start = snapshot["next_start"]
-        self._restored = current
+        if not isinstance(snapshot, dict) or set(snapshot) != {"batched", "next_start"}:
+            raise ValueError(f"an environment snapshot must be {{'batched': ..., 'next_start': ...}}, got "
+                             f"{sorted(snapshot) if isinstance(snapshot, dict) else type(snapshot).__name__}")  # fmt: skip
+        next_start = self._checked_observation("next_start", tensordict_from_state(snapshot["next_start"]))
+        restored = self._checked_observation("the collector's observation", tensordict_from_state(current))
+        if restored is None:
+            raise ValueError("the collector's observation is missing")
+        self.batched.load_state_dict(snapshot["batched"])
+        self._next_start = next_start
+        self._restored = restored
+
+    def _checked_observation(self, what: str, td: TensorDictBase | None) -> TensorDictBase | None:
+        """``td`` if it has this env's batch size and its observations' keys, shapes and dtypes."""
+        if td is None:
+            return None
+        if tuple(td.batch_size) != tuple(self.batch_size):
+            raise ValueError(f"{what} has batch size {tuple(td.batch_size)}, expected {tuple(self.batch_size)}")
+        spec = self.full_observation_spec
+        for key in spec.keys(True, True):
+            value = td.get(key, None)
+            if value is None or value.shape != spec[key].shape or value.dtype != spec[key].dtype:
+                found = "nothing" if value is None else f"{tuple(value.shape)} {value.dtype}"
+                raise ValueError(f"{what}: {key} must be {tuple(spec[key].shape)} {spec[key].dtype}, found {found}")
+        return td.to(self.device)
 
     # -- helpers ------------------------------------------------------------------------------
     def _observation(self, obs: torch.Tensor, mask: torch.Tensor | None) -> TensorDict:

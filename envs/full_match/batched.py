@@ -160,6 +160,20 @@ class FullMatchBatchedEnv(BatchedEnvBase):
 
         return MatchRenderer(self.config)
 
+    def _state_fields(self) -> dict[str, tuple[Any, str]]:
+        """The matches' mutable state for :meth:`state_dict`: every array of the match state
+        (each rule event's counts too), the players' intents, the running returns and the
+        cycle counter that phases the built-in teams' decisions. Not saved: the ball position
+        before the referee (an output of each cycle, rewritten before it is read) and the
+        ball trace (which the batched env does not keep)."""
+        from dataclasses import fields
+
+        sim = self._sim
+        named = {f"state.{f.name}": (sim.state, f.name) for f in fields(sim.state) if f.name != "events"}
+        named.update({f"state.events.{e}": (sim.state.events, e) for e in sim.state.events})
+        named.update({f"intents.{f.name}": (sim.intents, f.name) for f in fields(sim.intents)})
+        return {**named, "episode_return": (self, "_episode_return"), "cycle": (sim, "cycle")}
+
 
 def final_statistics(ops: Any, s: Any, done: Any) -> dict[str, Any]:
     """Match statistics ``(B,)`` of the worlds whose match ended (``done`` 1; 0 elsewhere)."""

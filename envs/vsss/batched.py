@@ -110,6 +110,15 @@ class VSSSBatchedEnv(BatchedEnvBase):
 
         return FieldRenderer(self.config)
 
+    def _state_fields(self) -> dict[str, tuple[Any, str]]:
+        """The worlds' mutable state for :meth:`state_dict` (every array of the simulation's
+        state, the per-world difficulty and the running returns)."""
+        from dataclasses import fields
+
+        state = self._sim.state
+        named = {f"state.{f.name}": (state, f.name) for f in fields(state)}
+        return {**named, "difficulty": (self, "_difficulty"), "episode_return": (self, "_episode_return")}
+
     # -- curriculum -------------------------------------------------------------------------
     @property
     def difficulty(self) -> Any:
