@@ -15,7 +15,9 @@ the held-out seeds of ``soccerzoo evaluate``): ``watch`` shows the episodes ``ev
 scores. ``--row-logging`` logs every frame with ``rr.log`` instead of columns.
 
 ``replay`` opens a recording in the rerun viewer; ``--summary`` prints its episodes, entities
-and frames instead (no display needed).
+and frames instead (no display needed). A recording that is not a regular file (a FIFO, a
+device, a folder), that rerun cannot read, that was cut short or that holds no recording is
+refused with exit code 2 and a message naming the file, before any viewer starts.
 
 ``heatmap`` draws where the ball was (the seed's Figure 6, attack to the right) as a PNG,
 side by side for two sources (before and after): each SOURCE is a checkpoint, ``random`` or
@@ -96,7 +98,7 @@ def heatmap_positions(source: str, *, env: str | None, env_args: dict, episodes:
     """``(ball positions (n, 2), pitch)`` of a heat-map SOURCE: an ``.rrd`` recording, a
     checkpoint, or ``random`` / ``scripted`` on ``env`` (evaluation episodes), home team
     attacking +x."""
-    from soccerzoo.envs.recording import ball_positions
+    from soccerzoo.envs.recording.reading import ball_positions, refuse_special_file
 
     if source.endswith(".rrd"):
         positions, pitch = ball_positions(source)
@@ -108,6 +110,7 @@ def heatmap_positions(source: str, *, env: str | None, env_args: dict, episodes:
     if source in ("random", "scripted"):
         spec = resolve_policy(env, policy=source, env_args=env_args)
     else:
+        refuse_special_file(source, "heat-map source")  # a FIFO: say so, not "does not exist"
         if not Path(source).exists():
             raise FileNotFoundError(f"heat-map source {source!r} is neither a checkpoint that exists, "
                                     "'random', 'scripted' nor an .rrd recording")  # fmt: skip
@@ -190,7 +193,10 @@ def _watch(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     spawn = args.spawn or (args.save is None and args.connect is None)
     config = RecordingConfig(path=args.save, spawn=spawn, connect=args.connect, columnar=not args.row_logging)
     from soccerzoo.baselines.common.evaluation import resolve_policy
+    from soccerzoo.envs.recording.reading import refuse_special_file
 
+    if args.checkpoint is not None:
+        refuse_special_file(args.checkpoint, "checkpoint")
     spec = resolve_policy(args.env, checkpoint=args.checkpoint, policy=args.policy, env_args=_env_args(args.env_arg))
     start = time.perf_counter()
     path = record_episodes(spec.env, spec.env_args, spec.make_policy, episodes=args.episodes, seed=args.seed,

@@ -233,6 +233,81 @@ def test_recording_does_not_change_the_episodes(tmp_path, case):
     assert [e.frames > 1 for e in read_recording(tmp_path / "r.rrd")] == [True, True]
 
 
+# -- damaged and special files ------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def two_episodes(tmp_path_factory):
+    """The bytes of a finished two-episode recording (its footer included)."""
+    path = tmp_path_factory.mktemp("rrd") / "two.rrd"
+    env = RecordingWrapper(vsss_v0.parallel_env(max_cycles=10), path)
+    play(env, random_policy, seeds=[0, 1])
+    env.close()
+    return path.read_bytes()
+
+
+@pytest.mark.parametrize(
+    "cut",
+    [16, 29, -32, -1],
+    ids=["inside-the-first-message-header", "inside-the-first-message", "footer-gone", "inside-the-footer"],
+)
+def test_truncated_rrd_is_reported_damaged(two_episodes, tmp_path, cut):
+    """16 bytes once read as a valid file with no episode; every cut is an error naming the file."""
+    assert len(read_recording(_write(tmp_path / "whole.rrd", two_episodes))) == 2
+    path = _write(tmp_path / "cut.rrd", two_episodes[:cut])
+    with pytest.raises(ValueError, match=r"cut\.rrd.* is damaged: it was cut short"):
+        read_recording(path)
+    with pytest.raises(ValueError, match=r"cut\.rrd.* is damaged"):
+        ball_positions(path)
+
+
+def test_rrd_stream_without_a_recording_is_reported_empty(tmp_path):
+    """A whole file with no recording in it (rerun lists none): refused, not "0 episodes"."""
+    import rerun as rr
+
+    path = tmp_path / "nothing.rrd"
+    stream = rr.RecordingStream("soccerzoo-test", make_default=False, make_thread_default=False,
+                                send_properties=False)  # fmt: skip
+    stream.save(path)
+    stream.disconnect()
+    with pytest.raises(ValueError, match=r"nothing\.rrd.* holds no recording"):
+        read_recording(path)
+
+
+@pytest.mark.filterwarnings("ignore:RRD file has no footer")
+def test_rrd_stream_without_a_footer_still_reads(tmp_path):
+    """What a viewer's --save writes has no footer: it is complete where its last message ends."""
+    import rerun as rr
+
+    path = tmp_path / "stream.rrd"
+    stream = rr.RecordingStream("soccerzoo-test", make_default=False, make_thread_default=False)
+    stream.save(path, write_footer=False)
+    stream.set_time("sim_time", duration=0.5)
+    stream.log("field/ball", rr.Points3D([[0.1, 0.2, 0.0]]))
+    stream.disconnect()
+    (episode,) = read_recording(path)
+    assert episode.frames == 1 and episode.duration == pytest.approx(0.5)
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/null"), reason="needs /dev/null")
+def test_a_device_is_refused(tmp_path):
+    with pytest.raises(ValueError, match=r"/dev/null.* is not a regular file \(a character device\)"):
+        read_recording("/dev/null")
+
+
+def test_a_folder_or_nothing_is_refused_naming_the_path(tmp_path):
+    (tmp_path / "folder.rrd").mkdir()
+    with pytest.raises(IsADirectoryError, match=r"folder\.rrd.* is a folder"):
+        read_recording(tmp_path / "folder.rrd")
+    with pytest.raises(FileNotFoundError, match=r"missing\.rrd"):
+        read_recording(tmp_path / "missing.rrd")
+    with pytest.raises(ValueError, match="not a usable path"):
+        read_recording(str(tmp_path / "nul\x00.rrd"))
+
+
+def _write(path, data):
+    path.write_bytes(data)
+    return path
+
+
 # -- bad outputs -------------------------------------------------------------------------------
 def test_bad_paths_name_the_path(tmp_path):
     with pytest.raises(ValueError, match=r"end in \.rrd.*notes\.txt"):

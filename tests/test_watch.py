@@ -3,6 +3,11 @@
 
 from __future__ import annotations
 
+import contextlib
+import os
+import subprocess
+import sys
+
 import pytest
 
 from soccerzoo.baselines.common.evaluation import reference_policy, run_episodes
@@ -87,6 +92,72 @@ def test_replay_errors_name_the_file(tmp_path, capsys):
     assert main(["replay", str(junk), "--summary"]) == 2
     err = capsys.readouterr().err
     assert "junk.rrd" in err and "not a readable rerun recording" in err
+
+
+def test_replay_of_a_truncated_rrd_exits_non_zero(vsss_recording, tmp_path, capsys):
+    """A file cut at 16 bytes once printed "0 episode(s)" and exited 0."""
+    cut = tmp_path / "cut.rrd"
+    cut.write_bytes(vsss_recording.read_bytes()[:16])
+    assert main(["replay", str(cut), "--summary"]) == 2
+    captured = capsys.readouterr()
+    assert "cut.rrd" in captured.err and "damaged" in captured.err and "episode" not in captured.out
+
+
+@contextlib.contextmanager
+def writer_comes_after(fifo, seconds=20.0):
+    """Code that opens ``fifo`` waits for a writer for ever (rerun's reader holding the GIL);
+    here one comes from another process after ``seconds`` and leaves at once (the reader sees
+    the end of the file), so that such code fails the test instead of hanging the suite."""
+    code = "import os, sys, time; time.sleep(float(sys.argv[2])); os.close(os.open(sys.argv[1], os.O_WRONLY))"
+    writer = subprocess.Popen([sys.executable, "-c", code, str(fifo), str(seconds)])
+    try:
+        yield
+    finally:
+        writer.kill()
+        writer.wait()
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs FIFOs")
+def test_replay_refuses_a_fifo(tmp_path, capsys):
+    """replay once hung on a FIFO, waiting for a writer."""
+    fifo = tmp_path / "pipe.rrd"
+    os.mkfifo(fifo)
+    for summary in (["--summary"], []):
+        with writer_comes_after(fifo):
+            assert main(["replay", str(fifo), *summary]) == 2
+        err = capsys.readouterr().err
+        assert "pipe.rrd" in err and "not a regular file (a FIFO)" in err
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/null"), reason="needs /dev/null")
+def test_replay_refuses_a_folder_and_a_device(tmp_path, capsys):
+    (tmp_path / "folder.rrd").mkdir()
+    assert main(["replay", str(tmp_path / "folder.rrd")]) == 2
+    assert "folder.rrd" in capsys.readouterr().err
+    assert main(["replay", "/dev/null", "--summary"]) == 2
+    assert "/dev/null" in capsys.readouterr().err
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs FIFOs")
+def test_heatmap_refuses_a_fifo_recording(tmp_path, capsys):
+    fifo = tmp_path / "pipe.rrd"
+    os.mkfifo(fifo)
+    with writer_comes_after(fifo):
+        assert main(["heatmap", str(fifo), "--out", str(tmp_path / "x.png")]) == 2
+    assert "not a regular file (a FIFO)" in capsys.readouterr().err
+    assert not (tmp_path / "x.png").exists()
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs FIFOs")
+def test_heatmap_and_watch_say_a_fifo_checkpoint_is_not_a_file(tmp_path, capsys):
+    """Not "does not exist": the path is there, but it is no checkpoint."""
+    fifo = tmp_path / "pipe.pt"
+    os.mkfifo(fifo)
+    assert main(["heatmap", str(fifo), "--env", "vsss", "--out", str(tmp_path / "x.png")]) == 2
+    assert "heat-map source" in (err := capsys.readouterr().err) and "pipe.pt" in err and "a FIFO" in err
+    assert main(["watch", "--checkpoint", str(fifo), "--save", str(tmp_path / "x.rrd")]) == 2
+    assert "checkpoint" in (err := capsys.readouterr().err) and "pipe.pt" in err and "a FIFO" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["pipe.pt"]
 
 
 def test_heatmap_of_evaluation_episodes_alone_and_side_by_side(tmp_path, capsys):
@@ -197,9 +268,7 @@ def test_watch_and_heatmap_a_checkpoint(checkpoint, tmp_path, capsys):
 @pytest.mark.filterwarnings("ignore:RRD file has no footer")  # a server's --save writes none
 def test_watch_streams_to_a_viewer_at_an_address(tmp_path, capsys):
     """A headless rerun gRPC server stands in for the viewer; it saves what it receives."""
-    import os
     import socket
-    import subprocess
     import time
 
     import rerun_cli
