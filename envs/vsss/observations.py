@@ -161,7 +161,7 @@ def global_state(ops: ArrayOps, s: Any, cfg: VSSSConfig) -> Array:
     ball = ops.stack([s.bx * pos, s.by * pos, s.bvx * vel, s.bvy * vel], 0)
     robots = ops.stack([s.rx * pos, s.ry * pos, s.hs, s.hc, s.rvx * vel, s.rvy * vel, s.spin * ang], 1)  # (6, 7, B)
     b = ball.shape[-1]
-    time = (s.steps * (1.0 / cfg.max_cycles))[None]
+    time = (ops.to_float(s.steps) * (1.0 / cfg.max_cycles))[None]
     return ops.clip(ops.concat([ball, robots.reshape(7 * N_ROBOTS, b), time], 0), -RSOCCER_BOUND, RSOCCER_BOUND)
 
 

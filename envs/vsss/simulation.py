@@ -67,8 +67,9 @@ class VSSSSimulation:
         values = {"rx": rx, "ry": ry, "hc": hc, "hs": hs, "bx": bx, "by": by, "difficulty": diff}
         for name in ("rvx", "rvy", "spin", "wl", "wr"):
             values[name] = ops.zeros((N_ROBOTS, num))  # distinct arrays: tests and users may write into them
-        for name in ("bvx", "bvy", "steps"):
+        for name in ("bvx", "bvy"):
             values[name] = ops.zeros((num,))
+        values["steps"] = ops.zeros((num,), dtype=ops.xp.int64)  # integer: exact at any max_cycles
         values["potential"] = ball_potential(ops, bx, by, self.cfg)
         for name, value in values.items():
             if worlds is None:
@@ -92,7 +93,7 @@ class VSSSSimulation:
         potential_before = s.potential
         goal = world_step(ops, s, cmd_l, cmd_r, cfg, self.pairs)
         s.potential = ball_potential(ops, s.bx, s.by, cfg)
-        s.steps = s.steps + 1.0
+        s.steps = s.steps + 1
 
         terms = reward_terms(
             ops, cfg, s, self.agent_index, self.team_sign, potential_before,

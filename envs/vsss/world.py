@@ -61,7 +61,7 @@ class VSSSState:
     bvx: Array
     bvy: Array
     potential: Array  # (B,) ball potential in blue's frame after the last step
-    steps: Array  # (B,) control steps taken in the episode (float, exact up to 2**24)
+    steps: Array  # (B,) control steps taken in the episode (int64: a float32 count stops at 2**24)
     difficulty: Array  # (B,) difficulty the episode was started with
 
     ROBOT_FIELDS = ("rx", "ry", "rvx", "rvy", "hc", "hs", "spin", "wl", "wr")
@@ -74,6 +74,7 @@ class VSSSState:
             for f in fields(cls)
         }
         arrays["hc"] = ops.full((N_ROBOTS, num_worlds), 1.0)
+        arrays["steps"] = ops.zeros((num_worlds,), dtype=ops.xp.int64)
         return cls(**arrays)
 
     def take(self, worlds: Array) -> VSSSState:
