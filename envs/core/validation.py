@@ -1,8 +1,15 @@
-"""Checks of user input with errors that name the problem.
+"""Checks of user input with errors that name the problem: one implementation of each rule,
+used by every environment and both APIs.
 
-Actions: a wrong shape, NaN or infinity, or an unknown agent raises ``ValueError`` naming
-the agent; finite values outside the action box are clipped, as Gymnasium users expect.
-Parameters: a wrong type or value raises at construction, naming the parameter.
+Actions: a wrong shape, NaN or infinity, a value that is not a real number (a bool, a complex
+number, a string), or an unknown agent raises ``ValueError`` naming the agent; finite values
+outside the action box are clipped, however large (they are compared before any narrowing
+cast, so ``1e39`` is clipped to 1 rather than overflowing float32 to infinity), as Gymnasium
+users expect. NumPy and torch inputs follow the same rules; torch ``bfloat16`` and
+``float16`` are accepted and converted.
+Parameters: a wrong type or value raises at construction, naming the parameter. NumPy
+integers count as integers wherever Python integers are accepted.
+Seeds: see :func:`check_seed`. Calls before ``reset()``: see :func:`check_started`.
 """
 
 from __future__ import annotations
@@ -20,12 +27,18 @@ __all__ = [
     "check_int",
     "check_fields",
     "check_seed",
+    "SEED_MAX",
+    "plain_int",
+    "check_started",
+    "check_reset_options",
     "check_choice",
+    "real_values",
     "box_action",
     "dict_actions",
     "check_action_keys",
     "named_actions",
     "batched_actions",
+    "batched_discrete_actions",
 ]
 
 
@@ -84,13 +97,65 @@ def check_int(name: str, value: Any, low: int, high: int) -> int:
     return int(value)
 
 
+# The largest seed: every generator a SoccerZoo environment builds takes 0..2**63-1 (NumPy's
+# PCG64 takes any non-negative integer, torch.Generator.manual_seed at most 2**64-1), and a
+# seed of this range fits an int64 wherever one is stored (tensors, checkpoints, JSON readers
+# that parse into int64).
+SEED_MAX = 2**63 - 1
+
+
 def check_seed(seed: Any) -> int | None:
-    """``seed`` as an ``int`` if it is ``None`` or a non-negative integer (not a bool), else ``ValueError``."""
+    """``seed`` as an ``int`` (or ``None``), else ``ValueError``.
+
+    A seed is ``None`` or an integer in ``0..SEED_MAX`` (``2**63 - 1``): a Python or NumPy
+    integer, not a bool, a float (even ``7.0``), a string or a sequence. Every environment's
+    ``reset(seed=...)`` (ParallelEnv, AEC, batched, Gymnasium) checks its seed here.
+    """
     if seed is None:
         return None
-    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
-        raise ValueError(f"seed must be None or a non-negative integer, got {excerpt(seed)}")
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral):
+        raise ValueError(f"seed must be None or an integer in 0..2**63-1, got {excerpt(seed)}")
+    if not 0 <= seed <= SEED_MAX:
+        raise ValueError(f"seed must lie in 0..2**63-1 ({SEED_MAX}), got {excerpt(seed)}")
     return int(seed)
+
+
+def plain_int(value: Any) -> Any:
+    """A NumPy integer as a Python ``int``; anything else unchanged, for the caller's own check.
+
+    Configuration dataclasses check ``isinstance(value, int)`` and are saved as TOML or JSON:
+    ``np.int64(3)`` must arrive there as ``3``.
+    """
+    if isinstance(value, np.integer):
+        return int(value)
+    return value
+
+
+def check_started(started: bool, method: str) -> None:
+    """``RuntimeError`` for ``method`` called before the first ``reset()``.
+
+    One message for every environment: ``"state() called before reset(); call reset() first"``.
+    """
+    if not started:
+        raise RuntimeError(f"{method}() called before reset(); call reset() first")
+
+
+def check_reset_options(env_name: str, options: Any, known: Iterable[str]) -> dict[str, Any]:
+    """The options a batched ``reset(seed=None, options=None)`` was given, as a dict.
+
+    ``options`` is ``None`` or a dict whose keys are among ``known``; anything else is a
+    ``ValueError`` that names the unknown keys and lists the known ones (a batched
+    environment has no test harness passing arbitrary options, so a typo is an error).
+    """
+    if options is None:
+        return {}
+    if not isinstance(options, Mapping):
+        raise ValueError(f"options must be a dict or None, got {type(options).__name__}")
+    known = tuple(known)
+    unknown = [k for k in options if k not in known]
+    if unknown:
+        raise ValueError(f"{env_name} has no reset option(s) {excerpt(unknown)}; its options are {list(known)}")
+    return dict(options)
 
 
 def check_choice(name: str, value: Any, choices: Iterable[Any]) -> Any:
@@ -101,17 +166,76 @@ def check_choice(name: str, value: Any, choices: Iterable[Any]) -> Any:
     return value
 
 
+def _dtype_name(dtype: Any) -> str:
+    """``float32`` for both ``np.float32`` and ``torch.float32``: one message on every backend."""
+    return str(dtype).removeprefix("torch.")
+
+
+def _real_kind_error(what: str, dtype: Any) -> ValueError:
+    return ValueError(f"{what} must be real numbers (integers or floats), got dtype {_dtype_name(dtype)}")
+
+
+def _torch_real(what: str, tensor: Any) -> Any:
+    """A torch tensor of real numbers, detached; ``ValueError`` for bool and complex ones."""
+    import torch
+
+    if tensor.dtype == torch.bool or tensor.is_complex():
+        raise _real_kind_error(what, tensor.dtype)
+    return tensor.detach()
+
+
+def _is_tensor(value: Any) -> bool:
+    # without importing torch, which the one-world environments do not need
+    return type(value).__module__.startswith("torch") and hasattr(value, "is_complex")
+
+
+def real_values(what: str, value: Any) -> np.ndarray:
+    """``value`` (a number, a nested sequence, a NumPy array or a torch tensor) as a NumPy
+    array of real numbers, never narrowed: integers stay integers, floats keep their width.
+
+    ``ValueError`` naming ``what`` for bools, complex numbers, strings and anything that is
+    not numeric. ``None`` inside a sequence becomes NaN (so the finiteness check reports it).
+    torch ``bfloat16`` (which NumPy lacks) becomes float32, which holds it exactly.
+    """
+    if _is_tensor(value):
+        value = _torch_real(what, value)
+        import torch
+
+        if value.dtype == torch.bfloat16:
+            value = value.to(torch.float32)
+        return value.cpu().numpy()
+    try:
+        arr = np.asarray(value)
+    except (TypeError, ValueError, OverflowError) as err:
+        raise ValueError(f"{what} is not numeric (it must be real numbers): {excerpt(value)}") from err
+    if arr.dtype.kind in "fiu":
+        return arr
+    if arr.dtype.kind == "O":  # e.g. [None, 1.0]; real Python numbers convert, others do not
+        if any(isinstance(v, (bool, complex, str, bytes)) for v in arr.flat):
+            raise ValueError(f"{what} must be real numbers, got {excerpt(value)}")
+        try:
+            return arr.astype(np.float64)
+        except (TypeError, ValueError, OverflowError) as err:
+            raise ValueError(f"{what} is not numeric (it must be real numbers): {excerpt(value)}") from err
+    if arr.dtype.kind in "US":
+        raise ValueError(f"{what} is not numeric (it must be real numbers): {excerpt(value)}")
+    raise _real_kind_error(what, arr.dtype)
+
+
+def _clip_finite_numpy(what: str, arr: np.ndarray, low: float, high: float, dtype: Any) -> np.ndarray:
+    """``arr`` clipped into ``[low, high]`` in its own precision, then cast to ``dtype``."""
+    if arr.dtype.kind == "f" and not np.isfinite(arr).all():
+        raise ValueError(f"{what} contains NaN or infinite values: {excerpt(arr.tolist())}")
+    return np.minimum(np.maximum(arr, low), high).astype(dtype)
+
+
 def box_action(agent: str, action: Any, shape: tuple[int, ...], low: float = -1.0, high: float = 1.0) -> np.ndarray:
     """One agent's action as a float32 array clipped into ``[low, high]``."""
-    try:
-        arr = np.asarray(action, dtype=np.float64)  # float64 first: huge finite values clip, not overflow
-    except (TypeError, ValueError, OverflowError) as err:
-        raise ValueError(f"action for agent {agent!r} is not numeric: {excerpt(action)}") from err
+    what = f"action for agent {agent!r}"
+    arr = real_values(what, action)
     if arr.shape != shape:
-        raise ValueError(f"action for agent {agent!r} has shape {arr.shape}, expected {shape}")
-    if not np.isfinite(arr).all():
-        raise ValueError(f"action for agent {agent!r} contains NaN or infinite values: {arr.tolist()}")
-    return np.minimum(np.maximum(arr, low), high).astype(np.float32)
+        raise ValueError(f"{what} has shape {arr.shape}, expected {shape}")
+    return _clip_finite_numpy(what, arr, low, high, np.float32)
 
 
 def check_action_keys(actions: Any, agents: list[str]) -> None:
@@ -144,29 +268,78 @@ def dict_actions(actions: Any, agents: list[str], shape: tuple[int, ...]) -> np.
     return out
 
 
-def batched_actions(ops: Any, actions: Any, shape: tuple[int, ...], agents: list[str]) -> Any:
-    """Check a batched action array of ``shape`` and clip it into ``[-1, 1]``.
+def _checked_input(ops: Any, what: str, actions: Any) -> tuple[Any, Any]:
+    """``(values, xp)``: ``actions`` as real numbers of the library ``xp`` they are checked in.
 
-    ``ops`` is the :class:`ArrayOps` of the simulation: its type and device are enforced.
+    A torch tensor stays a tensor (on the simulation's device) when the simulation runs on
+    torch, so that nothing leaves the GPU; everything else, and tensors of the unsigned types
+    torch can barely compute with (``uint16`` and wider), is checked as a NumPy array
+    (:func:`real_values`). Nothing is narrowed yet.
     """
-    xp = ops.xp
-    if ops.name == "torch":
-        if not isinstance(actions, xp.Tensor):
-            actions = xp.as_tensor(np.asarray(actions), dtype=ops.dtype, device=ops.device)
-        elif actions.device != ops.device or actions.dtype != ops.dtype:
-            actions = actions.to(device=ops.device, dtype=ops.dtype)
-    else:
-        actions = np.asarray(actions, dtype=ops.dtype)
+    if ops.name == "torch" and _is_tensor(actions):
+        tensor = _torch_real(what, actions)
+        torch = ops.xp
+        if tensor.dtype not in (torch.uint16, torch.uint32, torch.uint64):
+            return tensor.to(device=ops.device), torch
+    return real_values(what, actions), np
+
+
+def _check_shape(actions: Any, shape: tuple[int, ...], axes: str) -> None:
     if tuple(actions.shape) != shape:
-        raise ValueError(
-            f"actions have shape {tuple(actions.shape)}, expected {shape} (num_envs, agents {agents}, wheels)"
-        )
-    finite = xp.isfinite(actions)
+        raise ValueError(f"actions have shape {tuple(actions.shape)}, expected {shape} ({axes})")
+
+
+def _is_float(xp: Any, values: Any) -> bool:
+    return values.is_floating_point() if xp is not np else values.dtype.kind == "f"
+
+
+def _agents_where_not(ok: Any, shape: tuple[int, ...], agents: list[str]) -> list[str]:
+    """The agents (axis 1 of a ``(B, A, ...)`` mask) with a ``False`` anywhere."""
+    per_agent = ok.reshape(shape[0], shape[1], -1).all(-1).all(0)
+    return [agents[j] for j in range(shape[1]) if not bool(per_agent[j])]
+
+
+def batched_actions(ops: Any, actions: Any, shape: tuple[int, ...], agents: list[str]) -> Any:
+    """Check a batched action array of ``shape`` ``(num_envs, A, size)`` and clip it into ``[-1, 1]``.
+
+    ``ops`` is the :class:`ArrayOps` of the simulation: the result is a new array of its
+    library, dtype and device, whatever ``actions`` was (a torch tensor, a NumPy array, nested
+    lists; integers or floats of any width, torch ``bfloat16`` included). Bools, complex
+    numbers and strings are refused; NaN and infinities are refused naming the agents; finite
+    values are clipped in their own precision before the cast, so ``1e39`` becomes 1, as in
+    the ParallelEnvs.
+    """
+    values, xp = _checked_input(ops, "actions", actions)
+    _check_shape(values, shape, f"num_envs, agents {agents}, action size")
+    if not _is_float(xp, values):
+        return ops.clip(ops.asarray(values), -1.0, 1.0)  # integers: finite in any float dtype
+    finite = xp.isfinite(values)
     if not bool(finite.all()):
-        bad = finite.reshape(shape[0], shape[1], -1).all(-1)
-        bad_agents = sorted({agents[j] for j in range(shape[1]) if not bool(bad[:, j].all())})
-        raise ValueError(f"actions for agents {bad_agents} contain NaN or infinite values")
-    return ops.clip(actions, -1.0, 1.0)
+        bad = _agents_where_not(finite, shape, agents)
+        raise ValueError(f"actions for agents {bad} contain NaN or infinite values")
+    # the simulation's own clip where the library is its own (NumPy's ufunc is the fast one)
+    clip = ops.clip if (xp is np) == (ops.name == "numpy") else xp.clip
+    clipped = clip(values, -1.0, 1.0)
+    return clipped if clipped.dtype == ops.dtype else ops.asarray(clipped)
+
+
+def batched_discrete_actions(ops: Any, actions: Any, shape: tuple[int, ...], agents: list[str], n: int) -> Any:
+    """Check batched discrete actions of ``shape`` ``(num_envs, A)``: integers in ``[0, n)``.
+
+    Returns them as int64 in the simulation's library and device. Floats (even ``3.0``),
+    bools, complex numbers and strings are refused, and so are out-of-range values, naming
+    the agents that gave them.
+    """
+    values, xp = _checked_input(ops, "discrete actions", actions)
+    _check_shape(values, shape, f"num_envs, agents {agents}")
+    if _is_float(xp, values):
+        raise ValueError(f"discrete actions must be integers in [0, {n}), got dtype {_dtype_name(values.dtype)}")
+    in_range = (values >= 0) & (values < n)
+    if not bool(in_range.all()):
+        bad = _agents_where_not(in_range, shape, agents)
+        low, high = int(values.min()), int(values.max())
+        raise ValueError(f"discrete actions must lie in [0, {n}); agents {bad} gave values in {low}..{high}")
+    return ops.asarray(values, dtype=ops.xp.int64)
 
 
 def check_in_range(name: str, value: Any, low: float, high: float) -> float:

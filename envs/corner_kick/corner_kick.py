@@ -222,9 +222,12 @@ dataclasses (:class:`~soccerzoo.envs.core.geometry.Pitch`,
 :class:`~soccerzoo.envs.core.ball.BallModel`, :class:`~soccerzoo.envs.core.skills.PlayerSpec`,
 :class:`~soccerzoo.envs.core.skills.KickSpec`, :class:`~soccerzoo.envs.corner_kick.Regions`).
 
-Bad input: a wrong shape, NaN or infinity in an action, or an action for an unknown or
-missing agent raises `ValueError` naming the agent; finite values outside [-1, 1] are
-clipped; bad parameters raise `ValueError` naming them, unknown keywords `TypeError`.
+Bad input: a wrong shape, NaN or infinity in an action, a value that is not a real number
+(a bool, a complex number, a string), or an action for an unknown or missing agent raises
+`ValueError` naming the agent; finite values outside [-1, 1] are clipped; bad parameters raise
+`ValueError` naming them, unknown keywords `TypeError`; seeds are `None` or integers in
+0..2**63-1. `state()` before `reset()` raises `RuntimeError`; after `close()` (which
+disconnects pybullet) `reset()` and `step()` raise `RuntimeError`.
 The same seed and actions give bit-identical episodes, across runs and processes (tested).
 
 ### Version History
@@ -246,7 +249,7 @@ from gymnasium import spaces
 from ..core.league import FREE_KICK_DISTANCE, FREE_KICK_MOVE_DISTANCE
 from ..core.parallel import SoccerParallelEnv, aec_constructors
 from ..core.skills import KickSpec
-from ..core.validation import named_actions
+from ..core.validation import check_seed, check_started, named_actions, plain_int
 from .config import AGENTS, CornerKickConfig, check_side
 from .controllers import CrosserSkill, KickerSkill
 from .observations import OBS_BOUND, global_state, obs_size, observe
@@ -275,7 +278,7 @@ def make_config(**kwargs: Any) -> CornerKickConfig:
     unknown = [k for k in kwargs if k not in ARGUMENTS]
     if unknown:
         raise TypeError(f"unknown argument(s) {unknown} for corner_kick_v0; valid arguments are {list(ARGUMENTS)}")
-    return CornerKickConfig(**kwargs)
+    return CornerKickConfig(**{name: plain_int(value) for name, value in kwargs.items()})
 
 
 def macro_targets(cfg: CornerKickConfig, agent: str, action: np.ndarray, kicker_start_x: float) -> dict[str, Any]:
@@ -369,10 +372,10 @@ class CornerKickParallelEnv(SoccerParallelEnv):
 
     # -- PettingZoo API -----------------------------------------------------------------------
     def reset(self, seed: int | None = None, options: dict | None = None):
+        self._check_open()
+        seed = check_seed(seed)
         options = self._reset_options(options, ("side",))
-        side = check_side(options.get("side", self.config.side))  # before anything changes
-        if self._sim.scene.cid is None:
-            raise RuntimeError("corner_kick_v0 was closed; create a new environment")
+        side = check_side(plain_int(options.get("side", self.config.side)))  # before anything changes
         if seed is not None or self._rng is None:
             self._rng = np.random.Generator(np.random.PCG64(seed))
         cfg, rng = self.config, self._rng
@@ -388,6 +391,7 @@ class CornerKickParallelEnv(SoccerParallelEnv):
         return dict(zip(self.agents, obs)), infos
 
     def step(self, actions: dict[str, Any]):
+        self._check_open()
         if not self.agents:
             raise RuntimeError("step() called on a finished episode (or before reset()); call reset() first")
         cfg, sim = self.config, self._sim
@@ -435,9 +439,15 @@ class CornerKickParallelEnv(SoccerParallelEnv):
         return obs, rewards, terminations, truncations, infos
 
     def state(self) -> np.ndarray:
-        if not self._sim.players:
-            raise RuntimeError("state() called before reset(); call reset() first")
+        """The global state (see the module docs); ``RuntimeError`` before :meth:`reset`. After
+        :meth:`close` it still gives the last state (it does not need pybullet)."""
+        check_started(bool(self._sim.players), "state")
         return global_state(self._sim)
+
+    def _check_open(self) -> None:
+        """``RuntimeError`` once :meth:`close` has disconnected the pybullet client."""
+        if self._sim.scene.cid is None:
+            raise RuntimeError("corner_kick_v0 was closed; create a new environment")
 
     # -- internals ------------------------------------------------------------------------------
     def _run_macro(self, act: dict[str, np.ndarray]) -> dict[str, dict[str, Any]]:
@@ -509,8 +519,11 @@ class CornerKickParallelEnv(SoccerParallelEnv):
         return self._renderer.frame(self._sim, self._side)
 
     def close(self) -> None:
+        """Close the window and disconnect pybullet; ``reset()`` and ``step()`` then raise
+        ``RuntimeError`` (closing twice is harmless)."""
         super().close()
         self._sim.close()
+        self.agents = []
 
 
 def parallel_env(**kwargs: Any) -> CornerKickParallelEnv:

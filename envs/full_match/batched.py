@@ -1,9 +1,11 @@
 """Many full matches at once, on torch tensors: the fast path for massively parallel training.
 
 :class:`FullMatchBatchedEnv` steps ``num_envs`` matches with one call, following Gymnasium's
-vector-environment conventions: ``reset(seed) -> (obs, info)``, ``step(actions) -> (obs,
-reward, terminated, truncated, info)``, and finished matches start again in the same step
-(``info["final_obs"]`` keeps the observation they ended on).
+vector-environment conventions: ``reset(seed=None, options=None) -> (obs, info)`` (there are
+no options), ``step(actions) -> (obs, reward, terminated, truncated, info)``, and finished
+matches start again in the same step (``info["final_obs"]`` keeps the observation they ended
+on). Actions are checked as in the ParallelEnv: continuous ones clipped, however large,
+discrete ones integers in [0, 16) (:mod:`soccerzoo.envs.core.validation`).
 
 Shapes, with A learning players (``controlled``): observations ``(num_envs, A, D)``;
 actions ``(num_envs, A)`` integer skills (discrete) or ``(num_envs, A, 6)`` (continuous);
@@ -25,10 +27,14 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
-
 from ..core.batched import BatchedEnvBase
-from ..core.validation import check_seed
+from ..core.validation import (
+    batched_actions,
+    batched_discrete_actions,
+    check_reset_options,
+    check_seed,
+    check_started,
+)
 from .actions import CONTINUOUS_SIZE, NUM_SKILLS
 from .full_match import action_space, check_arguments, make_config
 from .observations import STATE_SIZE
@@ -57,9 +63,14 @@ class FullMatchBatchedEnv(BatchedEnvBase):
         self._episode_return = self._ops.zeros((self.num_agents, num_envs))
 
     # -- Gymnasium-style vector API ---------------------------------------------------------
-    def reset(self, seed: int | None = None) -> tuple[Any, dict[str, Any]]:
-        """Start new matches in every world; returns ``(obs, info)``."""
+    def reset(self, seed: int | None = None, options: dict | None = None) -> tuple[Any, dict[str, Any]]:
+        """Start new matches in every world; returns ``(obs, info)``.
+
+        ``seed``: see :func:`~soccerzoo.envs.core.validation.check_seed`. ``options``: ``None``
+        or ``{}``; the full match has no reset options, so any key raises ``ValueError``.
+        """
         seed = check_seed(seed)
+        check_reset_options("full_match_v0 batched_env", options, ())
         if seed is not None or self._rng is None:
             self._rng = self._ops.make_rng(seed)
         self._sim.reset(self._rng)
@@ -68,8 +79,7 @@ class FullMatchBatchedEnv(BatchedEnvBase):
 
     def step(self, actions: Any) -> tuple[Any, Any, Any, Any, dict[str, Any]]:
         """Step every world; finished matches start again (see module docs)."""
-        if self._rng is None:
-            raise RuntimeError("step() called before reset()")
+        check_started(self._rng is not None, "step")
         ops, sim = self._ops, self._sim
         act = self._check_actions(actions)
         res = sim.step(self._rng, act)
@@ -102,52 +112,23 @@ class FullMatchBatchedEnv(BatchedEnvBase):
         """The current action masks, ``(num_envs, A, 16)`` (discrete actions only; 1 = allowed)."""
         if not self._discrete:
             raise ValueError("action masks exist for action_type='discrete' only")
-        if self._rng is None:
-            raise RuntimeError("action_mask() called before reset()")
+        check_started(self._rng is not None, "action_mask")
         return self._tensor(self._sim.masks()).permute(2, 0, 1)
 
     def _check_actions(self, actions: Any) -> Any:
-        """The actions as the simulation's arrays, or a ``ValueError`` that names the problem.
-
-        Everything is checked on a NumPy copy (kind of the values, shape, range, finiteness
-        in float64, so that huge finite values are clipped rather than overflowing), then
-        handed to the backend.
-        """
-        ops, torch = self._ops, self._torch
-        shape = (self.num_envs, self.num_agents) + (() if self._discrete else (CONTINUOUS_SIZE,))
-        if isinstance(actions, torch.Tensor):
-            if actions.is_complex() or actions.dtype == torch.bool:
-                raise ValueError(f"actions must be real numbers, got a tensor of {actions.dtype}")
-            actions = actions.detach()
-            wide = torch.int64 if not actions.is_floating_point() else torch.float64
-            actions = actions.to(wide).cpu().numpy()
-        else:
-            try:
-                actions = np.asarray(actions)
-            except (TypeError, ValueError, OverflowError) as err:
-                raise ValueError(f"actions must be an array of numbers, got {type(actions).__name__}") from err
-        if tuple(actions.shape) != shape:
-            raise ValueError(f"actions have shape {tuple(actions.shape)}, expected {shape} (num_envs, agents"
-                             f"{'' if self._discrete else ', 6'})")  # fmt: skip
+        """The actions in the simulation's layout (``(A, B)`` skills or ``(A, 6, B)``), checked
+        by :func:`~soccerzoo.envs.core.validation.batched_discrete_actions` or
+        :func:`~soccerzoo.envs.core.validation.batched_actions` (a ``ValueError`` naming the problem)."""
         if self._discrete:
-            if actions.dtype.kind not in "iu":
-                raise ValueError(f"discrete actions must be integers in [0, {NUM_SKILLS}), got dtype {actions.dtype}")
-            if bool((actions < 0).any()) or bool((actions >= NUM_SKILLS).any()):
-                raise ValueError(f"discrete actions must lie in [0, {NUM_SKILLS})")
-            checked = actions.T.astype(np.int64)
-            return checked if self.backend == "numpy" else torch.as_tensor(checked, device=self.device)
-        if actions.dtype.kind not in "fiu":
-            raise ValueError(f"continuous actions must be real numbers, got dtype {actions.dtype}")
-        actions = actions.astype(np.float64)
-        finite = np.isfinite(actions)
-        if not finite.all():
-            bad = sorted({self.agents[j] for j in range(self.num_agents) if not finite[:, j].all()})
-            raise ValueError(f"actions for agents {bad} contain NaN or infinite values")
-        checked = np.clip(actions, -1.0, 1.0).transpose(1, 2, 0).astype(np.float32)
-        return checked if self.backend == "numpy" else torch.as_tensor(checked, device=self.device, dtype=ops.dtype)
+            shape = (self.num_envs, self.num_agents)
+            return batched_discrete_actions(self._ops, actions, shape, self.agents, NUM_SKILLS).T
+        shape = (self.num_envs, self.num_agents, CONTINUOUS_SIZE)
+        checked = batched_actions(self._ops, actions, shape, self.agents)
+        return checked.permute(1, 2, 0) if self.backend == "torch" else checked.transpose(1, 2, 0)  # a new array
 
     def state(self) -> Any:
         """Global state of every world, ``(num_envs, 185)`` (see the full_match_v0 docs)."""
+        check_started(self._rng is not None, "state")
         return self._tensor(self._sim.global_state()).T
 
     def statistics(self, world: int) -> dict[str, Any]:

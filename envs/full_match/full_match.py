@@ -124,8 +124,10 @@ masked kick skill walks to the ball instead).
 `action_type="continuous"`, `Box(-1, 1, (6,))`: forward, sideways and turning velocity as
 fractions of the player's fastest, a kick trigger (> 0), the kick's direction relative to the
 heading (times pi) and its power (-1..1 for a 0..14 m roll along the ground). Finite values
-outside [-1, 1] are clipped; NaN, infinities, a wrong shape or type, an out-of-range skill or
-an action for an unknown or finished agent raise `ValueError`.
+outside [-1, 1] are clipped, however large; NaN, infinities, bools, complex numbers, strings,
+a wrong shape or type, an out-of-range skill (or a float or bool for a skill) or an action for
+an unknown or finished agent raise `ValueError`. Seeds are `None` or integers in 0..2**63-1
+(Python or NumPy); `state()` before `reset()` raises `RuntimeError`.
 
 Each environment step is `cycles_per_step` cycles (default 1, 20 ms) with the same actions.
 
@@ -185,7 +187,7 @@ from gymnasium import spaces
 from ..core.backend import numpy_ops
 from ..core.batched import check_keywords
 from ..core.parallel import SoccerParallelEnv, aec_constructors
-from ..core.validation import check_action_keys, check_choice, check_seed, named_actions
+from ..core.validation import check_action_keys, check_choice, check_seed, check_started, named_actions, plain_int
 from .actions import CONTINUOUS_SIZE, NUM_SKILLS
 from .config import AGENTS, SKILLS, TEAM_SIZE, FullMatchConfig, PlayMode
 from .observations import STATE_SIZE
@@ -270,10 +272,10 @@ def make_config(
         opponent=opponent,
         team=team,
         half_time_s=half_time_s,
-        k_nearest=k_nearest,
+        k_nearest=plain_int(k_nearest),
         shaping=shaping,
         goal_reward=goal_reward,
-        cycles_per_step=cycles_per_step,
+        cycles_per_step=plain_int(cycles_per_step),
     )
 
 
@@ -317,9 +319,12 @@ def skill_indices(actions: dict[str, Any], agents: list[str]) -> np.ndarray:
 
 class MatchViews:
     """The global state and the rendered frame of a one-world full match (``self._sim``,
-    ``self.config``, ``self._renderer``): shared by both full-match environments."""
+    ``self.config``, ``self._renderer``; ``self._rng`` is ``None`` until the first reset):
+    shared by both full-match environments."""
 
     def state(self) -> np.ndarray:
+        """The global state ``(185,)`` (see the module docs); ``RuntimeError`` before ``reset()``."""
+        check_started(self._rng is not None, "state")
         return self._sim.global_state()[:, 0].astype(np.float32)
 
     def _frame(self) -> np.ndarray:
@@ -356,8 +361,8 @@ class FullMatchParallelEnv(MatchViews, SoccerParallelEnv):
 
     # -- PettingZoo API -----------------------------------------------------------------------
     def reset(self, seed: int | None = None, options: dict | None = None):
-        self._reset_options(options, ())
         seed = check_seed(seed)
+        self._reset_options(options, ())
         if seed is not None or self._rng is None:
             self._rng = self._ops.make_rng(seed)
         self._sim.reset(self._rng)

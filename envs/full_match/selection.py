@@ -146,6 +146,7 @@ full_match_v0.parallel_env(control="setplay", setplays=None, opponent="medium", 
 
 from __future__ import annotations
 
+import copy
 import numbers
 from dataclasses import dataclass, field
 from typing import Any
@@ -250,8 +251,8 @@ class SetplaySelectionEnv(MatchViews, SoccerParallelEnv):
 
     # -- PettingZoo API -----------------------------------------------------------------------
     def reset(self, seed: int | None = None, options: dict | None = None):
-        self._reset_options(options, ())
         seed = check_seed(seed)
+        self._reset_options(options, ())
         if seed is not None or self._rng is None:
             self._rng = self._ops.make_rng(seed)
         self._sim.reset(self._rng)
@@ -473,18 +474,19 @@ class SetplaySelectionEnv(MatchViews, SoccerParallelEnv):
                 continue
             ours, theirs = (left, right) if sel.side > 0 else (right, left)
             info: dict[str, Any] = {
-                "action_mask": sel.mask if sel.mask is not None else np.zeros(self.num_clusters, dtype=np.int8),
+                # a copy: the selector's own mask decides what the next step may start
+                "action_mask": sel.mask.copy() if sel.mask is not None else np.zeros(self.num_clusters, dtype=np.int8),
                 "deciding": sel.decision is not None,
                 "decision": None if sel.decision is None else {"kind": sel.decision.kind, "mode": sel.decision.mode},
                 "play_mode": MODE_NAMES[int(s.mode[0])],
                 "score": (ours, theirs),
-                "setplays": list(sel.ended),
+                "setplays": [dict(entry) for entry in sel.ended],
             }
             if done:
                 match = self._sim.statistics(0)
                 match["ball_positions"] = np.asarray(self._sim.ball_trace, dtype=np.float32).reshape(-1, 2)
                 match["result"] = "win" if ours > theirs else ("loss" if ours < theirs else "draw")
-                match["setplay_stats"] = self._stats[sel.agent]
+                match["setplay_stats"] = copy.deepcopy(self._stats[sel.agent])
                 info["match"] = match
             infos[sel.agent] = info
         return infos

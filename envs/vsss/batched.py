@@ -1,17 +1,20 @@
 """Many VSSS worlds at once, on torch tensors: the fast path for massively parallel training.
 
 :class:`VSSSBatchedEnv` steps ``num_envs`` worlds with one call. It follows Gymnasium's
-vector-environment conventions: ``reset(seed) -> (obs, info)``, ``step(actions) -> (obs,
-reward, terminated, truncated, info)``, and finished worlds reset automatically in the same
-step (``info["final_obs"]`` keeps the observation they ended on, for bootstrapping).
+vector-environment conventions: ``reset(seed=None, options=None) -> (obs, info)`` (the one
+option is ``difficulty``), ``step(actions) -> (obs, reward, terminated, truncated, info)``, and
+finished worlds reset automatically in the same step (``info["final_obs"]`` keeps the
+observation they ended on, for bootstrapping). Actions may be tensors, arrays or lists of any
+real dtype (torch ``bfloat16`` included); they are checked and clipped as in the ParallelEnv
+(:func:`~soccerzoo.envs.core.validation.batched_actions`).
 
 Shapes, with A learning agents (``controlled``): observations ``(num_envs, A, D)``, actions
 ``(num_envs, A, 2)``, rewards ``(num_envs, A)``, terminated/truncated ``(num_envs,)``.
 ``info`` holds ``final_obs`` ``(num_envs, A, D)`` (the observation each world ended the step
 in, before any reset), ``goal`` ``(num_envs,)`` (+1 blue scored, -1 yellow scored, 0),
 ``reward_terms`` (each term ``(num_envs, A)``, as in the PettingZoo infos), and
-``episode_return`` ``(num_envs, A)`` and ``episode_length`` ``(num_envs,)`` of the episode so
-far (of the finished episode where a world is done).
+``episode_return`` ``(num_envs, A)`` and ``episode_length`` ``(num_envs,)`` (int64) of the
+episode so far (of the finished episode where a world is done).
 Everything returned is a torch tensor on ``device``; tensors may be non-contiguous views
 (call ``.contiguous()`` where a kernel needs it) and are never written to afterwards.
 
@@ -23,12 +26,13 @@ memory; on CUDA it runs on torch. ``backend="torch"`` forces torch on a CPU too.
 
 from __future__ import annotations
 
+import numbers
 from typing import Any
 
 import numpy as np
 
 from ..core.batched import BatchedEnvBase
-from ..core.validation import batched_actions
+from ..core.validation import batched_actions, check_reset_options, check_seed, check_started, excerpt, real_values
 from .config import check_difficulty
 from .observations import STATE_SIZE
 from .simulation import VSSSSimulation
@@ -57,8 +61,18 @@ class VSSSBatchedEnv(BatchedEnvBase):
         self._episode_return = self._ops.zeros((self.num_agents, num_envs))
 
     # -- Gymnasium-style vector API ---------------------------------------------------------
-    def reset(self, seed: int | None = None) -> tuple[Any, dict[str, Any]]:
-        """Start new episodes in every world; returns ``(obs, info)``."""
+    def reset(self, seed: int | None = None, options: dict | None = None) -> tuple[Any, dict[str, Any]]:
+        """Start new episodes in every world; returns ``(obs, info)``.
+
+        ``seed``: see :func:`~soccerzoo.envs.core.validation.check_seed`. ``options``: ``None``
+        or ``{"difficulty": d}`` (a number or one per world, as :meth:`set_difficulty`, kept
+        for later episodes too); other keys raise ``ValueError``. Nothing changes when an
+        argument is refused.
+        """
+        seed = check_seed(seed)
+        options = check_reset_options("vsss_v0 batched_env", options, ("difficulty",))
+        if "difficulty" in options:
+            self.set_difficulty(options["difficulty"])
         if seed is not None or self._rng is None:
             self._rng = self._ops.make_rng(seed)
         self._sim.reset(self._rng, None, self._difficulty)
@@ -67,11 +81,8 @@ class VSSSBatchedEnv(BatchedEnvBase):
 
     def step(self, actions: Any) -> tuple[Any, Any, Any, Any, dict[str, Any]]:
         """Step every world; finished worlds start their next episode (see module docs)."""
-        if self._rng is None:
-            raise RuntimeError("step() called before reset()")
+        check_started(self._rng is not None, "step")
         ops, sim = self._ops, self._sim
-        if self.backend == "numpy" and isinstance(actions, self._torch.Tensor):
-            actions = actions.detach().cpu().numpy()
         act = batched_actions(ops, actions, (self.num_envs, self.num_agents, 2), self.agents)
         res = sim.step(act[..., 0].T, act[..., 1].T)
         final_obs = sim.observe()  # (A, D, B)
@@ -103,6 +114,7 @@ class VSSSBatchedEnv(BatchedEnvBase):
 
     def state(self) -> Any:
         """Global state of every world, ``(num_envs, 47)`` (see the vsss_v0 docs)."""
+        check_started(self._rng is not None, "state")
         return self._tensor(self._sim.global_state()).T
 
     def _new_renderer(self) -> Any:
@@ -122,21 +134,25 @@ class VSSSBatchedEnv(BatchedEnvBase):
     # -- curriculum -------------------------------------------------------------------------
     @property
     def difficulty(self) -> Any:
-        """Difficulty each world's next episode starts with, ``(num_envs,)``."""
-        return self._tensor(self._difficulty)
+        """Difficulty each world's next episode starts with, ``(num_envs,)``: a copy (writing
+        into it changes nothing; :meth:`set_difficulty` does)."""
+        return self._tensor(self._ops.copy(self._difficulty))
 
     def set_difficulty(self, difficulty: Any) -> None:
-        """Difficulty for episodes that start from now on: a number, or one per world."""
-        if isinstance(difficulty, (int, float)) and not isinstance(difficulty, bool):
+        """Difficulty for episodes that start from now on: a number, or one per world
+        (``(num_envs,)``, a sequence, NumPy array or tensor), each finite and in [0, 1].
+
+        ``ValueError`` for anything else (a bool, a wrong shape, NaN, a value outside [0, 1]),
+        and the old difficulty stays.
+        """
+        if isinstance(difficulty, numbers.Real) and not isinstance(difficulty, bool):
             self._difficulty = self._ops.full((self.num_envs,), check_difficulty(difficulty))
             return
-        values = np.asarray(
-            difficulty.detach().cpu() if hasattr(difficulty, "detach") else difficulty, dtype=np.float64
-        )
+        values = real_values("difficulty", difficulty).astype(np.float64)
         if values.shape != (self.num_envs,):
             raise ValueError(f"difficulty must be a number or have shape ({self.num_envs},), got {values.shape}")
         if not np.isfinite(values).all() or values.min() < 0 or values.max() > 1:
-            raise ValueError("difficulty must be finite and in [0, 1] for every world")
+            raise ValueError(f"difficulty must be finite and in [0, 1] for every world, got {excerpt(values)}")
         self._difficulty = self._ops.asarray(values)
 
 

@@ -72,8 +72,10 @@ each robot (blue 0-2, yellow 0-2) x, y, sin, cos, vx, vy, angular velocity (scal
 ### Actions
 
 `Box(-1, 1, (2,), float32)`: left and right wheel speed as a fraction of the maximum.
-Finite values outside [-1, 1] are clipped; NaN, infinities, a wrong shape, or an action
-for an unknown or finished agent raise `ValueError`.
+Finite values outside [-1, 1] are clipped, however large; NaN, infinities, values that are
+not real numbers (bools, complex numbers, strings), a wrong shape, or an action for an
+unknown or finished agent raise `ValueError`. Seeds are `None` or integers in 0..2**63-1
+(Python or NumPy); `state()` before `reset()` raises `RuntimeError`.
 
 ### Rewards
 
@@ -146,7 +148,7 @@ from gymnasium import spaces
 from ..core.backend import numpy_ops
 from ..core.batched import check_keywords
 from ..core.parallel import SoccerParallelEnv, aec_constructors
-from ..core.validation import dict_actions
+from ..core.validation import check_seed, check_started, dict_actions, plain_int
 from .config import BallSpec, RewardWeights, RobotSpec, VSSSConfig, check_difficulty
 from .observations import EGO, RSOCCER_BOUND, RSOCCER_SIZE, STATE_SIZE
 from .rewards import TERMS
@@ -194,11 +196,11 @@ def make_config(
         controlled=controlled,
         difficulty=difficulty,
         obs=obs,
-        max_cycles=max_cycles,
+        max_cycles=plain_int(max_cycles),
         rewards=weights,
         robot=robot or RobotSpec(),
         ball=ball or BallSpec(),
-        substeps=substeps,
+        substeps=plain_int(substeps),
     )
 
 
@@ -245,6 +247,7 @@ class VSSSParallelEnv(SoccerParallelEnv):
 
     # -- PettingZoo API -----------------------------------------------------------------------
     def reset(self, seed: int | None = None, options: dict | None = None):
+        seed = check_seed(seed)
         options = self._reset_options(options, ("difficulty",))
         if "difficulty" in options:
             self.set_difficulty(options["difficulty"])
@@ -285,6 +288,8 @@ class VSSSParallelEnv(SoccerParallelEnv):
         return observations, rewards, terminations, truncations, infos
 
     def state(self) -> np.ndarray:
+        """The global state ``(47,)`` (see the module docs); ``RuntimeError`` before :meth:`reset`."""
+        check_started(self._rng is not None, "state")
         return self._sim.global_state()[:, 0].astype(np.float32)
 
     def _frame(self) -> np.ndarray:
