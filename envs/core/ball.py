@@ -16,10 +16,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 from .backend import scalar_ops
-from .validation import check_fields
+from .validation import check_fields, check_in_range
 
 __all__ = ["BallModel", "ROBOCUP_BALL"]
 
@@ -41,7 +41,28 @@ class BallModel:
             skidding loses up to this times the change of its vertical speed.
         bounce_speed: a ball that lands slower than this (m/s) does not bounce (a hop under
             13 mm): it lands for good, so that a ball hopping in place settles.
+
+    Valid ranges (:attr:`BOUNDS`, checked at construction; ``ValueError`` naming the field):
+    sizes and masses from the league's ball (0.042 m, 0.026 kg) up to a size-5 football
+    (0.11 m, 0.41 kg, RCSSServerMJ) with room on both sides: radius 0.01-0.15 m (it fits the
+    league's 2.1 x 0.8 m goal and clears a player facing it from 0.5 m away), mass
+    0.005-1 kg; the rolling law within 10 times FC Portugal's fit (a 0.1-10 /s, b 0-0.1 /m);
+    air drag 0-10 /s (26 times SimSpark's); restitution and friction coefficients 0-1 and
+    0-2; speeds below which the ball stops or lands 0-1 and 0-5 m/s; gravity 1-30 m/s^2.
     """
+
+    BOUNDS: ClassVar[dict[str, tuple[float, float]]] = {
+        "radius": (0.01, 0.15),
+        "mass": (0.005, 1.0),
+        "roll_linear": (0.1, 10.0),
+        "roll_quadratic": (0.0, 0.1),
+        "air_drag": (0.0, 10.0),
+        "restitution": (0.0, 1.0),
+        "rest_speed": (0.0, 1.0),
+        "gravity": (1.0, 30.0),
+        "ground_friction": (0.0, 2.0),
+        "bounce_speed": (0.0, 5.0),
+    }
 
     radius: float = 0.042
     mass: float = 0.026
@@ -58,8 +79,8 @@ class BallModel:
         check_fields(self, positive=("radius", "mass", "roll_linear", "gravity"),
                      non_negative=("roll_quadratic", "air_drag", "rest_speed", "ground_friction",
                                    "bounce_speed"))  # fmt: skip
-        if not 0 <= self.restitution <= 1:
-            raise ValueError(f"BallModel.restitution must lie in [0, 1], got {self.restitution!r}")
+        for name, (low, high) in self.BOUNDS.items():
+            check_in_range(f"BallModel.{name}", getattr(self, name), low, high)
 
     def roll_factor(self, speed: Any, dt: float) -> Any:
         """Factor by which rolling for ``dt`` seconds scales a ground speed ``speed``.

@@ -4,6 +4,13 @@ Shared by the environments that play on the league's pitch (:data:`~.geometry.RO
 ``corner_kick`` and ``full_match``. Values are rcssserver3d 0.7.3's (``naosoccersim.rb``,
 ``soccerruleaspect.cpp``). Every function takes plain numbers or arrays (NumPy or torch)
 and only compares and does arithmetic, so the same rule serves one world or a batch.
+
+The constants below are the league's fixed values, not parameters: the simulations import
+them by value (rebinding them afterwards changes nothing, or, for the recordings that read
+``CYCLE`` late, only the time stamps), so they have no user range. What a user may change
+is checked where it is given: the pitch (:class:`~.geometry.Pitch`), the ball
+(:class:`~.ball.BallModel`) and the environments' configurations, whose docstrings give
+the valid ranges.
 """
 
 from __future__ import annotations

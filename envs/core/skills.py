@@ -19,15 +19,18 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 from .backend import scalar_ops
 from .ball import BallModel
-from .validation import check_fields
+from .validation import check_fields, check_in_range, excerpt
 
 __all__ = [
     "PlayerSpec",
     "KickSpec",
+    "MAX_LAUNCH_SPEED",
+    "check_label",
+    "check_kick_speed",
     "NAO",
     "SHORT_KICK",
     "CONTROLLED_KICK",
@@ -57,7 +60,31 @@ class PlayerSpec:
         run_fall_rate: falls per second while moving at ``run_speed``; none at ``walk_speed``
             or slower, growing with the square of the excess speed in between.
         get_up_time: time on the ground after a fall.
+
+    Valid ranges (:attr:`BOUNDS`, checked at construction; ``ValueError`` naming the field):
+    body sizes around a NAO's, from a kid-size humanoid to an adult one (height 0.2-1.5 m;
+    width and depth 0.05-0.45 m, so that players placed 0.8 m apart and a player facing the
+    ball from 0.5 m, as the corner kick starts them, never overlap; mass 0.5-60 kg); speeds
+    0.01-5 m/s, about three times FC Portugal's 1.55 m/s learned run, the fastest figure the
+    league has (FACTS A.8); acceleration 0.1-15 m/s^2 and turn rate 0.1-20 rad/s (10 times
+    the defaults); run falls 0-1000 per second (from 50 up a player at full speed falls every
+    20 ms cycle); get-up time 0-30 s (the league repositions a player down for 30 s).
     """
+
+    BOUNDS: ClassVar[dict[str, tuple[float, float]]] = {
+        "height": (0.2, 1.5),
+        "width": (0.05, 0.45),
+        "depth": (0.05, 0.45),
+        "mass": (0.5, 60.0),
+        "walk_speed": (0.01, 5.0),
+        "run_speed": (0.01, 5.0),
+        "side_speed": (0.01, 5.0),
+        "back_speed": (0.01, 5.0),
+        "acceleration": (0.1, 15.0),
+        "turn_rate": (0.1, 20.0),
+        "run_fall_rate": (0.0, 1000.0),
+        "get_up_time": (0.0, 30.0),
+    }
 
     height: float = 0.574
     width: float = 0.275
@@ -76,6 +103,8 @@ class PlayerSpec:
         check_fields(self, positive=("height", "width", "depth", "mass", "walk_speed", "run_speed", "side_speed",
                                      "back_speed", "acceleration", "turn_rate"),
                      non_negative=("run_fall_rate", "get_up_time"))  # fmt: skip
+        for name, (low, high) in self.BOUNDS.items():
+            check_in_range(f"PlayerSpec.{name}", getattr(self, name), low, high)
         if self.run_speed < self.walk_speed:
             raise ValueError("PlayerSpec.run_speed must not be below walk_speed")
 
@@ -101,7 +130,27 @@ class KickSpec:
         elevation: mean launch angle, rad.
         fall_probability: chance that the kick motion makes the player fall (after the contact).
         reach: the ball must lie within this distance of the body's centre, in front of it.
+
+    Valid ranges (:attr:`BOUNDS`, checked at construction; ``ValueError`` naming the field):
+    setup time 0-5 s (the league's kick motions take 0.3 s and more, FACTS A.8-A.9); range
+    0.5-20 m (the league's longest kicks roll 15-16 m, FACTS A.9) and overshoot 0-10 m;
+    direction and elevation errors 0-0.5 rad, distance error 0-1 (a fraction of the
+    distance); elevation 0-60 degrees (where launch angles are kept); fall probability 0-1;
+    reach 0.05-1 m (magma's kickable margin is 0.44 m). ``name`` is a label: 1-64 printable
+    characters. With a ball, :func:`check_kick_speed` bounds the launch speed.
     """
+
+    BOUNDS: ClassVar[dict[str, tuple[float, float]]] = {
+        "setup_time": (0.0, 5.0),
+        "max_distance": (0.5, 20.0),
+        "overshoot": (0.0, 10.0),
+        "direction_sigma": (0.0, 0.5),
+        "distance_sigma": (0.0, 1.0),
+        "elevation": (0.0, math.radians(60.0)),
+        "elevation_sigma": (0.0, 0.5),
+        "fall_probability": (0.0, 1.0),
+        "reach": (0.05, 1.0),
+    }
 
     name: str
     setup_time: float
@@ -118,8 +167,37 @@ class KickSpec:
         check_fields(self, positive=("max_distance", "reach"),
                      non_negative=("setup_time", "overshoot", "direction_sigma", "distance_sigma",
                                    "elevation_sigma"))  # fmt: skip
-        if not 0 <= self.fall_probability <= 1:
-            raise ValueError(f"KickSpec {self.name!r}: fall_probability must lie in [0, 1]")
+        check_label("KickSpec.name", self.name)
+        for name, (low, high) in self.BOUNDS.items():
+            check_in_range(f"KickSpec {self.name!r} {name}", getattr(self, name), low, high)
+
+
+# Fastest launch a kick may ask of a ball, m/s: twice the 15 m/s that rolls the league's ball
+# 14 m (FC Portugal's rolling model, FACTS A.10), about a human professional's shot.
+MAX_LAUNCH_SPEED = 30.0
+
+LABEL_CHARS = 64
+
+
+def check_label(name: str, value: Any) -> str:
+    """``value`` if it is a label: a string of 1 to 64 printable characters (no control
+    characters, newlines or NUL bytes), else ``ValueError`` naming ``name``."""
+    if not isinstance(value, str) or not 1 <= len(value) <= LABEL_CHARS or not value.isprintable():
+        raise ValueError(f"{name} must be 1 to {LABEL_CHARS} printable characters, got {excerpt(value)}")
+    return value
+
+
+def check_kick_speed(kick: KickSpec, ball: BallModel) -> float:
+    """The launch speed of ``kick``'s longest kick with ``ball``; ``ValueError`` above
+    :data:`MAX_LAUNCH_SPEED` (a light rolling law and a long range can ask for any speed)."""
+    speed = ball.launch_speed(kick.max_distance)
+    if not speed <= MAX_LAUNCH_SPEED:
+        raise ValueError(
+            f"KickSpec {kick.name!r}: rolling the ball {kick.max_distance:g} m takes a launch speed of "
+            f"{speed:.3g} m/s with this BallModel, more than {MAX_LAUNCH_SPEED:g} m/s; lower max_distance "
+            "or the ball's rolling deceleration (roll_linear, roll_quadratic)"
+        )
+    return speed
 
 
 NAO = PlayerSpec()

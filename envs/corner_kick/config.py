@@ -8,13 +8,15 @@ side; ``infos["side"]`` says which one was played.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
+from typing import Any
 
 from ..core.ball import ROBOCUP_BALL, BallModel
 from ..core.geometry import ROBOCUP_3D, Box, Pitch
 from ..core.league import CYCLE, corner_spot
-from ..core.skills import CONTROLLED_KICK, NAO, SHORT_KICK, KickSpec, PlayerSpec
-from ..core.validation import check_choice, check_finite_number, check_int
+from ..core.skills import CONTROLLED_KICK, NAO, SHORT_KICK, KickSpec, PlayerSpec, check_kick_speed
+from ..core.validation import check_choice, check_finite_number, check_in_range, check_int, excerpt
 
 __all__ = [
     "AGENTS",
@@ -49,6 +51,30 @@ def check_side(side: object) -> int | None:
 Region = Box
 
 
+def check_interval(name: str, value: Any) -> tuple[float, float]:
+    """``value`` if it is a pair ``(low, high)`` of finite numbers with ``low <= high``."""
+    if not isinstance(value, (tuple, list)) or len(value) != 2:
+        raise ValueError(f"{name} must be a pair (low, high), got {excerpt(value)}")
+    low, high = (check_finite_number(name, v) for v in value)
+    if low > high:
+        raise ValueError(f"{name} must be a pair (low, high) with low <= high, got {excerpt(value)}")
+    return low, high
+
+
+def check_region(name: str, value: Any) -> Box:
+    """``value`` if it is a :class:`Box` of finite coordinates, each minimum at most its maximum."""
+    if not isinstance(value, Box):
+        raise ValueError(f"{name} must be a Region (geometry.Box), got {type(value).__name__}")
+    check_interval(f"{name} x range", (value.x_min, value.x_max))
+    check_interval(f"{name} y range", (value.y_min, value.y_max))
+    return value
+
+
+def nearest_to_origin(dx: tuple[float, float], dy: tuple[float, float]) -> float:
+    """Distance from ``(0, 0)`` to the nearest point of the box ``dx`` x ``dy``."""
+    return math.hypot(max(dx[0], 0.0, -dx[1]), max(dy[0], 0.0, -dy[1]))
+
+
 @dataclass(frozen=True)
 class Regions:
     """Where the macro actions send the players and the ball (canonical frame).
@@ -65,6 +91,9 @@ class Regions:
         crosser_start_dx, crosser_start_dy: the crosser starts this far from the ball (a
             few metres, on the corner's side).
         kicker_start: the kicker starts here, near the penalty area.
+
+    Every range is a finite ``(low, high)`` pair and every region a finite box (checked at
+    construction); :class:`CornerKickConfig` checks that they lie on its pitch.
     """
 
     cross_y: tuple[float, float] = (-1.05, 1.05)
@@ -75,13 +104,46 @@ class Regions:
     crosser_start_dy: tuple[float, float] = (0.0, 2.0)
     kicker_start: Region = Region(10.5, 12.5, -3.0, 3.0)
 
+    def __post_init__(self) -> None:
+        for name in ("cross_y", "crosser_start_dx", "crosser_start_dy"):
+            check_interval(f"Regions.{name}", getattr(self, name))
+        check_finite_number("Regions.cross_x_max", self.cross_x_max)
+        for name in ("run", "kick", "kicker_start"):
+            check_region(f"Regions.{name}", getattr(self, name))
+        if self.cross_x_max < self.kicker_start.x_max:
+            raise ValueError(
+                f"Regions.cross_x_max {self.cross_x_max:g} must not be short of the kicker's start "
+                f"(x up to {self.kicker_start.x_max:g}): a cross aims between the kicker and the goal line"
+            )
+
     def cross(self, kicker_start_x: float) -> Region:
         return Region(kicker_start_x, self.cross_x_max, *self.cross_y)
 
 
+# Largest weight of a reward term (2000 times the seed's K = 0.5): a term's unweighted value
+# stays within a few units (distances / 10, 0 or 1), so every return stays far from overflow.
+MAX_REWARD_WEIGHT = 1e3
+# Longest episode, simulated seconds: 10 minutes, two of the league's halves.
+MAX_TIME = 600.0
+
+
 @dataclass(frozen=True)
 class CornerKickConfig:
-    """Validated parameters of ``corner_kick_v0`` (see the environment's docs)."""
+    """Validated parameters of ``corner_kick_v0`` (see the environment's docs).
+
+    Valid ranges (checked at construction; ``ValueError`` naming the parameter):
+    ``difficulty`` 0-1; ``post_reward`` (K, the seed's 0.5) and ``shaping`` 0-1000
+    (:data:`MAX_REWARD_WEIGHT`); ``max_time`` ``None`` or 0.02-600 s (one 20 ms cycle to two
+    of the league's 300 s halves); ``kicker_reach`` 0.1-30 m (the seed's 1.5; 30 m is the
+    pitch); ``physics_substeps`` 2-16; ``n_defenders`` 0-4. ``ball``, ``player`` and the two
+    kicks keep their own ranges (:class:`~soccerzoo.envs.core.ball.BallModel`,
+    :class:`~soccerzoo.envs.core.skills.PlayerSpec`, :class:`~soccerzoo.envs.core.skills.KickSpec`,
+    from the league's figures), and together: the pitch is an open one with 3-D goals that
+    the ball fits (diameter below the goal's width and height); both kicks launch the ball at
+    most 30 m/s (:func:`~soccerzoo.envs.core.skills.check_kick_speed`); the regions lie on the
+    pitch (the kick target up to the back of the goal), and the crosser's start keeps it
+    clear of the ball (its body's half diagonal plus the ball's radius).
+    """
 
     mode: str = "macro"
     finish: str = "kick"
@@ -113,25 +175,58 @@ class CornerKickConfig:
         check_int("n_defenders", self.n_defenders, 0, 4)
         if not isinstance(self.goalkeeper, bool):
             raise ValueError(f"goalkeeper must be True or False, got {self.goalkeeper!r}")
-        d = check_finite_number("difficulty", self.difficulty)
-        if not 0.0 <= d <= 1.0:
-            raise ValueError(f"difficulty must lie in [0, 1], got {self.difficulty!r}")
+        check_in_range("difficulty", self.difficulty, 0.0, 1.0)
         if check_finite_number("post_reward", self.post_reward) < 0:
-            raise ValueError(f"post_reward (K) must not be negative, got {self.post_reward!r}")
-        if self.max_time is not None and not check_finite_number("max_time", self.max_time) > 0:
-            raise ValueError(f"max_time must be positive seconds, got {self.max_time!r}")
+            raise ValueError(f"post_reward (K) must not be negative, got {excerpt(self.post_reward)}")
+        check_in_range("post_reward", self.post_reward, 0.0, MAX_REWARD_WEIGHT)
+        if self.max_time is not None:
+            if not check_finite_number("max_time", self.max_time) > 0:
+                raise ValueError(f"max_time must be positive seconds, got {excerpt(self.max_time)}")
+            check_in_range("max_time", self.max_time, CYCLE, MAX_TIME)
         if check_finite_number("shaping", self.shaping) < 0:
-            raise ValueError(f"shaping must not be negative, got {self.shaping!r}")
+            raise ValueError(f"shaping must not be negative, got {excerpt(self.shaping)}")
+        check_in_range("shaping", self.shaping, 0.0, MAX_REWARD_WEIGHT)
         if self.shaping and self.mode != "continuous":
             raise ValueError("shaping applies to mode='continuous' only (macro episodes have a single step)")
         if self.end_on_fall is not None and not isinstance(self.end_on_fall, bool):
-            raise ValueError(f"end_on_fall must be None, True or False, got {self.end_on_fall!r}")
+            raise ValueError(f"end_on_fall must be None, True or False, got {excerpt(self.end_on_fall)}")
         if not check_finite_number("kicker_reach", self.kicker_reach) > 0:
-            raise ValueError(f"kicker_reach must be positive, got {self.kicker_reach!r}")
+            raise ValueError(f"kicker_reach must be positive, got {excerpt(self.kicker_reach)}")
+        check_in_range("kicker_reach", self.kicker_reach, 0.1, 30.0)
         # one 20 ms step lets fast shots tunnel through the posts: at least two
         check_int("physics_substeps", self.physics_substeps, 2, 16)
         if self.pitch.goal_height <= 0 or self.pitch.post_radius <= 0 or self.pitch.walled:
             raise ValueError("corner_kick needs an open pitch with 3-D goals (goal_height and post_radius > 0)")
+        self._check_bodies()
+        self._check_regions()
+
+    def _check_bodies(self) -> None:
+        """A ball that fits the goal and kicks that launch it at a plausible speed."""
+        r = self.ball.radius
+        if not (2 * r < self.pitch.goal_width and 2 * r < self.pitch.goal_height):
+            raise ValueError(f"BallModel.radius {r:g} m: the ball must fit the goal")
+        for kick in (self.cross_kick, self.shot):
+            check_kick_speed(kick, self.ball)
+
+    def _check_regions(self) -> None:
+        """The regions lie on the pitch; the crosser starts clear of the ball."""
+        reg, pitch = self.regions, self.pitch
+        x_limits = {"run": pitch.half_length, "kicker_start": pitch.half_length,
+                    "kick": pitch.half_length + pitch.goal_depth}  # fmt: skip
+        for name, x_limit in x_limits.items():
+            box = getattr(reg, name)
+            if not (-x_limit <= box.x_min and box.x_max <= x_limit and -pitch.half_width <= box.y_min
+                    and box.y_max <= pitch.half_width):  # fmt: skip
+                raise ValueError(f"Regions.{name} {excerpt(box)} does not lie on the pitch")
+        if not (abs(reg.cross_x_max) <= pitch.half_length and max(map(abs, reg.cross_y)) <= pitch.half_width):
+            raise ValueError("Regions.cross_x_max and Regions.cross_y must lie on the pitch")
+        clearance = math.hypot(self.player.width, self.player.depth) / 2 + self.ball.radius
+        gap = nearest_to_origin(reg.crosser_start_dx, reg.crosser_start_dy)
+        if gap < clearance:
+            raise ValueError(
+                f"the crosser may start {gap:.3g} m from the ball (Regions.crosser_start_dx, crosser_start_dy): "
+                f"it must start at least {clearance:.3g} m away (half its body's diagonal plus the ball's radius)"
+            )
 
     @property
     def time_limit(self) -> float:

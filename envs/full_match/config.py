@@ -14,11 +14,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 from enum import IntEnum
+from typing import ClassVar
 
 from ..core.ball import ROBOCUP_BALL, BallModel
 from ..core.geometry import ROBOCUP_3D, Pitch
-from ..core.skills import CONTROLLED_KICK, NAO, SHORT_KICK, KickSpec, PlayerSpec
-from ..core.validation import check_choice, check_fields, check_finite_number, check_int
+from ..core.skills import CONTROLLED_KICK, NAO, SHORT_KICK, KickSpec, PlayerSpec, check_kick_speed, check_label
+from ..core.validation import check_choice, check_fields, check_in_range, check_int, excerpt
 
 __all__ = [
     "PlayMode",
@@ -172,7 +173,27 @@ class TeamLevel:
         supporters: players besides the nearest that go for the ball (0 or 1).
         marks: whether defenders mark the opponents in their sector.
         dive_reach: how far to the side the goalkeeper can dive, m (0: it does not dive).
+
+    Valid ranges (:attr:`BOUNDS`, checked at construction; ``ValueError`` naming the level and
+    the field): multipliers of the NAO's speeds 0.1-3 (the calibrated levels span 0.5-1.4;
+    the resulting speeds must also lie in :class:`~soccerzoo.envs.core.skills.PlayerSpec`'s
+    ranges, checked by :class:`FullMatchConfig`), of kick errors 0-10, of kick setup times
+    0.1-10 and of fall probabilities 0-10 (the levels span 0.6-3, 0.6-3.6, 0.3-2.5);
+    ``get_up_failure`` in [0, 1) (at 1 a player never gets up); ``shoot_range`` 0.5-30 m (the
+    pitch's length); ``dive_reach`` 0-3 m (the goal is 2.1 m wide); ``reaction_cycles``
+    1-50 (1 s); ``supporters`` 0 or 1; ``passes`` and ``marks`` bools; ``name`` 1-64
+    printable characters.
     """
+
+    BOUNDS: ClassVar[dict[str, tuple[float, float]]] = {
+        "speed": (0.1, 3.0),
+        "kick_error": (0.0, 10.0),
+        "kick_setup": (0.1, 10.0),
+        "fall": (0.0, 10.0),
+        "get_up_failure": (0.0, 1.0),
+        "shoot_range": (0.5, 30.0),
+        "dive_reach": (0.0, 3.0),
+    }
 
     name: str
     speed: float
@@ -188,12 +209,19 @@ class TeamLevel:
     dive_reach: float
 
     def __post_init__(self) -> None:
+        check_label("TeamLevel.name", self.name)
         check_fields(self, positive=("speed", "kick_setup", "shoot_range"),
                      non_negative=("kick_error", "fall", "dive_reach"))  # fmt: skip
+        for name, (low, high) in self.BOUNDS.items():
+            check_in_range(f"TeamLevel {self.name!r} {name}", getattr(self, name), low, high)
+        if not self.get_up_failure < 1:
+            raise ValueError(f"TeamLevel {self.name!r}: get_up_failure must lie in [0, 1)")
         check_int(f"TeamLevel {self.name!r} reaction_cycles", self.reaction_cycles, 1, 50)
         check_int(f"TeamLevel {self.name!r} supporters", self.supporters, 0, 1)
-        if not 0 <= self.get_up_failure < 1:
-            raise ValueError(f"TeamLevel {self.name!r}: get_up_failure must lie in [0, 1)")
+        for name in ("passes", "marks"):
+            if not isinstance(getattr(self, name), bool):
+                value = excerpt(getattr(self, name))
+                raise ValueError(f"TeamLevel {self.name!r} {name} must be True or False, got {value}")
 
     def player_spec(self, base: PlayerSpec = NAO) -> PlayerSpec:
         """The player parameters of this level."""
@@ -238,7 +266,41 @@ class FullMatchConfig:
         goal_reward: reward per goal (scored +, conceded -).
         cycles_per_step: simulation cycles per environment step (actions are repeated).
         player: base NAO parameters; ``ball``: the ball model; ``pitch``: the league's pitch.
+
+    Valid ranges (checked at construction; ``ValueError`` naming the parameter): ``half_time_s``
+    1-3600 s (the league's 300); ``k_nearest`` 1-10; ``cycles_per_step`` 1-50 (1 s);
+    ``shaping`` and ``goal_reward`` 0-1000 (a goal is worth 1, a pitch of ball progress 1
+    times ``shaping``: a step pays at most about 1000 times the goals it holds, and a match
+    of 3600 s halves stays far from any overflow); the rule times, league values in brackets
+    (FACTS A.3-A.6): ``goal_pause_s`` 0-30 [3], ``set_play_pin_s`` 0-10 [1], ``drop_ball_s``
+    1-150 [15], ``fallen_foul_s`` 1-150 [15], ``goalie_fallen_foul_s`` 1-300 [30];
+    ``max_in_own_area`` 1-11 [3]; footprints ``body_radius`` 0.05-0.35 m and ``lying_radius``
+    from ``body_radius`` to 0.35 m (at the kick-off the nearest players stand 0.7 m apart:
+    nobody starts overlapping), with the kick-off taker, 0.35 m from the ball, not touching
+    it (``body_radius`` + ball radius <= 0.35 m); ``dribble_speed`` 0.05-1 (a fraction of the
+    walk speed); ``collision_fall`` 0-1 (a chance per cycle). ``player`` and ``ball`` keep
+    their own ranges (:class:`~soccerzoo.envs.core.skills.PlayerSpec`,
+    :class:`~soccerzoo.envs.core.ball.BallModel`), and so does every level's player (the
+    NAO's speeds times the level's ``speed``, for the two levels playing); the ball must fit
+    the goal (diameter below its width and height) and launch at most 30 m/s on the longest
+    kick (:func:`~soccerzoo.envs.core.skills.check_kick_speed`). ``levels`` maps 1 to 16
+    labels to :class:`TeamLevel` objects.
     """
+
+    BOUNDS: ClassVar[dict[str, tuple[float, float]]] = {
+        "half_time_s": (1.0, 3600.0),
+        "shaping": (0.0, 1e3),
+        "goal_reward": (0.0, 1e3),
+        "goal_pause_s": (0.0, 30.0),
+        "set_play_pin_s": (0.0, 10.0),
+        "drop_ball_s": (1.0, 150.0),
+        "fallen_foul_s": (1.0, 150.0),
+        "goalie_fallen_foul_s": (1.0, 300.0),
+        "body_radius": (0.05, 0.35),
+        "lying_radius": (0.05, 0.35),
+        "dribble_speed": (0.05, 1.0),
+        "collision_fall": (0.0, 1.0),
+    }
 
     half_time_s: float = 300.0
     opponent: str = "medium"
@@ -266,16 +328,19 @@ class FullMatchConfig:
     levels: dict = field(default_factory=lambda: dict(LEVELS))
 
     def __post_init__(self) -> None:
-        check_finite_number("half_time_s", self.half_time_s)
-        if not 1.0 <= self.half_time_s <= 3600.0:
-            raise ValueError(f"half_time_s must lie in [1, 3600] s, got {self.half_time_s!r}")
-        check_choice("opponent", self.opponent, tuple(self.levels))
-        check_choice("team", self.team, tuple(self.levels))
+        for name, (low, high) in self.BOUNDS.items():
+            check_in_range(name, getattr(self, name), low, high)
+        for name, kind in (("player", PlayerSpec), ("ball", BallModel), ("pitch", Pitch)):
+            if not isinstance(getattr(self, name), kind):
+                raise ValueError(f"{name} must be a {kind.__name__}, got {type(getattr(self, name)).__name__}")
+        self._check_levels()
         check_choice("action_type", self.action_type, ("discrete", "continuous"))
         check_int("k_nearest", self.k_nearest, 1, TEAM_SIZE - 1)
         check_int("cycles_per_step", self.cycles_per_step, 1, 50)
-        for name in ("shaping", "goal_reward"):
-            check_finite_number(name, getattr(self, name))
+        check_int("max_in_own_area", self.max_in_own_area, 1, TEAM_SIZE)
+        self._check_bodies()
+        if isinstance(self.controlled, str) or not isinstance(self.controlled, (tuple, list)):
+            raise ValueError(f"controlled must be a tuple of player names, got {excerpt(self.controlled)}")
         unknown = [a for a in self.controlled if a not in AGENTS]
         if unknown:
             raise ValueError(
@@ -283,6 +348,42 @@ class FullMatchConfig:
             )
         if len(set(self.controlled)) != len(self.controlled):
             raise ValueError(f"controlled names a player twice: {list(self.controlled)}")
+
+    def _check_levels(self) -> None:
+        """``levels`` maps labels to :class:`TeamLevel`; ``team`` and ``opponent`` name two of
+        them, whose players keep :class:`PlayerSpec`'s ranges (``ValueError`` naming the level)."""
+        if not isinstance(self.levels, dict) or not 1 <= len(self.levels) <= 16:
+            raise ValueError(f"levels must be a dict of 1 to 16 TeamLevel objects, got {excerpt(self.levels)}")
+        for key, level in self.levels.items():
+            check_label("levels key", key)
+            if not isinstance(level, TeamLevel):
+                raise ValueError(f"levels[{key!r}] must be a TeamLevel, got {type(level).__name__}")
+        check_choice("opponent", self.opponent, tuple(self.levels))
+        check_choice("team", self.team, tuple(self.levels))
+        for key in dict.fromkeys((self.team, self.opponent)):
+            level = self.levels[key]
+            try:
+                level.player_spec(self.player)
+            except ValueError as err:
+                raise ValueError(f"level {key!r} (speed x {level.speed:g}) gives players out of range: {err}") from None
+
+    def _check_bodies(self) -> None:
+        """Footprints that do not overlap at the kick-off, a ball that fits the goal, kicks
+        that launch the ball at a plausible speed (see the class docs)."""
+        if self.lying_radius < self.body_radius:
+            raise ValueError(
+                f"lying_radius {self.lying_radius:g} m must not be below body_radius {self.body_radius:g} m"
+            )
+        taker_gap = -KICK_OFF_FORMATION[9][0]  # the taker stands this far from the ball
+        if self.body_radius + self.ball.radius > taker_gap:
+            raise ValueError(
+                f"body_radius {self.body_radius:g} m plus the ball's radius {self.ball.radius:g} m must not exceed "
+                f"{taker_gap:g} m: the kick-off taker would start touching the ball"
+            )
+        if not (2 * self.ball.radius < self.pitch.goal_width and 2 * self.ball.radius < self.pitch.goal_height):
+            raise ValueError(f"BallModel.radius {self.ball.radius:g} m: the ball must fit the goal")
+        for kick in KICKS:
+            check_kick_speed(kick, self.ball)
 
     @property
     def half_cycles(self) -> int:
