@@ -138,14 +138,14 @@ class SingleAgentEnv(gymnasium.Env):
         super().reset(seed=seed)
         observations, infos = self._env.reset(seed=seed, options=options)
         info = infos.get(self.agent, {})
-        self._mask = info.get("action_mask")
+        self._mask = _own_mask(info)
         return observations[self.agent], info
 
     def step(self, action: Any) -> tuple[Any, float, bool, bool, dict]:
         observations, rewards, terminations, truncations, infos = self._env.step({self.agent: action})
         a = self.agent
         info = infos.get(a, {})
-        self._mask = info.get("action_mask")
+        self._mask = _own_mask(info)
         return observations[a], float(rewards[a]), bool(terminations[a]), bool(truncations[a]), info
 
     def render(self) -> Any:
@@ -162,7 +162,7 @@ class SingleAgentEnv(gymnasium.Env):
         :meth:`reset`); a ``ValueError`` for other spaces.
         """
         if self._mask is not None:
-            return np.asarray(self._mask, dtype=bool).copy()
+            return self._mask.copy()
         if not isinstance(self.action_space, spaces.Discrete):
             raise ValueError(f"{self.metadata['name']} gives no action masks (action space {self.action_space})")
         return np.ones(int(self.action_space.n), dtype=bool)
@@ -185,6 +185,14 @@ class SingleAgentEnv(gymnasium.Env):
         if not hasattr(self._env, "difficulty"):
             raise AttributeError(f"{self.metadata['name']} has no curriculum difficulty")
         return self._env.difficulty
+
+
+def _own_mask(info: dict) -> np.ndarray | None:
+    """The info's action mask as a bool array of the wrapper's own: ``info`` goes to the user,
+    who may write into it, and :meth:`SingleAgentEnv.action_masks` must still say what the
+    environment allows."""
+    mask = info.get("action_mask")
+    return None if mask is None else np.array(mask, dtype=bool)
 
 
 def _with_metadata(env_class: type):

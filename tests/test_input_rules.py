@@ -540,3 +540,13 @@ def test_numpy_integer_discrete_actions_are_accepted_by_the_parallel_envs():
         env.step({"left_9": np.float64(3.0)})
     with pytest.raises(ValueError, match="must be an integer skill index"):
         env.step({"left_9": np.bool_(True)})
+
+
+def test_gymnasium_action_masks_do_not_follow_writes_into_the_info():
+    env = gymnasium.make("soccerzoo/FullMatchPlayer-v0", half_time_s=10.0)
+    _, info = env.reset(seed=0)
+    expected = env.unwrapped.action_masks()
+    info["action_mask"][:] = 1 - info["action_mask"]
+    assert np.array_equal(env.unwrapped.action_masks(), expected)
+    env.unwrapped.action_masks()[:] = False  # the returned array is a copy too
+    assert np.array_equal(env.unwrapped.action_masks(), expected)
