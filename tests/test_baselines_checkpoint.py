@@ -12,10 +12,12 @@ torch = pytest.importorskip("torch")
 pytest.importorskip("torchrl")
 
 from soccerzoo.baselines.common.checkpoint import (  # noqa: E402
+    EPISODE_LIMITS,
     FORMAT,
     REQUIRED_METADATA,
     VERSION,
     CheckpointError,
+    checkpoint_digest,
     load_checkpoint,
     save_checkpoint,
 )
@@ -57,6 +59,13 @@ def payload(trained):
 
 
 def resave(tmp_path, payload, name="edited.pt"):
+    """``payload`` saved with a digest that fits its edited contents (where it has any), so a
+    test reaches the check it is about rather than the digest's."""
+    if isinstance(payload, dict) and isinstance(payload.get("metadata"), dict) and isinstance(payload.get("state"), dict):
+        try:
+            payload["sha256"] = checkpoint_digest(payload["metadata"], payload["state"])
+        except TypeError:  # a state that is not tables of tensors: no digest fits it
+            pass
     path = tmp_path / name
     torch.save(payload, path)
     return path
@@ -177,7 +186,7 @@ def test_a_torch_file_that_is_not_ours(tmp_path, obj):
         load_checkpoint(path)
 
 
-@pytest.mark.parametrize("version", [0, 2, "1", None])
+@pytest.mark.parametrize("version", [0, 1, 3, "2", 2.0, None])
 def test_wrong_version(tmp_path, payload, version):
     payload["version"] = version
     with pytest.raises(CheckpointError, match="version") as err:
@@ -273,3 +282,152 @@ def test_policy_weights_that_are_not_a_state_dict(tmp_path, payload):
     payload["state"]["policy"] = torch.zeros(3)
     with pytest.raises(CheckpointError):
         load_policy(str(resave(tmp_path, payload)))
+
+
+# -- integrity: the digest --------------------------------------------------------------------
+def test_a_checkpoint_carries_the_digest_of_its_contents(payload):
+    assert payload["sha256"] == checkpoint_digest(payload["metadata"], payload["state"])
+    edited = copy.deepcopy(payload)
+    next(iter(edited["state"]["policy"].values())).view(-1)[0] += 1.0
+    assert checkpoint_digest(edited["metadata"], edited["state"]) != payload["sha256"]
+
+
+def flip_a_weight_bit(path) -> None:
+    """Flip one bit in the bytes of the largest weight tensor, where it lies in the file."""
+    weights = torch.load(path, weights_only=True)["state"]["policy"]
+    largest = max(weights.values(), key=lambda t: t.numel())
+    raw = largest.contiguous().view(torch.uint8).numpy().tobytes()
+    data = bytearray(path.read_bytes())
+    at = data.find(raw)
+    assert at >= 0, "the tensor's bytes are stored as they are (uncompressed)"
+    data[at + len(raw) // 2] ^= 0x10
+    path.write_bytes(bytes(data))
+
+
+def test_bit_flipped_checkpoint_is_refused(tmp_path, trained, capsys):
+    from soccerzoo.benchmark.cli import main
+
+    path = tmp_path / "flipped.pt"
+    path.write_bytes(trained[2].read_bytes())
+    flip_a_weight_bit(path)
+    loaded = torch.load(path, weights_only=True)  # torch itself reads the damaged file without complaint
+    assert not all(torch.equal(loaded["state"]["policy"][k], v) for k, v in weights_of(trained[2]).items())
+    with pytest.raises(CheckpointError, match="damaged") as err:
+        load_checkpoint(path)
+    assert str(path) in str(err.value)
+    assert main(["evaluate", str(path), "--episodes", "1"]) == 2
+    assert "damaged" in capsys.readouterr().err
+
+
+def weights_of(path) -> dict:
+    return torch.load(path, weights_only=True)["state"]["policy"]
+
+
+def test_checkpoint_without_digest_is_refused(tmp_path, payload):
+    del payload["sha256"]
+    path = tmp_path / "nodigest.pt"
+    torch.save(payload, path)
+    with pytest.raises(CheckpointError, match="no integrity digest"):
+        load_checkpoint(path)
+
+
+def test_version_1_checkpoint_is_refused_with_the_reason(tmp_path, payload):
+    payload["version"] = 1  # what SoccerZoo wrote before checkpoints carried a digest
+    del payload["sha256"]
+    path = tmp_path / "v1.pt"
+    torch.save(payload, path)
+    with pytest.raises(CheckpointError, match="version 1, written before checkpoints carried an integrity digest"):
+        load_checkpoint(path)
+
+
+def test_edited_metadata_without_a_new_digest_is_refused(tmp_path, payload):
+    payload["metadata"]["env_args"]["max_cycles"] = 31  # one value changed, the digest kept
+    path = tmp_path / "edited.pt"
+    torch.save(payload, path)
+    with pytest.raises(CheckpointError, match="damaged"):
+        load_checkpoint(path)
+
+
+# -- metadata: types, ranges and what a file may ask for ----------------------------------------
+@pytest.mark.parametrize(
+    "value", [-1, 0, "21", 21.0, True, 10**12], ids=["negative", "zero", "string", "float", "bool", "huge"]
+)
+def test_spaces_obs_size_out_of_range_is_refused(tmp_path, payload, value):
+    payload["metadata"]["spaces"]["obs_size"] = value
+    with pytest.raises(CheckpointError, match="metadata does not describe.*obs_size"):
+        load_policy(str(resave(tmp_path, payload)))
+
+
+@pytest.mark.parametrize(
+    "edit",
+    [
+        lambda s: s.update(agents=[]),
+        lambda s: s.update(agents=["blue_0", "blue_0"]),
+        lambda s: s.update(agents="blue_0"),
+        lambda s: s.update(discrete="no"),
+        lambda s: s.update(action_size=-2),
+        lambda s: s.update(agent_action_sizes=[3]),  # larger than action_size
+        lambda s: s.update(agent_action_sizes=[2, 2]),  # one per agent
+    ],
+    ids=["no-agents", "repeated-agent", "agents-not-a-list", "discrete-not-bool", "negative-action-size",
+         "agent-size-too-big", "sizes-per-agent"],  # fmt: skip
+)
+def test_spaces_of_the_wrong_shape_or_type_are_refused(tmp_path, payload, edit):
+    edit(payload["metadata"]["spaces"])
+    with pytest.raises(CheckpointError, match="metadata does not describe.*spaces"):
+        load_policy(str(resave(tmp_path, payload)))
+
+
+def test_hidden_layers_beyond_the_weights_are_refused_before_building(tmp_path, payload):
+    payload["metadata"]["config"]["network"]["hidden"] = [10**6, 10**6]  # 10^12 weights if built
+    with pytest.raises(CheckpointError, match=r"do not fit.*at least \d+ weights; the file holds 692"):
+        load_policy(str(resave(tmp_path, payload)))
+
+
+@pytest.mark.parametrize(
+    "env, key, value",
+    [("vsss", "max_cycles", 10**9), ("vsss", "max_cycles", float("inf")), ("vsss", "max_cycles", "30"),
+     ("corner_kick", "max_time", 1e6), ("full_match", "half_time_s", 10**5)],
+    ids=["vsss-huge", "vsss-inf", "vsss-string", "corner-kick-huge", "full-match-huge"],
+)  # fmt: skip
+def test_episode_length_beyond_the_limits_is_refused(tmp_path, payload, env, key, value):
+    meta = payload["metadata"]
+    meta["env"] = meta["config"]["env"] = env
+    meta["env_args"] = {key: value}
+    meta["config"]["env_args"] = {key: value}
+    with pytest.raises(CheckpointError, match=key) as err:
+        load_checkpoint(resave(tmp_path, payload))
+    assert "tmp" in str(err.value) and (str(EPISODE_LIMITS[env][key]) in str(err.value) or "finite" in str(err.value))
+
+
+def test_evaluate_refuses_a_checkpoint_asking_for_endless_episodes(tmp_path, payload, capsys):
+    from soccerzoo.benchmark.cli import main
+
+    meta = payload["metadata"]
+    meta["env_args"]["max_cycles"] = meta["config"]["env_args"]["max_cycles"] = 10**9
+    path = resave(tmp_path, payload)
+    assert main(["evaluate", str(path), "--episodes", "1"]) == 2  # at once, not after 10^9 steps
+    err = capsys.readouterr().err
+    assert "max_cycles" in err and str(path) in err
+
+
+@pytest.mark.parametrize(
+    "edit, message",
+    [
+        (lambda m: m.update(steps="many"), "'steps' must be a non-negative integer"),
+        (lambda m: m.update(seed=-1), "'seed' must be a non-negative integer"),
+        (lambda m: m.update(env="pong"), "'env' must be one of"),
+        (lambda m: m.update(env_id=5), "'env_id' must be a string"),
+        (lambda m: m.update(versions={"torch": 2}), "'versions' must map"),
+        (lambda m: m["env_args"].update({"a b": 1}), "env_args keys must be argument names"),
+        (lambda m: m["env_args"].update(deep=[[[[[1]]]]]), "env_args 'deep' must be"),
+        (lambda m: m.update(env_args={"max_cycles": 40}), "differ from its config"),
+    ],
+    ids=["steps", "seed", "env", "env-id", "versions", "env-arg-key", "env-arg-depth", "env-args-config"],
+)
+def test_metadata_fields_of_the_wrong_type_or_range_are_refused(tmp_path, payload, edit, message):
+    edit(payload["metadata"])
+    path = resave(tmp_path, payload)
+    with pytest.raises(CheckpointError, match=message) as err:
+        load_checkpoint(path)
+    assert str(path) in str(err.value)

@@ -15,9 +15,16 @@ import numpy as np
 import torch
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 
+from soccerzoo.envs.core.validation import excerpt
+
 from .torchrl_env import GROUP
 
-__all__ = ["Spaces", "spaces_of", "TorchPolicy", "load_policy"]
+__all__ = ["Spaces", "spaces_of", "TorchPolicy", "load_policy", "SPACES_LIMITS"]
+
+# What a checkpoint's spaces may describe (the largest environment has 22 players and a few
+# hundred features; set-play selection a few hundred actions): a file cannot make the loader
+# build networks of any size.
+SPACES_LIMITS = {"agents": 22, "obs_size": 100_000, "action_size": 10_000}
 
 
 @dataclass(frozen=True)
@@ -35,7 +42,30 @@ class Spaces:
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> Spaces:
-        return cls(**data)
+        """The inverse of :meth:`to_dict`; ``ValueError`` naming the field that is missing,
+        unknown, of the wrong type or outside :data:`SPACES_LIMITS`."""
+        fields = ("agents", "obs_size", "discrete", "action_size", "agent_action_sizes")
+        if not isinstance(data, dict) or set(data) != set(fields):
+            got = sorted(map(str, data)) if isinstance(data, dict) else type(data).__name__
+            raise ValueError(f"spaces must hold exactly {list(fields)}, got {excerpt(got)}")
+        agents, sizes = data["agents"], data["agent_action_sizes"]
+        if not isinstance(agents, list) or not 1 <= len(agents) <= SPACES_LIMITS["agents"] \
+                or not all(isinstance(a, str) and a for a in agents) or len(set(agents)) != len(agents):  # fmt: skip
+            raise ValueError(f"spaces.agents must be 1 to {SPACES_LIMITS['agents']} distinct names, got {excerpt(agents)}")
+        obs_size = _count("obs_size", data["obs_size"], SPACES_LIMITS["obs_size"])
+        action_size = _count("action_size", data["action_size"], SPACES_LIMITS["action_size"])
+        if not isinstance(data["discrete"], bool):
+            raise ValueError(f"spaces.discrete must be true or false, got {excerpt(data['discrete'])}")
+        if not isinstance(sizes, list) or len(sizes) != len(agents):
+            raise ValueError(f"spaces.agent_action_sizes must be one size per agent, got {excerpt(sizes)}")
+        sizes = [_count("agent_action_sizes", size, action_size) for size in sizes]
+        return cls(list(agents), obs_size, data["discrete"], action_size, sizes)
+
+
+def _count(name: str, value: Any, limit: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= limit:
+        raise ValueError(f"spaces.{name} must be an integer in [1, {limit}], got {excerpt(value)}")
+    return value
 
 
 def spaces_of(train_env: Any, parallel_env: Any) -> Spaces:
@@ -110,12 +140,23 @@ def load_policy(path: str, *, env: str | None = None) -> tuple[TorchPolicy, dict
         raise CheckpointError(
             f"{path}: its metadata does not describe a run this SoccerZoo can rebuild: {err}"
         ) from None
+    weights = payload["state"]["policy"]
+    needed, held = _least_weights(spaces, config.network.hidden), sum(t.numel() for t in weights.values())
+    if needed > held:  # refused before building: a file cannot make the loader allocate a huge network
+        raise CheckpointError(f"{path}: the policy weights do not fit the network its config describes "
+                              f"(at least {needed} weights; the file holds {held})")  # fmt: skip
     module = algorithm_module(config.algo).build_policy(spaces, config)
     try:
-        module.load_state_dict(payload["state"]["policy"])
+        module.load_state_dict(weights)
     except (RuntimeError, KeyError, TypeError, AttributeError) as err:
         raise CheckpointError(
             f"{path}: the policy weights do not fit the network its config describes: {err}"
         ) from None
     module.eval()
     return TorchPolicy(module, spaces), meta
+
+
+def _least_weights(spaces: Spaces, hidden: list[int]) -> int:
+    """A lower bound on the weights of any policy network with these hidden layers: the
+    input layer, the hidden-to-hidden matrices and one output per last unit."""
+    return spaces.obs_size * hidden[0] + sum(a * b for a, b in zip(hidden, hidden[1:])) + hidden[-1]
