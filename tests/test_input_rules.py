@@ -450,12 +450,16 @@ def test_batched_set_difficulty_validates_and_keeps_the_old_value(bad, message):
     assert torch.equal(env.difficulty, torch.full((4,), 0.5))
 
 
-def test_batched_set_difficulty_takes_numpy_scalars_and_bfloat16():
+def test_batched_set_difficulty_takes_numpy_scalars_0d_tensors_and_bfloat16():
     env = vsss_v0.batched_env(4)
     env.set_difficulty(np.float32(0.25))
     assert torch.equal(env.difficulty, torch.full((4,), 0.25))
     env.set_difficulty(torch.tensor([0.0, 0.5, 0.75, 1.0], dtype=torch.bfloat16))
     assert torch.equal(env.difficulty, torch.tensor([0.0, 0.5, 0.75, 1.0]))
+    env.set_difficulty(torch.tensor(0.75))  # a 0-d tensor is a number
+    assert torch.equal(env.difficulty, torch.full((4,), 0.75))
+    with pytest.raises(ValueError, match="difficulty must"):
+        env.set_difficulty(np.array(1.5))
 
 
 def spoil(x):

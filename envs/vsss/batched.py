@@ -139,8 +139,9 @@ class VSSSBatchedEnv(BatchedEnvBase):
         return self._tensor(self._ops.copy(self._difficulty))
 
     def set_difficulty(self, difficulty: Any) -> None:
-        """Difficulty for episodes that start from now on: a number, or one per world
-        (``(num_envs,)``, a sequence, NumPy array or tensor), each finite and in [0, 1].
+        """Difficulty for episodes that start from now on: a number (also a 0-d array or
+        tensor), or one per world (``(num_envs,)``, a sequence, NumPy array or tensor), each
+        finite and in [0, 1].
 
         ``ValueError`` for anything else (a bool, a wrong shape, NaN, a value outside [0, 1]),
         and the old difficulty stays.
@@ -149,6 +150,9 @@ class VSSSBatchedEnv(BatchedEnvBase):
             self._difficulty = self._ops.full((self.num_envs,), check_difficulty(difficulty))
             return
         values = real_values("difficulty", difficulty).astype(np.float64)
+        if values.shape == ():
+            self._difficulty = self._ops.full((self.num_envs,), check_difficulty(float(values)))
+            return
         if values.shape != (self.num_envs,):
             raise ValueError(f"difficulty must be a number or have shape ({self.num_envs},), got {values.shape}")
         if not np.isfinite(values).all() or values.min() < 0 or values.max() > 1:
