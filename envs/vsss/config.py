@@ -61,11 +61,12 @@ class RobotSpec:
 
     Valid ranges (:attr:`BOUNDS`, checked by :meth:`check` when a :class:`VSSSConfig` is built):
     sizes from a quarter of rSim's robot up to the largest that never overlaps another body
-    at the start (bodies start 0.1 m apart, rSoccer's gap, FACTS C.7): radius 0.01-0.05 m, axle half-length 0.01-0.05 m, wheel radius 0.005-0.05 m;
-    440 rpm (rSoccer's cap) within 10-4400 rpm, with a rim speed (:attr:`max_wheel_speed`) of
-    at most :data:`MAX_WHEEL_SPEED` (3.59 m/s, three times rSoccer's); a dead zone of
-    0-0.5 m/s, below the rim speed; acceleration 0.5-80 m/s^2 (about 10 times the default,
-    traction-limited by rSim's wheel friction); mass 0.015-1.5 kg (10 times rSim's 0.15).
+    at the start (bodies start 0.1 m apart, rSoccer's gap, FACTS C.7): radius 0.01-0.05 m,
+    axle half-length 0.01-0.05 m, wheel radius 0.005-0.05 m; 10-4400 rpm (rSoccer's cap is
+    440), with a rim speed (:attr:`max_wheel_speed`) of at most :data:`MAX_WHEEL_SPEED`
+    (3.59 m/s, three times rSoccer's); a dead zone of 0-0.5 m/s, below the rim speed;
+    acceleration 0.5-80 m/s^2 (about 10 times the default, traction-limited by rSim's wheel
+    friction); mass 0.015-1.5 kg (10 times rSim's 0.15).
     """
 
     BOUNDS: ClassVar[Bounds] = {
@@ -232,8 +233,9 @@ class VSSSConfig:
             raise ValueError(f"controlled names a robot twice: {list(controlled)}")
         check_difficulty(self.difficulty)
         check_choice("obs", self.obs, _OBS_MODES)
-        if isinstance(self.max_cycles, bool) or not isinstance(self.max_cycles, int) or not 1 <= self.max_cycles <= MAX_CYCLES:
-            raise ValueError(f"max_cycles must be a positive integer (at most 2**31 - 1), got {excerpt(self.max_cycles)}")
+        cycles = self.max_cycles
+        if isinstance(cycles, bool) or not isinstance(cycles, int) or not 1 <= cycles <= MAX_CYCLES:
+            raise ValueError(f"max_cycles must be a positive integer (at most 2**31 - 1), got {excerpt(cycles)}")
         for name, kind in (("rewards", RewardWeights), ("robot", RobotSpec), ("ball", BallSpec), ("pitch", Pitch)):
             if not isinstance(getattr(self, name), kind):
                 raise ValueError(f"{name} must be a {kind.__name__}, got {type(getattr(self, name)).__name__}")
@@ -254,16 +256,12 @@ class VSSSConfig:
 
 
 def check_bodies_fit(cfg: VSSSConfig) -> None:
-    """``ValueError`` unless the robots and the ball fit the arena at their start positions,
-    start apart, and the ball fits the goal (see :class:`VSSSConfig`)."""
-    from .world import FIXED_LAYOUT, MIN_START_GAP, START_REGION  # world imports this module
+    """``ValueError`` unless the robots and the ball fit the arena at their start positions
+    and the ball fits the goal (see :class:`VSSSConfig`)."""
+    from .world import FIXED_LAYOUT, START_REGION  # world imports this module
 
+    # (no gap check: the radius ranges keep any two bodies within the 0.1 m start gap)
     r, rb, pitch = cfg.robot.radius, cfg.ball.radius, cfg.pitch
-    if not (2 * r <= MIN_START_GAP and r + rb <= MIN_START_GAP):
-        raise ValueError(
-            f"RobotSpec.radius {r:g} m and BallSpec.radius {rb:g} m: bodies start {MIN_START_GAP:g} m apart, so "
-            f"two robot radii and a robot radius plus the ball radius must not exceed {MIN_START_GAP:g} m"
-        )
     reach_x = max(max(abs(x) for x, _, _ in FIXED_LAYOUT), START_REGION[0]) + max(r, rb)
     reach_y = START_REGION[1] + max(r, rb)
     corner = START_REGION[0] + START_REGION[1] + max(r, rb) * math.sqrt(2.0)
