@@ -36,6 +36,14 @@ def test_huge_run_speed_is_refused():
         PlayerSpec(run_speed=1e300)
 
 
+def test_an_integer_too_large_for_a_float_is_refused_as_not_finite():
+    # float(10**400) raises OverflowError; the check must turn that into the parameter's ValueError
+    with pytest.raises(ValueError, match=r"RewardWeights\.goal must be finite, got 1000.*\(401 characters\)"):
+        vsss_v0.parallel_env(reward_weights={"goal": 10**400})
+    with pytest.raises(ValueError, match=r"half_time_s must be finite"):
+        full_match_v0.parallel_env(half_time_s=10**400)
+
+
 def test_a_level_that_speeds_players_beyond_their_range_is_refused():
     fast = PlayerSpec(walk_speed=3.0, run_speed=4.0)  # in range, but the strong level runs 1.4 times faster
     with pytest.raises(ValueError, match=r"level 'strong' .*PlayerSpec\.run_speed must lie in \[0\.01, 5\], got 5\.6"):

@@ -24,6 +24,7 @@ import numpy as np
 __all__ = [
     "excerpt",
     "check_finite_number",
+    "check_in_range",
     "check_int",
     "check_fields",
     "check_seed",
@@ -71,9 +72,13 @@ def check_finite_number(name: str, value: Any) -> float:
     """``value`` as a float; ``ValueError`` unless it is a finite real number (not a bool)."""
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise ValueError(f"{name} must be a number, got {excerpt(value)}")
-    if not math.isfinite(value):
+    try:
+        as_float = float(value)  # an int beyond float's range raises OverflowError here
+    except OverflowError:
+        as_float = math.inf
+    if not math.isfinite(as_float):
         raise ValueError(f"{name} must be finite, got {excerpt(value)}")
-    return float(value)
+    return as_float
 
 
 def check_fields(obj: Any, positive: Iterable[str] = (), non_negative: Iterable[str] = ()) -> None:
