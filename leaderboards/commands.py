@@ -2,7 +2,8 @@
 
     soccerzoo leaderboard [--suite smoke|standard|full] [--tracks T ...] [--algos A ...] [--seeds N]
                           [--backend local|ray] [--workers N] [--address ADDR] [--out DIR]
-    soccerzoo leaderboard add FILE [--out DIR] [--force]    an external submission, validated first
+    soccerzoo leaderboard add FILE [--suite S] [--out DIR] [--force]
+                                                             an external submission, validated first
     soccerzoo leaderboard validate FILE ...                  check result files against the schema
     soccerzoo leaderboard tables [--suite S] [--out DIR]     rewrite the tables from the result files
     soccerzoo leaderboard record TRACK METHOD [--seed N] [--episodes N] [--save FILE.rrd] [--suite S] [--out DIR]
@@ -12,6 +13,10 @@ The first form plans every (track, method, seed) of the suite, skips the finishe
 the rest with an overall progress bar and a status line per run, then writes the tables and
 plots into ``--out`` (default ``runs/leaderboard/<suite>``): ``README.md``, one page per track,
 ``seeds.md`` and ``plots/``. ``leaderboards/`` in the repository holds the committed ones.
+
+``add`` accepts an external result only if its evaluation protocol (environment arguments,
+evaluation episodes, held-out seeds) is the ``--suite``'s for its track, and says how it
+differs otherwise; ``tables`` ranks only such results and lists any other apart.
 """
 
 from __future__ import annotations
@@ -19,12 +24,15 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import math
 import sys
 import time
 from pathlib import Path
 from typing import Any
 
 __all__ = ["add_parser", "run"]
+
+MAX_RECORDED_EPISODES = 1000  # a protocol has 100 at most
 
 
 def add_parser(commands: Any) -> None:
@@ -61,7 +69,7 @@ def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         if args.action == "validate":
             return _validate(args.files, parser)
         if args.action == "add":
-            return _add(args.files, out, args.force, parser)
+            return _add(args.files, out, args.force, suite, parser)
         if args.action == "record":
             return _record(args, suite, out, parser)
         if args.files:
@@ -75,7 +83,7 @@ def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
 
 
 def _run(args: argparse.Namespace, suite: Any, out: Path, parser: argparse.ArgumentParser) -> int:
-    from .runner import hardware, plan, run_suite
+    from .runner import MAX_WORKERS, hardware, plan, run_suite
 
     if args.address and args.backend != "ray":
         parser.error("--address needs --backend ray")
@@ -83,8 +91,8 @@ def _run(args: argparse.Namespace, suite: Any, out: Path, parser: argparse.Argum
         specs = plan(suite, out, tracks=args.tracks, algos=args.algos, seeds=args.seeds)
     except ValueError as err:
         parser.error(str(err))
-    if args.workers < 1:
-        parser.error("--workers must be at least 1")
+    if not 1 <= args.workers <= MAX_WORKERS:
+        parser.error(f"--workers must be within 1..{MAX_WORKERS}, got {args.workers}")
     print(f"suite {suite.name}: {len(specs)} runs on {len({s.track for s in specs})} tracks into {out} "
           f"({args.backend}, {args.workers} worker{'s' if args.workers > 1 else ''}); expected: "
           f"{suite.expected_wall_time}", flush=True)  # fmt: skip
@@ -133,31 +141,60 @@ def _progress(total: int, disabled: bool) -> Any:
 
 
 def _tables(out: Path, suite_name: str) -> bool:
-    """Write the tables and plots of ``suite_name``'s results (and external ones) under ``out``."""
+    """Write the tables and plots of ``suite_name``'s results (and external ones) under ``out``.
+
+    Every result file goes through the validator, and only those that follow the suite's
+    protocol are ranked and plotted; the others are listed apart in the tables.
+    """
     from .plots import write_plots
-    from .results import load_results
+    from .results import load_results, split_by_protocol
+    from .suites import get_suite
     from .tables import write_tables
 
     results = [r for r in load_results(out) if r["suite"] in (suite_name, "external")]
     if not any(r["suite"] == suite_name for r in results):
         print(f"no results of suite {suite_name!r} in {out}/results: nothing to tabulate", file=sys.stderr)
         return False
-    wall, machine = None, None
-    summary_file = out / "leaderboard.json"
-    if summary_file.exists():
-        summary = json.loads(summary_file.read_text(encoding="utf-8"))
-        if summary.get("suite") == suite_name and summary.get("done") == summary.get("runs"):
-            wall = summary["wall_time_s"]  # only an invocation that ran the whole suite says how long it takes
-            hw = summary["hardware"]
-            machine = f"{hw['cpu']}, {hw['cpus']} cores; {summary['backend']} backend, {summary['workers']} workers"
+    ranked, apart = split_by_protocol(results, get_suite(suite_name))
+    wall, machine = _suite_record(out / "leaderboard.json", suite_name)
     written = write_tables(results, out, suite_name=suite_name, wall_time_s=wall, hardware=machine)
-    written += write_plots(results, out)
+    written += write_plots(ranked, out)
     print(f"tables: {out / 'README.md'} and {len(written) - 1} more files")
+    for data, problems in apart:
+        print(f"not ranked: {data['track']} {data['method']} seed {data['seed']}: {'; '.join(problems)}",
+              file=sys.stderr)  # fmt: skip
     return True
 
 
+def _suite_record(path: Path, suite_name: str) -> tuple[float | None, str | None]:
+    """The wall time and machine of the last invocation that ran the whole suite (``leaderboard.json``),
+    or ``(None, None)`` if there is none, it is another suite's or it is malformed (said on stderr)."""
+    from soccerzoo.envs.core.validation import excerpt
+
+    from .results import ResultError, read_json_file
+
+    if not path.exists():
+        return None, None
+    try:
+        summary = read_json_file(path, "leaderboard summary")
+        if summary.get("suite") != suite_name or summary.get("done") != summary.get("runs"):
+            return None, None  # only an invocation that ran the whole suite says how long it takes
+        wall, hw = summary["wall_time_s"], summary["hardware"]
+        if isinstance(wall, bool) or not isinstance(wall, (int, float)) or not math.isfinite(wall) or wall < 0:
+            raise TypeError(f"wall_time_s is {excerpt(wall)}")
+        machine = f"{hw['cpu']}, {hw['cpus']} cores; {summary['backend']} backend, {summary['workers']} workers"
+    except ResultError as err:
+        print(f"ignored: {err}", file=sys.stderr)
+        return None, None
+    except (AttributeError, KeyError, TypeError) as err:
+        print(f"ignored: {path}: not a leaderboard summary ({type(err).__name__}: {excerpt(str(err))})",
+              file=sys.stderr)  # fmt: skip
+        return None, None
+    return float(wall), machine  # the tables escape the machine's text
+
+
 def _validate(files: list[str], parser: argparse.ArgumentParser) -> int:
-    from .results import ResultError, load_result
+    from .results import ResultError, load_result, matching_suites
 
     if not files:
         parser.error("leaderboard validate takes one or more result files")
@@ -169,31 +206,44 @@ def _validate(files: list[str], parser: argparse.ArgumentParser) -> int:
             print(f"invalid: {err}")
             bad += 1
             continue
-        print(f"valid:   {name} ({data['track']}, {data['method']}, seed {data['seed']})")
+        suites = " and ".join(matching_suites(data))
+        print(f"valid:   {name} ({data['track']}, {data['method']}, seed {data['seed']}; ranked on the {suites} "
+              f"suite's tables)")  # fmt: skip
     return 1 if bad else 0
 
 
-def _add(files: list[str], out: Path, force: bool, parser: argparse.ArgumentParser) -> int:
-    from soccerzoo.envs.core.atomic import atomic_write_text
-
-    from .results import ResultError, load_result, result_path
+def _add(files: list[str], out: Path, force: bool, suite: Any, parser: argparse.ArgumentParser) -> int:
+    """Add one external result to the board of ``suite`` in ``out``: only if it follows that suite's protocol."""
+    from .results import ResultError, load_result, matching_suites, protocol_problems, result_path, write_result
 
     if len(files) != 1:
         parser.error("leaderboard add takes one result file")
     data = load_result(files[0])
     if data["kind"] != "external":
         raise ResultError(f"{files[0]}: kind: an added result must be 'external' (built-in methods are run, not added)")
+    problems = protocol_problems(data, suite)
+    if problems:
+        others = matching_suites(data)
+        hint = ""
+        if others:
+            suites = f"{' and '.join(others)} suite{'s' if len(others) > 1 else ''}"
+            hint = f" (it follows that of the {suites}: add it with --suite {others[0]})"
+        raise ResultError(f"{files[0]}: protocol: not the {suite.name} suite's protocol for {data['track']}, so it "
+                          f"would not compare with the board's results: {'; '.join(problems)}{hint}")  # fmt: skip
     target = result_path(out, data["track"], data["method"], data["seed"])
     if target.exists() and not force:
         raise ResultError(f"{target} exists: {data['method']} seed {data['seed']} is on the board (--force replaces)")
-    atomic_write_text(target, Path(files[0]).read_text(encoding="utf-8"))
+    write_result(target, data)  # what was validated, not the file again (it may have changed since)
     print(f"added {data['method']} (seed {data['seed']}) on {data['track']}: {target}")
-    print(f"rewrite the tables with: soccerzoo leaderboard tables --suite SUITE --out {out}")
+    print(f"rewrite the tables with: soccerzoo leaderboard tables --suite {suite.name} --out {out}")
     return 0
 
 
 def _record(args: argparse.Namespace, suite: Any, out: Path, parser: argparse.ArgumentParser) -> int:
     """Record the evaluation episodes of one run (its final policy, or a reference policy) with rerun."""
+    from soccerzoo.envs.core.validation import excerpt
+
+    from .results import SEED_MAX
     from .runner import RunSpec, protocol_of
     from .tracks import get_track
 
@@ -206,11 +256,13 @@ def _record(args: argparse.Namespace, suite: Any, out: Path, parser: argparse.Ar
         parser.error(str(err))
     if method not in track.methods:
         parser.error(f"{method!r} does not run on {name}; its methods are {list(track.methods)}")
+    if not 0 <= args.seed <= SEED_MAX:
+        parser.error(f"--seed must be within 0..{SEED_MAX}, got {excerpt(args.seed)}")
     spec = RunSpec(suite.name, name, method, args.seed, str(out.resolve()))
     protocol = protocol_of(suite, track, method)
     episodes = protocol["episodes"] if args.episodes is None else args.episodes
-    if episodes < 1:
-        parser.error("--episodes must be at least 1")
+    if not 1 <= episodes <= MAX_RECORDED_EPISODES:
+        parser.error(f"--episodes must be within 1..{MAX_RECORDED_EPISODES}, got {excerpt(episodes)}")
     from soccerzoo.baselines.common.evaluation import resolve_policy
 
     if spec.kind == "reference":

@@ -42,6 +42,10 @@ from .tracks import EVAL_SEED, REFERENCES, TRACKS, Track, get_track
 __all__ = ["RunSpec", "plan", "execute", "run_suite", "hardware", "protocol_of", "baseline_config", "is_finished"]
 
 
+MAX_SEEDS = 1000  # seeds per baseline: the full suite has 10; more is a typo, not a plan
+MAX_WORKERS = 1024  # runs at once
+
+
 @dataclass(frozen=True)
 class RunSpec:
     """One run of a suite: picklable, so that it can travel to a process or a Ray worker."""
@@ -91,8 +95,8 @@ def plan(
             raise ValueError(f"unknown algorithm(s) {unknown}; baselines are {sorted(known)}")
     out = Path(out).resolve()  # absolute: Ray workers and pool processes may start elsewhere
     n_seeds = suite.seeds if seeds is None else seeds
-    if n_seeds < 1:
-        raise ValueError(f"seeds must be at least 1, got {n_seeds}")
+    if not 1 <= n_seeds <= MAX_SEEDS:
+        raise ValueError(f"seeds must be within 1..{MAX_SEEDS}, got {n_seeds}")
     specs = []
     for track in chosen:
         specs += [RunSpec(suite.name, track.name, method, 0, str(out)) for method in REFERENCES]
@@ -103,13 +107,8 @@ def plan(
 
 
 def protocol_of(suite: Suite, track: Track, method: str) -> dict[str, Any]:
-    """The evaluation protocol of ``method`` on ``track`` in ``suite`` (what result files record)."""
-    return {
-        "env": track.env,
-        "env_args": suite.env_args(track, method, evaluation=True),
-        "episodes": suite.episodes(track),
-        "eval_seed": EVAL_SEED,
-    }
+    """The evaluation protocol of ``method`` on ``track`` in ``suite`` (:meth:`Suite.protocol`)."""
+    return suite.protocol(track, method)
 
 
 def is_finished(spec: RunSpec) -> bool:
@@ -309,8 +308,8 @@ def run_suite(
     ``specs``' order."""
     if backend not in ("local", "ray"):
         raise ValueError(f"backend must be 'local' or 'ray', got {backend!r}")
-    if workers < 1:
-        raise ValueError(f"workers must be at least 1, got {workers}")
+    if not 1 <= workers <= MAX_WORKERS:
+        raise ValueError(f"workers must be within 1..{MAX_WORKERS}, got {workers}")
     report = on_status or (lambda status: None)
     if backend == "ray":
         return _run_ray(specs, workers, address, report)

@@ -17,7 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from .tracks import Track
+from .tracks import EVAL_SEED, Track
 
 __all__ = ["Suite", "SUITES", "get_suite"]
 
@@ -59,6 +59,16 @@ class Suite:
     def env_args(self, track: Track, method: str, *, evaluation: bool = False) -> dict[str, Any]:
         """The track's environment arguments for ``method`` with the suite's overrides on top."""
         return {**track.env_args_for(method, evaluation=evaluation), **(self._lookup(self.env_overrides, track) or {})}
+
+    def protocol(self, track: Track, method: str) -> dict[str, Any]:
+        """The evaluation protocol of ``method`` on ``track`` in this suite (what result files record):
+        ``{"env", "env_args", "episodes", "eval_seed"}``."""
+        return {
+            "env": track.env,
+            "env_args": self.env_args(track, method, evaluation=True),
+            "episodes": self.episodes(track),
+            "eval_seed": EVAL_SEED,
+        }
 
 
 def _tiny(steps: int, num_envs: int, frames: int) -> tuple[str, ...]:

@@ -46,7 +46,7 @@ from soccerzoo.baselines.metrics import (
 )
 from soccerzoo.envs.core.atomic import atomic_write_text
 
-from .results import validate_result
+from .results import split_by_protocol, validate_result
 from .suites import SUITES, get_suite
 from .tracks import TRACKS, Track
 
@@ -61,11 +61,14 @@ __all__ = [
     "PLOT_KINDS",
     "curve_on_grid",
     "format_number",
+    "md_text",
 ]
 
 MISSING = "–"
 PLOT_KINDS = ("curves", "wdl", "heatmap")
-_AGENT_RETURN = re.compile(r"^return_(.+)_mean$")
+_AGENT_RETURN = re.compile(r"return_(.+)_mean")  # fullmatch
+_MD_SPECIAL = re.compile(r"[\\`*_\[\]|<>&]")
+_MD_ENTITIES = {"<": "&lt;", ">": "&gt;", "&": "&amp;"}
 
 
 # --------------------------------------------------------------------------------------------------------------------
@@ -166,7 +169,7 @@ def _summarise_method(track: Track, method: str, runs: list[dict[str, Any]]) -> 
     metrics = [r["metrics"] for r in runs]
     scores = tuple(float(m["score"]) for m in metrics)
     match = track.kind == "match"
-    agents = sorted({g.group(1) for m in metrics for k in m if (g := _AGENT_RETURN.match(k))})
+    agents = sorted({g.group(1) for m in metrics for k in m if (g := _AGENT_RETURN.fullmatch(k))})
     agent_returns = {a: v for a in agents if (v := _mean_of([m.get(f"return_{a}_mean") for m in metrics])) is not None}
     return MethodSummary(
         track=track.name,
@@ -343,6 +346,18 @@ def _duration(seconds: float) -> str:
     return f"{hours} h {rest // 60:02d} min"
 
 
+def md_text(value: Any) -> str:
+    """``value`` as markdown that shows it as it is, also inside a table cell.
+
+    Every string that comes from a result file or the command line goes through here before it
+    is written into markdown: control characters (newlines included) become visible escapes
+    (``\\n``), so a row cannot be broken; ``\\ ` * _ [ ] |`` are backslash-escaped and ``< > &``
+    written as entities, so no text can add markup, links, code spans or HTML.
+    """
+    text = "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(value))
+    return _MD_SPECIAL.sub(lambda m: _MD_ENTITIES.get(m.group(), "\\" + m.group()), text)
+
+
 def _table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> list[str]:
     lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
     lines += ["| " + " | ".join(str(c).replace("|", "\\|") for c in row) + " |" for row in rows]
@@ -386,30 +401,72 @@ def write_tables(
     """Write ``README.md``, one page per track and ``seeds.md`` under ``out_dir``; returns their paths, sorted.
 
     ``suite_name`` is the suite that produced the (non-external) results; ``ValueError`` if a
-    result says otherwise, if there are no results or one is invalid. ``wall_time_s`` and
+    result says otherwise, if there are no results or one is invalid. Only the results that
+    follow the suite's protocol are ranked (:func:`soccerzoo.leaderboards.results.protocol_problems`);
+    the others (an external submission evaluated under another protocol) are listed apart, with
+    the difference, and ``ValueError`` if none is left to rank. ``wall_time_s`` and
     ``hardware`` are printed in the README when given. The pages link the plots that
-    :func:`soccerzoo.leaderboards.plots.write_plots` draws from the same results (before or after).
+    :func:`soccerzoo.leaderboards.plots.write_plots` draws from the ranked results (before or after).
     """
     suite = get_suite(suite_name)
     if wall_time_s is not None and (not isinstance(wall_time_s, (int, float)) or not math.isfinite(wall_time_s)):
         raise ValueError(f"wall_time_s must be a finite number or None, got {wall_time_s!r}")
-    summaries = summarise(results)
+    _check_results(results)
     _check_suite(results, suite_name)
+    ranked, apart = _ranked(results, suite)
+    summaries = summarise(ranked)
     out = Path(out_dir)
     by_track: dict[str, list[dict[str, Any]]] = {}
-    for data in results:
+    for data in ranked:
         by_track.setdefault(data["track"], []).append(data)
     written = []
     for name, methods in summaries.items():
         path = out / f"{name}.md"
-        atomic_write_text(path, _track_page(TRACKS[name], methods, by_track[name], suite_name))
+        apart_here = [entry for entry in apart if entry[0]["track"] == name]
+        atomic_write_text(path, _track_page(TRACKS[name], methods, by_track[name], suite_name, apart_here))
         written.append(path)
     readme = out / "README.md"
-    completeness = _completeness(results, suite)
-    atomic_write_text(readme, _readme(summaries, suite_name, suite.description, wall_time_s, hardware, completeness))
+    completeness = _completeness(ranked, suite)
+    text = _readme(summaries, suite_name, suite.description, wall_time_s, hardware, completeness, apart)
+    atomic_write_text(readme, text)
     written.append(readme)
-    written.append(write_seeds_table(results, out / "seeds.md", suite_name=suite_name))
+    written.append(write_seeds_table(ranked, out / "seeds.md", suite_name=suite_name))
     return sorted(written)
+
+
+def _ranked(
+    results: Sequence[dict[str, Any]], suite: Any
+) -> tuple[list[dict[str, Any]], list[tuple[dict[str, Any], list[str]]]]:
+    """The results that follow ``suite``'s protocol, and the others with why, sorted; ValueError if none is ranked."""
+    ranked, apart = split_by_protocol(sorted(results, key=_run_key), suite)
+    if not ranked:
+        first = apart[0]
+        raise ValueError(
+            f"none of the {len(results)} results follows the {suite.name} suite's protocol, so there is nothing to "
+            f"rank (for example {first[0]['track']} / {first[0]['method']}: {'; '.join(first[1])})"
+        )
+    return ranked, apart
+
+
+def _run_key(data: dict[str, Any]) -> tuple[str, str, int]:
+    return data["track"], data["method"], data["seed"]
+
+
+def _apart_section(apart: Sequence[tuple[dict[str, Any], list[str]]], *, title: str) -> list[str]:
+    """The results left out of the ranking, each with the ways its protocol differs; nothing if there are none."""
+    if not apart:
+        return []
+    rows = [[f"`{d['track']}`", md_text(d["method"]), d["kind"], str(d["seed"]), md_text("; ".join(why))]
+            for d, why in apart]  # fmt: skip
+    return [
+        title,
+        "",
+        "Valid results that do not follow this suite's evaluation protocol (environment arguments, evaluation "
+        "episodes, held-out seeds), so their scores do not compare with the ranked ones: listed here, not ranked.",
+        "",
+        *_table(["track", "method", "kind", "seed", "why it is not ranked"], rows),
+        "",
+    ]
 
 
 def _check_suite(results: Sequence[dict[str, Any]], suite_name: str) -> None:
@@ -448,10 +505,11 @@ def _readme(
     wall_time_s: float | None,
     hardware: str | None,
     completeness: str,
+    apart: Sequence[tuple[dict[str, Any], list[str]]] = (),
 ) -> str:
     lines = ["# SoccerZoo leaderboard", "", *_suite_line(suite_name, description), "", completeness, ""]
     if hardware:
-        lines.append(f"Hardware: {hardware}.")
+        lines.append(f"Hardware: {md_text(hardware)}.")
     if wall_time_s is not None:
         seconds = float(wall_time_s)
         exact = f" ({_f(seconds)} s)" if seconds >= 60 else ""  # a duration under a minute is already in seconds
@@ -471,7 +529,7 @@ def _readme(
         best = rank(methods)[0]
         rows.append([
             f"`{name}`",
-            best.method,
+            md_text(best.method),
             _interval(best.iqm),
             _interval(best.normalised_iqm),
             str(len(methods)),
@@ -484,8 +542,11 @@ def _readme(
     missing = sorted(set(TRACKS) - set(summaries))
     if missing:
         lines += ["", "No results for: " + ", ".join(f"`{m}`" for m in missing) + "."]
+    if apart:
+        lines += ["", f"{_plural(len(apart), 'result')} not ranked: see [Not ranked](#not-ranked)."]
     lines += [
         "",
+        *_apart_section(apart, title="## Not ranked"),
         *_across_tracks(summaries),
         "",
         "The seeds' experiments beside SoccerZoo's: [seeds.md](seeds.md).",
@@ -528,13 +589,13 @@ def _across_tracks(summaries: dict[str, dict[str, MethodSummary]]) -> list[str]:
     for algo in algos:
         tracks = [t for t in summaries if t in usable and algo in summaries[t]]
         if not tracks:
-            rows.append([algo, "none with both references", MISSING, MISSING, MISSING, MISSING, MISSING])
+            rows.append([md_text(algo), "none with both references", MISSING, MISSING, MISSING, MISSING, MISSING])
             continue
         k = min(summaries[t][algo].seeds for t in tracks)
         matrix = np.array([_first_seeds(summaries[t][algo], k, True) for t in tracks]).T  # (runs, tracks)
         agg = aggregate(matrix)
         rows.append([
-            algo,
+            md_text(algo),
             f"{len(tracks)}: " + ", ".join(f"`{t}`" for t in tracks),
             str(k),
             _interval(agg["iqm"]),
@@ -560,10 +621,10 @@ def _across_tracks(summaries: dict[str, dict[str, MethodSummary]]) -> list[str]:
             ys = np.array([_first_seeds(summaries[t][y], ky, False) for t in shared]).T
             p = probability_of_improvement(xs, ys)
             ci = probability_of_improvement_ci(xs, ys)
-            pairs.append([x, y, f"{len(shared)}: " + ", ".join(f"`{t}`" for t in shared), f"{kx} / {ky}",
-                          f"{_f(p)} [{_f(ci.low)}, {_f(ci.high)}]"])  # fmt: skip
+            pairs.append([md_text(x), md_text(y), f"{len(shared)}: " + ", ".join(f"`{t}`" for t in shared),
+                          f"{kx} / {ky}", f"{_f(p)} [{_f(ci.low)}, {_f(ci.high)}]"])  # fmt: skip
     if len(algos) < 2:
-        lines.append(f"Only one baseline ({algos[0]}) was run, so there is no pair to compare.")
+        lines.append(f"Only one baseline ({md_text(algos[0])}) was run, so there is no pair to compare.")
         return lines
     if not pairs:
         lines.append(
@@ -601,7 +662,11 @@ def _protocol_lines(runs: Sequence[dict[str, Any]]) -> list[str]:
 
 
 def _track_page(
-    track: Track, methods: dict[str, MethodSummary], runs: Sequence[dict[str, Any]], suite_name: str
+    track: Track,
+    methods: dict[str, MethodSummary],
+    runs: Sequence[dict[str, Any]],
+    suite_name: str,
+    apart: Sequence[tuple[dict[str, Any], list[str]]] = (),
 ) -> str:
     suite = SUITES[suite_name]
     score = "the mean evaluation return" if track.score == "return_mean" else "the goal difference per match"
@@ -624,7 +689,7 @@ def _track_page(
     header += ["env steps", "wall time per run (s)"]
     rows = []
     for s in rank(methods):
-        row = [s.method, s.kind, str(s.seeds), _interval(s.iqm), _interval(s.normalised_iqm),
+        row = [md_text(s.method), s.kind, str(s.seeds), _interval(s.iqm), _interval(s.normalised_iqm),
                _pm(s.score_mean, s.score_std), _pm(s.return_mean, s.return_std), _f(s.success_rate)]  # fmt: skip
         if match:
             row += [f"{_int(s.wins)} / {_int(s.draws)} / {_int(s.losses)}", _f(s.goals_for_mean),
@@ -639,6 +704,8 @@ def _track_page(
     not_run = [m for m in track.methods if m not in methods]
     if not_run:
         lines += ["", "Not run: " + ", ".join(not_run) + "."]
+    if apart:
+        lines += ["", *_apart_section(apart, title="## Not ranked")[:-1]]
     plots = []
     titles = {"curves": "Learning curves", "wdl": "Wins, draws and losses", "heatmap": "Ball position heat maps"}
     # without matplotlib write_plots cannot draw anything, so link nothing rather than missing files
@@ -699,9 +766,10 @@ def write_seeds_table(
     """Write ``seeds.md``: the seeds' set-play selection, corner-kick and VSSS experiments beside SoccerZoo's.
 
     ``suite_name`` defaults to the suite of the (non-external) results; ``ValueError`` if they
-    come from several suites, or for no results or an invalid one.
+    come from several suites, or for no results or an invalid one. Under a suite, only the
+    results that follow its protocol are shown (see :func:`write_tables`).
     """
-    summaries = summarise(results)
+    _check_results(results)
     if suite_name is None:
         suites = sorted({d["suite"] for d in results} - {"external"})
         if len(suites) > 1:
@@ -711,6 +779,9 @@ def write_seeds_table(
         if suite_name != "external":
             get_suite(suite_name)
         _check_suite(results, suite_name)
+    if suite_name != "external":
+        results = _ranked(results, get_suite(suite_name))[0]
+    summaries = summarise(results)
     runs = _by_track_method(results)
     smoke = suite_name == "smoke"
     lines = [

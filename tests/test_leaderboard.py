@@ -84,7 +84,7 @@ def test_plan_includes_references_and_filters_algorithms(tmp_path):
     assert {s.seed for s in plan(SMOKE, tmp_path, tracks=[FAST_TRACK], seeds=3) if s.method == "td3"} == {0, 1, 2}
     with pytest.raises(ValueError, match=r"unknown algorithm\(s\) \['a2c'\]"):
         plan(SMOKE, tmp_path, algos=["a2c"])
-    with pytest.raises(ValueError, match="seeds must be at least 1"):
+    with pytest.raises(ValueError, match=r"seeds must be within 1\.\.1000, got 0"):
         plan(SMOKE, tmp_path, seeds=0)
 
 
@@ -160,17 +160,16 @@ def test_validator_names_the_bad_field(good, change, field):
 def test_validator_checks_match_consistency(good):
     match = copy.deepcopy(good)
     match.update(track="full_match/setplay-weak", method="dqn")
-    match["protocol"] = {"env": "full_match", "env_args": {"control": "setplay", "opponent": "weak"},
-                         "episodes": 2, "eval_seed": 1_000_000}  # fmt: skip
-    match["episode_returns"] = [1.0, 0.0]
-    metrics = {"episodes": 2, "return_mean": 0.5, "return_std": 0.5, "wins": 1, "draws": 1, "losses": 0,
-               "goals_for_mean": 1.0, "goals_against_mean": 0.5, "goal_difference": 0.5, "score": 0.5}  # fmt: skip
+    match["protocol"] = protocol_of(SMOKE, get_track("full_match/setplay-weak"), "dqn")  # one match
+    match["episode_returns"] = [1.0]
+    metrics = {"episodes": 1, "return_mean": 1.0, "return_std": 0.0, "wins": 1, "draws": 0, "losses": 0,
+               "goals_for_mean": 1.5, "goals_against_mean": 0.5, "goal_difference": 1.0, "score": 1.0}  # fmt: skip
     match["metrics"] = metrics
     validate_result(match)
     for key, value, field in (
         ("wins", 2, "wins"),
-        ("goal_difference", 1.0, "goal_difference"),
-        ("score", 0.5 + 1, "score"),
+        ("goal_difference", 2.0, "goal_difference"),
+        ("score", 1.0 + 1, "score"),
     ):
         bad = copy.deepcopy(match)
         bad["metrics"][key] = value

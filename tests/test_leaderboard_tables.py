@@ -1,7 +1,14 @@
-"""The leaderboard's tables and plots from synthetic result files, checked against hand-computed values."""
+"""The leaderboard's tables and plots from synthetic result files, checked against hand-computed values.
+
+The synthetic results follow their suite's protocol, as the tables rank nothing else; so that
+each run can have two matches, the smoke suite here plays two evaluation matches per run
+(its own plays one).
+"""
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 import math
 import random
 import re
@@ -30,6 +37,12 @@ from soccerzoo.leaderboards.tracks import EVAL_SEED, TRACKS
 PNG = b"\x89PNG\r\n\x1a\n"
 
 
+@pytest.fixture(autouse=True)
+def two_matches_per_smoke_run(monkeypatch):
+    smoke = SUITES["smoke"]
+    monkeypatch.setitem(SUITES, "smoke", dataclasses.replace(smoke, eval_episodes={**smoke.eval_episodes, "match": 2}))
+
+
 def make_result(
     track_name: str,
     method: str,
@@ -45,17 +58,21 @@ def make_result(
     wall_time_s: float = 10.0,
 ) -> dict[str, Any]:
     """A result that passes validate_result: episode returns ``score -/+ spread`` (so return_mean is ``score``
-    and return_std ``spread``) or, for a match track, one episode per ``(goals for, goals against)``."""
+    and return_std ``spread``) or, for a match track, one episode per ``(goals for, goals against)``; repeated
+    to the suite's number of evaluation episodes (which keeps the mean and the std), 2 for an external one."""
     track = TRACKS[track_name]
     kind = "reference" if method in ("random", "scripted") else "baseline" if method in track.algos else "external"
     if kind == "external":
         suite = "external"
     env_args = track.env_args_for(method, evaluation=True)
+    episodes = 2
     if suite in SUITES:
         env_args = SUITES[suite].env_args(track, method, evaluation=True)
+        episodes = SUITES[suite].episodes(track)
     m: dict[str, Any] = {}
     if track.kind == "match":
-        assert matches, "a match track needs matches"
+        assert matches and episodes % len(matches) == 0, "a match track needs matches that fill the protocol's"
+        matches = matches * (episodes // len(matches))
         returns = [float(gf - ga) for gf, ga in matches]
         gf = sum(g for g, _ in matches) / len(matches)
         ga = sum(g for _, g in matches) / len(matches)
@@ -69,7 +86,7 @@ def make_result(
             success_rate=None,
         )
     else:
-        returns = [score - spread, score + spread]
+        returns = [score - spread, score + spread] * (episodes // 2)
     mean = sum(returns) / len(returns)
     m.update(
         episodes=len(returns),
@@ -118,16 +135,17 @@ def _heat(attack: float) -> list[list[float]]:
 VSSS_SAC = [1.0, 2.0, 3.0, 10.0]  # IQM: drop one from each end -> (2 + 3) / 2 = 2.5; mean 4
 
 
-def synthetic_results(*, seeds_ddpg: int = 2) -> list[dict[str, Any]]:
+def synthetic_results(*, seeds_ddpg: int = 2, suite: str = "smoke") -> list[dict[str, Any]]:
+    make = functools.partial(make_result, suite=suite)
     results = []
     # vsss/attacker: random 0, scripted 2 -> normalised = score / 2
     for s in (0, 1):
-        results.append(make_result("vsss/attacker", "random", s, score=0.0))
-        results.append(make_result("vsss/attacker", "scripted", s, score=2.0))
+        results.append(make("vsss/attacker", "random", s, score=0.0))
+        results.append(make("vsss/attacker", "scripted", s, score=2.0))
     for s, v in enumerate(VSSS_SAC):
         curve = [(0, 0.0), (50, v / 2), (100, v)]
         results.append(
-            make_result(
+            make(
                 "vsss/attacker",
                 "sac",
                 s,
@@ -139,7 +157,7 @@ def synthetic_results(*, seeds_ddpg: int = 2) -> list[dict[str, Any]]:
     ddpg_scores = [1.0, 1.5][:seeds_ddpg]
     for s, v in enumerate(ddpg_scores):
         curve = [(0, 0.0), (40, 3.0), (100, v)]  # peaks, then falls while the difficulty rises
-        results.append(make_result("vsss/attacker", "ddpg", s, score=v, curve=curve, metrics={"final_difficulty": 1.0}))
+        results.append(make("vsss/attacker", "ddpg", s, score=v, curve=curve, metrics={"final_difficulty": 1.0}))
     # the difficulty along ddpg's curve
     for r in results:
         if r["method"] == "ddpg":
@@ -148,14 +166,14 @@ def synthetic_results(*, seeds_ddpg: int = 2) -> list[dict[str, Any]]:
     # corner_kick/macro: td3 and sac tie on IQM (2.5), sac has the higher mean (3.75 > 2.5)
     for s, (a, b) in enumerate(zip([1.0, 2.0, 3.0, 4.0], [0.0, 2.0, 3.0, 10.0])):
         agents = {"return_kicker_mean": 1.25, "return_crosser_mean": -2.5}
-        results.append(make_result("corner_kick/macro", "td3", s, score=a, metrics=agents))
-        results.append(make_result("corner_kick/macro", "sac", s, score=b, metrics=agents))
-    results.append(make_result("corner_kick/macro", "random", 0, score=-1.0, metrics={"return_kicker_mean": -0.5}))
+        results.append(make("corner_kick/macro", "td3", s, score=a, metrics=agents))
+        results.append(make("corner_kick/macro", "sac", s, score=b, metrics=agents))
+    results.append(make("corner_kick/macro", "random", 0, score=-1.0, metrics={"return_kicker_mean": -0.5}))
     # full_match/setplay-weak: dqn two seeds
-    results.append(make_result("full_match/setplay-weak", "dqn", 0, matches=[(2, 0), (1, 1)], heatmap=_heat(3.0)))
-    results.append(make_result("full_match/setplay-weak", "dqn", 1, matches=[(0, 1), (3, 0)], heatmap=_heat(2.0)))
-    results.append(make_result("full_match/setplay-weak", "scripted", 0, matches=[(1, 1), (0, 0)], heatmap=_heat(0.0)))
-    results.append(make_result("full_match/setplay-weak", "random", 0, matches=[(0, 2), (0, 1)], heatmap=_heat(-1.0)))
+    results.append(make("full_match/setplay-weak", "dqn", 0, matches=[(2, 0), (1, 1)], heatmap=_heat(3.0)))
+    results.append(make("full_match/setplay-weak", "dqn", 1, matches=[(0, 1), (3, 0)], heatmap=_heat(2.0)))
+    results.append(make("full_match/setplay-weak", "scripted", 0, matches=[(1, 1), (0, 0)], heatmap=_heat(0.0)))
+    results.append(make("full_match/setplay-weak", "random", 0, matches=[(0, 2), (0, 1)], heatmap=_heat(-1.0)))
     return results
 
 
@@ -267,9 +285,7 @@ def test_readme_track_pages_and_formatting(tmp_path: Path) -> None:
 
 
 def test_too_few_seeds_sentence_and_standard_suite(tmp_path: Path) -> None:
-    results = [r for r in synthetic_results(seeds_ddpg=1) if r["seed"] == 0]
-    results = [{**r, "suite": "standard", "protocol": {**r["protocol"], "env_args": SUITES["standard"].env_args(
-        TRACKS[r["track"]], r["method"], evaluation=True)}} for r in results]  # fmt: skip
+    results = [r for r in synthetic_results(seeds_ddpg=1, suite="standard") if r["seed"] == 0]
     write_tables(results, tmp_path, suite_name="standard")
     readme = (tmp_path / "README.md").read_text()
     assert "Produced by the `standard` suite: budgets that separate the methods" in readme
