@@ -12,7 +12,9 @@
 The first form plans every (track, method, seed) of the suite, skips the finished ones, runs
 the rest with an overall progress bar and a status line per run, then writes the tables and
 plots into ``--out`` (default ``runs/leaderboard/<suite>``): ``README.md``, one page per track,
-``seeds.md`` and ``plots/``. ``leaderboards/`` in the repository holds the committed ones.
+``seeds.md`` and ``plots/``. ``leaderboards/`` in the repository holds the committed ones. While
+it runs it holds the output folder: a second ``soccerzoo leaderboard`` on the same folder is
+refused with a message naming the folder and the first one's pid.
 
 ``add`` accepts an external result only if its evaluation protocol (environment arguments,
 evaluation episodes, held-out seeds) is the ``--suite``'s for its track, and says how it
@@ -57,6 +59,7 @@ def add_parser(commands: Any) -> None:
 
 
 def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+    from .locks import FolderLockedError
     from .results import ResultError
     from .suites import get_suite
 
@@ -77,13 +80,13 @@ def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         if args.action == "tables":
             return 0 if _tables(out, suite.name) else 1
         return _run(args, suite, out, parser)
-    except ResultError as err:
+    except (ResultError, FolderLockedError) as err:
         print(f"soccerzoo leaderboard: error: {err}", file=sys.stderr)
         return 2
 
 
 def _run(args: argparse.Namespace, suite: Any, out: Path, parser: argparse.ArgumentParser) -> int:
-    from .runner import MAX_WORKERS, hardware, plan, run_suite
+    from .runner import MAX_WORKERS, output_lock, plan
 
     if args.address and args.backend != "ray":
         parser.error("--address needs --backend ray")
@@ -93,6 +96,13 @@ def _run(args: argparse.Namespace, suite: Any, out: Path, parser: argparse.Argum
         parser.error(str(err))
     if not 1 <= args.workers <= MAX_WORKERS:
         parser.error(f"--workers must be within 1..{MAX_WORKERS}, got {args.workers}")
+    with output_lock(out):  # FolderLockedError (another leaderboard works here) is reported by run()
+        return _run_locked(args, suite, out, specs)
+
+
+def _run_locked(args: argparse.Namespace, suite: Any, out: Path, specs: list[Any]) -> int:
+    from .runner import hardware, run_suite
+
     print(f"suite {suite.name}: {len(specs)} runs on {len({s.track for s in specs})} tracks into {out} "
           f"({args.backend}, {args.workers} worker{'s' if args.workers > 1 else ''}); expected: "
           f"{suite.expected_wall_time}", flush=True)  # fmt: skip

@@ -5,6 +5,13 @@ and nothing else counts as finished, so:
 
 - rerunning a suite skips the runs whose result file is there and valid for the same
   protocol (a file from another suite's protocol is redone);
+- a run is locked while it runs (``OUT/locks/<track-slug>-<method>-seed<N>.lock``), and the
+  whole output folder while a ``soccerzoo leaderboard`` works in it (``OUT/.leaderboard.lock``,
+  :func:`output_lock`): a second process on the same run or folder is refused, naming it and
+  the holder's pid (:mod:`soccerzoo.leaderboards.locks`);
+- pool workers die with the leaderboard process that started them (on Linux the kernel kills
+  them; everywhere, a worker checks its parent before each run and before writing a result),
+  so a killed leaderboard leaves no worker writing results behind it;
 - a baseline killed midway resumes from its last checkpoint (``runs/<track>/<algo>/seed<N>/resume.pt``,
   the same exact resume as ``soccerzoo train --resume``) or, with none yet, starts again from
   nothing; a half-written result cannot exist, so no run is counted twice or half.
@@ -27,6 +34,8 @@ import logging
 import os
 import platform
 import shutil
+import signal
+import sys
 import time
 import warnings
 from collections.abc import Callable, Iterable
@@ -35,11 +44,22 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
+from .locks import FolderLockedError, folder_lock
 from .results import ResultError, load_result, result_path, track_score, write_result
 from .suites import Suite, get_suite
 from .tracks import EVAL_SEED, REFERENCES, TRACKS, Track, get_track
 
-__all__ = ["RunSpec", "plan", "execute", "run_suite", "hardware", "protocol_of", "baseline_config", "is_finished"]
+__all__ = [
+    "RunSpec",
+    "plan",
+    "execute",
+    "run_suite",
+    "output_lock",
+    "hardware",
+    "protocol_of",
+    "baseline_config",
+    "is_finished",
+]
 
 
 MAX_SEEDS = 1000  # seeds per baseline: the full suite has 10; more is a typo, not a plan
@@ -71,6 +91,11 @@ class RunSpec:
     @property
     def run_dir(self) -> Path:
         return Path(self.out) / "runs" / self.track.replace("/", "-") / self.method / f"seed{self.seed}"
+
+    @property
+    def lock_file(self) -> Path:
+        """Held while the run runs; outside ``run_dir``, which a restarted run deletes."""
+        return Path(self.out) / "locks" / f"{self.track.replace('/', '-')}-{self.method}-seed{self.seed}.lock"
 
 
 def plan(
@@ -123,12 +148,30 @@ def is_finished(spec: RunSpec) -> bool:
     return data["suite"] == spec.suite
 
 
+def output_lock(out: str | os.PathLike[str]) -> contextlib.AbstractContextManager[None]:
+    """Hold the output folder ``out`` for one leaderboard invocation (``with output_lock(out): ...``);
+    :class:`~soccerzoo.leaderboards.locks.FolderLockedError` naming it and the holder's pid if another holds it."""
+    return folder_lock(Path(out) / ".leaderboard.lock", out, "another soccerzoo leaderboard")
+
+
 def execute(spec: RunSpec, progress: bool = False) -> dict[str, Any]:
     """Run ``spec`` unless it has finished; returns ``{"spec", "status", "wall_time_s", "score"}``.
 
     ``status`` is ``"skipped"`` (a valid result was there), ``"done"``, or ``"failed"`` with
-    the error's message in ``"error"`` (a failed run writes no result).
+    the error's message in ``"error"`` (a failed run writes no result). The run holds its lock
+    (``spec.lock_file``) throughout: if another process holds it, the run fails at once with
+    a message naming the run's folder and that process.
     """
+    _exit_if_orphaned()
+    folder = spec.run_dir if spec.kind == "baseline" else spec.result_file
+    try:
+        with folder_lock(spec.lock_file, folder, f"another run of {spec.label}"):
+            return _execute_locked(spec, progress)
+    except FolderLockedError as err:
+        return {"spec": asdict(spec), "status": "failed", "wall_time_s": 0.0, "score": None, "error": str(err)}
+
+
+def _execute_locked(spec: RunSpec, progress: bool) -> dict[str, Any]:
     if is_finished(spec):
         return {"spec": asdict(spec), "status": "skipped", "wall_time_s": 0.0, "score": None}
     started = time.perf_counter()
@@ -140,6 +183,7 @@ def execute(spec: RunSpec, progress: bool = False) -> dict[str, Any]:
     except Exception as err:  # one broken run must not take the suite down; it is reported and not counted
         return {"spec": asdict(spec), "status": "failed", "wall_time_s": time.perf_counter() - started,
                 "score": None, "error": f"{type(err).__name__}: {err}"}  # fmt: skip
+    _exit_if_orphaned()  # the leaderboard was killed during the run: write nothing
     write_result(spec.result_file, data)
     score = data["metrics"]["score"]
     return {"spec": asdict(spec), "status": "done", "wall_time_s": data["wall_time_s"], "score": score}
@@ -319,17 +363,66 @@ def run_suite(
             statuses.append(execute(spec))
             report(statuses[-1])
         return statuses
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor, as_completed
+    from concurrent.futures import as_completed
 
-    # spawn: torch and pybullet are not fork-safe once initialised
-    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+    with _worker_pool(workers) as pool:
         futures = {pool.submit(execute, spec): i for i, spec in enumerate(specs)}
         statuses: list[Any] = [None] * len(specs)
         for future in as_completed(futures):
             statuses[futures[future]] = future.result()
             report(statuses[futures[future]])
     return statuses
+
+
+# -- pool workers die with their leaderboard --------------------------------------------------------------------------
+_PARENT_PID: int | None = None  # in a pool worker: the leaderboard process that started it; None elsewhere
+_PR_SET_PDEATHSIG = 1  # from <linux/prctl.h>
+
+
+def _worker_pool(workers: int) -> Any:
+    """A ``ProcessPoolExecutor`` of ``workers`` spawned processes that die with this one (:func:`_die_with_parent`)."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    # spawn: torch and pybullet are not fork-safe once initialised
+    return ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"),
+                               initializer=_die_with_parent, initargs=(os.getpid(),))  # fmt: skip
+
+
+def _die_with_parent(parent_pid: int) -> None:
+    """Pool-worker initializer: this worker dies when ``parent_pid``, the leaderboard process, dies.
+
+    On Linux the kernel sends it SIGKILL then (``PR_SET_PDEATHSIG``; strictly, when the thread
+    that started it ends: the pool starts its workers from the thread that submits, here the
+    main thread). If the parent died before the request took effect, this worker already has
+    another parent: the check right after catches that. Without prctl (other systems),
+    :func:`execute` still checks the parent before each run and before writing a result.
+    """
+    global _PARENT_PID
+    _PARENT_PID = parent_pid
+    _set_parent_death_signal(signal.SIGKILL)
+    _exit_if_orphaned()
+
+
+def _set_parent_death_signal(sig: int) -> bool:
+    """Ask Linux to send ``sig`` to this process when its parent dies; False where that cannot be done."""
+    if not sys.platform.startswith("linux"):
+        return False
+    import ctypes
+
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        zero = ctypes.c_ulong(0)
+        done = libc.prctl(ctypes.c_int(_PR_SET_PDEATHSIG), ctypes.c_ulong(int(sig)), zero, zero, zero)
+    except (OSError, AttributeError):  # no libc with prctl (an unusual Linux build)
+        return False
+    return done == 0
+
+
+def _exit_if_orphaned() -> None:
+    """In a pool worker whose leaderboard process has died: exit at once, running and writing nothing more."""
+    if _PARENT_PID is not None and os.getppid() != _PARENT_PID:
+        os._exit(1)
 
 
 def _run_ray(specs: list[RunSpec], workers: int, address: str | None, report) -> list[dict[str, Any]]:
