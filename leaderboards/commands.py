@@ -216,9 +216,10 @@ def _validate(files: list[str], parser: argparse.ArgumentParser) -> int:
             print(f"invalid: {err}")
             bad += 1
             continue
-        suites = " and ".join(matching_suites(data))
-        print(f"valid:   {name} ({data['track']}, {data['method']}, seed {data['seed']}; ranked on the {suites} "
-              f"suite's tables)")  # fmt: skip
+        suites = matching_suites(data)
+        boards = f"{' and '.join(suites)} suite{'s' if len(suites) > 1 else ''}"
+        print(f"valid:   {name} ({data['track']}, {data['method']}, seed {data['seed']}; ranked on the tables "
+              f"of the {boards})")  # fmt: skip
     return 1 if bad else 0
 
 

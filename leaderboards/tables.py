@@ -442,7 +442,7 @@ def _ranked(
     if not ranked:
         first = apart[0]
         raise ValueError(
-            f"none of the {len(results)} results follows the {suite.name} suite's protocol, so there is nothing to "
+            f"no result of the {len(results)} given follows the {suite.name} suite's protocol, so there is nothing to "
             f"rank (for example {first[0]['track']} / {first[0]['method']}: {'; '.join(first[1])})"
         )
     return ranked, apart

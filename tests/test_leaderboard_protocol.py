@@ -98,6 +98,8 @@ def test_tables_list_a_result_of_another_protocol_apart_and_do_not_rank_it(tmp_p
         assert rows == [f"| `corner_kick/macro` | my-method | external | 0 | {why} |"]
     methods = page.split("## Methods")[1].split("## Not ranked")[0]
     assert "my-method" not in methods
+    with pytest.raises(ValueError, match="no result of the 1 given follows the smoke suite's protocol"):
+        write_tables(results[2:], tmp_path / "none", suite_name="smoke")
 
 
 def test_tables_refuse_a_hand_edited_result_file_in_the_results_folder(tmp_path, capsys):
