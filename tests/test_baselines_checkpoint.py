@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import os
 import pickle
@@ -61,11 +62,13 @@ def payload(trained):
 def resave(tmp_path, payload, name="edited.pt"):
     """``payload`` saved with a digest that fits its edited contents (where it has any), so a
     test reaches the check it is about rather than the digest's."""
-    if isinstance(payload, dict) and isinstance(payload.get("metadata"), dict) and isinstance(payload.get("state"), dict):
-        try:
+    if (
+        isinstance(payload, dict)
+        and isinstance(payload.get("metadata"), dict)
+        and isinstance(payload.get("state"), dict)
+    ):
+        with contextlib.suppress(TypeError):  # a state that is not tables of tensors: no digest fits it
             payload["sha256"] = checkpoint_digest(payload["metadata"], payload["state"])
-        except TypeError:  # a state that is not tables of tensors: no digest fits it
-            pass
     path = tmp_path / name
     torch.save(payload, path)
     return path
@@ -369,8 +372,15 @@ def test_spaces_obs_size_out_of_range_is_refused(tmp_path, payload, value):
         lambda s: s.update(agent_action_sizes=[3]),  # larger than action_size
         lambda s: s.update(agent_action_sizes=[2, 2]),  # one per agent
     ],
-    ids=["no-agents", "repeated-agent", "agents-not-a-list", "discrete-not-bool", "negative-action-size",
-         "agent-size-too-big", "sizes-per-agent"],  # fmt: skip
+    ids=[
+        "no-agents",
+        "repeated-agent",
+        "agents-not-a-list",
+        "discrete-not-bool",
+        "negative-action-size",
+        "agent-size-too-big",
+        "sizes-per-agent",
+    ],  # fmt: skip
 )
 def test_spaces_of_the_wrong_shape_or_type_are_refused(tmp_path, payload, edit):
     edit(payload["metadata"]["spaces"])

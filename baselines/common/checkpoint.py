@@ -189,7 +189,9 @@ def _check_digest(path: Path, payload: dict[str, Any]) -> None:
     try:
         actual = checkpoint_digest(payload["metadata"], state)
     except (TypeError, ValueError, RuntimeError) as err:
-        raise CheckpointError(f"{path}: metadata and state must be plain data and tensors ({excerpt(str(err))})") from None
+        raise CheckpointError(
+            f"{path}: metadata and state must be plain data and tensors ({excerpt(str(err))})"
+        ) from None
     if not hmac.compare_digest(actual, saved):
         raise CheckpointError(f"{path} is damaged: its contents do not match the digest it was saved with")
 
@@ -233,7 +235,9 @@ def _env_args_problem(env: str, env_args: dict[str, Any]) -> str | None:
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
             return f"env_args {key!r} must be a finite number, got {excerpt(value)}"
         if not 0 < value <= limit:
-            return f"env_args {key}={excerpt(value)} is outside (0, {limit}], the longest episode a checkpoint may ask for"
+            return (
+                f"env_args {key}={excerpt(value)} is outside (0, {limit}], the longest episode a checkpoint may ask for"
+            )
     return None
 
 

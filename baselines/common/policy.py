@@ -51,7 +51,9 @@ class Spaces:
         agents, sizes = data["agents"], data["agent_action_sizes"]
         if not isinstance(agents, list) or not 1 <= len(agents) <= SPACES_LIMITS["agents"] \
                 or not all(isinstance(a, str) and a for a in agents) or len(set(agents)) != len(agents):  # fmt: skip
-            raise ValueError(f"spaces.agents must be 1 to {SPACES_LIMITS['agents']} distinct names, got {excerpt(agents)}")
+            raise ValueError(
+                f"spaces.agents must be 1 to {SPACES_LIMITS['agents']} distinct names, got {excerpt(agents)}"
+            )
         obs_size = _count("obs_size", data["obs_size"], SPACES_LIMITS["obs_size"])
         action_size = _count("action_size", data["action_size"], SPACES_LIMITS["action_size"])
         if not isinstance(data["discrete"], bool):

@@ -153,8 +153,12 @@ def rng_state() -> dict[str, Any]:
     numpy = np.random.get_state(legacy=False)
     return {
         "python": random.getstate(),
-        "numpy": {"key": numpy["state"]["key"].tolist(), "pos": int(numpy["state"]["pos"]),
-                  "has_gauss": int(numpy["has_gauss"]), "gauss": float(numpy["gauss"])},  # fmt: skip
+        "numpy": {
+            "key": numpy["state"]["key"].tolist(),
+            "pos": int(numpy["state"]["pos"]),
+            "has_gauss": int(numpy["has_gauss"]),
+            "gauss": float(numpy["gauss"]),
+        },
         "torch": torch.get_rng_state(),
     }
 
@@ -169,8 +173,11 @@ def set_rng_state(state: dict[str, Any]) -> None:
             raise ValueError("NumPy's key must be 624 unsigned 32-bit ints")
         legacy = ("MT19937", key.astype(np.uint32), int(numpy["pos"]), int(numpy["has_gauss"]), float(numpy["gauss"]))
         generator = state["torch"]
-        if not isinstance(generator, torch.Tensor) or generator.dtype != torch.uint8 \
-                or generator.shape != torch.get_rng_state().shape:
+        if (
+            not isinstance(generator, torch.Tensor)
+            or generator.dtype != torch.uint8
+            or generator.shape != torch.get_rng_state().shape
+        ):
             raise TypeError("torch's state must be a uint8 tensor like torch.get_rng_state()'s")
         check = random.Random()
         check.setstate(python)  # raises for a malformed state before the real one changes

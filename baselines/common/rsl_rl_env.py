@@ -186,7 +186,9 @@ class RslRlVecEnv(VecEnv):
         for key, (shape, dtype) in expected.items():
             value = snapshot[key]
             if not isinstance(value, torch.Tensor) or tuple(value.shape) != shape or value.dtype != dtype:
-                found = f"{tuple(value.shape)} {value.dtype}" if isinstance(value, torch.Tensor) else type(value).__name__
+                found = (
+                    f"{tuple(value.shape)} {value.dtype}" if isinstance(value, torch.Tensor) else type(value).__name__
+                )
                 raise ValueError(f"RslRlVecEnv snapshot: {key!r} must be {shape} {dtype}, found {found}")
         obs = {key: snapshot[key].to(self.device) for key in ("policy", "critic")}
         self._obs = TensorDict(obs, batch_size=[self.num_envs], device=self.device)

@@ -16,9 +16,10 @@ collector's current observation. ``--resume`` loads it, cuts the logs back to th
 carries on, so a killed run ends where an uninterrupted one would, with the same weights on
 batched environments (tested). The file holds plain data only and is read with
 ``torch.load(weights_only=True)`` (:mod:`.resume`): a crafted ``resume.pt`` cannot run code,
-and a damaged one raises :class:`~.resume.ResumeError` naming it. The PettingZoo-only environments (corner kick, set-play
-selection) cannot save their worlds mid-episode; there the episodes in progress when the
-run was saved start again after a resume (same budget and schedule, different samples).
+and a damaged one raises :class:`~.resume.ResumeError` naming it. The PettingZoo-only
+environments (corner kick, set-play selection) cannot save their worlds mid-episode; there
+the episodes in progress when the run was saved start again after a resume (same budget and
+schedule, different samples).
 """
 
 from __future__ import annotations
@@ -29,8 +30,7 @@ import os
 import platform
 import random
 import time
-from collections.abc import Iterator
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any

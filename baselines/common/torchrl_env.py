@@ -143,8 +143,8 @@ class BatchedTorchRLEnv(EnvBase):
         from .resume import tensordict_from_state
 
         if not isinstance(snapshot, dict) or set(snapshot) != {"batched", "next_start"}:
-            raise ValueError(f"an environment snapshot must be {{'batched': ..., 'next_start': ...}}, got "
-                             f"{sorted(snapshot) if isinstance(snapshot, dict) else type(snapshot).__name__}")  # fmt: skip
+            got = sorted(snapshot) if isinstance(snapshot, dict) else type(snapshot).__name__
+            raise ValueError(f"an environment snapshot must be {{'batched': ..., 'next_start': ...}}, got {got}")
         next_start = self._checked_observation("next_start", tensordict_from_state(snapshot["next_start"]))
         restored = self._checked_observation("the collector's observation", tensordict_from_state(current))
         if restored is None:

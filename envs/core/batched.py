@@ -128,7 +128,9 @@ class BatchedEnvBase(abc.ABC):
         restored = {name: self._checked_array(name, arrays[name], _get(*fields[name])) for name in expected_arrays}
         for name, value in counters.items():
             if isinstance(value, bool) or not isinstance(value, int) or value < 0:
-                raise ValueError(f"batched env state: counter {name!r} must be a non-negative int, got {excerpt(value)}")
+                raise ValueError(
+                    f"batched env state: counter {name!r} must be a non-negative int, got {excerpt(value)}"
+                )
             restored[name] = value
         rng = self._checked_rng(state.get("rng"))
         for name, value in restored.items():
@@ -181,7 +183,9 @@ class BatchedEnvBase(abc.ABC):
             return None
         kind = "numpy" if self.backend == "numpy" else "torch"
         if not isinstance(saved, dict) or saved.get("kind") != kind or set(saved) != {"kind", "state"}:
-            raise ValueError(f"batched env state: 'rng' must be {{'kind': {kind!r}, 'state': ...}}, got {excerpt(saved)}")
+            raise ValueError(
+                f"batched env state: 'rng' must be {{'kind': {kind!r}, 'state': ...}}, got {excerpt(saved)}"
+            )
         rng = self._ops.make_rng(0)
         try:
             if kind == "numpy":
@@ -191,7 +195,9 @@ class BatchedEnvBase(abc.ABC):
             else:
                 rng.set_state(saved["state"].cpu())
         except (TypeError, ValueError, KeyError, RuntimeError) as err:
-            raise ValueError(f"batched env state: 'rng' is not a {kind} generator state ({excerpt(str(err))})") from None
+            raise ValueError(
+                f"batched env state: 'rng' is not a {kind} generator state ({excerpt(str(err))})"
+            ) from None
         return rng
 
     @property
