@@ -163,11 +163,12 @@ def saved_state(killed_run) -> dict:
         (lambda s: s.update(version=1), "resume version 1"),
         (lambda s: s["progress"].update(steps="many"), "'progress' must hold the counts"),
         (lambda s: s["progress"].pop("updates"), "'progress' must hold the counts"),
+        (lambda s: s["progress"].update(steps=10**9), "at step 1000000000, beyond the run's 256"),
         (lambda s: s.update(wall=-1.0), "'wall' must be a finite number"),
         (lambda s: s.update(curve="steep"), "'curve' must be a list"),
         (lambda s: s.update(config=[1]), "'config' must be a dict"),
     ],
-    ids=["format", "version", "progress-type", "progress-key", "wall", "curve", "config"],
+    ids=["format", "version", "progress-type", "progress-key", "progress-beyond", "wall", "curve", "config"],
 )
 def test_resume_pt_with_bad_run_fields_names_the_file(tmp_path, killed_run, edit, message):
     out = copy_run(killed_run, tmp_path / "run")

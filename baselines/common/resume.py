@@ -77,7 +77,8 @@ def read_resume(path: str | Path) -> dict[str, Any]:
     except Exception as err:  # torch raises many kinds for an empty, cut or foreign file
         raise ResumeError(
             f"{path} cannot be read as a resume file: it is damaged or truncated, or holds something other than "
-            f"tensors and plain data, which is refused rather than unpickled ({type(err).__name__}: "
+            f"tensors and plain data, which is refused rather than unpickled (as are the pickled resume files "
+            f"of SoccerZoo before version {RESUME_VERSION}: start such a run again) ({type(err).__name__}: "
             f"{excerpt(str(err), MESSAGE_CHARS)})"
         ) from None
     if not isinstance(state, dict) or state.get("format") != RESUME_FORMAT:

@@ -123,6 +123,9 @@ class Run:
                                   next_checkpoint=train.checkpoint_every or self.total_steps)  # fmt: skip
         if self.resume_state is not None:
             self.progress = _Progress(**self.resume_state["progress"])
+            if self.progress.steps > self.total_steps:
+                raise ResumeError(f"{self.resume_path}: it is at step {self.progress.steps}, beyond the run's "
+                                  f"{self.total_steps}")  # fmt: skip
         _seed_everything(train.seed)
         env_args = dict(config.env_args)
         if self.curriculum_enabled:
