@@ -359,8 +359,9 @@ def md_text(value: Any) -> str:
 
 
 def _table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> list[str]:
+    """A markdown table; its cells are markdown already (a string from a file has been through :func:`md_text`)."""
     lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
-    lines += ["| " + " | ".join(str(c).replace("|", "\\|") for c in row) + " |" for row in rows]
+    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
     return lines
 
 
@@ -452,14 +453,14 @@ def _run_key(data: dict[str, Any]) -> tuple[str, str, int]:
     return data["track"], data["method"], data["seed"]
 
 
-def _apart_section(apart: Sequence[tuple[dict[str, Any], list[str]]], *, title: str) -> list[str]:
+def _apart_section(apart: Sequence[tuple[dict[str, Any], list[str]]]) -> list[str]:
     """The results left out of the ranking, each with the ways its protocol differs; nothing if there are none."""
     if not apart:
         return []
     rows = [[f"`{d['track']}`", md_text(d["method"]), d["kind"], str(d["seed"]), md_text("; ".join(why))]
             for d, why in apart]  # fmt: skip
     return [
-        title,
+        "## Not ranked",
         "",
         "Valid results that do not follow this suite's evaluation protocol (environment arguments, evaluation "
         "episodes, held-out seeds), so their scores do not compare with the ranked ones: listed here, not ranked.",
@@ -546,7 +547,7 @@ def _readme(
         lines += ["", f"{_plural(len(apart), 'result')} not ranked: see [Not ranked](#not-ranked)."]
     lines += [
         "",
-        *_apart_section(apart, title="## Not ranked"),
+        *_apart_section(apart),
         *_across_tracks(summaries),
         "",
         "The seeds' experiments beside SoccerZoo's: [seeds.md](seeds.md).",
@@ -705,7 +706,7 @@ def _track_page(
     if not_run:
         lines += ["", "Not run: " + ", ".join(not_run) + "."]
     if apart:
-        lines += ["", *_apart_section(apart, title="## Not ranked")[:-1]]
+        lines += ["", *_apart_section(apart)[:-1]]
     plots = []
     titles = {"curves": "Learning curves", "wdl": "Wins, draws and losses", "heatmap": "Ball position heat maps"}
     # without matplotlib write_plots cannot draw anything, so link nothing rather than missing files

@@ -239,8 +239,13 @@ def test_markdown_escapes_what_would_break_a_row_or_add_markup():
 
 def test_strings_from_files_cannot_break_the_tables(tmp_path):
     results = [make_result(TRACK, "random", score=-1.0), make_result(TRACK, "scripted", score=2.0)]
+    results.append(make_result(TRACK, "my_method", score=1.0))  # "_" is markup: escaped, not italics
     write_tables(results, tmp_path, suite_name="smoke", hardware="cpu | x\n\n# <script>alert(1)</script>")
     readme = (tmp_path / "README.md").read_text()
     line = next(row for row in readme.splitlines() if row.startswith("Hardware:"))
     assert line == "Hardware: cpu \\| x\\\\n\\\\n# &lt;script&gt;alert(1)&lt;/script&gt;."
     assert "<script>" not in readme
+    page = (tmp_path / "corner_kick" / "macro.md").read_text()
+    header, _, *rows = [row for row in page.split("## Methods")[1].splitlines() if row.startswith("|")]
+    assert "| my\\_method | external |" in page
+    assert all(len(re.split(r"(?<!\\)\|", row)) == len(header.split("|")) for row in rows)  # no cell split
