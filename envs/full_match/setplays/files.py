@@ -116,10 +116,15 @@ each entry a set play as above, with or without its own ``format`` and ``version
 one-set-play format for editors; it cannot say everything (roles that must exist, the step
 chain), which the readers check.
 
+Strings hold no control characters (Unicode category Cc, such as a NUL byte or an escape, nor
+the line and paragraph separators U+2028 and U+2029); only the ``comment`` may hold tabs and
+line breaks.
+
 Limits: a file at most :data:`MAX_FILE_BYTES` (4 MiB; pass ``max_bytes`` to read bigger
-libraries), nesting at most :data:`MAX_DEPTH` (64) levels, at most :data:`MAX_SETPLAYS`
-(10 000) set plays per library or folder, plus the set play's own :data:`~.language.LIMITS`
-(11 players a side, 32 steps, 16 condition levels, ...). Every problem in a file is a
+libraries), nesting at most :data:`MAX_DEPTH` (64) levels, at most one JSON object or list per
+8 bytes of the size limit (an object costs tens of bytes once read), at most
+:data:`MAX_SETPLAYS` (10 000) set plays per library or folder, plus the set play's own
+:data:`~.language.LIMITS` (11 players a side, 32 steps, 16 condition levels, ...). Every problem in a file is a
 :class:`~.language.SetplayError` naming the file and the place
 (``plays/corner.json: steps[1].behaviours[0].action: unknown behaviour 'kick'``), or the
 line and column for text that is not JSON at all.
@@ -187,6 +192,9 @@ What is read, and how:
   ``(zone :name their_back/center_left)`` a named region.
 * Lexical: atoms, ``"strings"`` (``\\"`` and ``\\\\`` escapes), ``;`` comments to the end of the
   line; ``seq`` and ``list`` are interchangeable. A file may hold several ``(setplay ...)``.
+* Sizes, checked while reading: a word or string at most 4096 characters, a ``(list ...)`` at
+  most 256 items (``:steps`` at most 32), an ``(and ...)`` or ``(or ...)`` at most 256
+  operands, at most 11 roles a team.
 
 Any other construct (``markl``, ``oline``, ``clear``, ``tackle``, ``attentionTo``,
 ``CondClearPassToRegion``, unknown keywords, ...) is a :class:`~.language.SetplayError`
@@ -209,6 +217,7 @@ from pathlib import Path
 from typing import Any
 
 from ...core.atomic import atomic_write_text
+from ...core.validation import excerpt
 from .language import (
     ACTIONS,
     CONDITION_LEAVES,
@@ -219,6 +228,8 @@ from .language import (
     PLAY_MODES,
     ROLE_PATTERN,
     TRUE,
+    UNPRINTABLE,
+    UNPRINTABLE_IN_TEXT,
     VERTICAL_ZONES,
     Behaviour,
     Condition,
@@ -228,6 +239,7 @@ from .language import (
     SetplayError,
     Step,
     check_setplay,
+    check_text,
 )
 
 __all__ = [
@@ -262,11 +274,12 @@ VERSION = 1
 MAX_FILE_BYTES = 4 * 1024 * 1024  # per file read (JSON or s-expression)
 MAX_DEPTH = 64  # nesting of JSON objects/arrays or of s-expression parentheses
 MAX_SETPLAYS = 10_000  # per library file or folder
+_BYTES_PER_CONTAINER = 8  # a JSON text of at most N bytes holds at most N / 8 objects and lists
 POINT_RADIUS = 1.0  # m: half-side of the square an FCPortugal point region stands for
 SCHEMA_PATH = Path(__file__).with_name("setplay.schema.json")
 
 _NAME = LIMITS["name_length"]  # names, roles, ops, zones, idea, author
-_COMMENT = 4096  # the comment (check_setplay's limit too)
+_COMMENT = LIMITS["comment_length"]  # the comment (check_setplay's limit too)
 _WIDTH = 100  # the pretty printer keeps a value on one line up to this width
 _SUFFIXES = (".json", ".sexp")
 
@@ -298,9 +311,9 @@ def _show(value: Any) -> str:
     if isinstance(value, int) and abs(value) > 10**20:  # repr refuses integers of more than 4300 digits
         return f"an integer of {value.bit_length()} bits"
     if isinstance(value, (int, float)):
-        return _clip(repr(value))
+        return excerpt(value)
     if isinstance(value, str):
-        return f"the string {json.dumps(_clip(value))}"
+        return f"the string {excerpt(value)}"
     if isinstance(value, Mapping):
         return "an object {...}"
     if isinstance(value, (list, tuple)):
@@ -338,6 +351,9 @@ class _Invalid:
     def __init__(self, text: str):
         self.text = text
 
+    def __repr__(self) -> str:  # what excerpt() shows in a message
+        return self.text
+
 
 def _parse_int(text: str) -> int | _Invalid:
     # Python refuses to convert integers of more than 4300 digits with a bare ValueError
@@ -360,14 +376,20 @@ def _line_col(text: str, pos: int) -> str:
     return f"line {line}, column {pos - (text.rfind(chr(10), 0, pos) + 1) + 1}"
 
 
-def _check_json_depth(text: str) -> None:
-    depth = 0
+def _check_json_depth(text: str, max_containers: int) -> None:
+    """Nesting at most :data:`MAX_DEPTH` and at most ``max_containers`` objects and lists in all
+    (each costs tens of bytes once parsed: ``[{},{},...]`` would take 30 times its size)."""
+    depth = containers = 0
     for m in _JSON_NESTING.finditer(text):
         ch = m.group()
         if ch in "[{":
             depth += 1
+            containers += 1
             if depth > MAX_DEPTH:
                 raise SetplayError(_line_col(text, m.start()), f"nested deeper than {MAX_DEPTH} levels")
+            if containers > max_containers:
+                message = f"more than {max_containers} objects and lists in all (one per {_BYTES_PER_CONTAINER} bytes)"
+                raise SetplayError(_line_col(text, m.start()), message)
         elif ch in "]}":
             depth -= 1
 
@@ -396,7 +418,7 @@ def _parse_json(text: str | bytes, source: str | None, limit: int = MAX_FILE_BYT
         raise SetplayError("", f"{len(text)} characters, more than the limit of {limit}", source)
     text = text.removeprefix("\ufeff")
     try:
-        _check_json_depth(text)
+        _check_json_depth(text, max(1, limit // _BYTES_PER_CONTAINER))
         return json.loads(text, object_pairs_hook=_object_pairs, parse_constant=_parse_constant, parse_int=_parse_int)
     except SetplayError as err:
         raise _resourced(err, source) from None
@@ -447,11 +469,12 @@ def _int(where: str, value: Any) -> int:
     return value
 
 
-def _str(where: str, value: Any, limit: int = _NAME) -> str:
+def _str(where: str, value: Any, limit: int = _NAME, lines: bool = False) -> str:
+    """A string of at most ``limit`` characters, Unicode text without control characters
+    (``lines``: free text, which may hold tabs and line breaks)."""
     if not isinstance(value, str):
         raise SetplayError(where, f"must be a string, got {_show(value)}")
-    if len(value) > limit:
-        raise SetplayError(where, f"is {len(value)} characters long, more than the limit of {limit}")
+    check_text(where, value, limit, lines=lines)
     try:
         value.encode("utf-8")
     except UnicodeEncodeError:
@@ -614,7 +637,7 @@ def _setplay(where: str, value: Any, top: bool) -> Setplay:
         invertible=_bool(_join(where, "invertible"), d["invertible"]) if "invertible" in d else True,
         idea=_str(_join(where, "idea"), d["idea"]) if "idea" in d else "",
         author=_str(_join(where, "author"), d["author"]) if "author" in d else "",
-        comment=_str(_join(where, "comment"), d["comment"], _COMMENT) if "comment" in d else "",
+        comment=_str(_join(where, "comment"), d["comment"], _COMMENT, lines=True) if "comment" in d else "",
     )
 
 
@@ -807,7 +830,7 @@ def _read_text(path: Path, max_bytes: int) -> str:
     try:
         st = path.stat()
     except FileNotFoundError:
-        raise SetplayError("", "no such file or folder", source) from None
+        raise SetplayError("", "cannot read: no such file or folder", source) from None
     except OSError as err:
         raise SetplayError("", f"cannot read: {err.strerror or err}", source) from None
     except ValueError as err:  # a NUL byte in the path
@@ -888,6 +911,9 @@ _SEXP_TOKEN = re.compile(r'(?:\s+|;[^\n]*)*+(?:(\()|(\))|"([^"\\]*(?:\\.[^"\\]*)
 _NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d{1,3})?")
 _INTEGER = re.compile(r"[-+]?\d{1,9}")
 _SEXP_MODES = {m: m for m in PLAY_MODES} | {"corner_kick": "corner"}
+# items of one (list ...) and operands of one (and ...): bounded while reading, so that a huge
+# list is refused before it is mapped (role look-ups over an unbounded list were quadratic)
+_SEXP_ITEMS = LIMITS["condition_nodes"]
 
 
 class _SexpReader:
@@ -980,11 +1006,14 @@ class _SexpReader:
         if args >= 0 and len(positional) != args:
             raise self.error(node, f"({name} ...) takes {args} argument(s) besides keywords, got {len(positional)}")
 
-    def items(self, node: _Node, what: str) -> list[_Node]:
+    def items(self, node: _Node, what: str, limit: int = _SEXP_ITEMS) -> list[_Node]:
+        """The items of a ``(list ...)`` (or ``(seq ...)``), at most ``limit`` of them."""
         parts = self.form(node, f"(list ...) of {what}")
         if parts[0] not in ("list", "seq"):
             raise self.error(node, f"expected (list ...) of {what}, got ({_clip(parts[0])} ...)")
         self.expect(node, parts, args=-1)
+        if len(parts[1]) > limit:
+            raise self.error(node, f"(list ...) of {what} has {len(parts[1])} items, more than the limit of {limit}")
         return parts[1]
 
     # atoms --------------------------------------------------------------------------------------
@@ -1044,12 +1073,18 @@ class _SexpReader:
             raise self.error(node, f"expected a player (playerRole :roleName R), got ({_clip(parts[0])} ...)")
         if name.startswith("opp"):
             if name not in self.theirs:
-                self.theirs.append(name)
+                self.new_role(node, self.theirs, name, "their")
         elif self.declaring:
-            self.ours.append(name)  # a role named twice is reported by check_setplay
+            self.new_role(node, self.ours, name, "our")  # a role named twice is reported by check_setplay
         elif name not in self.ours:
             raise self.error(node, f"role {_clip(name)!r} is not one of the set play's :players {self.ours}")
         return name
+
+    def new_role(self, node: _Node, roles: list[str], name: str, team: str) -> None:
+        """Add ``name`` to ``roles``: at most :data:`~.language.LIMITS` ``["players"]`` a team."""
+        if len(roles) >= LIMITS["players"]:
+            raise self.error(node, f"more than {LIMITS['players']} of {team} roles: {excerpt(name)} is one too many")
+        roles.append(name)
 
     def one_player(self, node: _Node, team_ok: bool = False) -> str:
         """A player given alone or as a one-item (list ...)."""
@@ -1094,6 +1129,8 @@ class _SexpReader:
         name, positional, kw = parts
         if name in ("and", "or"):
             self.expect(node, parts, args=-1)
+            if len(positional) > _SEXP_ITEMS:
+                raise self.error(node, f"({name} ...) has {len(positional)} operands, more than the limit of {_SEXP_ITEMS}")
             return Condition(name, tuple(self.condition(c) for c in positional))
         if name == "not":
             self.expect(node, parts, args=1)
@@ -1246,7 +1283,7 @@ class _SexpReader:
             self.player(p)
         self.declaring = False
         abort = self.condition(kw["abortCond"]) if "abortCond" in kw else _FALSE
-        steps = tuple(self.step(s) for s in self.items(kw["steps"], "steps"))
+        steps = tuple(self.step(s) for s in self.items(kw["steps"], "steps", LIMITS["steps"]))
         if "ball" in kw:
             ball = self.point(kw["ball"])
         else:
@@ -1312,7 +1349,8 @@ def _build_schema() -> dict[str, Any]:
     ref = lambda name: {"$ref": f"#/$defs/{name}"}
     number = lambda lo, hi: {"type": "number", "minimum": lo, "maximum": hi}
     coordinate = number(-c, c)
-    text = lambda limit: {"type": "string", "maxLength": limit}
+    printable = {"pattern": f"^[^{UNPRINTABLE}]*$"}  # no control characters
+    text = lambda limit: {"type": "string", "maxLength": limit, **printable}
     h, v = "|".join(HORIZONTAL_ZONES), "|".join(VERTICAL_ZONES)
     leaf_fields = {
         "role": ref("role"),
@@ -1380,14 +1418,14 @@ def _build_schema() -> dict[str, Any]:
         "properties": {
             "format": {"const": FORMAT},
             "version": {"const": VERSION},
-            "name": {"type": "string", "minLength": 1, "maxLength": n},
+            "name": {"type": "string", "minLength": 1, "maxLength": n, **printable},
             "play_mode": {"enum": list(PLAY_MODES)},
             "kind": {"enum": list(KINDS)},
             "ball": ref("point"),
             "invertible": {"type": "boolean", "default": True},
             "idea": {**text(n), "default": ""},
             "author": {**text(n), "default": ""},
-            "comment": {**text(_COMMENT), "default": ""},
+            "comment": {**text(_COMMENT), "pattern": f"^[^{UNPRINTABLE_IN_TEXT}]*$", "default": ""},
             "our_players": roles(1),
             "their_players": {**roles(0), "default": []},
             "abort": {**ref("condition"), "default": {"op": "false"}},

@@ -36,6 +36,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ...core.geometry import Box
+from ...core.validation import excerpt
 
 __all__ = [
     "PLAY_MODES",
@@ -58,6 +59,9 @@ __all__ = [
     "field_zone",
     "TRUE",
     "ROLE_PATTERN",
+    "check_text",
+    "UNPRINTABLE",
+    "UNPRINTABLE_IN_TEXT",
 ]
 
 # the play modes a set play starts from (the team's own restart for an offensive play, the
@@ -113,11 +117,20 @@ LIMITS = {
     "steps": 32,
     "condition_depth": 16,
     "condition_nodes": 256,
-    "name_length": 64,
+    "name_length": 64,  # names, idea, author; roles at most 32 (ROLE_PATTERN)
+    "comment_length": 4096,
     "time": 600.0,  # s: wait and abort times, time_after
     "coordinate": 16.0,  # m: |x| and |y| of any point (the pitch plus a margin)
 }
-ROLE_PATTERN = re.compile(r"^[A-Za-z_][A-Za-z0-9_]{0,31}$")  # a role name
+ROLE_PATTERN = re.compile(r"^[A-Za-z_][A-Za-z0-9_]{0,31}$")  # a role name (match it with fullmatch: $ allows "\n")
+# control characters (Unicode category Cc: U+0000-U+001F, U+007F-U+009F) and the line and
+# paragraph separators: a name is one line of printable text; free text (a comment) may also
+# hold tabs and line breaks
+# (character-class bodies, for regular expressions here and the JSON Schema's patterns)
+UNPRINTABLE = "\x00-\x1f\x7f-\x9f\u2028\u2029"
+UNPRINTABLE_IN_TEXT = "\x00-\x08\x0b\x0c\x0e-\x1f\x7f-\x9f"
+_UNPRINTABLE = re.compile(f"[{UNPRINTABLE}]")
+_UNPRINTABLE_IN_TEXT = re.compile(f"[{UNPRINTABLE_IN_TEXT}]")
 
 
 class SetplayError(ValueError):
@@ -142,7 +155,7 @@ class Region(Box):
         penalty area), a horizontal band of the toolkit (``"their_back"``), a vertical band
         (``"far_left"``), or both bands joined by ``/`` (``"their_back/center_left"``)."""
         if not isinstance(zone, str):
-            raise SetplayError("", f"a zone must be a string, got {zone!r}")
+            raise SetplayError("", f"a zone must be a string, got {excerpt(zone)}")
         if zone in AREAS:
             return cls(*AREAS[zone], zone)
         x0, x1, y0, y1 = -HALF_LENGTH - 1, HALF_LENGTH + 1, -HALF_WIDTH - 1, HALF_WIDTH + 1
@@ -164,7 +177,7 @@ class Region(Box):
                 else:
                     raise SetplayError(
                         "",
-                        f"unknown zone {zone!r}: use 'field', an area of {list(AREAS)}, one of "
+                        f"unknown zone {excerpt(zone)}: use 'field', an area of {list(AREAS)}, one of "
                         f"{list(HORIZONTAL_ZONES)}, one of {list(VERTICAL_ZONES)}, or 'horizontal/vertical'",
                     )
         return cls(x0, x1, y0, y1, zone)
@@ -373,38 +386,42 @@ class Setplay:
 
 
 # -- checks --------------------------------------------------------------------------------------
-def _shown(value: Any, limit: int = 60) -> str:
-    """A bounded repr for messages (a hostile value may be huge)."""
-    if isinstance(value, int) and not isinstance(value, bool) and abs(value) > 10**limit:
-        return "a huge integer"
-    text = repr(value)
-    return text if len(text) <= limit else text[: limit - 3] + "..."
+def check_text(where: str, value: Any, limit: int, *, empty: bool = True, lines: bool = False) -> str:
+    """``value`` if it is a string of at most ``limit`` characters without control characters
+    (``lines``: tabs and line breaks allowed, for free text), non-empty unless ``empty``; else
+    :class:`SetplayError` at ``where`` quoting an excerpt of it."""
+    if not isinstance(value, str):
+        raise SetplayError(where, f"must be a string, got {excerpt(value)}")
+    if len(value) > limit:
+        raise SetplayError(where, f"is {len(value)} characters long, more than the limit of {limit}")
+    if not empty and not value:
+        raise SetplayError(where, "must not be empty")
+    bad = (_UNPRINTABLE_IN_TEXT if lines else _UNPRINTABLE).search(value)
+    if bad:
+        code = f"U+{ord(bad.group()):04X}"
+        raise SetplayError(where, f"holds a control character ({code}) at position {bad.start()}: {excerpt(value)}")
+    return value
 
 
 def _number(where: str, value: Any, low: float, high: float) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise SetplayError(where, f"must be a number, got {_shown(value)}")
+        raise SetplayError(where, f"must be a number, got {excerpt(value)}")
     if not math.isfinite(value) or not low <= value <= high:
-        raise SetplayError(where, f"must be a finite number in [{low:g}, {high:g}], got {_shown(value)}")
+        raise SetplayError(where, f"must be a finite number in [{low:g}, {high:g}], got {excerpt(value)}")
     return float(value)
 
 
 def _point(where: str, p: Any) -> None:
     if not isinstance(p, tuple) or len(p) != 2:
-        raise SetplayError(where, f"must be an (x, y) pair, got {_shown(p)}")
+        raise SetplayError(where, f"must be an (x, y) pair, got {excerpt(p)}")
     c = LIMITS["coordinate"]
     _number(f"{where}[0]", p[0], -c, c)
     _number(f"{where}[1]", p[1], -c, c)
 
 
-def _text(where: str, value: Any, limit: int = LIMITS["name_length"], empty: bool = True) -> None:
-    if not isinstance(value, str) or len(value) > limit or (not empty and not value):
-        raise SetplayError(where, f"must be a {'' if empty else 'non-empty '}string of at most {limit} characters")
-
-
 def _region(where: str, r: Any) -> None:
     if not isinstance(r, Region):
-        raise SetplayError(where, f"must be a region, got {_shown(r)}")
+        raise SetplayError(where, f"must be a region, got {excerpt(r)}")
     c = LIMITS["coordinate"]
     for name in ("x_min", "x_max", "y_min", "y_max"):
         _number(f"{where}.{name}", getattr(r, name), -c, c)
@@ -443,24 +460,24 @@ def _condition(where: str, c: Any, ours: tuple[str, ...], theirs: tuple[str, ...
             raise SetplayError(where, f"'{c.op}' {'needs' if name in needs else 'takes no'} field {name!r}")
     if c.role is not None and c.role not in ours + theirs:
         raise SetplayError(
-            f"{where}.role", f"unknown role {_shown(c.role)}; the set play's roles are {list(ours + theirs)}"
+            f"{where}.role", f"unknown role {excerpt(c.role)}; the set play's roles are {list(ours + theirs)}"
         )
     if c.target is not None:
         allowed = ours if c.op == "can_pass" else ("us", "them") + ours
         if c.target not in allowed:
-            raise SetplayError(f"{where}.target", f"{_shown(c.target)} is not one of {list(allowed)}")
+            raise SetplayError(f"{where}.target", f"{excerpt(c.target)} is not one of {list(allowed)}")
     if c.op == "can_pass" and c.role not in ours:
-        raise SetplayError(f"{where}.role", f"can_pass needs one of our roles, got {_shown(c.role)}")
+        raise SetplayError(f"{where}.role", f"can_pass needs one of our roles, got {excerpt(c.role)}")
     if c.op == "can_pass" and c.role == c.target:
-        raise SetplayError(f"{where}.target", f"can_pass from {_shown(c.role)} to itself")
+        raise SetplayError(f"{where}.target", f"can_pass from {excerpt(c.role)} to itself")
     if c.op == "can_shoot" and c.role not in ours:
-        raise SetplayError(f"{where}.role", f"can_shoot needs one of our roles, got {_shown(c.role)}")
+        raise SetplayError(f"{where}.role", f"can_shoot needs one of our roles, got {excerpt(c.role)}")
     if c.region is not None:
         _region(f"{where}.region", c.region)
     if c.value is not None:
         _number(f"{where}.value", c.value, 0.0, LIMITS["time"])
     if c.mode is not None and c.mode not in PLAY_MODES:
-        raise SetplayError(f"{where}.mode", f"unknown play mode {_shown(c.mode)}; known: {list(PLAY_MODES)}")
+        raise SetplayError(f"{where}.mode", f"unknown play mode {excerpt(c.mode)}; known: {list(PLAY_MODES)}")
 
 
 def _roles(where: str, roles: Any, other: tuple[str, ...] = ()) -> None:
@@ -469,14 +486,14 @@ def _roles(where: str, roles: Any, other: tuple[str, ...] = ()) -> None:
     if len(roles) > LIMITS["players"]:
         raise SetplayError(where, f"at most {LIMITS['players']} players, got {len(roles)}")
     for i, r in enumerate(roles):
-        if not isinstance(r, str) or not ROLE_PATTERN.match(r):
+        if not isinstance(r, str) or not ROLE_PATTERN.fullmatch(r):
             raise SetplayError(
-                f"{where}[{i}]", f"a role name is a short identifier (letters, digits, _), got {_shown(r)}"
+                f"{where}[{i}]", f"a role name is a short identifier (letters, digits, _), got {excerpt(r)}"
             )
         if r in ("us", "them"):
-            raise SetplayError(f"{where}[{i}]", f"{_shown(r)} is reserved")
+            raise SetplayError(f"{where}[{i}]", f"{excerpt(r)} is reserved")
         if r in other:
-            raise SetplayError(f"{where}[{i}]", f"role {_shown(r)} is both ours and theirs")
+            raise SetplayError(f"{where}[{i}]", f"role {excerpt(r)} is both ours and theirs")
     if len(set(roles)) != len(roles):
         raise SetplayError(where, f"a role is named twice: {list(roles)}")
 
@@ -485,7 +502,7 @@ def _step(where: str, s: Any, sp: Setplay) -> None:
     if not isinstance(s, Step):
         raise SetplayError(where, f"must be a step, got {type(s).__name__}")
     if isinstance(s.id, bool) or not isinstance(s.id, int) or not 0 <= s.id < 10_000:
-        raise SetplayError(f"{where}.id", f"must be an integer in 0..9999, got {_shown(s.id)}")
+        raise SetplayError(f"{where}.id", f"must be an integer in 0..9999, got {excerpt(s.id)}")
     _number(f"{where}.wait_time", s.wait_time, 0.0, LIMITS["time"])
     _number(f"{where}.abort_time", s.abort_time, 0.0, LIMITS["time"])
     if 0.0 < s.abort_time < s.wait_time:
@@ -501,9 +518,9 @@ def _step(where: str, s: Any, sp: Setplay) -> None:
             if not isinstance(p, Placement):
                 raise SetplayError(w, "must be a placement {role, x, y}")
             if p.role not in roles:
-                raise SetplayError(f"{w}.role", f"unknown role {_shown(p.role)}; {side} are {list(roles)}")
+                raise SetplayError(f"{w}.role", f"unknown role {excerpt(p.role)}; {side} are {list(roles)}")
             if p.role in seen:
-                raise SetplayError(f"{w}.role", f"role {_shown(p.role)} is placed twice in the step")
+                raise SetplayError(f"{w}.role", f"role {excerpt(p.role)} is placed twice in the step")
             seen.add(p.role)
             _number(f"{w}.x", p.x, -LIMITS["coordinate"], LIMITS["coordinate"])
             _number(f"{w}.y", p.y, -LIMITS["coordinate"], LIMITS["coordinate"])
@@ -519,13 +536,13 @@ def _step(where: str, s: Any, sp: Setplay) -> None:
             raise SetplayError(w, "must be a behaviour {role, action, ...}")
         if b.role not in in_step:
             raise SetplayError(
-                f"{w}.role", f"{_shown(b.role)} is not one of our players in this step ({sorted(in_step)})"
+                f"{w}.role", f"{excerpt(b.role)} is not one of our players in this step ({sorted(in_step)})"
             )
         if b.role in acting:
-            raise SetplayError(f"{w}.role", f"{_shown(b.role)} has two behaviours in one step")
+            raise SetplayError(f"{w}.role", f"{excerpt(b.role)} has two behaviours in one step")
         acting.add(b.role)
         if b.action not in ACTIONS:
-            raise SetplayError(f"{w}.action", f"unknown behaviour {_shown(b.action)}; known: {list(ACTIONS)}")
+            raise SetplayError(f"{w}.action", f"unknown behaviour {excerpt(b.action)}; known: {list(ACTIONS)}")
         needs = ACTIONS[b.action]
         wants_point = any("point" in n for n in needs)
         wants_target = any("target" in n for n in needs)
@@ -544,27 +561,29 @@ def _step(where: str, s: Any, sp: Setplay) -> None:
             allowed = sp.their_players if b.action == "mark" else tuple(r for r in sp.our_players if r != b.role)
             if b.target not in allowed:
                 who = "an opponent's role" if b.action == "mark" else "another of our roles"
-                raise SetplayError(f"{w}.target", f"'{b.action}' needs {who} ({list(allowed)}), got {_shown(b.target)}")
+                raise SetplayError(f"{w}.target", f"'{b.action}' needs {who} ({list(allowed)}), got {excerpt(b.target)}")
     if s.next_step is not None and (isinstance(s.next_step, bool) or not isinstance(s.next_step, int)):
-        raise SetplayError(f"{where}.next_step", f"must be a step id or null, got {_shown(s.next_step)}")
+        raise SetplayError(f"{where}.next_step", f"must be a step id or null, got {excerpt(s.next_step)}")
     _condition(f"{where}.condition", s.condition, sp.our_players, sp.their_players)
 
 
 def check_setplay(sp: Any, source: str | None = None) -> Setplay:
-    """``sp`` if it is a well-formed set play, else :class:`SetplayError` naming the place."""
+    """``sp`` if it is a well-formed set play, else :class:`SetplayError` naming the place.
+
+    Names, roles and the other strings hold no control characters (:func:`check_text`)."""
     try:
         if not isinstance(sp, Setplay):
             raise SetplayError("", f"not a set play: {type(sp).__name__}")
-        _text("name", sp.name, empty=False)
+        check_text("name", sp.name, LIMITS["name_length"], empty=False)
         for name in ("idea", "author"):
-            _text(name, getattr(sp, name))
-        _text("comment", sp.comment, limit=4096)
+            check_text(name, getattr(sp, name), LIMITS["name_length"])
+        check_text("comment", sp.comment, LIMITS["comment_length"], lines=True)
         if sp.play_mode not in PLAY_MODES:
-            raise SetplayError("play_mode", f"unknown play mode {_shown(sp.play_mode)}; known: {list(PLAY_MODES)}")
+            raise SetplayError("play_mode", f"unknown play mode {excerpt(sp.play_mode)}; known: {list(PLAY_MODES)}")
         if sp.kind not in KINDS:
-            raise SetplayError("kind", f"must be one of {list(KINDS)}, got {_shown(sp.kind)}")
+            raise SetplayError("kind", f"must be one of {list(KINDS)}, got {excerpt(sp.kind)}")
         if not isinstance(sp.invertible, bool):
-            raise SetplayError("invertible", f"must be true or false, got {_shown(sp.invertible)}")
+            raise SetplayError("invertible", f"must be true or false, got {excerpt(sp.invertible)}")
         _point("ball", sp.ball)
         _roles("our_players", sp.our_players)
         _roles("their_players", sp.their_players, sp.our_players)
