@@ -232,7 +232,7 @@ class SetplaySelectionEnv(MatchViews, SoccerParallelEnv):
         self._ops = numpy_ops()
         self._sim = FullMatchSimulation(self._ops, self.config, 1)
         self._sim.trace_every = BALL_SAMPLE_CYCLES
-        self._members = [self.clustering.members(c) for c in range(self.num_clusters)]
+        self._members = self.clustering.all_members()  # one pass: members(c) for every c is C x n
         self._labels = np.asarray(self.clustering.clusters)
         self._selectors = [_Selector(1, "left_selector"), _Selector(-1, "right_selector" if self_play else None)]
         self._case_bases = {sel.side: CaseBase(self.clustering.setplays) for sel in self._selectors if sel.agent}
