@@ -554,3 +554,13 @@ def test_gymnasium_action_masks_do_not_follow_writes_into_the_info():
     assert np.array_equal(env.unwrapped.action_masks(), expected)
     env.unwrapped.action_masks()[:] = False  # the returned array is a copy too
     assert np.array_equal(env.unwrapped.action_masks(), expected)
+
+
+def test_numpy_integer_world_indices_are_accepted():
+    batch = full_match_v0.batched_env(2)
+    batch.reset(seed=0)
+    assert batch.statistics(np.int64(1)) == batch.statistics(1)
+    with pytest.raises(ValueError, match=r"world must be an integer in 0\.\.1, got np\.int64\(2\)"):
+        batch.statistics(np.int64(2))
+    with pytest.raises(ValueError, match=r"world must be an integer in 0\.\.1, got True"):
+        batch.statistics(True)

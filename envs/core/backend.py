@@ -73,7 +73,7 @@ class ArrayOps:
 
     def __reduce__(self) -> tuple:
         # pickled as the call that builds it (the functions and modules cannot be pickled),
-        # so a simulation can be saved to resume training
+        # so a simulation can be handed to another process (resume files hold plain state instead)
         if self.name == "numpy":
             return numpy_ops, (self.dtype,)
         if self.name == "torch":

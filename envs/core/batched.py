@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from .backend import ArrayOps, numpy_ops, torch_ops
-from .validation import check_choice, excerpt
+from .validation import check_choice, check_int, excerpt
 
 __all__ = ["BatchedEnvBase", "select_backend", "check_keywords", "STATE_FORMAT", "STATE_VERSION"]
 
@@ -212,7 +212,7 @@ class BatchedEnvBase(abc.ABC):
 
     def render(self, world: int = 0) -> np.ndarray:
         """An RGB image ``(H, W, 3)`` of world ``world``."""
-        self._check_world(world)
+        world = self._check_world(world)
         if self._renderer is None:
             self._renderer = self._new_renderer()
         return self._renderer.frame(self._sim.state, world)
@@ -220,9 +220,9 @@ class BatchedEnvBase(abc.ABC):
     def close(self) -> None:
         self._renderer = None
 
-    def _check_world(self, world: Any) -> None:
-        if isinstance(world, bool) or not isinstance(world, int) or not 0 <= world < self.num_envs:
-            raise ValueError(f"world must be an integer in [0, {self.num_envs}), got {world!r}")
+    def _check_world(self, world: Any) -> int:
+        """``world`` as an ``int`` (NumPy integers included) if it indexes a world, else ``ValueError``."""
+        return check_int("world", world, 0, self.num_envs - 1)
 
     def _batch_first(self, obs: Any) -> Any:
         """``(A, D, B)`` simulation layout to the API's ``(B, A, D)`` (a view: no copy)."""

@@ -133,7 +133,7 @@ class FullMatchBatchedEnv(BatchedEnvBase):
 
     def statistics(self, world: int) -> dict[str, Any]:
         """Match statistics of world ``world`` so far (goals, possession, shots, passes, events)."""
-        self._check_world(world)
+        world = self._check_world(world)
         return self._sim.statistics(world)
 
     def _new_renderer(self) -> Any:

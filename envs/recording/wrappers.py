@@ -137,7 +137,7 @@ class BatchedWorldRecorder:
     """
 
     def __init__(self, env: Any, recorder: RecorderLike, *, world: int = 0, name: str | None = None):
-        env._check_world(world)
+        world = env._check_world(world)
         self.env = env
         self.world = world
         self.recorder, self._owns = _recorder(recorder)
