@@ -113,7 +113,8 @@ def check_cluster_ids(clusters: Any, num_clusters: Any, n: int) -> list[int]:
     if isinstance(num_clusters, bool) or not isinstance(num_clusters, (int, np.integer)) or num_clusters < 1:
         raise ValueError(f"num_clusters must be a positive integer, got {excerpt(num_clusters)}")
     if num_clusters > n:
-        raise ValueError(f"num_clusters is {excerpt(num_clusters)}, more than the {n} set plays (each cluster holds one)")
+        message = f"num_clusters is {excerpt(num_clusters)}, more than the {n} set plays (each cluster holds one)"
+        raise ValueError(message)
     for i, c in enumerate(clusters):
         if isinstance(c, bool) or not isinstance(c, (int, np.integer)) or not 0 <= c < num_clusters:
             raise ValueError(f"clusters[{i}] = {excerpt(c)} is not a cluster id in 0..{num_clusters - 1}")
@@ -227,7 +228,8 @@ def _score(where: str, value: Any, low: float, high: float, null: bool = True) -
         return None
     value = _num(where, value)
     if not low <= value <= high:
-        raise SetplayError(where, f"must be a number in [{low:g}, {high:g}]{' or null' if null else ''}, got {_show(value)}")
+        allowed = f"[{low:g}, {high:g}]" + (" or null" if null else "")
+        raise SetplayError(where, f"must be a number in {allowed}, got {_show(value)}")
     return value
 
 

@@ -1130,7 +1130,8 @@ class _SexpReader:
         if name in ("and", "or"):
             self.expect(node, parts, args=-1)
             if len(positional) > _SEXP_ITEMS:
-                raise self.error(node, f"({name} ...) has {len(positional)} operands, more than the limit of {_SEXP_ITEMS}")
+                message = f"({name} ...) has {len(positional)} operands, more than the limit of {_SEXP_ITEMS}"
+                raise self.error(node, message)
             return Condition(name, tuple(self.condition(c) for c in positional))
         if name == "not":
             self.expect(node, parts, args=1)

@@ -561,7 +561,8 @@ def _step(where: str, s: Any, sp: Setplay) -> None:
             allowed = sp.their_players if b.action == "mark" else tuple(r for r in sp.our_players if r != b.role)
             if b.target not in allowed:
                 who = "an opponent's role" if b.action == "mark" else "another of our roles"
-                raise SetplayError(f"{w}.target", f"'{b.action}' needs {who} ({list(allowed)}), got {excerpt(b.target)}")
+                message = f"'{b.action}' needs {who} ({list(allowed)}), got {excerpt(b.target)}"
+                raise SetplayError(f"{w}.target", message)
     if s.next_step is not None and (isinstance(s.next_step, bool) or not isinstance(s.next_step, int)):
         raise SetplayError(f"{where}.next_step", f"must be a step id or null, got {excerpt(s.next_step)}")
     _condition(f"{where}.condition", s.condition, sp.our_players, sp.their_players)
