@@ -41,6 +41,7 @@ from soccerzoo.envs.full_match.setplays.language import (
     Step,
     check_setplay,
 )
+from soccerzoo.envs.full_match.setplays.organise import summary, write_figures
 
 MESSAGE_LIMIT = 400  # characters: a message quoting an excerpt stays about this short
 
@@ -330,6 +331,26 @@ def test_agreement_num_labels_above_the_number_of_setplays_is_refused(tmp_path):
     doc = clustering_doc()
     doc["agreement"]["num_labels"] = 10**9
     refused(write_doc(tmp_path, doc), "agreement.num_labels", "1..4")
+
+
+def test_figures_of_a_clustering_without_level1_results_are_refused(tmp_path):
+    doc = clustering_doc()
+    doc["level1"] = {"c_best": 2}
+    cl = load_clustering(write_doc(tmp_path, doc))
+    for make in (summary, lambda c: write_figures(c, tmp_path / "figures")):
+        with pytest.raises(ValueError, match="the clustering has no level-1 c_values, silhouette, labels"):
+            make(cl)
+    assert not (tmp_path / "figures").exists()
+
+
+def test_figures_of_a_clustering_whose_silhouettes_are_all_null_are_drawn(tmp_path):
+    doc = clustering_doc()
+    doc["level1"]["silhouette"] = [None, None]
+    cl = load_clustering(write_doc(tmp_path, doc))
+    assert "fuzzy silhouette n/a" in summary(cl)
+    written = write_figures(cl, tmp_path / "figures")
+    assert (tmp_path / "figures" / "figure4b_level1_sizes.csv").read_text().splitlines()[1:] == ["1,1", "2,3"]
+    assert len(written) >= 4
 
 
 # -- the clustering artefact: JSON a fuzzer sends -------------------------------------------------------------

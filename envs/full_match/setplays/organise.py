@@ -223,20 +223,38 @@ def _listed(values: np.ndarray) -> list[float | None]:
     return [None if np.isnan(v) else float(v) for v in values]
 
 
-def summary(clustering: SetplayClustering) -> str:
-    """The figures ``soccerzoo setplays cluster`` prints."""
+def _level1_results(clustering: SetplayClustering) -> dict[str, Any]:
+    """The clustering's level-1 results; ``ValueError`` naming those it lacks (a hand-made
+    clustering, or a file that left them out, may have none)."""
     l1 = clustering.level1
-    best = max(v for v in l1["silhouette"] if v is not None)
+    missing = [key for key in _LEVEL1_RESULTS if key not in l1]
+    if missing:
+        raise ValueError(f"the clustering has no level-1 {', '.join(missing)} (organise writes them)")
+    if not l1["c_values"]:
+        raise ValueError("the clustering's level 1 searched no number of clusters (c_values is empty)")
+    return l1
+
+
+_LEVEL1_RESULTS = ("c_values", "silhouette", "c_best", "labels")
+_AGREEMENT_FIGURES = ("num_labels", "adjusted_rand_index", "purity", "level1_adjusted_rand_index", "level1_purity")
+
+
+def summary(clustering: SetplayClustering) -> str:
+    """The figures ``soccerzoo setplays cluster`` prints; ``ValueError`` if the clustering
+    lacks the level-1 results."""
+    l1 = _level1_results(clustering)
+    curve = [v for v in l1["silhouette"] if v is not None]
+    best = f"{max(curve):.3f}" if curve else "n/a"  # n/a: no run of any C gave C clusters
     restarts = clustering.parameters.get("restarts")
     lines = [
         f"set plays: {len(clustering.setplays)}",
-        f"level 1: C(1) = {l1['c_best']}, fuzzy silhouette {best:.3f} "
+        f"level 1: C(1) = {l1['c_best']}, fuzzy silhouette {best} "
         f"(C searched {l1['c_values'][0]}..{l1['c_values'][-1]}, {restarts} restarts each)",
         "level 2: " + ", ".join(f"{g['cluster']}: {g['c_best']}" for g in clustering.level2 if g["c_best"]),
         f"C* = {clustering.num_clusters}",
     ]
     a = clustering.agreement
-    if a:
+    if a and all(a.get(key) is not None for key in _AGREEMENT_FIGURES):
         lines.append(
             f"agreement with the {a['num_labels']} play ideas: adjusted Rand index {a['adjusted_rand_index']:.3f}, "
             f"purity {a['purity']:.3f} (level 1: {a['level1_adjusted_rand_index']:.3f}, {a['level1_purity']:.3f})"
@@ -255,10 +273,11 @@ def _csv(rows: list[list[Any]]) -> str:
 def write_figures(clustering: SetplayClustering, folder: str | os.PathLike) -> list[Path]:
     """The seed's Figures 4 (level-1 silhouette curve, cluster sizes) and 5 (level-2 cluster
     counts, best silhouettes) as CSV data, and as PNG when matplotlib is installed. Returns the
-    files written."""
+    files written; ``ValueError`` if the clustering lacks the level-1 results."""
     folder = Path(folder)
-    l1, l2 = clustering.level1, clustering.level2
-    sizes = [l1["labels"].count(c) for c in range(l1["c_best"])]
+    l1, l2 = _level1_results(clustering), clustering.level2
+    counts = np.bincount(np.asarray(l1["labels"], dtype=np.int64), minlength=l1["c_best"])
+    sizes = counts[: l1["c_best"]].tolist()
     data = {
         "figure4a_level1_silhouette.csv": [["C1", "fuzzy_silhouette"]]
         + [[c, "" if f is None else f] for c, f in zip(l1["c_values"], l1["silhouette"])],
@@ -294,8 +313,9 @@ def write_figures(clustering: SetplayClustering, folder: str | os.PathLike) -> l
         if kind == "line":
             ys = [np.nan if v is None else v for v in ys]  # a C with no valid run leaves a gap
             ax.plot(xs, ys, marker="o", markersize=3)
-            best = int(np.nanargmax(ys))
-            ax.plot([xs[best]], [ys[best]], marker="o", color="crimson")
+            if not np.all(np.isnan(ys)):  # mark the best C, where there is one
+                best = int(np.nanargmax(ys))
+                ax.plot([xs[best]], [ys[best]], marker="o", color="crimson")
         else:
             ax.bar(xs, ys)
         ax.set_title(title)
