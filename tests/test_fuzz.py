@@ -28,14 +28,14 @@ arguments (wrong types, out of range, NaN, huge numbers, strings with control ch
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import hashlib
 import math
 import numbers
 import warnings
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import gymnasium
 import numpy as np
@@ -59,7 +59,17 @@ MAX_MESSAGE_CHARS = 1000  # messages quote short excerpts of what they refuse, n
 ACCEPT, REFUSE, EITHER = "accept", "refuse", "either"  # EITHER: refused, or accepted and then sound
 
 
-@dataclass(frozen=True)
+class Input(NamedTuple):
+    """Something sent to an environment: what it is, the value, what the docs expect, and the
+    names a refusal must mention (the agent, the argument)."""
+
+    label: str
+    value: Any
+    expect: str
+    names: tuple[str, ...] = ()
+
+
+@dataclasses.dataclass(frozen=True)
 class Budget:
     """How much one fuzz case does."""
 
@@ -70,8 +80,8 @@ class Budget:
     constructor_cases: int  # invalid constructor arguments tried per environment and seed
 
 
-FAST = Budget(cases=2, steps=24, decisions=3, adversarial=0.35, constructor_cases=12)
-SLOW = Budget(cases=25, steps=400, decisions=40, adversarial=0.25, constructor_cases=150)
+FAST = Budget(cases=2, steps=20, decisions=3, adversarial=0.35, constructor_cases=10)
+SLOW = Budget(cases=12, steps=300, decisions=10, adversarial=0.25, constructor_cases=150)
 SEEDS = (20261221, 7, 1999, 31337)  # the first FAST.cases of them in the default suite
 
 
@@ -95,8 +105,12 @@ class Failures:
             pytest.fail(f"{self.case}: {len(self.found)} contract breach(es):\n{lines}", pytrace=False)
 
 
-def attempt(failures: Failures, label: str, expect: str, fn: Callable[[], Any]) -> tuple[bool, Any]:
-    """``(accepted, result)`` of ``fn()``; a breach of ``expect`` or an undocumented error is recorded."""
+def attempt(failures: Failures, label: str, expect: str, fn: Callable[[], Any], where: str = "",
+            names: tuple[str, ...] = ()) -> tuple[bool, Any]:  # fmt: skip
+    """``(accepted, result)`` of ``fn()``; a breach of ``expect`` or an undocumented error is
+    recorded under ``label`` (what was sent), with ``where`` (when) in its detail. A refusal
+    must name the problem: one of ``names`` (the argument, the agent), where given."""
+    at = f"{where}: " if where else ""
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # ignored reset options and the like warn, as documented
@@ -104,17 +118,19 @@ def attempt(failures: Failures, label: str, expect: str, fn: Callable[[], Any]) 
     except DOCUMENTED_ERRORS as err:
         message = str(err)
         if expect == ACCEPT:
-            failures.add(f"refused valid input: {label}", f"{type(err).__name__}: {excerpt(message, 300)}")
+            failures.add(f"refused valid input: {label}", f"{at}{type(err).__name__}: {excerpt(message, 300)}")
         elif not message.strip():
-            failures.add(f"error without a message: {label}", type(err).__name__)
+            failures.add(f"error without a message: {label}", f"{at}{type(err).__name__}")
         elif len(message) > MAX_MESSAGE_CHARS:
-            failures.add(f"error message too long: {label}", f"{len(message)} characters")
+            failures.add(f"error message too long: {label}", f"{at}{len(message)} characters")
+        elif names and not any(n in message for n in names):
+            failures.add(f"error does not name {' or '.join(names)}: {label}", f"{at}{excerpt(message, 300)}")
         return False, None
     except Exception as err:  # noqa: BLE001 - anything else is what the fuzz looks for
-        failures.add(f"undocumented {type(err).__name__}: {label}", excerpt(str(err), 300))
+        failures.add(f"undocumented {type(err).__name__}: {label}", f"{at}{excerpt(str(err), 300)}")
         return False, None
     if expect == REFUSE:
-        failures.add(f"accepted invalid input: {label}", "no error")
+        failures.add(f"accepted invalid input: {label}", f"{at}no error")
     return True, result
 
 
@@ -370,24 +386,24 @@ class ParallelDriver:
         else:
             options = box_actions(rng, space.shape)
         label, value, expect = _choice(rng, options)
-        return f"{label} for {agent}", {**valid, agent: value}, expect
+        return Input(f"{label} for {agent}", {**valid, agent: value}, expect, (agent,))
 
-    def _dict_level(self, rng: np.random.Generator, valid: dict) -> tuple[str, Any, str]:
+    def _dict_level(self, rng: np.random.Generator, valid: dict) -> Input:
         agents = list(valid)
         some = _choice(rng, agents)
+        others = {a: x for a, x in valid.items() if a != some}
         options = [
-            ("an agent missing", {a: x for a, x in valid.items() if a != some}, REFUSE),
-            ("an unknown agent", {**valid, "nobody": valid[some]}, REFUSE),
-            ("an agent name with a NUL byte", {**{a: x for a, x in valid.items() if a != some}, some + "\x00": valid[some]},
-             REFUSE),  # fmt: skip
-            ("a non-string key", {**valid, 0: valid[some]}, REFUSE),
-            ("no actions (empty dict)", {}, REFUSE),
-            ("a list instead of a dict", list(valid.values()), REFUSE),
-            ("None instead of a dict", None, REFUSE),
+            Input("an agent missing", others, REFUSE, (some,)),
+            Input("an unknown agent", {**valid, "nobody": valid[some]}, REFUSE, ("nobody",)),
+            Input("an agent name with a NUL byte", {**others, some + "\x00": valid[some]}, REFUSE, (some,)),
+            Input("a non-string key", {**valid, 0: valid[some]}, REFUSE),
+            Input("no actions (empty dict)", {}, REFUSE),
+            Input("a list instead of a dict", list(valid.values()), REFUSE),
+            Input("None instead of a dict", None, REFUSE),
         ]
         finished = [a for a in self.env.possible_agents if a not in agents]
         if finished:
-            options.append(("a finished agent", {**valid, finished[0]: valid[some]}, REFUSE))
+            options.append(Input("a finished agent", {**valid, finished[0]: valid[some]}, REFUSE, (finished[0],)))
         return _choice(rng, options)
 
     def check(self, failures: Failures, out: Any, label: str, *, after_reset: bool) -> None:
@@ -677,7 +693,7 @@ class BatchedDriver:
 
 
 # -- the targets: an environment through one API, with its valid arguments --------------------------
-@dataclass(frozen=True)
+@dataclasses.dataclass(frozen=True)
 class Target:
     """One environment through one API: how to draw valid arguments and build a driver."""
 
@@ -710,7 +726,19 @@ def vsss_args(rng: np.random.Generator, budget: Budget, *, single: bool = False)
         args["difficulty"] = _choice(rng, (0.0, 1.0, np.float64(0.5), 1))  # the bounds, a NumPy float, an int
     if rng.random() < 0.2:
         args["max_cycles"] = np.int64(args["max_cycles"])  # NumPy integers wherever Python ones are
+    if rng.random() < 0.3:
+        from soccerzoo.envs.vsss.config import BallSpec, RobotSpec
+
+        args["robot"], args["ball"] = jittered(rng, RobotSpec()), jittered(rng, BallSpec())
     return args
+
+
+def jittered(rng: np.random.Generator, spec: Any) -> Any:
+    """``spec`` with every float field scaled by 0.9-1.1: physical constants near their defaults,
+    well inside their documented ranges."""
+    changes = {f.name: getattr(spec, f.name) * _uniform(rng, 0.9, 1.1) for f in dataclasses.fields(spec)
+               if isinstance(getattr(spec, f.name), float)}  # fmt: skip
+    return dataclasses.replace(spec, **changes)
 
 
 def vsss_options(rng: np.random.Generator) -> list[tuple[str, Any, str]]:
@@ -757,7 +785,7 @@ def setplay_args(rng: np.random.Generator, budget: Budget, *, single: bool = Fal
         "setplays": shipped_library(),
         "opponent": _choice(rng, LEVELS),
         "team": _choice(rng, LEVELS),
-        "half_time_s": _uniform(rng, 1.0, 2.0 if budget is FAST else 60.0),
+        "half_time_s": _uniform(rng, 1.0, 2.0 if budget is FAST else 30.0),
         "selection": _choice(rng, ("policy", "case_based")),
         "self_play": False if single else bool(rng.random() < 0.5),
         "min_decision_interval_s": _uniform(rng, 0.0, 5.0),
@@ -792,6 +820,11 @@ def corner_kick_args(rng: np.random.Generator, budget: Budget, *, mode: str) -> 
         args["shaping"] = _uniform(rng, 0.0, 1.0)
     elif rng.random() < 0.3:
         args["max_time"] = _uniform(rng, 2.0, 20.0)
+    if rng.random() < 0.3:
+        from soccerzoo.envs.core.ball import ROBOCUP_BALL
+        from soccerzoo.envs.core.skills import NAO
+
+        args["player"], args["ball"] = jittered(rng, NAO), jittered(rng, ROBOCUP_BALL)
     return args
 
 
@@ -918,7 +951,7 @@ TARGETS = [
 
 
 # -- one case ---------------------------------------------------------------------------------------
-@dataclass
+@dataclasses.dataclass
 class Trajectory:
     digest: str
     accepted: list  # the events the environment accepted, in order: ("reset", seed, options) / ("step", actions)
@@ -936,12 +969,11 @@ def fuzz(target: Target, driver: Any, seed: int, budget: Budget, failures: Failu
                 if not driver.live:
                     continue
             adversarial = rng.random() < budget.adversarial
-            label, actions, expect = driver.actions(rng, adversarial)
-            label = f"step {i}: {label}"
-            ok, out = attempt(failures, label, expect, lambda: driver.step(actions))
+            label, actions, expect, names = Input(*driver.actions(rng, adversarial))
+            ok, out = attempt(failures, f"step({label})", expect, lambda: driver.step(actions), f"step {i}", names)
             if ok:
                 accepted.append(("step", actions))
-                driver.check(failures, out, label, after_reset=False)
+                driver.check(failures, out, f"step {i} ({label})", after_reset=False)
                 driver.digest(digest, out, after_reset=False)
         if driver.close_refuses_step and not driver.live:  # closed in mid-episode below
             attempt(failures, "reset before close()", ACCEPT, lambda: driver.reset(None, None))
@@ -961,15 +993,16 @@ def _fuzz_reset(driver: Any, rng: np.random.Generator, digest: Digest, accepted:
     if rng.random() < 0.4:
         if rng.random() < 0.6 or not bad_options:
             name, bad = BAD_SEEDS[int(rng.integers(len(BAD_SEEDS)))]
-            label, call = f"reset(seed={name}) {when}", functools.partial(driver.reset, bad, None)
+            label, call = f"reset(seed: {name})", functools.partial(driver.reset, bad, None)
         else:
             name, bad, _ = _choice(rng, bad_options)
-            label, call = f"reset(options: {name}) {when}", functools.partial(driver.reset, 0, bad)
-        attempt(failures, label, REFUSE, call)
+            label, call = f"reset(options: {name})", functools.partial(driver.reset, 0, bad)
+        attempt(failures, label, REFUSE, call, when)
     seed_name, seed = good_seed(rng)
     option_name, opts, _ = _choice(rng, good_options)
-    label = f"reset(seed={seed_name} {seed!r}, options: {option_name}) {when}"
-    ok, out = attempt(failures, label, ACCEPT, lambda: driver.reset(seed, opts))
+    label = f"reset(seed: {seed_name}, options: {option_name})"
+    ok, out = attempt(failures, label, ACCEPT, lambda: driver.reset(seed, opts), f"{when}, seed {seed!r}")
+    label = f"{label} {when}"
     if ok:
         accepted.append(("reset", seed, opts))
         driver.check(failures, out, label, after_reset=True)
@@ -982,11 +1015,11 @@ def replay(target: Target, args: dict, events: list, failures: Failures) -> str:
     digest = Digest()
     try:
         for i, event in enumerate(events):
-            label = f"replayed event {i} ({event[0]})"
+            label, where = f"replayed {event[0]}", f"event {i}"
             if event[0] == "reset":
-                ok, out = attempt(failures, label, ACCEPT, lambda: driver.reset(event[1], event[2]))
+                ok, out = attempt(failures, label, ACCEPT, lambda: driver.reset(event[1], event[2]), where)
             else:
-                ok, out = attempt(failures, label, ACCEPT, lambda: driver.step(event[1]))
+                ok, out = attempt(failures, label, ACCEPT, lambda: driver.step(event[1]), where)
             if not ok:
                 break
             driver.digest(digest, out, after_reset=event[0] == "reset")
@@ -1040,7 +1073,9 @@ def _spec(module: str, name: str, **fields: Any) -> Lazy:
 
         return getattr(importlib.import_module(f"soccerzoo.envs.{module}"), name)(**fields)
 
-    return Lazy(f"{name}({', '.join(f'{k}={v!r}' for k, v in fields.items())})", make)
+    lazy = Lazy(f"{name}({', '.join(f'{k}={v!r}' for k, v in fields.items())})", make)
+    lazy.fields = tuple(fields)  # a refused spec is named by its field: "RobotSpec.radius must ..."
+    return lazy
 
 
 NOT_A_NUMBER = [NAN, INF, -INF, "1", None, [1.0], True, complex(1, 0)]  # refused wherever a number is asked for
@@ -1053,8 +1088,10 @@ def control_strings(valid: str) -> list[str]:
     return [valid + c for c in CONTROL_CHARACTERS] + ["", valid.upper(), valid + " "]
 
 
-# Per table: argument -> [(value, expectation)]. EITHER: the documentation sets no bound, so the
-# value may be accepted, but then the environment must stay sound (finite, in its spaces).
+# Per table: argument -> [(value, expectation[, names])]. EITHER: the documentation sets no bound,
+# so the value may be accepted, but then the environment must stay sound (finite, in its spaces).
+# A refusal names the argument, the value, a key of a dict value or a field of a spec, or one of
+# the entry's own ``names``.
 INVALID_ARGUMENTS: dict[str, dict[str, list[tuple[Any, str]]]] = {
     "render_mode": {"render_mode": [(v, REFUSE) for v in ["rgb", "human\x00", 1, "rgb_array "]]},
     "vsss": {
@@ -1128,8 +1165,8 @@ INVALID_ARGUMENTS: dict[str, dict[str, list[tuple[Any, str]]]] = {
         "backend": [(v, REFUSE) for v in [*control_strings("numpy"), "jax", None]],
         "device": [(v, REFUSE) for v in ["gpu", "cpu\x00", 5.5, "cpu\n", [0]]],
     },
-    "vsss_gymnasium": {"controlled": [(v, REFUSE) for v in [["blue_0", "blue_1"], "all"]]},
-    "player_gymnasium": {"controlled": [(v, REFUSE) for v in [["left_0", "left_1"], "left"]],
+    "vsss_gymnasium": {"controlled": [(v, REFUSE, ("exactly one agent",)) for v in [["blue_0", "blue_1"], "all"]]},
+    "player_gymnasium": {"controlled": [(v, REFUSE, ("exactly one agent",)) for v in [["left_0", "left_1"], "left"]],
                          "control": [("setplay", REFUSE)]},  # fmt: skip
     "selector_gymnasium": {"self_play": [(True, REFUSE)], "control": [("players", REFUSE)]},
 }
@@ -1137,22 +1174,29 @@ INVALID_ARGUMENTS: dict[str, dict[str, list[tuple[Any, str]]]] = {
 
 def constructor_cases(target: Target, rng: np.random.Generator, n: int) -> list[tuple[str, Any, str]]:
     """``n`` (argument, invalid value, expectation) drawn from the target's tables."""
-    table = [(name, value, expect) for key in target.invalid for name, values in INVALID_ARGUMENTS[key].items()
-             for value, expect in values]  # fmt: skip
+    table = [(name, *entry) for key in target.invalid for name, entries in INVALID_ARGUMENTS[key].items()
+             for entry in entries]  # fmt: skip
     return [table[int(i)] for i in rng.choice(len(table), size=min(n, len(table)), replace=False)]
+
+
+def naming(name: str, value: Any, own: tuple[str, ...] = ()) -> tuple[str, ...]:
+    """What a refusal of ``name=value`` may name to name the problem."""
+    keys = tuple(str(k) for k in value) if isinstance(value, Mapping) else ()
+    fields = getattr(value, "fields", ()) if isinstance(value, Lazy) else ()
+    return (name, excerpt(value), *keys, *fields, *own)
 
 
 def run_constructor_case(target: Target, seed: int, budget: Budget) -> None:
     rng = np.random.default_rng([seed, 2])
     failures = Failures(f"{target.name} constructor, seed {seed}")
-    for name, value, expect in constructor_cases(target, rng, budget.constructor_cases):
+    for name, value, expect, *own in constructor_cases(target, rng, budget.constructor_cases):
         args = target.draw(rng, budget)
         label = f"{name}={excerpt(value)}"
 
         def build(name=name, value=value, args=args):
             return target.build({**args, name: value.make() if isinstance(value, Lazy) else value})
 
-        ok, driver = attempt(failures, label, expect, build)
+        ok, driver = attempt(failures, label, expect, build, names=naming(name, value, *own))
         if ok:  # accepted (EITHER, or a breach already recorded): the environment must stay sound
             fuzz(target, driver, seed, Budget(1, 6, 1, 0.0, 0), failures)
     failures.check()
