@@ -19,6 +19,8 @@ from pathlib import Path
 
 import pytest
 
+from soccerzoo.benchmark.cli import main
+from soccerzoo.envs.full_match.setplays import files
 from soccerzoo.envs.full_match.setplays.artefact import (
     FORMAT,
     SetplayClustering,
@@ -30,6 +32,7 @@ from soccerzoo.envs.full_match.setplays.files import (
     loads,
     loads_setplays,
     parse_sexpr,
+    read_setplays,
     setplay_to_dict,
 )
 from soccerzoo.envs.full_match.setplays.language import (
@@ -532,3 +535,31 @@ def test_many_empty_objects_in_a_library_are_refused():
     text = '{"format": "soccerzoo-setplay-library", "version": 1, "setplays": [' + "{}," * 600_000 + "{}]}"
     with pytest.raises(SetplayError, match="more than 524288 objects and lists"):
         loads_setplays(text)
+
+
+# -- paths and folders ------------------------------------------------------------------------------------
+@pytest.mark.parametrize("read", [load_clustering, read_setplays], ids=["clustering", "setplays"])
+def test_path_with_a_nul_is_named_by_an_excerpt(read):
+    with pytest.raises(SetplayError, match=r"^'plays\\x00.json': not a usable path"):
+        read("plays\x00.json")
+
+
+@pytest.mark.parametrize("read", [load_clustering, read_setplays], ids=["clustering", "setplays"])
+def test_overlong_path_is_a_setplay_error_quoting_an_excerpt(read):
+    with pytest.raises(SetplayError, match="cannot read") as info:
+        read("p" * 100_000 + ".json")
+    assert "ppp...ppp" in str(info.value) and len(str(info.value)) < MESSAGE_LIMIT
+
+
+def test_folder_of_more_files_than_max_setplays_is_refused_before_reading(tmp_path, monkeypatch):
+    monkeypatch.setattr(files, "MAX_SETPLAYS", 3)
+    for i in range(4):
+        (tmp_path / f"{i}.json").write_text("not JSON")  # never read: the count refuses first
+    with pytest.raises(SetplayError, match="holds 4 set-play files, more than the limit of 3"):
+        read_setplays(tmp_path)
+
+
+def test_check_command_on_an_overlong_path_reports_it(capsys):
+    assert main(["setplays", "check", "p" * 100_000]) == 1
+    out = capsys.readouterr().out
+    assert "cannot read" in out and len(out) < MESSAGE_LIMIT

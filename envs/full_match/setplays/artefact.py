@@ -51,6 +51,7 @@ from .files import (
     MAX_SETPLAYS,
     _clip,
     _int,
+    _is_folder,
     _join,
     _list,
     _num,
@@ -149,7 +150,7 @@ def load_clustering(path: str | os.PathLike | None = None) -> SetplayClustering:
         raise TypeError(f"a clustering file is a path (str or os.PathLike), got {excerpt(path)}")
     path = Path(DEFAULT_CLUSTERING if path is None else path)
     source = str(path)
-    if path.is_dir():
+    if _is_folder(path):
         raise SetplayError("", "not a file (a clustering is one JSON file)", source)
     doc = _parse_json(_read_text(path, MAX_BYTES), source, limit=MAX_BYTES)
     try:

@@ -107,12 +107,15 @@ def _cluster(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
 
 
 def _check(args: argparse.Namespace) -> int:
-    from .files import read_setplays
+    from .files import _is_folder, read_setplays
 
     bad = 0
     files: list[Path] = []
     for path in args.paths:  # a folder's files one by one, so that every bad file is named
-        inside = sorted(p for p in path.iterdir() if p.suffix in (".json", ".sexp")) if path.is_dir() else []
+        try:
+            inside = sorted(p for p in path.iterdir() if p.suffix in (".json", ".sexp")) if _is_folder(path) else []
+        except OSError as err:
+            raise SetplayError("", f"cannot list the folder: {err.strerror or err}", str(path)) from None
         files.extend(inside or [path])
     for path in files:
         try:

@@ -825,6 +825,14 @@ def write_library(setplays: Iterable[Setplay], path: str | os.PathLike[str]) -> 
 
 
 # -- reading files ---------------------------------------------------------------------------------
+def _is_folder(path: Path) -> bool:
+    """Whether ``path`` is a folder; :class:`SetplayError` for a path the system refuses (too long)."""
+    try:
+        return path.is_dir()
+    except OSError as err:
+        raise SetplayError("", f"cannot read: {err.strerror or err}", str(path)) from None
+
+
 def _read_text(path: Path, max_bytes: int) -> str:
     source = str(path)
     try:
@@ -863,6 +871,11 @@ def read_setplay(path: str | os.PathLike[str], *, max_bytes: int = MAX_FILE_BYTE
     return _read_file(Path(path), max_bytes, library=False)[0]
 
 
+def _setplay_file(entry: os.DirEntry) -> bool:
+    """A ``*.json`` or ``*.sexp`` file of a folder, not hidden."""
+    return entry.name.endswith(_SUFFIXES) and not entry.name.startswith(".") and entry.is_file()
+
+
 def read_setplays(path: str | os.PathLike[str], *, max_bytes: int = MAX_FILE_BYTES) -> list[Setplay]:
     """The set plays of a file (one set play, a library or ``.sexp``) or of a folder.
 
@@ -871,15 +884,19 @@ def read_setplays(path: str | os.PathLike[str], *, max_bytes: int = MAX_FILE_BYT
     any is an error. ``max_bytes`` limits each file.
     """
     folder = Path(path)
-    if not folder.is_dir():
+    if not _is_folder(folder):
         return _read_file(folder, max_bytes, library=True)
     try:
-        names = sorted(e.name for e in os.scandir(folder) if e.name.endswith(_SUFFIXES) and not e.name.startswith("."))
+        with os.scandir(folder) as entries:
+            names = sorted(e.name for e in entries if _setplay_file(e))
     except OSError as err:
         raise SetplayError("", f"cannot list the folder: {err.strerror or err}", str(folder)) from None
-    files = [folder / n for n in names if (folder / n).is_file()]
-    if not files:
+    if not names:
         raise SetplayError("", "the folder holds no set-play files (*.json, *.sexp)", str(folder))
+    if len(names) > MAX_SETPLAYS:  # each holds at least one: refused before any is read
+        message = f"the folder holds {len(names)} set-play files, more than the limit of {MAX_SETPLAYS} set plays"
+        raise SetplayError("", message, str(folder))
+    files = [folder / n for n in names]
     out: list[Setplay] = []
     for f in files:
         out.extend(_read_file(f, max_bytes, library=True))

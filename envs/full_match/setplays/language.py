@@ -138,8 +138,15 @@ class SetplayError(ValueError):
 
     def __init__(self, where: str, message: str, source: str | None = None):
         self.where, self.message, self.source = where, message, source
-        place = f"{source}: " if source else ""
+        place = f"{_file_name(source)}: " if source else ""
         super().__init__(f"{place}{where}: {message}" if where else f"{place}{message}")
+
+
+def _file_name(source: str) -> str:
+    """``source`` as a message shows it: as it is, unless it is huge or holds control characters
+    (a path with a NUL or a newline), then as an excerpt of its repr."""
+    printable = len(source) <= 4096 and not _UNPRINTABLE.search(source)
+    return source if printable else excerpt(source)
 
 
 @dataclass(frozen=True)
