@@ -17,6 +17,7 @@ import sys
 import textwrap
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from soccerzoo.benchmark.cli import main
@@ -217,6 +218,13 @@ def test_huge_num_clusters_given_to_parallel_env_is_refused_before_allocating(tm
     path = write_doc(tmp_path, {**clustering_doc(), "num_clusters": 1_000_000_000})
     out = load_with_memory_limit("parallel_env", path)
     assert str(path) in out and "num_clusters is 1000000000" in out
+
+
+def test_cluster_ids_may_be_a_numpy_array_but_not_a_string():
+    plays = [check_setplay(play(f"p{i}")) for i in range(3)]
+    assert SetplayClustering(plays, np.array([1, 0, 1]), 2).clusters == [1, 0, 1]
+    with pytest.raises(ValueError, match="clusters must be a list of cluster ids, got '010'"):
+        SetplayClustering(plays, "010", 2)
 
 
 def test_huge_num_clusters_built_in_python_is_refused_before_allocating():

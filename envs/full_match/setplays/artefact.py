@@ -107,7 +107,8 @@ def check_cluster_ids(clusters: Any, num_clusters: Any, n: int) -> list[int]:
     """``clusters`` as a list of ints if it gives each of ``n`` set plays a cluster id in
     ``0 .. num_clusters - 1`` and uses every id; else ``ValueError``. ``num_clusters`` is checked
     against ``n`` (every cluster holds a set play) before anything of its size is built."""
-    if isinstance(clusters, (str, bytes)) or not isinstance(clusters, Sequence):
+    listed = isinstance(clusters, Sequence) and not isinstance(clusters, (str, bytes))
+    if not listed and not (isinstance(clusters, np.ndarray) and clusters.ndim == 1):
         raise ValueError(f"clusters must be a list of cluster ids, got {excerpt(clusters)}")
     if len(clusters) != n:
         raise ValueError(f"{len(clusters)} cluster labels for {n} set plays")
