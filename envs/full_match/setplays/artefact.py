@@ -155,7 +155,7 @@ def load_clustering(path: str | os.PathLike | None = None) -> SetplayClustering:
         raise SetplayError("", "not a file (a clustering is one JSON file)", source)
     doc = _parse_json(_read_text(path, MAX_BYTES), source, limit=MAX_BYTES)
     try:
-        return _clustering(doc, source)
+        return _clustering(doc)
     except SetplayError as err:
         raise _resourced(err, source) from None
 
@@ -169,7 +169,8 @@ _AGREEMENT_KEYS = ("labels", "adjusted_rand_index", "purity", "level1_adjusted_r
                    "num_labels")  # fmt: skip
 
 
-def _clustering(doc: Any, source: str) -> SetplayClustering:
+def _clustering(doc: Any) -> SetplayClustering:
+    """The clustering a parsed document describes, checked (:class:`SetplayError` naming the place)."""
     if not isinstance(doc, Mapping) or doc.get("format") != FORMAT:
         raise SetplayError("format", f"not a set-play clustering (format must be {FORMAT!r})")
     version = doc.get("version")
