@@ -56,7 +56,7 @@ from pathlib import Path
 from typing import Any
 
 from soccerzoo.envs.core.atomic import atomic_write_text
-from soccerzoo.envs.core.validation import excerpt
+from soccerzoo.envs.core.validation import SEED_MAX, excerpt
 
 from .suites import SUITES, Suite
 from .tracks import TRACKS, Track
@@ -90,7 +90,6 @@ KINDS = ("reference", "baseline", "external")
 SUITE_NAMES = ("smoke", "standard", "full", "external")
 METHOD_NAME = re.compile(r"[a-z0-9][a-z0-9_.+-]{0,63}")  # always fullmatch: "$" would let "abc\n" through
 METRIC_NAME = re.compile(r"[a-z][a-z0-9_]{0,63}")
-SEED_MAX = 2**63 - 1  # the seeds soccerzoo.envs.core.validation.check_seed takes; also bounds the file name
 INT_LIMIT = 2**63  # every integer of a result fits an int64, as JSON readers elsewhere store it
 MAX_FILE_BYTES = 4 * 2**20  # a standard result is tens of kilobytes
 MAX_DEPTH = 32  # levels of nesting; a result has five at most
