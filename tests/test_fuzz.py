@@ -237,6 +237,9 @@ def box_actions(rng: np.random.Generator, shape: tuple[int, ...]) -> list[tuple[
         ("non-contiguous view", np.repeat(v, 2)[::2], ACCEPT),
         ("huge finite 1e39", with_value(1e39), ACCEPT),
         ("huge finite -1e308", with_value(-1e308), ACCEPT),
+        ("huge Python int 10**400 in a list", [10**400, *v.tolist()[1:]], EITHER),  # clipped, or refused: no crash
+        ("torch tensor", torch.as_tensor(v), EITHER),
+        ("datetime array", np.array(["2026-12-21"] * v.size, dtype="datetime64[D]").reshape(v.shape), REFUSE),
         ("NaN", with_value(NAN), REFUSE),
         ("+inf", with_value(INF), REFUSE),
         ("-inf", with_value(-INF), REFUSE),
@@ -258,6 +261,15 @@ def box_actions(rng: np.random.Generator, shape: tuple[int, ...]) -> list[tuple[
         ("None", None, REFUSE),
         ("dict", {"x": 0.1}, REFUSE),
     ]
+
+
+def _nested_with(nested: list, index: tuple, value: Any) -> list:
+    """Nested lists with ``value`` at ``index``."""
+    inner = nested
+    for i in index[:-1]:
+        inner = inner[i]
+    inner[index[-1]] = value
+    return nested
 
 
 def discrete_actions(rng: np.random.Generator, n: int, mask: np.ndarray | None) -> list[tuple[str, Any, str]]:
@@ -308,11 +320,12 @@ BAD_SEEDS: list[tuple[str, Any]] = [
 ]
 
 
-def good_seed(rng: np.random.Generator) -> tuple[str, Any]:
+def good_seed(rng: np.random.Generator, *, first: bool) -> tuple[str, Any]:
+    """A valid seed; ``None`` (go on with the environment's generator) only after the ``first``
+    reset, which must be seeded for the run to be reproducible."""
     x = int(rng.integers(2**31))
-    return [("int", x), ("numpy int64", np.int64(x)), ("numpy uint32", np.uint32(x)), ("None", None)][
-        int(rng.choice(4, p=[0.55, 0.2, 0.15, 0.1]))
-    ]
+    seeds = [("int", x), ("numpy int64", np.int64(x)), ("numpy uint32", np.uint32(x)), ("None", None)]
+    return seeds[int(rng.choice(3 if first else 4, p=[0.6, 0.25, 0.15] if first else [0.55, 0.2, 0.15, 0.1]))]
 
 
 def _uniform(rng: np.random.Generator, low: float, high: float) -> float:
@@ -599,6 +612,8 @@ class BatchedDriver:
             ("tensor that requires grad", v.clone().requires_grad_(True), ACCEPT),
             ("huge finite 1e39", self._at(v, index, 1e39), ACCEPT),
             ("huge finite -1e39 in a float64 numpy array", self._at(v, index, -1e39).numpy(), ACCEPT),
+            ("huge Python int 10**400 in nested lists", _nested_with(v.tolist(), index, 10**400), EITHER),
+            ("datetime array", np.zeros(v.shape, dtype="datetime64[s]"), REFUSE),
             ("bfloat16 tensor", v.to(torch.bfloat16), EITHER),
             ("NaN", self._at(v, index, NAN), REFUSE),
             ("+inf", self._at(v, index, INF), REFUSE),
@@ -745,6 +760,7 @@ def vsss_options(rng: np.random.Generator) -> list[tuple[str, Any, str]]:
     return [
         ("no options", None, ACCEPT),
         ("difficulty", {"difficulty": _uniform(rng, 0.0, 1.0)}, ACCEPT),
+        ("difficulty as a NumPy float", {"difficulty": np.float32(_uniform(rng, 0.0, 1.0))}, ACCEPT),
         ("an unknown option (warns)", {"bogus": 1}, ACCEPT),
         ("difficulty NaN", {"difficulty": NAN}, REFUSE),
         ("difficulty 1.5", {"difficulty": 1.5}, REFUSE),
@@ -998,7 +1014,7 @@ def _fuzz_reset(driver: Any, rng: np.random.Generator, digest: Digest, accepted:
             name, bad, _ = _choice(rng, bad_options)
             label, call = f"reset(options: {name})", functools.partial(driver.reset, 0, bad)
         attempt(failures, label, REFUSE, call, when)
-    seed_name, seed = good_seed(rng)
+    seed_name, seed = good_seed(rng, first=not accepted)
     option_name, opts, _ = _choice(rng, good_options)
     label = f"reset(seed: {seed_name}, options: {option_name})"
     ok, out = attempt(failures, label, ACCEPT, lambda: driver.reset(seed, opts), f"{when}, seed {seed!r}")
