@@ -1118,7 +1118,8 @@ INVALID_ARGUMENTS: dict[str, dict[str, list[tuple[Any, str]]]] = {
         "max_cycles": [(v, REFUSE) for v in [*NOT_AN_INT, 0, -1, 2**64, 10**30]],
         "reward_weights": [(v, REFUSE) for v in [{"goal": -1.0}, {"goal": NAN}, {"goal": INF}, {"energy": 1e308},
                                                   {"goal": 1e308}, {"bogus": 1.0}, {"goal\x00": 1.0}, "goal=1",
-                                                  [1.0], {"goal": "1"}, {"goal": True}, {"goal": None}]],  # fmt: skip
+                                                  [1.0], {"goal": "1"}, {"goal": True}, {"goal": None},
+                                                  {"BOUNDS": 1.0}]],  # fmt: skip
         "substeps": [(v, REFUSE) for v in [*NOT_AN_INT, 0, -1, 10**9]],
         "robot": [(v, REFUSE) for v in ["big", 1.0, _spec("vsss.config", "RobotSpec", radius=0.5),
                                          _spec("vsss.config", "RobotSpec", max_rpm=1e300),
@@ -1197,9 +1198,10 @@ def constructor_cases(target: Target, rng: np.random.Generator, n: int) -> list[
 
 def naming(name: str, value: Any, own: tuple[str, ...] = ()) -> tuple[str, ...]:
     """What a refusal of ``name=value`` may name to name the problem."""
-    keys = tuple(str(k) for k in value) if isinstance(value, Mapping) else ()
+    keys = tuple(text for k in value for text in (str(k), excerpt(k)[1:-1])) if isinstance(value, Mapping) else ()
     fields = getattr(value, "fields", ()) if isinstance(value, Lazy) else ()
-    return (name, excerpt(value), *keys, *fields, *own)
+    plain = (value,) if isinstance(value, str) and value else ()  # a path quoted as it is
+    return (name, excerpt(value), *plain, *keys, *fields, *own)
 
 
 def run_constructor_case(target: Target, seed: int, budget: Budget) -> None:
