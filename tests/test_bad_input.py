@@ -141,7 +141,7 @@ def test_batched_bad_input():
     bad[1, 1, 0] = float("nan")
     with pytest.raises(ValueError, match=r"agents \['yellow_2'\] contain NaN"):
         env.step(bad)
-    with pytest.raises(ValueError, match="num_envs must be a positive integer"):
+    with pytest.raises(ValueError, match=r"num_envs must be an integer in 1\.\.16777216, got 0"):
         vsss_v0.batched_env(0)
     with pytest.raises(ValueError, match="backend must be one of"):
         vsss_v0.batched_env(2, backend="jax")

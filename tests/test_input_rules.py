@@ -564,3 +564,25 @@ def test_numpy_integer_world_indices_are_accepted():
         batch.statistics(np.int64(2))
     with pytest.raises(ValueError, match=r"world must be an integer in 0\.\.1, got True"):
         batch.statistics(True)
+
+
+@pytest.mark.parametrize("make", [vsss_v0.batched_env, full_match_v0.batched_env], ids=["vsss", "full_match"])
+@pytest.mark.parametrize("backend", ["numpy", "torch"])
+@pytest.mark.parametrize("num_envs", [10**12, 2**64])
+def test_a_batch_too_large_to_allocate_is_refused_naming_num_envs(make, backend, num_envs):
+    # refused before anything is allocated: no MemoryError, no torch allocator or overflow error
+    with pytest.raises(ValueError, match=r"num_envs must be an integer in 1\.\.16777216"):
+        make(num_envs, backend=backend)
+
+
+@pytest.mark.parametrize("make", [vsss_v0.batched_env, full_match_v0.batched_env], ids=["vsss", "full_match"])
+@pytest.mark.parametrize("device", ["gpu", "cpu\x00", "cpu\n", 1.5])
+def test_a_bad_device_is_refused_naming_the_device(make, device):
+    with pytest.raises(ValueError, match=r"device must name a torch device"):
+        make(2, device=device)
+
+
+def test_unknown_reward_weights_list_only_the_weights():
+    with pytest.raises(ValueError, match=r"unknown reward weights \['BOUNDS'\]; weights are \['[a-z_]+'") as err:
+        vsss_v0.parallel_env(reward_weights={"BOUNDS": 1.0})
+    assert "BOUNDS'," not in str(err.value).split("weights are")[1]

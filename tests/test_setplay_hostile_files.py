@@ -571,3 +571,15 @@ def test_check_command_on_an_overlong_path_reports_it(capsys):
     assert main(["setplays", "check", "p" * 100_000]) == 1
     out = capsys.readouterr().out
     assert "cannot read" in out and len(out) < MESSAGE_LIMIT
+
+
+def test_a_clustering_s_repr_is_short_so_error_messages_stay_short():
+    import gymnasium
+
+    import soccerzoo.envs  # noqa: F401  (registers the Gymnasium ids)
+
+    clustering = load_clustering(None)
+    assert repr(clustering) == f"SetplayClustering({len(clustering.setplays)} set plays in {clustering.num_clusters} clusters)"
+    with pytest.raises(TypeError) as err:
+        gymnasium.make("soccerzoo/SetplaySelection-v0", setplays=clustering, bogus=1)
+    assert len(str(err.value)) < 2000

@@ -9,7 +9,6 @@ their memory) and on torch on CUDA; ``backend="torch"`` forces torch on a CPU to
 from __future__ import annotations
 
 import abc
-import numbers
 from typing import Any
 
 import numpy as np
@@ -17,7 +16,7 @@ import numpy as np
 from .backend import ArrayOps, numpy_ops, torch_ops
 from .validation import check_choice, check_int, excerpt
 
-__all__ = ["BatchedEnvBase", "select_backend", "check_keywords", "STATE_FORMAT", "STATE_VERSION"]
+__all__ = ["BatchedEnvBase", "MAX_NUM_ENVS", "select_backend", "check_keywords", "STATE_FORMAT", "STATE_VERSION"]
 
 STATE_FORMAT = "soccerzoo-batched-state"  # the header of BatchedEnvBase.state_dict()
 STATE_VERSION = 1
@@ -34,7 +33,10 @@ def select_backend(device: Any, backend: str) -> tuple[Any, str, ArrayOps]:
     """``(torch.device, backend name, ArrayOps)`` for a batched simulation on ``device``."""
     import torch
 
-    device = torch.device(device)
+    try:
+        device = torch.device(device)
+    except (RuntimeError, TypeError) as err:
+        raise ValueError(f"device must name a torch device such as 'cpu' or 'cuda:0', got {excerpt(device)}") from err
     check_choice("backend", backend, ("auto", "numpy", "torch"))
     if backend == "auto":
         backend = "numpy" if device.type == "cpu" else "torch"
@@ -42,6 +44,11 @@ def select_backend(device: Any, backend: str) -> tuple[Any, str, ArrayOps]:
         raise ValueError(f"backend='numpy' runs on the CPU only, not on {device}")
     ops = numpy_ops(np.float32) if backend == "numpy" else torch_ops(device)
     return device, backend, ops
+
+
+# A bound on the batch that keeps allocation sizes meaningful (2**64 worlds would overflow them);
+# far above what fits in memory for the heaviest world (a full match) on today's machines.
+MAX_NUM_ENVS = 2**24
 
 
 class BatchedEnvBase(abc.ABC):
@@ -52,9 +59,7 @@ class BatchedEnvBase(abc.ABC):
     def __init__(self, num_envs: int, device: Any, backend: str):
         import torch
 
-        if isinstance(num_envs, bool) or not isinstance(num_envs, numbers.Integral) or num_envs < 1:
-            raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
-        self.num_envs = num_envs = int(num_envs)
+        self.num_envs = num_envs = check_int("num_envs", num_envs, 1, MAX_NUM_ENVS)
         self.device, self.backend, self._ops = select_backend(device, backend)
         self._torch = torch
         self._renderer = None

@@ -140,6 +140,7 @@ pygame).
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any
 
 import numpy as np
@@ -182,7 +183,7 @@ def make_config(
     elif isinstance(reward_weights, RewardWeights):
         weights = reward_weights
     elif isinstance(reward_weights, dict):
-        valid = RewardWeights.__dataclass_fields__
+        valid = [f.name for f in dataclasses.fields(RewardWeights)]  # not the BOUNDS class variable
         unknown = [k for k in reward_weights if k not in valid]
         if unknown:
             raise ValueError(f"unknown reward weights {unknown}; weights are {list(valid)}")

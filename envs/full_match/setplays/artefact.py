@@ -91,6 +91,11 @@ class SetplayClustering:
     def __post_init__(self) -> None:
         self.clusters = check_cluster_ids(self.clusters, self.num_clusters, len(self.setplays))
 
+    def __repr__(self) -> str:
+        # short: error messages (Gymnasium's among them) quote arguments' reprs, and the
+        # dataclass repr would hold the whole library
+        return f"SetplayClustering({len(self.setplays)} set plays in {self.num_clusters} clusters)"
+
     def members(self, cluster: int) -> list[int]:
         """Library indices of the set plays in ``cluster``."""
         return [i for i, c in enumerate(self.clusters) if c == cluster]
