@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import abc
 import importlib
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable
 from typing import Any
 
 import gymnasium
@@ -20,7 +20,7 @@ from pettingzoo import ParallelEnv
 from pettingzoo.utils.conversions import parallel_to_aec_wrapper
 from pettingzoo.utils.wrappers import OrderEnforcingWrapper
 
-from .validation import check_choice
+from .validation import check_choice, check_reset_options
 
 __all__ = ["RENDER_MODES", "SoccerParallelEnv", "aec_constructors", "import_optional"]
 
@@ -63,16 +63,8 @@ class SoccerParallelEnv(ParallelEnv, abc.ABC):
 
     def _reset_options(self, options: dict | None, known: Iterable[str]) -> dict:
         """The known reset options; others warn (PettingZoo's API test passes arbitrary ones)."""
-        if options is None:
-            return {}
-        if not isinstance(options, Mapping):
-            raise ValueError(f"options must be a dict or None, got {type(options).__name__}")
-        known = tuple(known)
-        unknown = [k for k in options if k not in known]
-        if unknown:
-            name = self.metadata.get("name", type(self).__name__)
-            gymnasium.logger.warn(f"{name} ignores reset options {unknown}; its options are {list(known)}")
-        return {k: options[k] for k in known if k in options}
+        name = self.metadata.get("name", type(self).__name__)
+        return check_reset_options(name, options, known, strict=False)
 
     @abc.abstractmethod
     def _frame(self) -> np.ndarray:

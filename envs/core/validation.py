@@ -145,12 +145,14 @@ def check_started(started: bool, method: str) -> None:
         raise RuntimeError(f"{method}() called before reset(); call reset() first")
 
 
-def check_reset_options(env_name: str, options: Any, known: Iterable[str]) -> dict[str, Any]:
-    """The options a batched ``reset(seed=None, options=None)`` was given, as a dict.
+def check_reset_options(env_name: str, options: Any, known: Iterable[str], *, strict: bool = True) -> dict[str, Any]:
+    """The known options a ``reset(seed=None, options=None)`` was given, as a dict.
 
-    ``options`` is ``None`` or a dict whose keys are among ``known``; anything else is a
-    ``ValueError`` that names the unknown keys and lists the known ones (a batched
-    environment has no test harness passing arbitrary options, so a typo is an error).
+    ``options`` is ``None`` or a dict; anything else is a ``ValueError``. Keys outside
+    ``known`` are a ``ValueError`` naming them and listing the known ones when ``strict`` (the
+    batched environments: no test harness passes them arbitrary options, so a typo is an
+    error), and a warning otherwise (the ParallelEnvs: PettingZoo's API test passes arbitrary
+    options).
     """
     if options is None:
         return {}
@@ -158,9 +160,13 @@ def check_reset_options(env_name: str, options: Any, known: Iterable[str]) -> di
         raise ValueError(f"options must be a dict or None, got {type(options).__name__}")
     known = tuple(known)
     unknown = [k for k in options if k not in known]
-    if unknown:
+    if unknown and strict:
         raise ValueError(f"{env_name} has no reset option(s) {excerpt(unknown)}; its options are {list(known)}")
-    return dict(options)
+    if unknown:
+        import gymnasium
+
+        gymnasium.logger.warn(f"{env_name} ignores reset options {excerpt(unknown)}; its options are {list(known)}")
+    return {k: options[k] for k in known if k in options}
 
 
 def check_choice(name: str, value: Any, choices: Iterable[Any]) -> Any:
