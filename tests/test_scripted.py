@@ -10,8 +10,15 @@ from soccerzoo.envs import vsss_v0
 from soccerzoo.envs.vsss import scripted_attacker
 
 
-def goal_rates(difficulty: float, worlds: int = 64, seed: int = 0) -> tuple[float, float]:
-    """Fraction of first episodes (one per world) the attacker wins and loses."""
+def goal_rates(difficulty: float, worlds: int = 256, seed: int = 0) -> tuple[float, float]:
+    """Fraction of first episodes (one per world) the attacker wins and loses.
+
+    256 worlds cost about what 64 do (the batched step's overhead dominates) and keep the
+    rates' standard error near 0.01, so the bars below hold on any CPU: other float kernels
+    send some worlds down other trajectories. Measured (AMD EPYC; seeds 0-2; also with
+    NumPy's AVX2 paths and torch's vector kernels disabled): 0.97-0.98 won at difficulty 0
+    (64 worlds gave 0.95, close to the 0.9 bar); 0.52-0.55 won, 0.08-0.14 lost at difficulty 1.
+    """
     env = vsss_v0.batched_env(worlds, difficulty=difficulty)
     obs, _ = env.reset(seed=seed)
     result = torch.zeros(worlds)

@@ -436,21 +436,35 @@ def test_shipped_figure_data_matches_artefact(shipped, tmp_path, monkeypatch):
         assert (FIGURES / name).read_bytes().startswith(PNG_SIGNATURE)
 
 
+# How far a rebuild on another CPU may land from the shipped organisation (see below)
+REBUILD_SILHOUETTE_TOL = 0.02
+REBUILD_CLUSTERS_TOL = 8
+REBUILD_MIN_ARI = 0.75
+
+
 def check_rebuild_matches_shipped(rebuilt: SetplayClustering, shipped: SetplayClustering) -> None:
-    """A rebuild of the shipped artefact on this machine finds the same organisation.
+    """A rebuild of the shipped artefact on this machine finds an organisation like it.
 
     Not byte for byte: the fuzzy clustering's restarts iterate to one of many nearby local
-    optima, and the last bits of float arithmetic differ between CPUs (SIMD paths), which can
-    tip a restart to another optimum. Measured: byte-identical on the AMD EPYC that built the
-    artefact; on an Intel Xeon the same C(1) = 15 with level-1 silhouette 0.8596 for 0.8588,
-    C* = 51 for 48, and an adjusted Rand index of 0.94 against the shipped clusters.
+    optima, and the last bits of float arithmetic differ between CPUs (SIMD paths, the BLAS
+    kernels OpenBLAS picks per CPU), which can tip a restart to another optimum. So the bounds
+    are those of a different optimum, not of one machine's: the shipped curve has C = 17 only
+    0.0025 below C = 15 in silhouette, so C(1) may be either of the near-best values. Measured
+    (the shipped artefact: C(1) = 15, silhouette 0.8588, C* = 48): byte-identical on the AMD
+    EPYC that built it; on an Intel Xeon C(1) = 15, silhouette 0.8596, C* = 51, adjusted Rand
+    index 0.94 against the shipped clusters; with OpenBLAS's Sandybridge kernels forced
+    (``OPENBLAS_CORETYPE``) 15, 0.8590, 49, 0.945; and with other restart seeds (1, 2), a
+    stand-in for restarts tipped elsewhere, 15, 0.8685 and 0.8604, 52 and 45, 0.84 and 0.91.
     """
-    assert rebuilt.level1["c_values"] == shipped.level1["c_values"]
-    assert rebuilt.level1["c_best"] == shipped.level1["c_best"]
-    best = max(x for x in shipped.level1["silhouette"] if x is not None)
-    assert max(x for x in rebuilt.level1["silhouette"] if x is not None) == pytest.approx(best, abs=0.01)
-    assert abs(rebuilt.num_clusters - shipped.num_clusters) <= 6
-    assert adjusted_rand_index(rebuilt.clusters, shipped.clusters) >= 0.85
+    assert rebuilt.level1["c_values"] == shipped.level1["c_values"]  # integer arithmetic: exact
+    shipped_curve = dict(zip(shipped.level1["c_values"], shipped.level1["silhouette"]))
+    best = max(x for x in shipped_curve.values() if x is not None)
+    near_best = {c for c, x in shipped_curve.items() if x is not None and x >= best - REBUILD_SILHOUETTE_TOL / 2}
+    assert rebuilt.level1["c_best"] in near_best, (rebuilt.level1["c_best"], near_best)
+    rebuilt_best = max(x for x in rebuilt.level1["silhouette"] if x is not None)
+    assert rebuilt_best == pytest.approx(best, abs=REBUILD_SILHOUETTE_TOL)
+    assert abs(rebuilt.num_clusters - shipped.num_clusters) <= REBUILD_CLUSTERS_TOL
+    assert adjusted_rand_index(rebuilt.clusters, shipped.clusters) >= REBUILD_MIN_ARI
     a = rebuilt.agreement
     assert a["adjusted_rand_index"] >= FLOOR_ARI
     assert a["purity"] >= FLOOR_PURITY
