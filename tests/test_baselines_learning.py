@@ -2,19 +2,39 @@
 
 * SAC and TD3 on the VSSS attacker at difficulty 0 (the still opponents of the seed's first
   curriculum level, 400-step episodes) end well above the random policy on the held-out
-  evaluation seeds.
+  evaluation seeds, over two training runs (different seeds and torch thread counts).
 * DQN finds the best cluster of a constructed set-play-selection case: the set-play
   selection's spaces, action masks and reward (the seed's Equation 2, ``setplay_reward``),
   with each cluster's outcome drawn from a known distribution, so the best choice is known
   and a decision costs microseconds instead of a simulated match.
 
-Each takes 30-90 s on 2 cores; they run in CI (the default run stays well under its budget).
+**Why two runs, pooled.** A training run is a chaotic function of the last bits of its
+floating-point arithmetic: another CPU (AVX-512 against AVX2 kernels in MKL and NumPy),
+another torch thread count or another seed sends the same config down another trajectory,
+and after a 20k-step budget the off-policy learners end in one of a few outcomes. Their
+evaluation is noisy too: a learned policy scores in some episodes (return about +100) and
+not in others (about 0), so its per-episode std is 35-55 and a 10-episode mean swings by
++-15. Measured after 20k steps (10 evaluation episodes unless said): random -2.7 (std 5.3;
+-3.9 over 20); TD3 45 (Intel Xeon, seed 0), 5.25 (an AMD EPYC, seed 0: the run that failed
+the former single-run bar of random + 25), and on a 2-core AMD EPYC Zen 3 (AVX2) 29.1 for
+seed 0 on one thread and for seed 1 on two (over 20 episodes 32.1 and 35.9, scoring in 20%
+and 15% of them); SAC 51 (Intel Xeon), 32.4 (AMD EPYC Zen 3, seed 0; 44.2 over 20, scoring
+in 25%). So no single run or short evaluation is asserted on: each test trains twice and
+evaluates each run on 20 episodes, and the 40 episodes pooled must beat random's mean by 10
+(a third or less of the usual learned margin, about three standard errors of the pooled mean
+below it; it still holds when one run ends in the worst outcome measured, +7.9, and the
+other in a usual one) and score in at least 1 in 20 of them (random never scores; the
+learned runs measured score in 15-25%).
+
+Each test trains twice, 30-90 s a run on 2 cores; they run in CI (the default run stays well
+under its budget).
 """
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
+import torch
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
@@ -29,18 +49,36 @@ from soccerzoo.envs.full_match.setplays.reward import setplay_reward
 pytestmark = pytest.mark.filterwarnings("ignore::FutureWarning", "ignore::UserWarning")
 
 VSSS_EASY = ["difficulty=0.0", "max_cycles=400"]
+# (train.seed, train.threads) of the runs of each off-policy test: two seeds and two thread
+# counts, so the test itself goes down two float-kernel paths (see the module docs)
+RUNS = ((0, 1), (1, 2))
+EVAL_EPISODES = 20  # per run, and for the random policy
+MEAN_MARGIN = 10.0  # the pooled mean return above random's (see the module docs)
+SCORING = 0.05  # the pooled fraction of evaluation episodes in which the attacker scores
 
 
-def _vsss_run(algo: str, tmp_path, overrides: list[str]) -> dict:
+@pytest.fixture
+def restore_torch_threads():
+    """``train.threads`` sets torch's global thread count: give the next tests theirs back."""
+    threads = torch.get_num_threads()
+    yield
+    torch.set_num_threads(threads)
+
+
+def _vsss_run(algo: str, out, overrides: list[str]) -> dict:
     config = load_config(env="vsss", algo=algo, env_args=VSSS_EASY, overrides=[
         "train.steps=20000", "train.num_envs=16", "train.frames_per_batch=256", "train.init_random_frames=2048",
-        "train.updates_per_batch=64", "train.eval_every=0", "train.eval_episodes=10", "train.checkpoint_every=0",
-        "network.hidden=[64, 64]", "curriculum.enabled=false", *overrides,
+        "train.updates_per_batch=64", "train.eval_every=0", "train.checkpoint_every=0", "network.hidden=[64, 64]",
+        "curriculum.enabled=false", f"train.eval_episodes={EVAL_EPISODES}", *overrides,
     ])  # fmt: skip
-    return train(config, tmp_path / algo, progress=False)
+    return train(config, out, progress=False)
 
 
-def _random_return(episodes: int = 10) -> float:
+def _seed_and_threads(seed: int, threads: int) -> list[str]:
+    return [f"train.seed={seed}", f"train.threads={threads}"]
+
+
+def _random_return(episodes: int = EVAL_EPISODES) -> float:
     args = {"difficulty": 0.0, "max_cycles": 400}
     return evaluate("vsss", args, random_policy, episodes=episodes, seed=1_000_000)["return_mean"]
 
@@ -52,13 +90,14 @@ def _random_return(episodes: int = 10) -> float:
         ("td3", ["td3.actor_lr=1e-3", "td3.critic_lr=1e-3", "td3.buffer_size=100000"]),
     ],
 )
-def test_off_policy_learns_the_vsss_attacker(algo, overrides, tmp_path):
-    result = _vsss_run(algo, tmp_path, overrides)
+def test_off_policy_learns_the_vsss_attacker(algo, overrides, tmp_path, restore_torch_threads):
+    metrics = [_vsss_run(algo, tmp_path / f"seed{seed}", [*overrides, *_seed_and_threads(seed, threads)])["metrics"]
+               for seed, threads in RUNS]  # fmt: skip
     random_return = _random_return()
-    learned = result["metrics"]["return_mean"]
-    # measured: random -2.7 +- 5.3; SAC 51 and TD3 45 after 20k steps (the scripted attacker ~80)
-    assert learned > random_return + 25.0, (learned, random_return)
-    assert result["metrics"]["success_rate"] >= 0.2  # it scores, not only chases the ball
+    returns = [m["return_mean"] for m in metrics]  # equal episodes per run: their mean is the pooled one
+    assert np.mean(returns) > random_return + MEAN_MARGIN, (returns, random_return)
+    scored = [m["success_rate"] for m in metrics]
+    assert np.mean(scored) >= SCORING, scored  # it scores, not only chases the ball
 
 
 # -- a constructed set-play-selection case ----------------------------------------------------
