@@ -18,13 +18,14 @@ not in others (about 0), so its per-episode std is 35-55 and a 10-episode mean s
 -3.9 over 20); TD3 45 (Intel Xeon, seed 0), 5.25 (an AMD EPYC, seed 0: the run that failed
 the former single-run bar of random + 25), and on a 2-core AMD EPYC Zen 3 (AVX2) 29.1 for
 seed 0 on one thread and for seed 1 on two (over 20 episodes 32.1 and 35.9, scoring in 20%
-and 15% of them); SAC 51 (Intel Xeon), 32.4 (AMD EPYC Zen 3, seed 0; 44.2 over 20, scoring
-in 25%). So no single run or short evaluation is asserted on: each test trains twice and
-evaluates each run on 20 episodes, and the 40 episodes pooled must beat random's mean by 10
-(a third or less of the usual learned margin, about three standard errors of the pooled mean
-below it; it still holds when one run ends in the worst outcome measured, +7.9, and the
-other in a usual one) and score in at least 1 in 20 of them (random never scores; the
-learned runs measured score in 15-25%).
+and 15% of them); SAC 51 (Intel Xeon), and on the AMD EPYC Zen 3 32.4 for seed 0 on one
+thread and 93.8 for seed 1 on two (over 20, 44.2 and 78.8, scoring in 25% and 40%). So no
+single run or short evaluation is asserted on: each test trains twice and evaluates each run
+on 20 episodes, and the 40 episodes pooled must beat random's mean by 10 (a third or less of
+the usual learned margin, about three standard errors of the pooled mean below it; it still
+holds when one run ends in the worst outcome measured, +7.9, and the other in a usual one)
+and score in at least 1 in 20 of them (random never scores; the
+learned runs measured score in 15-40%).
 
 Each test trains twice, 30-90 s a run on 2 cores; they run in CI (the default run stays well
 under its budget).
