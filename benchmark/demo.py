@@ -41,7 +41,7 @@ def play_episodes_detailed(policy: str, difficulty: float, worlds: int, seed: in
     over = torch.zeros(worlds, dtype=torch.bool)
     goal = torch.zeros(worlds)
     returns = torch.zeros(worlds)
-    lengths = torch.zeros(worlds)
+    lengths = torch.zeros(worlds, dtype=torch.long)
     truncated = torch.zeros(worlds, dtype=torch.bool)
     steps = 0
     while not over.all():
