@@ -403,6 +403,27 @@ def test_smoke_suite_produces_well_formed_tables(smoke_local):
     assert curriculum and all(r["metrics"]["final_difficulty"] in (0.1, 0.25, 0.55, 1.0) for r in curriculum)
 
 
+RAY_TRACKS = ("vsss/attacker", "corner_kick/macro")  # the cheapest tracks: a few seconds of runs
+
+
+def test_smoke_tracks_on_ray_give_the_local_results(tmp_path):
+    # two tracks in the default run, local and on Ray (the Ray start-up and a task per run are
+    # what this checks); the whole suite on Ray is the slow test below
+    pytest.importorskip("ray")
+    outs = {backend: tmp_path / backend for backend in ("local", "ray")}
+    for backend, out in outs.items():
+        args = ["leaderboard", "--suite", "smoke", "--backend", backend, "--workers", "2", "--out", str(out),
+                "--no-progress", "--tracks", *RAY_TRACKS]  # fmt: skip
+        assert main(args) == 0
+    local = comparable(outs["local"])
+    assert comparable(outs["ray"]) == local and {track for track, _, _ in local} == set(RAY_TRACKS)
+    page = "corner_kick/macro.md"
+    pages = {b: [line for line in (out / page).read_text().splitlines() if "wall" not in line.lower()]
+             for b, out in outs.items()}  # fmt: skip
+    assert _without_wall_columns(pages["ray"]) == _without_wall_columns(pages["local"])
+
+
+@pytest.mark.slow
 def test_smoke_suite_on_ray_gives_the_local_results(smoke_local, tmp_path):
     pytest.importorskip("ray")
     out = tmp_path / "smoke-ray"
