@@ -27,8 +27,8 @@ holds when one run ends in the worst outcome measured, +7.9, and the other in a 
 and score in at least 1 in 20 of them (random never scores; the
 learned runs measured score in 15-40%).
 
-Each test trains twice, 30-90 s a run on 2 cores; they run in CI (the default run stays well
-under its budget).
+Each test trains twice, 90-180 s a run on 2 busy cores: TD3's runs in CI, SAC's is marked
+slow (``pytest -m slow``) to keep the default run within its budget.
 """
 
 from __future__ import annotations
@@ -87,7 +87,11 @@ def _random_return(episodes: int = EVAL_EPISODES) -> float:
 @pytest.mark.parametrize(
     "algo, overrides",
     [
-        ("sac", ["sac.lr=1e-3", "sac.target_update=0.995", "sac.buffer_size=100000"]),
+        # SAC's two runs take 5-6 minutes on 2 AMD EPYC cores beside the rest of the suite, which
+        # would push the default run past its 10 minutes: slow. TD3, the learner whose single-run
+        # test failed on an AMD machine, stays in the default run.
+        pytest.param("sac", ["sac.lr=1e-3", "sac.target_update=0.995", "sac.buffer_size=100000"],
+                     marks=pytest.mark.slow),
         ("td3", ["td3.actor_lr=1e-3", "td3.critic_lr=1e-3", "td3.buffer_size=100000"]),
     ],
 )
