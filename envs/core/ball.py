@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 from .backend import scalar_ops
-from .validation import check_fields, check_in_range
+from .validation import check_bounds, check_fields
 
 __all__ = ["BallModel", "ROBOCUP_BALL"]
 
@@ -79,8 +79,7 @@ class BallModel:
         check_fields(self, positive=("radius", "mass", "roll_linear", "gravity"),
                      non_negative=("roll_quadratic", "air_drag", "rest_speed", "ground_friction",
                                    "bounce_speed"))  # fmt: skip
-        for name, (low, high) in self.BOUNDS.items():
-            check_in_range(f"BallModel.{name}", getattr(self, name), low, high)
+        check_bounds(self)
 
     def roll_factor(self, speed: Any, dt: float) -> Any:
         """Factor by which rolling for ``dt`` seconds scales a ground speed ``speed``.

@@ -23,7 +23,7 @@ from typing import Any, ClassVar
 
 from .backend import scalar_ops
 from .ball import BallModel
-from .validation import check_fields, check_in_range, excerpt
+from .validation import check_bounds, check_fields, excerpt
 
 __all__ = [
     "PlayerSpec",
@@ -103,8 +103,7 @@ class PlayerSpec:
         check_fields(self, positive=("height", "width", "depth", "mass", "walk_speed", "run_speed", "side_speed",
                                      "back_speed", "acceleration", "turn_rate"),
                      non_negative=("run_fall_rate", "get_up_time"))  # fmt: skip
-        for name, (low, high) in self.BOUNDS.items():
-            check_in_range(f"PlayerSpec.{name}", getattr(self, name), low, high)
+        check_bounds(self)
         if self.run_speed < self.walk_speed:
             raise ValueError("PlayerSpec.run_speed must not be below walk_speed")
 
@@ -168,8 +167,7 @@ class KickSpec:
                      non_negative=("setup_time", "overshoot", "direction_sigma", "distance_sigma",
                                    "elevation_sigma"))  # fmt: skip
         check_label("KickSpec.name", self.name)
-        for name, (low, high) in self.BOUNDS.items():
-            check_in_range(f"KickSpec {self.name!r} {name}", getattr(self, name), low, high)
+        check_bounds(self, f"KickSpec {self.name!r} ")
 
 
 # Fastest launch a kick may ask of a ball, m/s: twice the 15 m/s that rolls the league's ball

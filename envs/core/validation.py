@@ -25,6 +25,7 @@ __all__ = [
     "excerpt",
     "check_finite_number",
     "check_in_range",
+    "check_bounds",
     "check_int",
     "check_fields",
     "check_seed",
@@ -363,3 +364,11 @@ def check_in_range(name: str, value: Any, low: float, high: float) -> float:
     if not low <= number <= high:
         raise ValueError(f"{name} must lie in [{low:g}, {high:g}], got {excerpt(value)}")
     return number
+
+
+def check_bounds(obj: Any, prefix: str | None = None) -> None:
+    """``check_in_range`` for every field named in ``obj.BOUNDS`` (``{field: (low, high)}``),
+    naming each as ``prefix + field`` (default ``"ClassName."``)."""
+    prefix = f"{type(obj).__name__}." if prefix is None else prefix
+    for name, (low, high) in obj.BOUNDS.items():
+        check_in_range(f"{prefix}{name}", getattr(obj, name), low, high)

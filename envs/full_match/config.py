@@ -19,7 +19,7 @@ from typing import ClassVar
 from ..core.ball import ROBOCUP_BALL, BallModel
 from ..core.geometry import ROBOCUP_3D, Pitch
 from ..core.skills import CONTROLLED_KICK, NAO, SHORT_KICK, KickSpec, PlayerSpec, check_kick_speed, check_label
-from ..core.validation import check_choice, check_fields, check_in_range, check_int, excerpt
+from ..core.validation import check_bounds, check_choice, check_fields, check_int, excerpt
 
 __all__ = [
     "PlayMode",
@@ -212,8 +212,7 @@ class TeamLevel:
         check_label("TeamLevel.name", self.name)
         check_fields(self, positive=("speed", "kick_setup", "shoot_range"),
                      non_negative=("kick_error", "fall", "dive_reach"))  # fmt: skip
-        for name, (low, high) in self.BOUNDS.items():
-            check_in_range(f"TeamLevel {self.name!r} {name}", getattr(self, name), low, high)
+        check_bounds(self, f"TeamLevel {self.name!r} ")
         if not self.get_up_failure < 1:
             raise ValueError(f"TeamLevel {self.name!r}: get_up_failure must lie in [0, 1)")
         check_int(f"TeamLevel {self.name!r} reaction_cycles", self.reaction_cycles, 1, 50)
@@ -328,8 +327,7 @@ class FullMatchConfig:
     levels: dict = field(default_factory=lambda: dict(LEVELS))
 
     def __post_init__(self) -> None:
-        for name, (low, high) in self.BOUNDS.items():
-            check_in_range(name, getattr(self, name), low, high)
+        check_bounds(self, "")
         for name, kind in (("player", PlayerSpec), ("ball", BallModel), ("pitch", Pitch)):
             if not isinstance(getattr(self, name), kind):
                 raise ValueError(f"{name} must be a {kind.__name__}, got {type(getattr(self, name)).__name__}")

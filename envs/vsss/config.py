@@ -19,6 +19,7 @@ from typing import Any, ClassVar
 
 from ..core.geometry import VSSS_3V3, Pitch
 from ..core.validation import check_choice, check_fields, check_finite_number, check_in_range, check_int, excerpt
+from ..core.validation import check_bounds as check_ranges
 
 __all__ = [
     "ROBOT_NAMES",
@@ -47,8 +48,7 @@ def check_bounds(spec: Any) -> None:
     ``BOUNDS`` range (the sign first, so that a negative value is named as such)."""
     names = [f.name for f in fields(spec)]
     check_fields(spec, non_negative=names)
-    for name, (low, high) in spec.BOUNDS.items():
-        check_in_range(f"{type(spec).__name__}.{name}", getattr(spec, name), low, high)
+    check_ranges(spec)
 
 
 # Fastest rim speed a robot may be given: three times rSoccer's 1.198 m/s cap (FACTS C.4).
