@@ -39,7 +39,7 @@ SEED_TABLE_1 = {
 
 def play_pairing(opponent: str, matches: int, half_time_s: float, seed: int) -> dict[str, Any]:
     """``matches`` matches of the medium team against ``opponent``: results and averages."""
-    from soccerzoo.envs.core.backend import numpy_ops
+    from soccerzoo.envs.engine.backend import numpy_ops
     from soccerzoo.envs.full_match.config import FullMatchConfig
     from soccerzoo.envs.full_match.simulation import FullMatchSimulation
 

@@ -122,7 +122,7 @@ def main(argv: list[str] | None = None) -> int:
     took = time.perf_counter() - start
     print(f"{len(rows) * args.matches} matches of 2 x {args.half_time_s:g} s in {took:.0f} s ({args.workers} workers)")
     if args.json:
-        from soccerzoo.envs.core.atomic import atomic_write_text
+        from soccerzoo.envs.engine.atomic import atomic_write_text
 
         doc = {"matches": args.matches, "half_time_s": args.half_time_s, "seed": args.seed, "results": rows}
         atomic_write_text(args.json, json.dumps(doc, indent=2) + "\n")

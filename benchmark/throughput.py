@@ -269,7 +269,7 @@ def run_corner_kick(seconds: float) -> list[dict[str, Any]]:
 
 def full_match_simulation_rate(num_worlds: int, seconds: float, seed: int = 0) -> float:
     """World-steps per second of the bare full-match simulation with two built-in teams (NumPy)."""
-    from soccerzoo.envs.core.backend import numpy_ops
+    from soccerzoo.envs.engine.backend import numpy_ops
     from soccerzoo.envs.full_match.config import FullMatchConfig
     from soccerzoo.envs.full_match.simulation import FullMatchSimulation
 
@@ -288,7 +288,7 @@ def full_match_simulation_rate(num_worlds: int, seconds: float, seed: int = 0) -
 
 def full_match_time(half_time_s: float = 300.0, seed: int = 0) -> tuple[float, dict[str, Any]]:
     """Seconds one match of two built-in medium teams takes (one world, NumPy), and its statistics."""
-    from soccerzoo.envs.core.backend import numpy_ops
+    from soccerzoo.envs.engine.backend import numpy_ops
     from soccerzoo.envs.full_match.config import FullMatchConfig
     from soccerzoo.envs.full_match.simulation import FullMatchSimulation
 

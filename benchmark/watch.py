@@ -117,7 +117,7 @@ def heatmap_positions(source: str, *, env: str | None, env_args: dict, episodes:
         spec = resolve_policy(env, checkpoint=source, env_args=env_args)
     if spec.env == "full_match":  # the match keeps its ball positions (every 0.1 s): no recording needed
         from soccerzoo.baselines.common.evaluation import run_episodes
-        from soccerzoo.envs.core.geometry import ROBOCUP_3D
+        from soccerzoo.envs.engine.geometry import ROBOCUP_3D
 
         records = run_episodes(spec.env, spec.env_args, spec.make_policy, episodes=episodes, seed=seed,
                                keep_ball_positions=True)  # fmt: skip
@@ -240,7 +240,7 @@ def _launch_viewer(path: Path) -> int:
 
 
 def _heatmap(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
-    from soccerzoo.envs.core.heatmap import DEFAULT_BINS, ball_heatmap, save_heatmaps
+    from soccerzoo.envs.engine.heatmap import DEFAULT_BINS, ball_heatmap, save_heatmaps
 
     if len(args.sources) > 2:
         parser.error("heatmap takes one SOURCE, or two to compare side by side (before and after)")

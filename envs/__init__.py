@@ -13,7 +13,7 @@ Importing this package registers the environments in PettingZoo's registry, e.g.
 ``pettingzoo.make("parallel", "soccerzoo/vsss-v0")``, and their single-agent configurations in
 Gymnasium's (:mod:`soccerzoo.envs.gymnasium_envs`), e.g. ``gymnasium.make("soccerzoo/VSSSAttacker-v0")``.
 
-Shared parts live in :mod:`soccerzoo.envs.core` (array backend, pitch geometry, league rules,
+Shared parts live in :mod:`soccerzoo.envs.engine` (array backend, pitch geometry, league rules,
 ball model, humanoid skills, 2-D physics, rendering, input validation); each environment's own
 parts in its folder.
 """

@@ -76,7 +76,7 @@ from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
 from . import full_match_v0, vsss_v0
-from .core.validation import check_seed
+from .engine.validation import check_seed
 
 __all__ = [
     "GYMNASIUM_IDS",
@@ -132,7 +132,7 @@ class SingleAgentEnv(gymnasium.Env):
 
     def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[Any, dict]:
         """The agent's ``(observation, info)``; ``seed`` is checked as every SoccerZoo seed is
-        (:func:`~soccerzoo.envs.core.validation.check_seed`: NumPy integers too) before
+        (:func:`~soccerzoo.envs.engine.validation.check_seed`: NumPy integers too) before
         Gymnasium's own seeding sees it."""
         seed = check_seed(seed)
         super().reset(seed=seed)

@@ -134,7 +134,7 @@ def _run_locked(args: argparse.Namespace, suite: Any, out: Path, specs: list[Any
     summary = {"suite": suite.name, "runs": len(specs), **counts, "wall_time_s": round(wall, 1),
                "backend": args.backend, "workers": args.workers, "hardware": machine}  # fmt: skip
     if counts["done"]:
-        from soccerzoo.envs.core.atomic import atomic_write_text
+        from soccerzoo.envs.engine.atomic import atomic_write_text
 
         atomic_write_text(out / "leaderboard.json", json.dumps(summary, indent=1) + "\n")
     print(f"{counts['done']} run, {counts['skipped']} already finished, {counts['failed']} failed in {wall:.1f} s")
@@ -179,7 +179,7 @@ def _tables(out: Path, suite_name: str) -> bool:
 def _suite_record(path: Path, suite_name: str) -> tuple[float | None, str | None]:
     """The wall time and machine of the last invocation that ran the whole suite (``leaderboard.json``),
     or ``(None, None)`` if there is none, it is another suite's or it is malformed (said on stderr)."""
-    from soccerzoo.envs.core.validation import excerpt
+    from soccerzoo.envs.engine.validation import excerpt
 
     from .results import ResultError, read_json_file
 
@@ -252,7 +252,7 @@ def _add(files: list[str], out: Path, force: bool, suite: Any, parser: argparse.
 
 def _record(args: argparse.Namespace, suite: Any, out: Path, parser: argparse.ArgumentParser) -> int:
     """Record the evaluation episodes of one run (its final policy, or a reference policy) with rerun."""
-    from soccerzoo.envs.core.validation import excerpt
+    from soccerzoo.envs.engine.validation import excerpt
 
     from .results import SEED_MAX
     from .runner import RunSpec, protocol_of

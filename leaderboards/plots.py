@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from soccerzoo.envs.core.atomic import atomic_write_bytes
+from soccerzoo.envs.engine.atomic import atomic_write_bytes
 
 from .tables import curve_on_grid, planned_plots, plot_path, rank, summarise
 from .tracks import TRACKS, Track
@@ -182,8 +182,8 @@ def heatmaps(results_of_track: Sequence[dict[str, Any]], path: str | os.PathLike
 
     ``ValueError`` if the track is not a match or lacks a reference or a baseline with heat maps.
     """
-    from soccerzoo.envs.core.geometry import ROBOCUP_3D
-    from soccerzoo.envs.core.heatmap import save_heatmaps
+    from soccerzoo.envs.engine.geometry import ROBOCUP_3D
+    from soccerzoo.envs.engine.heatmap import save_heatmaps
 
     track = _one_track(results_of_track)
     if track.kind != "match":

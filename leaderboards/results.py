@@ -55,8 +55,8 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-from soccerzoo.envs.core.atomic import atomic_write_text
-from soccerzoo.envs.core.validation import SEED_MAX, excerpt
+from soccerzoo.envs.engine.atomic import atomic_write_text
+from soccerzoo.envs.engine.validation import SEED_MAX, excerpt
 
 from .suites import SUITES, Suite
 from .tracks import TRACKS, Track

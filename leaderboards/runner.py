@@ -196,8 +196,8 @@ def _evaluate(track: Track, protocol: dict[str, Any], make_policy: Callable[[Any
 
     from soccerzoo.baselines.common.evaluation import run_episodes
     from soccerzoo.baselines.metrics import summarise_episodes
-    from soccerzoo.envs.core.geometry import ROBOCUP_3D
-    from soccerzoo.envs.core.heatmap import ball_heatmap
+    from soccerzoo.envs.engine.geometry import ROBOCUP_3D
+    from soccerzoo.envs.engine.heatmap import ball_heatmap
 
     records = run_episodes(
         track.env,

@@ -44,7 +44,7 @@ from soccerzoo.baselines.metrics import (
     probability_of_improvement,
     probability_of_improvement_ci,
 )
-from soccerzoo.envs.core.atomic import atomic_write_text
+from soccerzoo.envs.engine.atomic import atomic_write_text
 
 from .results import split_by_protocol, validate_result
 from .suites import SUITES, get_suite

@@ -7,7 +7,7 @@ import pytest
 import torch
 
 from soccerzoo.envs import vsss_v0
-from soccerzoo.envs.core.backend import numpy_ops, torch_ops
+from soccerzoo.envs.engine.backend import numpy_ops, torch_ops
 from soccerzoo.envs.vsss.config import VSSSConfig
 from soccerzoo.envs.vsss.simulation import VSSSSimulation
 from soccerzoo.envs.vsss.world import VSSSState

@@ -272,7 +272,7 @@ def test_continuous_kick_power_sets_the_distance():
 
 
 def test_falls_end_macro_episodes_as_the_seed_resets():
-    from soccerzoo.envs.core.skills import PlayerSpec
+    from soccerzoo.envs.engine.skills import PlayerSpec
 
     clumsy = PlayerSpec(run_fall_rate=200.0)
     env = corner_kick_v0.parallel_env(player=clumsy)

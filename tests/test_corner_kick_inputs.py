@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from soccerzoo.envs import corner_kick_v0
-from soccerzoo.envs.core.skills import PlayerSpec
+from soccerzoo.envs.engine.skills import PlayerSpec
 
 GOOD = {"crosser": np.zeros(2, dtype=np.float32), "kicker": np.zeros(5, dtype=np.float32)}
 

@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 from corner_kick_helpers import crosser_at_the_ball
 
-from soccerzoo.envs.core.backend import scalar_ops
-from soccerzoo.envs.core.ball import ROBOCUP_BALL, BallModel
-from soccerzoo.envs.core.geometry import ROBOCUP_3D
-from soccerzoo.envs.core.league import corner_spot, in_penalty_area, is_goal
-from soccerzoo.envs.core.skills import NAO, SHORT_KICK, advance_player, kick_velocity, walk_to_command
+from soccerzoo.envs.engine.backend import scalar_ops
+from soccerzoo.envs.engine.ball import ROBOCUP_BALL, BallModel
+from soccerzoo.envs.engine.geometry import ROBOCUP_3D
+from soccerzoo.envs.engine.league import corner_spot, in_penalty_area, is_goal
+from soccerzoo.envs.engine.skills import NAO, SHORT_KICK, advance_player, kick_velocity, walk_to_command
 from soccerzoo.envs.corner_kick.scene import BulletScene
 
 R = ROBOCUP_BALL.radius

@@ -11,7 +11,7 @@ from pettingzoo.test import api_test, parallel_api_test, parallel_seed_test
 
 import soccerzoo.envs  # noqa: F401  (registers the environments)
 from soccerzoo.envs import full_match_v0
-from soccerzoo.envs.core.backend import numpy_ops
+from soccerzoo.envs.engine.backend import numpy_ops
 from soccerzoo.envs.full_match.config import AGENTS, SKILLS, FullMatchConfig, PlayMode
 from soccerzoo.envs.full_match.full_match import MODE_NAMES
 from soccerzoo.envs.full_match.observations import STATE_SIZE, observation_size

@@ -8,10 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from soccerzoo.envs.core.backend import numpy_ops
-from soccerzoo.envs.core.ball import ROBOCUP_BALL, BallModel
-from soccerzoo.envs.core.geometry import ROBOCUP_3D
-from soccerzoo.envs.core.skills import CONTROLLED_KICK, NAO, SHORT_KICK, kick_velocity
+from soccerzoo.envs.engine.backend import numpy_ops
+from soccerzoo.envs.engine.ball import ROBOCUP_BALL, BallModel
+from soccerzoo.envs.engine.geometry import ROBOCUP_3D
+from soccerzoo.envs.engine.skills import CONTROLLED_KICK, NAO, SHORT_KICK, kick_velocity
 from soccerzoo.envs.corner_kick.scene import BulletScene
 from soccerzoo.envs.full_match.config import LEVELS, LONG_KICK, FullMatchConfig
 from soccerzoo.envs.full_match.physics import DT, CycleDraws, _fly_and_roll, move_ball, move_players

@@ -14,7 +14,7 @@ from dataclasses import fields
 import numpy as np
 import pytest
 
-from soccerzoo.envs.core.backend import numpy_ops
+from soccerzoo.envs.engine.backend import numpy_ops
 from soccerzoo.envs.full_match import referee
 from soccerzoo.envs.full_match.config import KICK_OFF_FORMATION, FullMatchConfig, PlayMode
 from soccerzoo.envs.full_match.simulation import FullMatchSimulation

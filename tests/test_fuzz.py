@@ -43,7 +43,7 @@ import pytest
 import torch
 
 from soccerzoo.envs import corner_kick_v0, full_match_v0, vsss_v0
-from soccerzoo.envs.core.validation import excerpt
+from soccerzoo.envs.engine.validation import excerpt
 from soccerzoo.envs.gymnasium_envs import register_gymnasium
 
 torch.set_num_threads(1)
@@ -837,8 +837,8 @@ def corner_kick_args(rng: np.random.Generator, budget: Budget, *, mode: str) -> 
     elif rng.random() < 0.3:
         args["max_time"] = _uniform(rng, 2.0, 20.0)
     if rng.random() < 0.3:
-        from soccerzoo.envs.core.ball import ROBOCUP_BALL
-        from soccerzoo.envs.core.skills import NAO
+        from soccerzoo.envs.engine.ball import ROBOCUP_BALL
+        from soccerzoo.envs.engine.skills import NAO
 
         args["player"], args["ball"] = jittered(rng, NAO), jittered(rng, ROBOCUP_BALL)
     return args
@@ -1169,11 +1169,11 @@ INVALID_ARGUMENTS: dict[str, dict[str, list[tuple[Any, str]]]] = {
         "kicker_reach": [*((v, REFUSE) for v in [*NOT_A_NUMBER, 0.0, -1.0]), (1e308, EITHER)],
         "physics_substeps": [(v, REFUSE) for v in [*NOT_AN_INT, 1, 17, 10**9]],
         "pitch": [(v, REFUSE) for v in ["robocup", None, 30.0]],
-        "player": [(v, REFUSE) for v in ["nao", _spec("core.skills", "PlayerSpec", run_speed=1e300),
-                                          _spec("core.skills", "PlayerSpec", height=1.0e3),
-                                          _spec("core.skills", "PlayerSpec", mass=NAN)]],  # fmt: skip
-        "ball": [(v, REFUSE) for v in ["ball", _spec("core.ball", "BallModel", radius=-1.0),
-                                        _spec("core.ball", "BallModel", mass=1e300)]],  # fmt: skip
+        "player": [(v, REFUSE) for v in ["nao", _spec("engine.skills", "PlayerSpec", run_speed=1e300),
+                                          _spec("engine.skills", "PlayerSpec", height=1.0e3),
+                                          _spec("engine.skills", "PlayerSpec", mass=NAN)]],  # fmt: skip
+        "ball": [(v, REFUSE) for v in ["ball", _spec("engine.ball", "BallModel", radius=-1.0),
+                                        _spec("engine.ball", "BallModel", mass=1e300)]],  # fmt: skip
         "bogus_keyword": [(1, REFUSE)],
     },
     "corner_kick_continuous": {"max_time": [(1e300, EITHER), (1e9, EITHER)], "shaping": [(-1.0, REFUSE), (NAN, REFUSE)]},

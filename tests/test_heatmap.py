@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from soccerzoo.envs.core.geometry import ROBOCUP_3D
-from soccerzoo.envs.core.heatmap import ball_heatmap, save_heatmaps
+from soccerzoo.envs.engine.geometry import ROBOCUP_3D
+from soccerzoo.envs.engine.heatmap import ball_heatmap, save_heatmaps
 
 
 def test_shares_land_in_the_right_cells():

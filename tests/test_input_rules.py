@@ -17,7 +17,7 @@ import torch
 
 import soccerzoo.envs  # noqa: F401  (registers the Gymnasium ids)
 from soccerzoo.envs import corner_kick_v0, full_match_v0, vsss_v0
-from soccerzoo.envs.core.validation import SEED_MAX
+from soccerzoo.envs.engine.validation import SEED_MAX
 
 torch.set_num_threads(1)
 

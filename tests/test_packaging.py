@@ -23,8 +23,8 @@ def test_wheel_installs_and_runs_in_a_clean_venv(tmp_path):
     # only the soccerzoo namespace goes into site-packages
     tops = {n.split("/")[0] for n in names}
     assert all(top == "soccerzoo" or top.endswith(".dist-info") for top in tops), tops
-    for package in ("soccerzoo/envs/__init__.py", "soccerzoo/envs/core/physics2d.py", "soccerzoo/envs/vsss/vsss.py",
-                    "soccerzoo/envs/corner_kick/scene.py", "soccerzoo/envs/core/skills.py",
+    for package in ("soccerzoo/envs/__init__.py", "soccerzoo/envs/engine/physics2d.py", "soccerzoo/envs/vsss/vsss.py",
+                    "soccerzoo/envs/corner_kick/scene.py", "soccerzoo/envs/engine/skills.py",
                     "soccerzoo/baselines/__init__.py", "soccerzoo/benchmark/throughput.py",
                     "soccerzoo/envs/recording/recorder.py", "soccerzoo/leaderboards/runner.py",
                     "soccerzoo/baselines/configs/vsss_sac.toml"):  # fmt: skip

@@ -9,9 +9,9 @@ import pytest
 import torch
 
 from soccerzoo.envs import vsss_v0
-from soccerzoo.envs.core import physics2d
-from soccerzoo.envs.core.backend import numpy_ops
-from soccerzoo.envs.core.geometry import VSSS_3V3
+from soccerzoo.envs.engine import physics2d
+from soccerzoo.envs.engine.backend import numpy_ops
+from soccerzoo.envs.engine.geometry import VSSS_3V3
 from soccerzoo.envs.vsss.config import BallSpec, RobotSpec, VSSSConfig
 from soccerzoo.envs.vsss.simulation import VSSSSimulation
 

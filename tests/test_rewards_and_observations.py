@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from soccerzoo.envs import vsss_v0
-from soccerzoo.envs.core.backend import numpy_ops
+from soccerzoo.envs.engine.backend import numpy_ops
 from soccerzoo.envs.vsss.observations import EGO
 from soccerzoo.envs.vsss.world import ball_potential
 

@@ -10,8 +10,8 @@ from pathlib import Path
 
 import pytest
 
-from soccerzoo.envs.core import atomic
-from soccerzoo.envs.core.atomic import atomic_write_bytes, atomic_write_text
+from soccerzoo.envs.engine import atomic
+from soccerzoo.envs.engine.atomic import atomic_write_bytes, atomic_write_text
 from soccerzoo.envs.full_match.setplays import files
 from soccerzoo.envs.full_match.setplays.files import (
     MAX_DEPTH,

@@ -32,7 +32,7 @@ from gymnasium import spaces
 from pettingzoo.test import api_test, parallel_api_test
 
 from soccerzoo.envs import full_match_v0
-from soccerzoo.envs.core.backend import numpy_ops
+from soccerzoo.envs.engine.backend import numpy_ops
 from soccerzoo.envs.full_match import setplay_reward
 from soccerzoo.envs.full_match.config import TEAM_SIZE, FullMatchConfig, PlayMode
 from soccerzoo.envs.full_match.full_match import FullMatchParallelEnv

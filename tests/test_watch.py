@@ -174,8 +174,8 @@ def test_heatmap_of_evaluation_episodes_alone_and_side_by_side(tmp_path, capsys)
 
 
 def test_heatmap_of_a_recording(vsss_recording, tmp_path):
-    from soccerzoo.envs.core.geometry import VSSS_3V3
-    from soccerzoo.envs.core.heatmap import ball_heatmap
+    from soccerzoo.envs.engine.geometry import VSSS_3V3
+    from soccerzoo.envs.engine.heatmap import ball_heatmap
     from soccerzoo.envs.recording import ball_positions
 
     out = tmp_path / "vsss.png"

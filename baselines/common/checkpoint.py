@@ -36,8 +36,8 @@ from typing import Any
 
 import torch
 
-from soccerzoo.envs.core.atomic import atomic_write_bytes
-from soccerzoo.envs.core.validation import excerpt
+from soccerzoo.envs.engine.atomic import atomic_write_bytes
+from soccerzoo.envs.engine.validation import excerpt
 
 __all__ = [
     "FORMAT",

@@ -15,7 +15,7 @@ import numpy as np
 import torch
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 
-from soccerzoo.envs.core.validation import excerpt
+from soccerzoo.envs.engine.validation import excerpt
 
 from .torchrl_env import GROUP
 

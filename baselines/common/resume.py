@@ -6,7 +6,7 @@ and lists, tuples and dicts of them. What would otherwise be objects is saved as
 plain state: random generators as their states (Python's tuple of ints, NumPy's legacy
 ``MT19937`` key as a list of ints, torch's uint8 tensor), the curriculum, replay buffers and
 TensorDicts through their ``state_dict``, the batched environments through
-:meth:`~soccerzoo.envs.core.batched.BatchedEnvBase.state_dict`.
+:meth:`~soccerzoo.envs.engine.batched.BatchedEnvBase.state_dict`.
 
 :func:`read_resume` checks the header and the run's own fields before anything is used; the
 parts a loop restores later (networks, optimisers, buffer, worlds) are checked where they are
@@ -25,8 +25,8 @@ from typing import Any
 import numpy as np
 import torch
 
-from soccerzoo.envs.core.atomic import atomic_write_bytes
-from soccerzoo.envs.core.validation import excerpt
+from soccerzoo.envs.engine.atomic import atomic_write_bytes
+from soccerzoo.envs.engine.validation import excerpt
 
 from .config import ConfigError
 

@@ -41,8 +41,8 @@ from torchrl.collectors import Collector
 from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 
 from soccerzoo.benchmark.machine import cpu_model
-from soccerzoo.envs.core.atomic import atomic_write_text
-from soccerzoo.envs.core.validation import excerpt
+from soccerzoo.envs.engine.atomic import atomic_write_text
+from soccerzoo.envs.engine.validation import excerpt
 
 from .checkpoint import git_commit, package_versions, save_checkpoint
 from .config import ConfigError, RunConfig, to_toml

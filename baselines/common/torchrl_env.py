@@ -129,7 +129,7 @@ class BatchedTorchRLEnv(EnvBase):
     # -- saving and restoring a run ---------------------------------------------------------
     def snapshot(self) -> dict[str, Any]:
         """Everything needed to carry on exactly, as plain data (tensors, numbers, strings): the
-        worlds' :meth:`~soccerzoo.envs.core.batched.BatchedEnvBase.state_dict` and the pending
+        worlds' :meth:`~soccerzoo.envs.engine.batched.BatchedEnvBase.state_dict` and the pending
         first observations (a TensorDict's ``state_dict``)."""
         from .resume import tensordict_state
 

@@ -12,11 +12,11 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..core.ball import ROBOCUP_BALL, BallModel
-from ..core.geometry import ROBOCUP_3D, Box, Pitch
-from ..core.league import CYCLE, corner_spot
-from ..core.skills import CONTROLLED_KICK, NAO, SHORT_KICK, KickSpec, PlayerSpec, check_kick_speed
-from ..core.validation import check_choice, check_finite_number, check_in_range, check_int, excerpt
+from ..engine.ball import ROBOCUP_BALL, BallModel
+from ..engine.geometry import ROBOCUP_3D, Box, Pitch
+from ..engine.league import CYCLE, corner_spot
+from ..engine.skills import CONTROLLED_KICK, NAO, SHORT_KICK, KickSpec, PlayerSpec, check_kick_speed
+from ..engine.validation import check_choice, check_finite_number, check_in_range, check_int, excerpt
 
 __all__ = [
     "AGENTS",
@@ -136,11 +136,11 @@ class CornerKickConfig:
     (:data:`MAX_REWARD_WEIGHT`); ``max_time`` ``None`` or 0.02-600 s (one 20 ms cycle to two
     of the league's 300 s halves); ``kicker_reach`` 0.1-30 m (the seed's 1.5; 30 m is the
     pitch); ``physics_substeps`` 2-16; ``n_defenders`` 0-4. ``ball``, ``player`` and the two
-    kicks keep their own ranges (:class:`~soccerzoo.envs.core.ball.BallModel`,
-    :class:`~soccerzoo.envs.core.skills.PlayerSpec`, :class:`~soccerzoo.envs.core.skills.KickSpec`,
+    kicks keep their own ranges (:class:`~soccerzoo.envs.engine.ball.BallModel`,
+    :class:`~soccerzoo.envs.engine.skills.PlayerSpec`, :class:`~soccerzoo.envs.engine.skills.KickSpec`,
     from the league's figures), and together: the pitch is an open one with 3-D goals that
     the ball fits (diameter below the goal's width and height); both kicks launch the ball at
-    most 30 m/s (:func:`~soccerzoo.envs.core.skills.check_kick_speed`); the regions lie on the
+    most 30 m/s (:func:`~soccerzoo.envs.engine.skills.check_kick_speed`); the regions lie on the
     pitch (the kick target up to the back of the goal), and the crosser's start keeps it
     clear of the ball (its body's half diagonal plus the ball's radius).
     """

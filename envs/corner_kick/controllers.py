@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 
-from ..core.skills import walk_to_command
+from ..engine.skills import walk_to_command
 from .simulation import STAND_STILL, Command, CornerKickSimulation, Player
 
 __all__ = ["KICK_OFFSET", "approach_target", "walk", "CrosserSkill", "KickerSkill"]

@@ -36,7 +36,7 @@ bounce (a ball that enters the goal stays in it; the back net is thick so that n
 tunnels through it); the ball with its rolling resistance on the ground following the league's
 measured model `dv/dt = -(v + 0.01 v^2)` (it rolls about `v0` metres from `v0` m/s; applied
 exactly per step) and a light drag in the air. Its impacts on the ground are the ball model's
-(:meth:`~soccerzoo.envs.core.ball.BallModel.ground_impact`), solved at the moment of contact
+(:meth:`~soccerzoo.envs.engine.ball.BallModel.ground_impact`), solved at the moment of contact
 rather than by Bullet (which resolves them a step late and returns up to 40% more height): it
 bounces with the league's restitution 0.8 (a bounce reaches 0.61 of the drop height at 10 ms
 steps, 0.64 in continuous time), lands for good when it comes down slower than 0.5 m/s, and
@@ -55,7 +55,7 @@ frame, pybullet is not called: the same rolling model and the same integrator st
 Python (the result matches pybullet's to within 5 mm over a 12 m roll; tested). Flight,
 bounces and every contact go through pybullet. A ball at rest with nobody near costs nothing.
 
-Skills (:mod:`soccerzoo.envs.core.skills`, shared with the full-match environment): an
+Skills (:mod:`soccerzoo.envs.engine.skills`, shared with the full-match environment): an
 omnidirectional walk (forward up to 0.7 m/s without risk, run up to 1.2 m/s; 0.4 m/s
 sideways or backward; acceleration 1.5 m/s^2; turns up to 2 rad/s). Running faster than the
 walk makes a player fall at up to 0.02 falls per second (quadratic in the excess speed); a
@@ -218,9 +218,9 @@ would let fast shots tunnel through the posts).
 `render_mode`: `None`, `"rgb_array"` (a top-down image of the attacking third) or `"human"`.
 
 `pitch`, `ball`, `player`, `cross_kick`, `shot`, `regions`: the constants above, as
-dataclasses (:class:`~soccerzoo.envs.core.geometry.Pitch`,
-:class:`~soccerzoo.envs.core.ball.BallModel`, :class:`~soccerzoo.envs.core.skills.PlayerSpec`,
-:class:`~soccerzoo.envs.core.skills.KickSpec`, :class:`~soccerzoo.envs.corner_kick.Regions`).
+dataclasses (:class:`~soccerzoo.envs.engine.geometry.Pitch`,
+:class:`~soccerzoo.envs.engine.ball.BallModel`, :class:`~soccerzoo.envs.engine.skills.PlayerSpec`,
+:class:`~soccerzoo.envs.engine.skills.KickSpec`, :class:`~soccerzoo.envs.corner_kick.Regions`).
 
 Bad input: a wrong shape, NaN or infinity in an action, a value that is not a real number
 (a bool, a complex number, a string), or an action for an unknown or missing agent raises
@@ -246,10 +246,10 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from ..core.league import FREE_KICK_DISTANCE, FREE_KICK_MOVE_DISTANCE
-from ..core.parallel import SoccerParallelEnv, aec_constructors
-from ..core.skills import KickSpec
-from ..core.validation import check_seed, check_started, named_actions, plain_int
+from ..engine.league import FREE_KICK_DISTANCE, FREE_KICK_MOVE_DISTANCE
+from ..engine.parallel import SoccerParallelEnv, aec_constructors
+from ..engine.skills import KickSpec
+from ..engine.validation import check_seed, check_started, named_actions, plain_int
 from .config import AGENTS, CornerKickConfig, check_side
 from .controllers import CrosserSkill, KickerSkill
 from .observations import OBS_BOUND, global_state, obs_size, observe

@@ -1,4 +1,4 @@
-"""Top-down frames of the corner kick (NumPy only; see :mod:`soccerzoo.envs.core.render`).
+"""Top-down frames of the corner kick (NumPy only; see :mod:`soccerzoo.envs.engine.render`).
 
 The view shows the attacking third in the world frame (the corner on the side it was
 played). Players are boxes in their team's colour with a mark at the front, lying players
@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from ..core.render import Canvas, draw_pitch, oriented_box
+from ..engine.render import Canvas, draw_pitch, oriented_box
 from .config import CornerKickConfig
 from .simulation import CornerKickSimulation
 

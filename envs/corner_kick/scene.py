@@ -2,7 +2,7 @@
 
 pybullet runs headless (``DIRECT``), one physics client per environment. Gravity is applied
 to the ball by :meth:`BulletScene.substep` together with the league's rolling model
-(:class:`~soccerzoo.envs.core.ball.BallModel`), so that the players, which are driven
+(:class:`~soccerzoo.envs.engine.ball.BallModel`), so that the players, which are driven
 kinematically, need no support: each player is a dynamic box of the player's mass whose
 position and velocity are set before every physics step while it is near the ball, and
 parked under the ground otherwise. The ball therefore meets a moving body with the right
@@ -21,10 +21,10 @@ import contextlib
 import math
 from typing import Any
 
-from ..core.ball import BallModel
-from ..core.geometry import Pitch
-from ..core.parallel import import_optional
-from ..core.skills import PlayerSpec
+from ..engine.ball import BallModel
+from ..engine.geometry import Pitch
+from ..engine.parallel import import_optional
+from ..engine.skills import PlayerSpec
 
 __all__ = ["BulletScene", "import_pybullet"]
 

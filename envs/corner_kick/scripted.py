@@ -14,8 +14,8 @@ import math
 
 import numpy as np
 
-from ..core.backend import scalar_ops
-from ..core.skills import walk_to_command
+from ..engine.backend import scalar_ops
+from ..engine.skills import walk_to_command
 from .config import CornerKickConfig, Regions
 from .controllers import ARRIVED, KICK_OFFSET, approach_target
 from .observations import BALL_SPEED_SCALE, PLAYER_SIZE

@@ -21,9 +21,9 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
-from ..core.backend import scalar_ops
-from ..core.league import CYCLE, crossed_goal_line, is_goal, over_touch_line
-from ..core.skills import KickSpec, advance_player, kick_velocity, run_fall_probability
+from ..engine.backend import scalar_ops
+from ..engine.league import CYCLE, crossed_goal_line, is_goal, over_touch_line
+from ..engine.skills import KickSpec, advance_player, kick_velocity, run_fall_probability
 from .config import CornerKickConfig
 from .scene import BulletScene
 

@@ -24,7 +24,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from ..core.backend import ArrayOps
+from ..engine.backend import ArrayOps
 from .config import SKILLS, TEAM_SIZE, FullMatchConfig
 from .physics import KickTable, PlayerParams
 from .state import Intents, MatchState

@@ -5,7 +5,7 @@ vector-environment conventions: ``reset(seed=None, options=None) -> (obs, info)`
 no options), ``step(actions) -> (obs, reward, terminated, truncated, info)``, and finished
 matches start again in the same step (``info["final_obs"]`` keeps the observation they ended
 on). Actions are checked as in the ParallelEnv: continuous ones clipped, however large,
-discrete ones integers in [0, 16) (:mod:`soccerzoo.envs.core.validation`).
+discrete ones integers in [0, 16) (:mod:`soccerzoo.envs.engine.validation`).
 
 Shapes, with A learning players (``controlled``): observations ``(num_envs, A, D)``;
 actions ``(num_envs, A)`` integer skills (discrete) or ``(num_envs, A, 6)`` (continuous);
@@ -27,8 +27,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from ..core.batched import BatchedEnvBase
-from ..core.validation import (
+from ..engine.batched import BatchedEnvBase
+from ..engine.validation import (
     batched_actions,
     batched_discrete_actions,
     check_reset_options,
@@ -66,7 +66,7 @@ class FullMatchBatchedEnv(BatchedEnvBase):
     def reset(self, seed: int | None = None, options: dict | None = None) -> tuple[Any, dict[str, Any]]:
         """Start new matches in every world; returns ``(obs, info)``.
 
-        ``seed``: see :func:`~soccerzoo.envs.core.validation.check_seed`. ``options``: ``None``
+        ``seed``: see :func:`~soccerzoo.envs.engine.validation.check_seed`. ``options``: ``None``
         or ``{}``; the full match has no reset options, so any key raises ``ValueError``.
         """
         seed = check_seed(seed)
@@ -117,8 +117,8 @@ class FullMatchBatchedEnv(BatchedEnvBase):
 
     def _check_actions(self, actions: Any) -> Any:
         """The actions in the simulation's layout (``(A, B)`` skills or ``(A, 6, B)``), checked
-        by :func:`~soccerzoo.envs.core.validation.batched_discrete_actions` or
-        :func:`~soccerzoo.envs.core.validation.batched_actions` (a ``ValueError`` naming the problem)."""
+        by :func:`~soccerzoo.envs.engine.validation.batched_discrete_actions` or
+        :func:`~soccerzoo.envs.engine.validation.batched_actions` (a ``ValueError`` naming the problem)."""
         if self._discrete:
             shape = (self.num_envs, self.num_agents)
             return batched_discrete_actions(self._ops, actions, shape, self.agents, NUM_SKILLS).T

@@ -16,10 +16,10 @@ from dataclasses import dataclass, field, replace
 from enum import IntEnum
 from typing import ClassVar
 
-from ..core.ball import ROBOCUP_BALL, BallModel
-from ..core.geometry import ROBOCUP_3D, Pitch
-from ..core.skills import CONTROLLED_KICK, NAO, SHORT_KICK, KickSpec, PlayerSpec, check_kick_speed, check_label
-from ..core.validation import check_bounds, check_choice, check_fields, check_int, excerpt
+from ..engine.ball import ROBOCUP_BALL, BallModel
+from ..engine.geometry import ROBOCUP_3D, Pitch
+from ..engine.skills import CONTROLLED_KICK, NAO, SHORT_KICK, KickSpec, PlayerSpec, check_kick_speed, check_label
+from ..engine.validation import check_bounds, check_choice, check_fields, check_int, excerpt
 
 __all__ = [
     "PlayMode",
@@ -176,7 +176,7 @@ class TeamLevel:
 
     Valid ranges (:attr:`BOUNDS`, checked at construction; ``ValueError`` naming the level and
     the field): multipliers of the NAO's speeds 0.1-3 (the calibrated levels span 0.5-1.4;
-    the resulting speeds must also lie in :class:`~soccerzoo.envs.core.skills.PlayerSpec`'s
+    the resulting speeds must also lie in :class:`~soccerzoo.envs.engine.skills.PlayerSpec`'s
     ranges, checked by :class:`FullMatchConfig`), of kick errors 0-10, of kick setup times
     0.1-10 and of fall probabilities 0-10 (the levels span 0.6-3, 0.6-3.6, 0.3-2.5);
     ``get_up_failure`` in [0, 1) (at 1 a player never gets up); ``shoot_range`` 0.5-30 m (the
@@ -278,11 +278,11 @@ class FullMatchConfig:
     nobody starts overlapping), with the kick-off taker, 0.35 m from the ball, not touching
     it (``body_radius`` + ball radius <= 0.35 m); ``dribble_speed`` 0.05-1 (a fraction of the
     walk speed); ``collision_fall`` 0-1 (a chance per cycle). ``player`` and ``ball`` keep
-    their own ranges (:class:`~soccerzoo.envs.core.skills.PlayerSpec`,
-    :class:`~soccerzoo.envs.core.ball.BallModel`), and so does every level's player (the
+    their own ranges (:class:`~soccerzoo.envs.engine.skills.PlayerSpec`,
+    :class:`~soccerzoo.envs.engine.ball.BallModel`), and so does every level's player (the
     NAO's speeds times the level's ``speed``, for the two levels playing); the ball must fit
     the goal (diameter below its width and height) and launch at most 30 m/s on the longest
-    kick (:func:`~soccerzoo.envs.core.skills.check_kick_speed`). ``levels`` maps 1 to 16
+    kick (:func:`~soccerzoo.envs.engine.skills.check_kick_speed`). ``levels`` maps 1 to 16
     labels to :class:`TeamLevel` objects.
     """
 

@@ -26,7 +26,7 @@ football; rcssserver3d keeps them on their sides, which on the symmetric pitch d
 in the picture). Players stay within 1 m of the touch and goal lines.
 
 Players are modelled at skill level, as a RoboCup team's behaviour layer sees them (the
-same parameters and functions as `corner_kick_v0`, in `soccerzoo.envs.core.skills`): an
+same parameters and functions as `corner_kick_v0`, in `soccerzoo.envs.engine.skills`): an
 omnidirectional walk (NAO: 0.7 m/s forward without risk, runs up to 1.2 m/s with a growing
 chance of falling, 0.4 m/s sideways and backward, 1.5 m/s^2, 2 rad/s; each level scales the
 speeds), a dribble that keeps the ball at the feet at up to 60% of the walk speed, kicks of a
@@ -184,10 +184,10 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from ..core.backend import numpy_ops
-from ..core.batched import check_keywords
-from ..core.parallel import SoccerParallelEnv, aec_constructors
-from ..core.validation import check_action_keys, check_choice, check_seed, check_started, named_actions, plain_int
+from ..engine.backend import numpy_ops
+from ..engine.batched import check_keywords
+from ..engine.parallel import SoccerParallelEnv, aec_constructors
+from ..engine.validation import check_action_keys, check_choice, check_seed, check_started, named_actions, plain_int
 from .actions import CONTINUOUS_SIZE, NUM_SKILLS
 from .config import AGENTS, SKILLS, TEAM_SIZE, FullMatchConfig, PlayMode
 from .observations import STATE_SIZE

@@ -33,7 +33,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from ..core.backend import ArrayOps
+from ..engine.backend import ArrayOps
 from .config import NUM_MODES, ROLES, TEAM_SIZE, FullMatchConfig, PlayMode
 from .state import NUM_PLAYERS, MatchState
 

@@ -1,11 +1,11 @@
 """One 20 ms cycle of the full match's physics, over many worlds at once.
 
-Players move by the shared humanoid skills (:mod:`soccerzoo.envs.core.skills`: the walk with
+Players move by the shared humanoid skills (:mod:`soccerzoo.envs.engine.skills`: the walk with
 its speed ellipse, acceleration and turn limits, run falls, kicks with setup times and
 errors); the ball is 2.5-D: it rolls on the ground by the league's rolling law and flies,
-lands and bounces by the shared :class:`~soccerzoo.envs.core.ball.BallModel` (the same
+lands and bounces by the shared :class:`~soccerzoo.envs.engine.ball.BallModel` (the same
 functions the pybullet corner kick calls), and bounces off players, posts and crossbars.
-Everything is branch-free array arithmetic over an :class:`~soccerzoo.envs.core.backend.ArrayOps`;
+Everything is branch-free array arithmetic over an :class:`~soccerzoo.envs.engine.backend.ArrayOps`;
 blocks that do nothing in every world (no airborne ball, no ball near a goal, no kick) are
 skipped where the backend can tell cheaply.
 """
@@ -16,8 +16,8 @@ from dataclasses import dataclass
 from types import SimpleNamespace
 from typing import Any
 
-from ..core.backend import ArrayOps
-from ..core.skills import advance_player, launch_velocity, run_fall_probability, walk_to_command
+from ..engine.backend import ArrayOps
+from ..engine.skills import advance_player, launch_velocity, run_fall_probability, walk_to_command
 from .config import KICKS, FullMatchConfig
 from .state import NUM_PLAYERS, Intents, MatchState
 
@@ -43,7 +43,7 @@ KICK_DONE = 1e-4  # s: a setup counted down to this is over (float32 steps of 20
 class PlayerParams:
     """Per-player skill parameters, ``(22, 1)`` arrays (each side plays at its own level).
 
-    The fields named as :class:`~soccerzoo.envs.core.skills.PlayerSpec`'s make this usable
+    The fields named as :class:`~soccerzoo.envs.engine.skills.PlayerSpec`'s make this usable
     as a spec by the shared walk functions.
     """
 
@@ -387,7 +387,7 @@ BALL_SUBSTEPS = 2  # the ball moves in 10 ms steps, as in the pybullet corner ki
 
 def _fly_and_roll(ops: ArrayOps, s: MatchState, ball: Any) -> None:
     """The ball's own motion over a cycle, in :data:`BALL_SUBSTEPS` steps of the shared
-    :meth:`~soccerzoo.envs.core.ball.BallModel.step` (positions by the semi-implicit step a
+    :meth:`~soccerzoo.envs.engine.ball.BallModel.step` (positions by the semi-implicit step a
     rigid-body engine takes). Where no ball in any world is in the air, only the rolling law
     runs (the same law :meth:`BallModel.step` applies on the ground)."""
     dt = DT / BALL_SUBSTEPS

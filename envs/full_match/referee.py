@@ -18,8 +18,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from ..core.backend import ArrayOps
-from ..core.league import (
+from ..engine.backend import ArrayOps
+from ..engine.league import (
     FREE_KICK_DISTANCE,
     FREE_KICK_MOVE_DISTANCE,
     corner_spot,

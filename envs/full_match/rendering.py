@@ -1,4 +1,4 @@
-"""Top-down frames of a full match (NumPy only; see :mod:`soccerzoo.envs.core.render`).
+"""Top-down frames of a full match (NumPy only; see :mod:`soccerzoo.envs.engine.render`).
 
 Drawn in the physical frame: in the second half the teams have changed ends, so the
 simulation frame (left team always attacking ``+x``) is turned back by 180 degrees. Players
@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from ..core.render import Canvas, draw_pitch, oriented_box
+from ..engine.render import Canvas, draw_pitch, oriented_box
 from .config import TEAM_SIZE, FullMatchConfig
 from .state import MatchState
 

@@ -154,10 +154,10 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from ..core.backend import numpy_ops
-from ..core.batched import check_keywords
-from ..core.parallel import SoccerParallelEnv
-from ..core.validation import check_action_keys, check_choice, check_finite_number, check_seed
+from ..engine.backend import numpy_ops
+from ..engine.batched import check_keywords
+from ..engine.parallel import SoccerParallelEnv
+from ..engine.validation import check_action_keys, check_choice, check_finite_number, check_seed
 from .config import TEAM_SIZE, FullMatchConfig, PlayMode
 from .full_match import MODE_NAMES, MatchViews
 from .setplays.artefact import SetplayClustering, load_clustering

@@ -14,7 +14,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from ..core.backend import ArrayOps
+from ..engine.backend import ArrayOps
 from .actions import AgentFrames, action_masks, continuous_intents, discrete_intents
 from .config import AGENTS, TEAM_SIZE, FullMatchConfig, PlayMode
 from .observations import Observer, global_state

@@ -1,6 +1,6 @@
 """The state of many matches at once, and the intents players act on.
 
-Arrays are laid out batch last (see :mod:`soccerzoo.envs.core.backend`): a player quantity
+Arrays are laid out batch last (see :mod:`soccerzoo.envs.engine.backend`): a player quantity
 has shape ``(22, B)`` (players 0-10 the left team, 11-21 the right team, in the simulation
 frame where the left team attacks ``+x``), a ball or match quantity ``(B,)``.
 """
@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass, fields
 from typing import Any
 
-from ..core.backend import ArrayOps
+from ..engine.backend import ArrayOps
 
 __all__ = ["MatchState", "Intents", "EVENTS", "NUM_PLAYERS"]
 

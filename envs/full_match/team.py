@@ -33,8 +33,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from ..core.backend import ArrayOps
-from ..core.league import in_penalty_area
+from ..engine.backend import ArrayOps
+from ..engine.league import in_penalty_area
 from .config import FORMATION, KICK_OFF_FORMATION, TEAM_SIZE, FullMatchConfig, PlayMode, TeamLevel
 from .physics import PlayerParams
 from .referee import RuleTables

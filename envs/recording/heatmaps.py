@@ -1,4 +1,4 @@
-"""Ball-position heat maps in rerun: the PNG of :func:`soccerzoo.envs.core.heatmap.save_heatmaps`
+"""Ball-position heat maps in rerun: the PNG of :func:`soccerzoo.envs.engine.heatmap.save_heatmaps`
 as an image, and each map's numbers as a tensor, in a recording of their own."""
 
 from __future__ import annotations

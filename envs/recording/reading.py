@@ -21,8 +21,8 @@ from typing import Any
 
 import numpy as np
 
-from ..core.geometry import Pitch
-from ..core.validation import excerpt
+from ..engine.geometry import Pitch
+from ..engine.validation import excerpt
 from .recorder import TIMELINE, import_rerun
 from .scenes import ENTITIES
 

@@ -38,7 +38,7 @@ _URL_SCHEMES = ("rerun://", "rerun+http://", "rerun+https://")
 
 def import_rerun() -> Any:
     """The ``rerun`` module, or an ``ImportError`` that says which extra installs it."""
-    from ..core.parallel import import_optional
+    from ..engine.parallel import import_optional
 
     return import_optional("rerun", "viz", "recording episodes")
 

@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from ..core.geometry import Pitch
+from ..engine.geometry import Pitch
 from .recorder import BodySpec, EpisodeLog, RecordingConfig
 
 __all__ = ["Scene", "VSSSScene", "FullMatchScene", "CornerKickScene", "scene_for", "pitch_strips", "ENTITIES"]
@@ -377,7 +377,7 @@ class FullMatchScene(Scene):
 
     def __init__(self, env: Any, world: int, config: RecordingConfig):
         super().__init__(env, world, config)
-        from ..core.league import CYCLE
+        from ..engine.league import CYCLE
         from ..full_match.config import TEAM_SIZE
         from ..full_match.full_match import MODE_NAMES
         from ..full_match.state import EVENTS
@@ -478,7 +478,7 @@ class CornerKickScene(Scene):
 
     def __init__(self, env: Any, world: int, config: RecordingConfig):
         super().__init__(env, world, config)
-        from ..core.league import CYCLE
+        from ..engine.league import CYCLE
 
         cfg = env.config
         self.cfg = cfg

@@ -6,7 +6,7 @@ option is ``difficulty``), ``step(actions) -> (obs, reward, terminated, truncate
 finished worlds reset automatically in the same step (``info["final_obs"]`` keeps the
 observation they ended on, for bootstrapping). Actions may be tensors, arrays or lists of any
 real dtype (torch ``bfloat16`` included); they are checked and clipped as in the ParallelEnv
-(:func:`~soccerzoo.envs.core.validation.batched_actions`).
+(:func:`~soccerzoo.envs.engine.validation.batched_actions`).
 
 Shapes, with A learning agents (``controlled``): observations ``(num_envs, A, D)``, actions
 ``(num_envs, A, 2)``, rewards ``(num_envs, A)``, terminated/truncated ``(num_envs,)``.
@@ -31,8 +31,8 @@ from typing import Any
 
 import numpy as np
 
-from ..core.batched import BatchedEnvBase
-from ..core.validation import batched_actions, check_reset_options, check_seed, check_started, excerpt, real_values
+from ..engine.batched import BatchedEnvBase
+from ..engine.validation import batched_actions, check_reset_options, check_seed, check_started, excerpt, real_values
 from .config import check_difficulty
 from .observations import STATE_SIZE
 from .simulation import VSSSSimulation
@@ -64,7 +64,7 @@ class VSSSBatchedEnv(BatchedEnvBase):
     def reset(self, seed: int | None = None, options: dict | None = None) -> tuple[Any, dict[str, Any]]:
         """Start new episodes in every world; returns ``(obs, info)``.
 
-        ``seed``: see :func:`~soccerzoo.envs.core.validation.check_seed`. ``options``: ``None``
+        ``seed``: see :func:`~soccerzoo.envs.engine.validation.check_seed`. ``options``: ``None``
         or ``{"difficulty": d}`` (a number or one per world, as :meth:`set_difficulty`, kept
         for later episodes too); other keys raise ``ValueError``. Nothing changes when an
         argument is refused.

@@ -17,9 +17,9 @@ import math
 from dataclasses import dataclass, field, fields
 from typing import Any, ClassVar
 
-from ..core.geometry import VSSS_3V3, Pitch
-from ..core.validation import check_choice, check_fields, check_finite_number, check_in_range, check_int, excerpt
-from ..core.validation import check_bounds as check_ranges
+from ..engine.geometry import VSSS_3V3, Pitch
+from ..engine.validation import check_choice, check_fields, check_finite_number, check_in_range, check_int, excerpt
+from ..engine.validation import check_bounds as check_ranges
 
 __all__ = [
     "ROBOT_NAMES",

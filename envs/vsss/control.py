@@ -21,7 +21,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from ..core.backend import ArrayOps, ops_for
+from ..engine.backend import ArrayOps, ops_for
 from .config import VSSSConfig, team_sign
 from .observations import EGO, decode_egocentric
 

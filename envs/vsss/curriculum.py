@@ -32,7 +32,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..core.validation import check_finite_number
+from ..engine.validation import check_finite_number
 
 __all__ = ["Curriculum", "difficulty_for", "DEFAULT_LAMBDA", "LEVELS", "THRESHOLDS"]
 

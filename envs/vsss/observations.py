@@ -11,7 +11,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from ..core.backend import ArrayOps
+from ..engine.backend import ArrayOps
 from .config import N_ROBOTS, VSSSConfig, team_sign
 
 __all__ = ["EGO", "RSOCCER_SIZE", "STATE_SIZE", "ObservationLayout", "decode_egocentric"]

@@ -1,10 +1,10 @@
-"""Top-down frames of a VSSS world (NumPy only; see :mod:`soccerzoo.envs.core.render`)."""
+"""Top-down frames of a VSSS world (NumPy only; see :mod:`soccerzoo.envs.engine.render`)."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..core.render import Canvas, draw_pitch
+from ..engine.render import Canvas, draw_pitch
 from .config import N_ROBOTS, VSSSConfig
 
 __all__ = ["FieldRenderer"]

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from ..core.backend import ArrayOps
+from ..engine.backend import ArrayOps
 from .config import VSSSConfig
 
 __all__ = ["TERMS", "reward_terms"]

@@ -12,8 +12,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from ..core.backend import ArrayOps
-from ..core.physics2d import pair_difference_matrix
+from ..engine.backend import ArrayOps
+from ..engine.physics2d import pair_difference_matrix
 from .config import N_ROBOTS, ROBOT_NAMES, VSSSConfig
 from .control import BuiltinTeam
 from .observations import Observer, global_state

@@ -34,7 +34,7 @@ physics sub-steps). Robots and ball collide with each other and with the walls; 
 leaves the arena except the ball into a goal. The episode *terminates* when the ball's centre
 crosses a goal line between the posts and is *truncated* after `max_cycles` (1200) steps.
 
-Physics (:mod:`soccerzoo.envs.core.physics2d`): contacts are resolved by moving bodies apart
+Physics (:mod:`soccerzoo.envs.engine.physics2d`): contacts are resolved by moving bodies apart
 (the ball takes the share its mass gives it, and gets a restitution impulse), in up to two
 passes per sub-step; a robot held back by a contact loses the wheel speed it could not use,
 so a robot pushing an immovable one stalls instead of forcing its way in. Walls are exact:
@@ -146,10 +146,10 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from ..core.backend import numpy_ops
-from ..core.batched import check_keywords
-from ..core.parallel import SoccerParallelEnv, aec_constructors
-from ..core.validation import check_seed, check_started, dict_actions, plain_int
+from ..engine.backend import numpy_ops
+from ..engine.batched import check_keywords
+from ..engine.parallel import SoccerParallelEnv, aec_constructors
+from ..engine.validation import check_seed, check_started, dict_actions, plain_int
 from .config import BallSpec, RewardWeights, RobotSpec, VSSSConfig, check_difficulty
 from .observations import EGO, RSOCCER_BOUND, RSOCCER_SIZE, STATE_SIZE
 from .rewards import TERMS

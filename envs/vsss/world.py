@@ -1,7 +1,7 @@
 """The VSSS world: its state, start layouts and one control step of physics.
 
 Arrays are batch last (``(6, B)`` for the robots, ``(B,)`` for the ball) and every function
-works on NumPy and torch alike (see :mod:`soccerzoo.envs.core.backend`).
+works on NumPy and torch alike (see :mod:`soccerzoo.envs.engine.backend`).
 """
 
 from __future__ import annotations
@@ -11,8 +11,8 @@ from dataclasses import dataclass, fields
 from functools import cache
 from typing import Any
 
-from ..core import physics2d
-from ..core.backend import ArrayOps
+from ..engine import physics2d
+from ..engine.backend import ArrayOps
 from .config import N_ROBOTS, VSSSConfig, team_sign
 
 __all__ = [
@@ -112,7 +112,7 @@ def world_step(
     Updates ``s`` (its arrays are replaced, not written into) and returns the goal signal
     ``(B,)``: +1 where the ball is in yellow's goal (blue scored), -1 in blue's, else 0.
     ``pairs`` is the robots' pair bookkeeping
-    (:func:`~soccerzoo.envs.core.physics2d.pair_difference_matrix`).
+    (:func:`~soccerzoo.envs.engine.physics2d.pair_difference_matrix`).
     """
     robot, ball, pitch = cfg.robot, cfg.ball, cfg.pitch
     dt = cfg.dt

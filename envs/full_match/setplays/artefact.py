@@ -45,8 +45,8 @@ from typing import Any
 
 import numpy as np
 
-from ...core.atomic import atomic_write_text
-from ...core.validation import excerpt
+from ...engine.atomic import atomic_write_text
+from ...engine.validation import excerpt
 from .files import (
     MAX_SETPLAYS,
     _clip,

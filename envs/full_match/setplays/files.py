@@ -216,8 +216,8 @@ from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from ...core.atomic import atomic_write_text
-from ...core.validation import excerpt
+from ...engine.atomic import atomic_write_text
+from ...engine.validation import excerpt
 from .language import (
     ACTIONS,
     CONDITION_LEAVES,

@@ -35,8 +35,8 @@ import re
 from dataclasses import dataclass, field
 from typing import Any
 
-from ...core.geometry import Box
-from ...core.validation import excerpt
+from ...engine.geometry import Box
+from ...engine.validation import excerpt
 
 __all__ = [
     "PLAY_MODES",
@@ -151,7 +151,7 @@ def _file_name(source: str) -> str:
 
 @dataclass(frozen=True)
 class Region(Box):
-    """An axis-aligned box of the pitch in the team's frame, m (:class:`~...core.geometry.Box`);
+    """An axis-aligned box of the pitch in the team's frame, m (:class:`~...engine.geometry.Box`);
     ``zone`` names it when it is a named region (:meth:`named`)."""
 
     zone: str | None = None

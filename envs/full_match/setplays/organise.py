@@ -46,7 +46,7 @@ from typing import Any
 
 import numpy as np
 
-from ...core.atomic import atomic_write_bytes, atomic_write_text
+from ...engine.atomic import atomic_write_bytes, atomic_write_text
 from .artefact import SetplayClustering
 from .distances import DistanceParams, level1_matrix, level2_matrix
 from .fuzzy import adjusted_rand_index, search_clusters

@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from ...core.validation import check_finite_number
+from ...engine.validation import check_finite_number
 
 __all__ = ["setplay_reward"]
 

@@ -2,7 +2,7 @@
 
 Every function is pure: it takes arrays laid out batch last (``(N, B)`` for N bodies in
 B worlds, ``(B,)`` for the one ball of each world) and returns new arrays; nothing is
-modified in place. ``ops`` is the :class:`~soccerzoo.envs.core.backend.ArrayOps` of the
+modified in place. ``ops`` is the :class:`~soccerzoo.envs.engine.backend.ArrayOps` of the
 arrays.
 
 The model is the one a robot-soccer simulator needs and no more:

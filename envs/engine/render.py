@@ -160,7 +160,7 @@ def oriented_box(x: float, y: float, heading: float, length: float, width: float
 
 
 def draw_pitch(c: Canvas, pitch, line_width: float, field: Color, lines: Color, outside: Color) -> None:
-    """Draw ``pitch`` (a :class:`~soccerzoo.envs.core.geometry.Pitch`): its surface, goal boxes and lines.
+    """Draw ``pitch`` (a :class:`~soccerzoo.envs.engine.geometry.Pitch`): its surface, goal boxes and lines.
 
     A walled pitch is outlined by its walls (corner triangles included), an open one by its
     touch and goal lines.
