@@ -13,16 +13,28 @@ Importing this package registers the environments in PettingZoo's registry, e.g.
 ``pettingzoo.make("parallel", "soccerzoo/vsss-v0")``, and their single-agent configurations in
 Gymnasium's (:mod:`soccerzoo.envs.gymnasium_envs`), e.g. ``gymnasium.make("soccerzoo/VSSSAttacker-v0")``.
 
+The list of environments is :mod:`soccerzoo.envs.catalog`. Importing this package imports
+no environment: ``soccerzoo.envs.vsss_v0`` (and ``from soccerzoo.envs import vsss_v0``)
+imports the module on first use.
+
 Shared parts live in :mod:`soccerzoo.envs.engine` (array backend, pitch geometry, league rules,
 ball model, humanoid skills, 2-D physics, rendering, input validation); each environment's own
 parts in its folder.
 """
 
-from . import corner_kick_v0, full_match_v0, vsss_v0
-from .gymnasium_envs import register_gymnasium
-from .registration import register_all
+import importlib
+
+from .catalog import ENVIRONMENTS
+from .registration import register_all, register_gymnasium
 
 register_all()
 register_gymnasium()
 
-__all__ = ["vsss_v0", "corner_kick_v0", "full_match_v0"]
+__all__ = [e.module.rpartition(".")[2] for e in ENVIRONMENTS]
+
+
+def __getattr__(name: str):
+    """The environment module ``name`` (``vsss_v0``, ...), imported on first use."""
+    if name in __all__:
+        return importlib.import_module(f"{__name__}.{name}")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

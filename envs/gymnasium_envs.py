@@ -77,6 +77,7 @@ from pettingzoo import ParallelEnv
 
 from . import full_match_v0, vsss_v0
 from .engine.validation import check_seed
+from .registration import GYMNASIUM_ENTRY_POINTS, register_gymnasium
 
 __all__ = [
     "GYMNASIUM_IDS",
@@ -252,16 +253,4 @@ def make_setplay_selection(**kwargs: Any) -> SingleAgentEnv:
     return SingleAgentEnv(full_match_v0.parallel_env(control="setplay", **kwargs))
 
 
-_ENTRY_POINTS = {
-    "soccerzoo/VSSSAttacker-v0": "make_vsss_attacker",
-    "soccerzoo/FullMatchPlayer-v0": "make_full_match_player",
-    "soccerzoo/SetplaySelection-v0": "make_setplay_selection",
-}
-GYMNASIUM_IDS: tuple[str, ...] = tuple(_ENTRY_POINTS)
-
-
-def register_gymnasium() -> None:
-    """Register :data:`GYMNASIUM_IDS` in Gymnasium's registry (ids already there are left alone)."""
-    for env_id, fn in _ENTRY_POINTS.items():
-        if env_id not in gymnasium.registry:
-            gymnasium.register(id=env_id, entry_point=f"{__name__}:{fn}")
+GYMNASIUM_IDS: tuple[str, ...] = tuple(GYMNASIUM_ENTRY_POINTS)

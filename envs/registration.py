@@ -1,17 +1,21 @@
-"""Registration of SoccerZoo's environments in PettingZoo's registry (``pettingzoo.make``)."""
+"""Registration of SoccerZoo's environments in PettingZoo's and Gymnasium's registries.
+
+Both registries get entry points as strings (from :mod:`soccerzoo.envs.catalog`), so that
+registering imports no environment: each is imported when it is first made.
+"""
 
 from __future__ import annotations
 
 import warnings
 
-__all__ = ["ENVIRONMENTS", "register_all"]
+from .catalog import ENVIRONMENTS as _CATALOG
 
-# id -> module (relative to soccerzoo.envs) providing parallel_env and env
-ENVIRONMENTS = {
-    "soccerzoo/vsss-v0": "soccerzoo.envs.vsss_v0",
-    "soccerzoo/corner-kick-v0": "soccerzoo.envs.corner_kick_v0",
-    "soccerzoo/full-match-v0": "soccerzoo.envs.full_match_v0",
-}
+__all__ = ["ENVIRONMENTS", "GYMNASIUM_ENTRY_POINTS", "register_all", "register_gymnasium"]
+
+# PettingZoo id -> module providing parallel_env and env
+ENVIRONMENTS = {e.pettingzoo_id: e.module for e in _CATALOG}
+# Gymnasium id -> "module:function"
+GYMNASIUM_ENTRY_POINTS = {g.id: g.entry_point for e in _CATALOG for g in e.gymnasium}
 
 
 def register_all() -> None:
@@ -30,3 +34,12 @@ def register_all() -> None:
             register("parallel", env_id, entry_point=f"{module}:parallel_env")
         if env_id not in aec_registry:
             register("aec", env_id, entry_point=f"{module}:env")
+
+
+def register_gymnasium() -> None:
+    """Register the single-agent configurations in Gymnasium's registry (ids already there are left alone)."""
+    import gymnasium
+
+    for env_id, entry_point in GYMNASIUM_ENTRY_POINTS.items():
+        if env_id not in gymnasium.registry:
+            gymnasium.register(id=env_id, entry_point=entry_point)
