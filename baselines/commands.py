@@ -20,14 +20,21 @@ import json
 import sys
 from typing import Any
 
+from soccerzoo.envs import catalog
+
+from .registry import ALGORITHMS
+
 __all__ = ["add_parsers", "run"]
+
+OPPONENT_ENVS = tuple(e.name for e in catalog.ENVIRONMENTS if e.opponent_levels)
+OPPONENT_LEVELS = "; ".join(", ".join(e.opponent_levels) for e in catalog.ENVIRONMENTS if e.opponent_levels)
 
 
 def add_parsers(commands: Any) -> None:
     """Add ``train`` and ``evaluate`` to the ``soccerzoo`` command's subparsers."""
     train = commands.add_parser("train", help="train a baseline (dqn, ddpg, td3, sac, ppo) on an environment")
-    train.add_argument("--env", choices=("vsss", "corner_kick", "full_match"), help="the environment")
-    train.add_argument("--algo", choices=("dqn", "ddpg", "td3", "sac", "ppo"), help="the algorithm")
+    train.add_argument("--env", choices=catalog.NAMES, help="the environment")
+    train.add_argument("--algo", choices=ALGORITHMS, help="the algorithm")
     train.add_argument("--config", help="a config file (default: the shipped one of --env and --algo)")
     train.add_argument("--env-arg", action="append", default=[], metavar="KEY=VALUE", help="an environment argument")
     train.add_argument(
@@ -44,10 +51,10 @@ def add_parsers(commands: Any) -> None:
     evaluate = commands.add_parser("evaluate", help="standard metrics of a checkpoint or a reference policy")
     evaluate.add_argument("checkpoint", nargs="?", help="a checkpoint written by soccerzoo train")
     evaluate.add_argument("--policy", choices=("random", "scripted"), help="a reference policy instead of a checkpoint")
-    evaluate.add_argument("--env", choices=("vsss", "corner_kick", "full_match"), help="with --policy: the environment")
+    evaluate.add_argument("--env", choices=catalog.NAMES, help="with --policy: the environment")
     evaluate.add_argument("--env-arg", action="append", default=[], metavar="KEY=VALUE")
     evaluate.add_argument("--episodes", type=int, default=10)
-    evaluate.add_argument("--opponent", help="full_match: the opponent's level (weak, medium, strong)")
+    evaluate.add_argument("--opponent", help=f"{', '.join(OPPONENT_ENVS)}: the opponent's level ({OPPONENT_LEVELS})")
     evaluate.add_argument("--seed", type=int, default=1_000_000, help="seed of the first episode (held out)")
     evaluate.add_argument("--json", action="store_true", help="print the metrics as JSON")
 
@@ -115,8 +122,8 @@ def _evaluate(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
                             env_args=parse_env_args(args.env_arg))  # fmt: skip
     env_args = dict(source.env_args)
     if args.opponent is not None:
-        if source.env != "full_match":
-            parser.error("--opponent applies to full_match only")
+        if source.env not in OPPONENT_ENVS:
+            parser.error(f"--opponent applies to {', '.join(OPPONENT_ENVS)} only")
         env_args["opponent"] = args.opponent
     try:
         metrics = evaluate(source.env, env_args, source.make_policy, episodes=args.episodes, seed=args.seed)

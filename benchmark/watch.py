@@ -44,7 +44,7 @@ from typing import Any
 
 import numpy as np
 
-from soccerzoo.baselines.common.config import ENVS  # the standard library only: cheap at start-up
+from soccerzoo.envs import catalog  # the registries and the list: no environment imported at start-up
 
 __all__ = ["add_parsers", "run", "record_episodes", "heatmap_positions"]
 
@@ -133,7 +133,7 @@ def heatmap_positions(source: str, *, env: str | None, env_args: dict, episodes:
 def add_parsers(commands: Any) -> None:
     """Add ``watch``, ``replay`` and ``heatmap`` to the ``soccerzoo`` command's subparsers."""
     watch = commands.add_parser("watch", help="record episodes of a policy to rerun (a file or a viewer)")
-    watch.add_argument("--env", choices=ENVS, help="the environment (a checkpoint brings its own)")
+    watch.add_argument("--env", choices=catalog.NAMES, help="the environment (a checkpoint brings its own)")
     watch.add_argument("--checkpoint", help="a checkpoint written by soccerzoo train")
     watch.add_argument("--policy", choices=("random", "scripted"), help="a reference policy (default: scripted)")
     watch.add_argument("--env-arg", action="append", default=[], metavar="KEY=VALUE", help="an environment argument")
@@ -151,7 +151,7 @@ def add_parsers(commands: Any) -> None:
     heat = commands.add_parser("heatmap", help="ball-position heat maps of policies or recordings (PNG)")
     heat.add_argument("sources", nargs="+", metavar="SOURCE",
                       help="a checkpoint, random, scripted or an .rrd recording; two: side by side")  # fmt: skip
-    heat.add_argument("--env", choices=ENVS, help="the environment of random / scripted")
+    heat.add_argument("--env", choices=catalog.NAMES, help="the environment of random / scripted")
     heat.add_argument("--env-arg", action="append", default=[], metavar="KEY=VALUE")
     heat.add_argument("--episodes", type=int, default=5, help="evaluation episodes per policy")
     heat.add_argument("--seed", type=int, default=EVAL_SEED, help="seed of the first episode")

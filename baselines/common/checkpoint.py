@@ -36,6 +36,7 @@ from typing import Any
 
 import torch
 
+from soccerzoo.envs import catalog
 from soccerzoo.envs.engine.atomic import atomic_write_bytes
 from soccerzoo.envs.engine.validation import excerpt
 
@@ -55,12 +56,9 @@ FORMAT = "soccerzoo-checkpoint"
 VERSION = 2  # 1 had no digest: such files are refused (a damaged one could not be told apart)
 REQUIRED_METADATA = ("env", "env_id", "env_args", "config", "spaces", "steps", "seed", "versions", "commit")
 # The longest episodes a checkpoint's env_args may ask evaluation (and watch) to play: beyond
-# these a file would hold the machine for hours. Each is far above the environment's default.
-EPISODE_LIMITS = {
-    "vsss": {"max_cycles": 100_000},  # control steps (default 1200, 30 s of play)
-    "corner_kick": {"max_time": 600.0},  # simulated s (default 20 macro, 10 continuous)
-    "full_match": {"half_time_s": 3600.0},  # s per half (the league's 300; the environment's own maximum)
-}
+# these a file would hold the machine for hours. Each is far above the environment's default
+# (the catalogue's episode_limits).
+EPISODE_LIMITS = {e.name: dict(e.episode_limits) for e in catalog.ENVIRONMENTS}
 ENV_ARGS_DEPTH = 4  # env_args values are numbers, strings or small lists and tables of them
 PACKAGES = ("soccerzoo", "torch", "torchrl", "tensordict", "pettingzoo", "gymnasium", "numpy", "rsl-rl-lib")
 

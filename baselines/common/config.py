@@ -49,6 +49,10 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from soccerzoo.envs import catalog
+
+from ..registry import ALGORITHMS
+
 __all__ = [
     "ConfigError",
     "TrainSettings",
@@ -64,8 +68,8 @@ __all__ = [
     "to_toml",
 ]
 
-ENVS = ("vsss", "corner_kick", "full_match")
-ALGOS = ("dqn", "ddpg", "td3", "sac", "ppo")
+ENVS = catalog.NAMES
+ALGOS = ALGORITHMS
 
 
 class ConfigError(ValueError):
@@ -162,11 +166,10 @@ class RunConfig:
 
 
 def default_config_path(env: str, algo: str, env_args: dict[str, Any] | None = None) -> Path:
-    """The shipped config of ``(env, algo)``: ``soccerzoo/baselines/configs/<env>_<algo>.toml``
-    (``full_match_setplay_dqn.toml`` for full_match with ``control="setplay"``)."""
-    name = f"{env}_{algo}"
-    if env == "full_match" and (env_args or {}).get("control") == "setplay":
-        name = f"{env}_setplay_{algo}"
+    """The shipped config of ``(env, algo)``: ``soccerzoo/baselines/configs/<stem>_<algo>.toml``, the stem
+    the catalogue gives the environment's variant (``full_match_setplay_dqn.toml`` for full_match with
+    ``control="setplay"``)."""
+    name = f"{catalog.get(env).config_stem(env_args or {})}_{algo}"
     return Path(str(resources.files("soccerzoo.baselines") / "configs" / f"{name}.toml"))
 
 

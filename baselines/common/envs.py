@@ -1,7 +1,8 @@
 """Which environments the baselines train on, and how each is presented to TorchRL.
 
-Three environment names, as ``soccerzoo train --env`` takes them; their ``env_args`` are the
-keyword arguments of the environment's ``parallel_env``:
+The environments are :mod:`soccerzoo.envs.catalog`'s, by the names ``soccerzoo train --env``
+takes; their ``env_args`` are the keyword arguments of the environment's ``parallel_env``, and
+the catalogue's training variants say which algorithms fit which:
 
 | env | training env (TorchRL) | action space | algorithms |
 |---|---|---|---|
@@ -31,6 +32,8 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
+from soccerzoo.envs import catalog
+
 from .config import ConfigError
 
 __all__ = [
@@ -55,29 +58,21 @@ class EnvInfo:
     batched: bool  # has a batched API (the fast TorchRL path and rsl-rl)
     algorithms: tuple[str, ...]
     kind: str  # what the episodes are: "attacker", "corner", "match", "setplay"
+    switch: str = ""  # the --env-arg under which the other algorithms apply ("": none)
 
 
-ENVS = {
-    "vsss": ("soccerzoo/vsss-v0", "soccerzoo.envs.vsss_v0"),
-    "corner_kick": ("soccerzoo/corner-kick-v0", "soccerzoo.envs.corner_kick_v0"),
-    "full_match": ("soccerzoo/full-match-v0", "soccerzoo.envs.full_match_v0"),
-}
+# name -> (PettingZoo id, module), from the catalogue
+ENVS = {e.name: (e.pettingzoo_id, e.module) for e in catalog.ENVIRONMENTS}
 
 
 def env_info(env: str, env_args: dict[str, Any]) -> EnvInfo:
     """The :class:`EnvInfo` of ``env`` with ``env_args`` (``ConfigError`` for an unknown env)."""
     if env not in ENVS:
         raise ConfigError(f"env must be one of {list(ENVS)}, got {env!r}")
-    env_id, module = ENVS[env]
-    if env == "vsss":
-        return EnvInfo(env, env_id, module, False, True, ("ddpg", "td3", "sac", "ppo"), "attacker")
-    if env == "corner_kick":
-        return EnvInfo(env, env_id, module, False, False, ("ddpg", "td3", "sac"), "corner")
-    if env_args.get("control", "players") == "setplay":
-        return EnvInfo(env, env_id, module, True, False, ("dqn",), "setplay")
-    if env_args.get("action_type", "discrete") == "discrete":
-        return EnvInfo(env, env_id, module, True, True, ("dqn",), "match")
-    return EnvInfo(env, env_id, module, False, True, ("ddpg", "td3", "sac", "ppo"), "match")
+    entry = catalog.get(env)
+    variant = entry.variant(env_args)
+    return EnvInfo(env, entry.pettingzoo_id, entry.module, variant.discrete, variant.batched, variant.algorithms,
+                   variant.kind, variant.switch)  # fmt: skip
 
 
 def check_applicable(env: str, algo: str, env_args: dict[str, Any]) -> EnvInfo:
@@ -85,10 +80,7 @@ def check_applicable(env: str, algo: str, env_args: dict[str, Any]) -> EnvInfo:
     info = env_info(env, env_args)
     if algo not in info.algorithms:
         space = "discrete" if info.discrete else "continuous"
-        hint = ""
-        if env == "full_match" and info.kind == "match":
-            other = "continuous" if info.discrete else "discrete"
-            hint = f"; with --env-arg action_type={other} the others apply"
+        hint = f"; with --env-arg {info.switch} the others apply" if info.switch else ""
         raise ConfigError(
             f"{algo} does not fit {env} with these arguments ({space} actions): "
             f"use one of {', '.join(info.algorithms)}{hint}"
@@ -98,7 +90,7 @@ def check_applicable(env: str, algo: str, env_args: dict[str, Any]) -> EnvInfo:
 
 def make_parallel_env(env: str, env_args: dict[str, Any], **extra: Any) -> ParallelEnv:
     """The environment's PettingZoo ParallelEnv (for evaluation and the PettingZoo path)."""
-    module = importlib.import_module(ENVS[env][1])
+    module = importlib.import_module(catalog.get(env).module)
     try:
         return module.parallel_env(**env_args, **extra)
     except TypeError as err:  # unknown keyword: say it is an env argument

@@ -42,8 +42,6 @@ __all__ = [
 
 Policy = Callable[[dict[str, np.ndarray], dict[str, dict]], dict[str, Any]]
 
-STEP_SECONDS = {"vsss": 0.025}  # full match: cycles_per_step x 20 ms (below)
-
 
 def run_episodes(
     env_name: str,
@@ -105,7 +103,7 @@ def _episode(env: Any, kind: str, policy: Policy, seed: int, keep_ball_positions
 
 def _step_seconds(env: Any, kind: str) -> float | None:
     if kind == "attacker":
-        return STEP_SECONDS["vsss"]
+        return env.unwrapped.config.control_dt
     if kind == "match":
         return 0.02 * env.unwrapped.config.cycles_per_step
     return None

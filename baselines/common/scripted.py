@@ -18,14 +18,14 @@ from typing import Any
 
 import numpy as np
 
+from soccerzoo.envs import catalog
+
 __all__ = ["for_env", "skill_policy", "scripted_env_args"]
 
 
 def scripted_env_args(env_name: str, env_args: dict[str, Any]) -> dict[str, Any]:
-    """Environment arguments the scripted reference needs (set-play selection: case-based)."""
-    if env_name == "full_match" and env_args.get("control", "players") == "setplay":
-        return {**env_args, "selection": "case_based"}
-    return dict(env_args)
+    """Environment arguments the scripted reference needs (the catalogue's: set-play selection is case-based)."""
+    return {**env_args, **catalog.get(env_name).variant(env_args).scripted_env_args}
 
 
 def for_env(env: Any) -> Any:
