@@ -1,19 +1,6 @@
-"""What machine a measurement ran on: one place for the benchmarks, training runs and the leaderboard."""
+"""What machine a measurement ran on: :func:`soccerzoo.baselines.common.machine.cpu_model`, named here for
+the benchmarks that import it from :mod:`soccerzoo.benchmark` (``throughput``)."""
 
-from __future__ import annotations
-
-import contextlib
-import os
-import platform
-from pathlib import Path
+from soccerzoo.baselines.common.machine import cpu_model
 
 __all__ = ["cpu_model"]
-
-
-def cpu_model() -> str:
-    """The CPU's model name (``/proc/cpuinfo``'s first ``model name``; the platform's word elsewhere)."""
-    with contextlib.suppress(OSError):
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    return platform.processor() or platform.machine() or f"unknown ({os.name})"

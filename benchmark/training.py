@@ -377,7 +377,7 @@ def machine_info() -> dict[str, Any]:
     """CPU, cores, load average and the versions of what is measured."""
     from importlib import metadata
 
-    from .machine import cpu_model
+    from soccerzoo.baselines.common.machine import cpu_model
 
     info: dict[str, Any] = {"cpu": cpu_model(), "cores": os.cpu_count(), "python": platform.python_version()}
     with contextlib.suppress(OSError, AttributeError):

@@ -332,7 +332,7 @@ def _result(spec: RunSpec, config: dict[str, Any], protocol: dict[str, Any], eva
 
 def hardware() -> dict[str, Any]:
     """The machine a run ran on: CPU model, cores, accelerator."""
-    from soccerzoo.benchmark.machine import cpu_model
+    from soccerzoo.baselines.common.machine import cpu_model
 
     return {"machine": platform.machine(), "cpu": cpu_model(), "cpus": os.cpu_count(), "device": "cpu", "threads": 1}
 

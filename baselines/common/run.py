@@ -40,7 +40,7 @@ import torch
 from torchrl.collectors import Collector
 from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 
-from soccerzoo.benchmark.machine import cpu_model
+from soccerzoo.envs import catalog
 from soccerzoo.envs.engine.atomic import atomic_write_text
 from soccerzoo.envs.engine.validation import excerpt
 
@@ -48,6 +48,7 @@ from .checkpoint import git_commit, package_versions, save_checkpoint
 from .config import ConfigError, RunConfig, to_toml
 from .envs import check_applicable, make_parallel_env, make_train_env
 from .evaluation import evaluate
+from .machine import cpu_model
 from .policy import TorchPolicy, spaces_of
 from .resume import (
     MESSAGE_CHARS,
@@ -390,7 +391,7 @@ class Run:
         settings = self.config.curriculum
         if not settings.enabled:
             return None
-        if self.config.env != "vsss":
+        if not catalog.get(self.config.env).curriculum:
             raise ConfigError("the curriculum is the VSSS attacker's; set curriculum.enabled = false for other envs")
         from soccerzoo.envs.vsss import Curriculum
 
