@@ -308,7 +308,7 @@ def flip_a_weight_bit(path) -> None:
 
 
 def test_bit_flipped_checkpoint_is_refused(tmp_path, trained, capsys):
-    from soccerzoo.benchmark.cli import main
+    from soccerzoo.cli import main
 
     path = tmp_path / "flipped.pt"
     path.write_bytes(trained[2].read_bytes())
@@ -411,7 +411,7 @@ def test_episode_length_beyond_the_limits_is_refused(tmp_path, payload, env, key
 
 
 def test_evaluate_refuses_a_checkpoint_asking_for_endless_episodes(tmp_path, payload, capsys):
-    from soccerzoo.benchmark.cli import main
+    from soccerzoo.cli import main
 
     meta = payload["metadata"]
     meta["env_args"]["max_cycles"] = meta["config"]["env_args"]["max_cycles"] = 10**9

@@ -11,7 +11,7 @@ pytest.importorskip("torch")
 pytest.importorskip("torchrl")
 
 from soccerzoo.baselines.common.config import load_config  # noqa: E402
-from soccerzoo.benchmark.cli import main  # noqa: E402
+from soccerzoo.cli import main  # noqa: E402
 
 pytestmark = pytest.mark.filterwarnings("ignore:PettingZoo in TorchRL is tested")
 

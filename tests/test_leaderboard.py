@@ -13,7 +13,7 @@ import pytest
 
 pytest.importorskip("torchrl")
 
-from soccerzoo.benchmark.cli import main  # noqa: E402
+from soccerzoo.cli import main  # noqa: E402
 from soccerzoo.leaderboards.results import (  # noqa: E402
     ResultError,
     load_result,

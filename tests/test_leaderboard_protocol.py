@@ -15,7 +15,7 @@ from typing import Any
 import pytest
 from test_leaderboard_tables import make_result
 
-from soccerzoo.benchmark.cli import main
+from soccerzoo.cli import main
 from soccerzoo.leaderboards.results import (
     MAX_DEPTH,
     MAX_FILE_BYTES,

@@ -110,7 +110,7 @@ def test_killed_leaderboard_leaves_no_worker_running_and_writes_no_more_results(
     out = tmp_path / "board"
     code = (
         "import sys\n"
-        "from soccerzoo.benchmark.cli import main\n"
+        "from soccerzoo.cli import main\n"
         f"sys.exit(main(['leaderboard', '--suite', 'smoke', '--tracks', 'vsss/attacker-hard', '--algos', 'sac', "
         f"'td3', '--workers', '2', '--no-progress', '--out', {str(out)!r}]))\n"
     )
@@ -131,7 +131,7 @@ def test_killed_leaderboard_leaves_no_worker_running_and_writes_no_more_results(
 
 # -- locks ----------------------------------------------------------------------------------------------------------
 def test_second_leaderboard_on_a_locked_output_folder_is_refused_naming_folder_and_pid(tmp_path, capsys):
-    from soccerzoo.benchmark.cli import main
+    from soccerzoo.cli import main
 
     out = tmp_path / "board"
     args = ["leaderboard", "--suite", "smoke", "--tracks", "corner_kick/macro", "--out", str(out), "--no-progress"]

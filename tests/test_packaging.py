@@ -23,7 +23,9 @@ def test_wheel_installs_and_runs_in_a_clean_venv(tmp_path):
     # only the soccerzoo namespace goes into site-packages
     tops = {n.split("/")[0] for n in names}
     assert all(top == "soccerzoo" or top.endswith(".dist-info") for top in tops), tops
-    for package in ("soccerzoo/envs/__init__.py", "soccerzoo/envs/engine/physics2d.py", "soccerzoo/envs/vsss/vsss.py",
+    assert not any(n.startswith(("soccerzoo/tests/", "soccerzoo/build/")) for n in names)
+    for package in ("soccerzoo/__init__.py", "soccerzoo/__main__.py", "soccerzoo/cli.py", "soccerzoo/envs/catalog.py",
+                    "soccerzoo/envs/__init__.py", "soccerzoo/envs/engine/physics2d.py", "soccerzoo/envs/vsss/vsss.py",
                     "soccerzoo/envs/corner_kick/scene.py", "soccerzoo/envs/engine/skills.py",
                     "soccerzoo/baselines/__init__.py", "soccerzoo/benchmark/throughput.py",
                     "soccerzoo/envs/recording/recorder.py", "soccerzoo/leaderboards/runner.py",
@@ -52,7 +54,7 @@ def test_wheel_installs_and_runs_in_a_clean_venv(tmp_path):
         "ck.reset(seed=0)\n"
         "_, r, *_ = ck.step({'crosser': [0.0, 0.0], 'kicker': [0.0] * 5})\n"
         "assert set(r) == {'crosser', 'kicker'}\n"
-        "import soccerzoo.benchmark.cli\n"
+        "import soccerzoo.cli\n"
         "print('ok')\n"
     )
     out = subprocess.run([str(python), "-c", code], check=True, capture_output=True, text=True, cwd=tmp_path)

@@ -18,7 +18,7 @@ from soccerzoo.baselines.common.config import load_config, to_toml  # noqa: E402
 from soccerzoo.baselines.common.resume import RESUME_FORMAT, RESUME_VERSION, ResumeError, write_resume  # noqa: E402
 from soccerzoo.baselines.common.run import Interrupted  # noqa: E402
 from soccerzoo.baselines.train import train  # noqa: E402
-from soccerzoo.benchmark.cli import main  # noqa: E402
+from soccerzoo.cli import main  # noqa: E402
 from soccerzoo.envs import full_match_v0, vsss_v0  # noqa: E402
 
 pytestmark = pytest.mark.filterwarnings("ignore:PettingZoo in TorchRL is tested", "ignore::UserWarning")

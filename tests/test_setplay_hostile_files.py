@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from soccerzoo.benchmark.cli import main
+from soccerzoo.cli import main
 from soccerzoo.envs.full_match.setplays import files
 from soccerzoo.envs.full_match.setplays.artefact import (
     FORMAT,

@@ -8,7 +8,8 @@ import sys
 
 import pytest
 
-from soccerzoo.benchmark import cli, corner_kick_reference, full_match_levels, scripted_returns, throughput
+from soccerzoo import cli
+from soccerzoo.benchmark import corner_kick_reference, full_match_levels, scripted_returns, throughput
 
 
 def test_demo_prints_goal_rates(capsys):
@@ -79,7 +80,7 @@ def test_scripted_returns_prints_a_row_per_difficulty(capsys):
 
 
 def test_console_script_is_installed():
-    out = subprocess.run([sys.executable, "-m", "soccerzoo.benchmark.cli", "--help"], capture_output=True, text=True)
+    out = subprocess.run([sys.executable, "-m", "soccerzoo", "--help"], capture_output=True, text=True)
     assert out.returncode == 0 and "demo" in out.stdout
 
 

@@ -11,7 +11,7 @@ import sys
 import pytest
 
 from soccerzoo.baselines.common.evaluation import reference_policy, run_episodes
-from soccerzoo.benchmark.cli import main
+from soccerzoo.cli import main
 from soccerzoo.benchmark.watch import record_episodes
 from soccerzoo.envs.recording import read_recording
 

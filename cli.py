@@ -1,4 +1,4 @@
-"""The ``soccerzoo`` command.
+"""The ``soccerzoo`` command (also ``python -m soccerzoo``).
 
     soccerzoo demo [--worlds N] [--difficulties D ...] [--seed S]
     soccerzoo setplays generate|cluster|check ...   (see soccerzoo.envs.full_match.setplays.commands)
@@ -18,50 +18,53 @@ It trains nothing.
 from __future__ import annotations
 
 import argparse
-import sys
+import importlib
 
-__all__ = ["main"]
+__all__ = ["build_parser", "main"]
+
+# command -> module (under soccerzoo) whose run(args, parser) carries it out; "demo" is below
+RUNNERS = {
+    "setplays": "envs.full_match.setplays.commands",
+    "train": "baselines.commands",
+    "evaluate": "baselines.commands",
+    "leaderboard": "leaderboards.commands",
+    "watch": "benchmark.watch",
+    "replay": "benchmark.watch",
+    "heatmap": "benchmark.watch",
+}
 
 
-def main(argv: list[str] | None = None) -> int:
+def build_parser() -> argparse.ArgumentParser:
+    """The ``soccerzoo`` command's parser, every subcommand's arguments included."""
+    from .baselines import commands as baselines
+    from .benchmark import watch
+    from .envs.full_match.setplays import commands as setplays
+    from .leaderboards import commands as leaderboard
+
     parser = argparse.ArgumentParser(prog="soccerzoo", description="SoccerZoo: robot-soccer benchmark environments")
     commands = parser.add_subparsers(dest="command", required=True)
     demo = commands.add_parser("demo", help="scripted and random policies on vsss_v0 and corner_kick_v0: goal rates")
     demo.add_argument("--worlds", type=int, default=100, help="episodes per row (policy and difficulty or defence)")
     demo.add_argument("--difficulties", type=float, nargs="+", default=[0.0, 0.25, 0.55, 1.0])
     demo.add_argument("--seed", type=int, default=0)
-    from ..envs.full_match.setplays import commands as setplays
-
     setplays.add_parser(commands)
-    from ..baselines import commands as baselines
-
     baselines.add_parsers(commands)
-    from ..leaderboards import commands as leaderboard
-
     leaderboard.add_parser(commands)
-    from . import watch
-
     watch.add_parsers(commands)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
     args = parser.parse_args(argv)
-    if args.command == "setplays":
-        return setplays.run(args, parser)
-    if args.command in ("train", "evaluate"):
-        return baselines.run(args, parser)
-    if args.command == "leaderboard":
-        return leaderboard.run(args, parser)
-    if args.command in ("watch", "replay", "heatmap"):
-        return watch.run(args, parser)
-    if args.command == "demo":
-        from .demo import run_demo
+    if args.command != "demo":
+        return importlib.import_module(f"{__package__}.{RUNNERS[args.command]}").run(args, parser)
+    from .benchmark.demo import run_demo
 
-        if args.worlds < 1:
-            parser.error("--worlds must be positive")
-        try:
-            run_demo(args.worlds, args.difficulties, args.seed)
-        except ValueError as err:  # a bad difficulty, named by the environment
-            parser.error(str(err))
+    if args.worlds < 1:
+        parser.error("--worlds must be positive")
+    try:
+        run_demo(args.worlds, args.difficulties, args.seed)
+    except ValueError as err:  # a bad difficulty, named by the environment
+        parser.error(str(err))
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())
