@@ -20,6 +20,7 @@ from collections.abc import Iterable, Mapping
 from typing import Any
 
 import numpy as np
+from numba import njit
 
 __all__ = [
     "excerpt",
@@ -254,7 +255,7 @@ def check_action_keys(actions: Any, agents: list[str]) -> None:
     """``ValueError`` unless ``actions`` is a dict with an entry for every live agent and no other."""
     if not isinstance(actions, Mapping):
         raise ValueError(f"actions must be a dict from agent name to action, got {type(actions).__name__}")
-    if len(actions) != len(agents) or any(a not in actions for a in agents):
+    if len(actions) != len(agents) or not all(a in actions for a in agents):
         unknown = [a for a in actions if a not in agents]
         if unknown:
             raise ValueError(f"actions given for unknown or finished agents {unknown}; live agents are {agents}")
@@ -272,12 +273,40 @@ def named_actions(actions: Any, agents: list[str], shapes: Mapping[str, tuple[in
 
 
 def dict_actions(actions: Any, agents: list[str], shape: tuple[int, ...]) -> np.ndarray:
-    """Stack a PettingZoo action dict into ``(len(agents), *shape)``, in ``agents`` order."""
+    """Stack a PettingZoo action dict into ``(len(agents), *shape)`` float32, in ``agents``
+    order, clipped into [-1, 1].
+
+    The common case (float NumPy arrays of the right shape, all finite) takes one compiled
+    check; anything else, or any value that fails it, goes through :func:`named_actions`,
+    which checks each action and names what is wrong.
+    """
+    check_action_keys(actions, agents)
+    stacked = np.empty((len(agents), *shape))
+    for i, agent in enumerate(agents):
+        action = actions[agent]
+        if type(action) is not np.ndarray or action.dtype.kind != "f" or action.shape != shape:
+            break
+        stacked[i] = action
+    else:
+        out = np.empty(stacked.shape, dtype=np.float32)
+        if _clip_if_finite(stacked.reshape(len(agents), -1), out.reshape(len(agents), -1)):
+            return out
     checked = named_actions(actions, agents, dict.fromkeys(agents, shape))
     out = np.empty((len(agents), *shape), dtype=np.float32)
     for i, agent in enumerate(agents):
         out[i] = checked[agent]
     return out
+
+
+@njit(cache=True)
+def _clip_if_finite(values, out):
+    """``out`` = ``values`` clipped into [-1, 1] if every value is finite; returns whether they were."""
+    for i in range(values.shape[0]):
+        for k in range(values.shape[1]):
+            if not math.isfinite(values[i, k]):
+                return False
+            out[i, k] = min(max(values[i, k], -1.0), 1.0)
+    return True
 
 
 def _checked_input(ops: Any, what: str, actions: Any) -> tuple[Any, Any]:

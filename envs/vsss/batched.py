@@ -19,9 +19,13 @@ Everything returned is a torch tensor on ``device``; tensors may be non-contiguo
 (call ``.contiguous()`` where a kernel needs it) and are never written to afterwards.
 
 The simulation is :class:`~soccerzoo.envs.vsss.simulation.VSSSSimulation`, the same code the
-PettingZoo environment runs. On a CPU it runs on NumPy float32 arrays by default (measured
-faster there than torch eager for this workload) and hands out tensors that share their
-memory; on CUDA it runs on torch. ``backend="torch"`` forces torch on a CPU too.
+PettingZoo environment runs: one call into the compiled kernels per step for every world,
+shared out over ``num_threads`` CPU threads (default: every core, 1 inside pytest-xdist
+workers). The tensors it returns share memory with the kernels' output arrays
+(``torch.from_numpy``, no copies). ``reset(seed=s)`` seeds world ``i`` with ``s + i``
+(Gymnasium's vector convention), so world ``i`` follows the trajectory of a ``vsss_v0``
+ParallelEnv reset with seed ``s + i`` and the same actions, reset without a seed after each
+episode.
 """
 
 from __future__ import annotations
@@ -32,9 +36,12 @@ from typing import Any
 import numpy as np
 
 from ..engine.batched import BatchedEnvBase
-from ..engine.validation import batched_actions, check_reset_options, check_seed, check_started, excerpt, real_values
+from ..engine.launch import check_num_threads
+from ..engine.validation import batched_actions, check_choice, check_reset_options, check_seed, check_started
+from ..engine.validation import excerpt, real_values
 from .config import check_difficulty
 from .observations import STATE_SIZE
+from .rewards import TERMS
 from .simulation import VSSSSimulation
 from .vsss import check_arguments, make_config, observation_box
 
@@ -46,76 +53,63 @@ class VSSSBatchedEnv(BatchedEnvBase):
 
     metadata = {"name": "vsss_v0", "render_modes": ["rgb_array"], "autoreset_mode": "same_step"}
 
-    def __init__(self, num_envs: int, device: Any = "cpu", *, backend: str = "auto", **kwargs: Any):
-        check_arguments(kwargs, extra=("backend",))
+    def __init__(self, num_envs: int, device: Any = "cpu", *, backend: str = "auto", num_threads: int | None = None,
+                 **kwargs: Any):  # fmt: skip
+        check_arguments(kwargs, extra=("backend", "num_threads"))
         self.config = make_config(**kwargs)
-        super().__init__(num_envs, device, backend)
-        self._sim = VSSSSimulation(self._ops, self.config, self.num_envs)
+        check_choice("backend", backend, ("auto", "numba"))
+        super().__init__(num_envs, device, "numpy")
+        if self.device.type != "cpu":
+            raise ValueError(f"vsss_v0 batched_env runs on the CPU; {self.device} is not supported yet")
+        self.backend = "numba"
+        self.num_threads = check_num_threads(num_threads)
+        self._sim = VSSSSimulation(self.config, self.num_envs, autoreset=True, num_threads=self.num_threads)
         self.agents = list(self.config.controlled)
         self.num_agents = len(self.agents)
         self.single_observation_space = observation_box(self.config)
         self.observation_size = self.single_observation_space.shape[0]
         self.state_size = STATE_SIZE
-        self._rng = None
-        self._difficulty = self._ops.full((num_envs,), self.config.difficulty)
-        self._episode_return = self._ops.zeros((self.num_agents, num_envs))
+        self._started = 0  # 1 once reset: a counter of the saved state
 
     # -- Gymnasium-style vector API ---------------------------------------------------------
     def reset(self, seed: int | None = None, options: dict | None = None) -> tuple[Any, dict[str, Any]]:
         """Start new episodes in every world; returns ``(obs, info)``.
 
-        ``seed``: see :func:`~soccerzoo.envs.engine.validation.check_seed`. ``options``: ``None``
-        or ``{"difficulty": d}`` (a number or one per world, as :meth:`set_difficulty`, kept
-        for later episodes too); other keys raise ``ValueError``. Nothing changes when an
+        ``seed``: see :func:`~soccerzoo.envs.engine.validation.check_seed`; world ``i`` gets
+        ``seed + i``; without a seed every world continues its own stream (fresh ones from
+        the operating system's entropy at the first reset). ``options``: ``None`` or
+        ``{"difficulty": d}`` (a number or one per world, as :meth:`set_difficulty`, kept for
+        later episodes too); other keys raise ``ValueError``. Nothing changes when an
         argument is refused.
         """
         seed = check_seed(seed)
         options = check_reset_options("vsss_v0 batched_env", options, ("difficulty",))
         if "difficulty" in options:
             self.set_difficulty(options["difficulty"])
-        if seed is not None or self._rng is None:
-            self._rng = self._ops.make_rng(seed)
-        self._sim.reset(self._rng, None, self._difficulty)
-        self._episode_return = self._ops.zeros((self.num_agents, self.num_envs))
-        return self._batch_first(self._sim.observe()), {}
+        if seed is not None or not self._started:
+            self._sim.seed(seed)
+        self._started = 1
+        return self._tensor(self._sim.reset()), {}
 
     def step(self, actions: Any) -> tuple[Any, Any, Any, Any, dict[str, Any]]:
         """Step every world; finished worlds start their next episode (see module docs)."""
-        check_started(self._rng is not None, "step")
-        ops, sim = self._ops, self._sim
-        act = batched_actions(ops, actions, (self.num_envs, self.num_agents, 2), self.agents)
-        res = sim.step(act[..., 0].T, act[..., 1].T)
-        final_obs = sim.observe()  # (A, D, B)
-        done = res.terminated | res.truncated
-        returns = self._episode_return + res.reward
-        lengths = ops.copy(sim.state.steps)  # a reset below rewrites the state in place
-        obs = final_obs
-        if ops.any_positive(done):
-            worlds = done.nonzero()[0] if ops.name == "numpy" else done.nonzero().flatten()
-            if worlds.shape[0]:
-                sim.reset(self._rng, worlds, self._difficulty[worlds])
-                obs = ops.copy(final_obs)
-                obs[..., worlds] = sim.observe(worlds)
-        self._episode_return = returns * (1.0 - ops.to_float(done))
+        check_started(self._started, "step")
+        act = batched_actions(self._ops, actions, (self.num_envs, self.num_agents, 2), self.agents)
+        res = self._sim.step(np.ascontiguousarray(act))
+        tensor = self._tensor
         info = {
-            "final_obs": self._batch_first(final_obs),
-            "goal": self._tensor(res.goal),
-            "reward_terms": {k: self._tensor(v).T for k, v in res.terms.items()},
-            "episode_return": self._tensor(returns).T,
-            "episode_length": self._tensor(lengths),
+            "final_obs": tensor(res.final_obs),
+            "goal": tensor(res.goal),
+            "reward_terms": {name: tensor(res.terms[..., k]) for k, name in enumerate(TERMS)},
+            "episode_return": tensor(res.episode_return),
+            "episode_length": tensor(res.episode_length),
         }
-        return (
-            self._batch_first(obs),
-            self._tensor(res.reward).T,
-            self._tensor(res.terminated),
-            self._tensor(res.truncated),
-            info,
-        )
+        return tensor(res.obs), tensor(res.reward), tensor(res.terminated), tensor(res.truncated), info
 
     def state(self) -> Any:
         """Global state of every world, ``(num_envs, 47)`` (see the vsss_v0 docs)."""
-        check_started(self._rng is not None, "state")
-        return self._tensor(self._sim.global_state()).T
+        check_started(self._started, "state")
+        return self._tensor(self._sim.global_state())
 
     def _new_renderer(self) -> Any:
         from .rendering import FieldRenderer
@@ -123,20 +117,17 @@ class VSSSBatchedEnv(BatchedEnvBase):
         return FieldRenderer(self.config)
 
     def _state_fields(self) -> dict[str, tuple[Any, str]]:
-        """The worlds' mutable state for :meth:`state_dict` (every array of the simulation's
-        state, the per-world difficulty and the running returns)."""
-        from dataclasses import fields
-
-        state = self._sim.state
-        named = {f"state.{f.name}": (state, f.name) for f in fields(state)}
-        return {**named, "difficulty": (self, "_difficulty"), "episode_return": (self, "_episode_return")}
+        """The worlds' mutable state for :meth:`state_dict`: every world array of the
+        simulation (generators included) and whether the env was reset."""
+        named = {f"sim.{name}": (self._sim, name) for name in VSSSSimulation.ARRAYS}
+        return {**named, "started": (self, "_started")}
 
     # -- curriculum -------------------------------------------------------------------------
     @property
     def difficulty(self) -> Any:
         """Difficulty each world's next episode starts with, ``(num_envs,)``: a copy (writing
         into it changes nothing; :meth:`set_difficulty` does)."""
-        return self._tensor(self._ops.copy(self._difficulty))
+        return self._tensor(self._sim.next_difficulty.copy())
 
     def set_difficulty(self, difficulty: Any) -> None:
         """Difficulty for episodes that start from now on: a number (also a 0-d array or
@@ -147,19 +138,19 @@ class VSSSBatchedEnv(BatchedEnvBase):
         and the old difficulty stays.
         """
         if isinstance(difficulty, numbers.Real) and not isinstance(difficulty, bool):
-            self._difficulty = self._ops.full((self.num_envs,), check_difficulty(difficulty))
+            self._sim.set_next_difficulty(check_difficulty(difficulty))
             return
         values = real_values("difficulty", difficulty).astype(np.float64)
         if values.shape == ():
-            self._difficulty = self._ops.full((self.num_envs,), check_difficulty(float(values)))
+            self._sim.set_next_difficulty(check_difficulty(float(values)))
             return
         if values.shape != (self.num_envs,):
             raise ValueError(f"difficulty must be a number or have shape ({self.num_envs},), got {values.shape}")
         if not np.isfinite(values).all() or values.min() < 0 or values.max() > 1:
             raise ValueError(f"difficulty must be finite and in [0, 1] for every world, got {excerpt(values)}")
-        self._difficulty = self._ops.asarray(values)
+        self._sim.set_next_difficulty(values)
 
 
 def batched_env(num_envs: int, device: Any = "cpu", **kwargs: Any) -> VSSSBatchedEnv:
-    """``num_envs`` VSSS worlds on ``device`` (takes ``backend`` and the vsss_v0 arguments)."""
+    """``num_envs`` VSSS worlds on ``device`` (takes ``num_threads`` and the vsss_v0 arguments)."""
     return VSSSBatchedEnv(num_envs, device, **kwargs)

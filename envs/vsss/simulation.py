@@ -1,117 +1,229 @@
-"""The VSSS simulation behind both APIs: B worlds on one array backend.
+"""The VSSS simulation behind both APIs: B worlds in flat arrays, stepped by one kernel call.
 
-:class:`VSSSSimulation` holds the state of ``num_worlds`` worlds and does everything an
-environment step needs (built-in robots, physics, rewards, ends of episodes,
-observations, resets of chosen worlds). The PettingZoo environment runs it on NumPy with
-one world; the batched environment runs it on torch with thousands. Neither adds physics
-or rewards of its own, so the two cannot drift apart.
+:class:`VSSSSimulation` owns the world arrays (:mod:`soccerzoo.envs.vsss.kernels` lists
+them) and calls the compiled kernels: one call per step advances every world (built-in
+robots, physics, rewards, ends of episodes, automatic resets, observations). The PettingZoo
+environment runs it with one world, the batched environment with thousands, threaded over
+worlds; neither adds physics or rewards of its own, so the two cannot drift apart.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
-from ..engine.backend import ArrayOps
-from ..engine.physics2d import pair_difference_matrix
-from .config import N_ROBOTS, ROBOT_NAMES, VSSSConfig
-from .control import BuiltinTeam
-from .observations import Observer, global_state
-from .rewards import reward_terms
-from .world import VSSSState, ball_potential, start_layout, wheel_command, world_step
+import numpy as np
 
-__all__ = ["VSSSSimulation", "StepResult"]
+from ..engine.discs import BALL_FIELDS, ROBOT_FIELDS
+from ..engine.launch import check_num_threads, run_over_worlds
+from ..engine.rng import new_rng_state, random_seed, seed_worlds
+from . import kernels as K
+from .config import N_ROBOTS, ROBOT_NAMES, VSSSConfig, team_sign
+from .control import ROLE_SPEED, ROLES
+from .observations import EGO, RSOCCER_SIZE, rsoccer_scales
+from .world import FIXED_LAYOUT, MIN_START_GAP, START_REGION, VSSSState
 
-Array = Any
+__all__ = ["VSSSSimulation", "StepResult", "kernel_parameters"]
 
 
 @dataclass
 class StepResult:
-    """What one step of B worlds produced (arrays batch last)."""
+    """What one step of B worlds produced, batch first: views into the three fresh arrays the
+    kernel wrote (never written again)."""
 
-    reward: Array  # (A, B)
-    terms: dict[str, Array]  # weighted reward terms, each (A, B); they sum to reward
-    goal: Array  # (B,) +1 blue scored, -1 yellow scored, 0 none
-    terminated: Array  # (B,) bool
-    truncated: Array  # (B,) bool
+    obs: np.ndarray  # (B, A, D) float32: after any automatic reset, the new episode's
+    final_obs: np.ndarray | None  # (B, A, D) float32: the observation the step ended on (automatic resets only)
+    reward: np.ndarray  # (B, A) float32
+    terms: np.ndarray  # (B, A, 4) float32: weighted reward terms in TERMS order; they sum to reward
+    goal: np.ndarray  # (B,) float32: +1 blue scored, -1 yellow scored, 0 none
+    terminated: np.ndarray  # (B,) bool
+    truncated: np.ndarray  # (B,) bool
+    episode_return: np.ndarray  # (B, A) float32: the episode's return so far (the finished one's where done)
+    episode_length: np.ndarray  # (B,) int64
+
+    @classmethod
+    def of(cls, out: np.ndarray, flags: np.ndarray, lengths: np.ndarray, obs_size: int, autoreset: bool) -> StepResult:
+        c = obs_size * (2 if autoreset else 1)  # the reward column
+        return cls(
+            obs=out[..., :obs_size],
+            final_obs=out[..., obs_size:c] if autoreset else None,
+            reward=out[..., c + K.O_REWARD],
+            terms=out[..., c + K.O_TERMS : c + K.O_TERMS + 4],
+            goal=out[:, 0, c + K.O_GOAL],
+            terminated=flags[:, K.TERMINATED],
+            truncated=flags[:, K.TRUNCATED],
+            episode_return=out[..., c + K.O_RETURN],
+            episode_length=lengths,
+        )
+
+
+def kernel_parameters(cfg: VSSSConfig, autoreset: bool) -> tuple[np.ndarray, np.ndarray]:
+    """The kernels' constant vectors ``(fp, ip)`` for a configuration (see :mod:`.kernels`)."""
+    robot, ball, pitch = cfg.robot, cfg.ball, cfg.pitch
+    pos, vel, ang = rsoccer_scales(cfg)
+    fp = np.zeros(K.N_FLOAT_PARAMETERS)
+    values = {
+        K.F_DT: cfg.dt,
+        K.F_CONTROL_DT: cfg.control_dt,
+        K.F_DV: robot.acceleration * cfg.dt,
+        K.F_DAMPING: math.exp(-ball.damping * cfg.dt),
+        K.F_FRICTION: ball.rolling_friction * 9.81 * cfg.dt,
+        K.F_STOP_SPEED: ball.stop_speed,
+        K.F_CONTACT: robot.radius + ball.radius,
+        K.F_BALL_SHARE: robot.mass / (robot.mass + ball.mass),
+        K.F_RESTITUTION_ROBOT: ball.restitution_robot,
+        K.F_RESTITUTION_WALL: ball.restitution_wall,
+        K.F_ROBOT_RADIUS: robot.radius,
+        K.F_BALL_RADIUS: ball.radius,
+        K.F_AXLE: robot.axle_half_length,
+        K.F_WHEEL_RADIUS: robot.wheel_radius,
+        K.F_MAX_WHEEL_SPEED: robot.max_wheel_speed,
+        K.F_DEAD_ZONE: robot.dead_zone,
+        K.F_HALF_LENGTH: pitch.half_length,
+        K.F_HALF_WIDTH: pitch.half_width,
+        K.F_HALF_GOAL: pitch.half_goal,
+        K.F_GOAL_DEPTH: pitch.goal_depth,
+        K.F_CORNER_LEG: pitch.corner_leg,
+        K.F_CORNER_LINE: pitch.corner_line,
+        K.F_LENGTH: pitch.length,
+        K.F_W_BALL_POTENTIAL: cfg.rewards.ball_potential,
+        K.F_W_MOVE: cfg.rewards.move,
+        K.F_W_ENERGY: cfg.rewards.energy,
+        K.F_W_GOAL: cfg.rewards.goal,
+        K.F_INV_DIAGONAL: 1.0 / pitch.diagonal,
+        K.F_INV_BALL_SPEED: 1.0 / (2.0 * robot.max_wheel_speed),
+        K.F_INV_SPEED: 1.0 / robot.max_wheel_speed,
+        K.F_INV_SPIN: 1.0 / robot.max_angular_speed,
+        K.F_RS_POSITION: pos,
+        K.F_RS_VELOCITY: vel,
+        K.F_RS_SPIN: ang,
+        K.F_START_X: START_REGION[0],
+        K.F_START_Y: START_REGION[1],
+        K.F_START_GAP: MIN_START_GAP,
+    }
+    for index, value in values.items():
+        fp[index] = value
+    for role, name in enumerate(ROLES):
+        fp[K.F_CHASER_SPEED + role] = ROLE_SPEED[name]
+    for robot_index in range(N_ROBOTS):
+        x, y, h = FIXED_LAYOUT[robot_index % len(FIXED_LAYOUT)]
+        sign = team_sign(robot_index)  # yellow's frame is the world turned by pi
+        fp[K.F_FIXED + 3 * robot_index : K.F_FIXED + 3 * robot_index + 3] = (sign * x, sign * y,
+                                                                            h if sign > 0 else h + math.pi)  # fmt: skip
+    ip = np.zeros(K.N_INT_PARAMETERS, dtype=np.int64)
+    ip[K.I_SUBSTEPS] = cfg.substeps
+    ip[K.I_CONTACT_ITERATIONS] = cfg.contact_iterations
+    ip[K.I_MAX_CYCLES] = cfg.max_cycles
+    ip[K.I_RSOCCER_OBS] = cfg.obs == "rsoccer"
+    ip[K.I_AUTORESET] = autoreset
+    obs_size = RSOCCER_SIZE if cfg.obs == "rsoccer" else EGO.size
+    ip[K.I_OBS_SIZE] = obs_size
+    ip[K.I_REWARD_COLUMN] = obs_size * (2 if autoreset else 1)
+    agents = [ROBOT_NAMES.index(name) for name in cfg.controlled]
+    ip[K.I_NUM_AGENTS] = len(agents)
+    for a, robot_index in enumerate(agents):
+        ip[K.I_AGENTS + a] = robot_index
+    for robot_index in agents:
+        ip[K.I_CONTROLLED + robot_index] = 1
+    return fp, ip
 
 
 class VSSSSimulation:
-    """``num_worlds`` VSSS worlds with the learning robots of ``cfg.controlled``."""
+    """``num_worlds`` VSSS worlds with the learning robots of ``cfg.controlled``.
 
-    def __init__(self, ops: ArrayOps, cfg: VSSSConfig, num_worlds: int):
+    ``autoreset``: a world whose episode ends starts the next one in the same step (the
+    batched API); otherwise it stays as it ended (the PettingZoo API resets by hand).
+    ``num_threads``: threads that share the worlds of a step (1: the serial kernel).
+    """
+
+    def __init__(self, cfg: VSSSConfig, num_worlds: int, *, autoreset: bool = False, num_threads: int = 1):
         if isinstance(num_worlds, bool) or not isinstance(num_worlds, int) or num_worlds < 1:
             raise ValueError(f"num_worlds must be a positive integer, got {num_worlds!r}")
-        self.ops = ops
         self.cfg = cfg
         self.num_worlds = num_worlds
-        idx = [ROBOT_NAMES.index(name) for name in cfg.controlled]
-        self.observer = Observer(ops, cfg, idx)
-        self.agent_index = self.observer.idx  # (A,) robot index of each learning agent
-        self.team_sign = self.observer.sign  # (A, 1): +1 blue, -1 yellow
-        self.controlled_mask = ops.asarray([1.0 if i in idx else 0.0 for i in range(N_ROBOTS)])[:, None]
-        others = [i for i in range(N_ROBOTS) if i not in idx]
-        self.builtin = BuiltinTeam(ops, cfg, others) if others else None
-        self.pairs = pair_difference_matrix(ops, N_ROBOTS)
-        self.state = VSSSState.zeros(ops, num_worlds)
+        self.num_threads = check_num_threads(num_threads)
+        self.autoreset = autoreset
+        agents = [ROBOT_NAMES.index(name) for name in cfg.controlled]
+        self.agent_index = np.asarray(agents, dtype=np.int64)  # (A,) robot index of each agent
+        self.team_sign = np.asarray([team_sign(i) for i in agents])[:, None]  # (A, 1): +1 blue, -1 yellow
+        self.num_agents = len(agents)
+        self.observation_size = RSOCCER_SIZE if cfg.obs == "rsoccer" else EGO.size
+        self.fp, self.ip = kernel_parameters(cfg, autoreset)
+        b = num_worlds
+        self.robots = np.zeros((b, N_ROBOTS, len(ROBOT_FIELDS)))
+        self.robots[..., ROBOT_FIELDS.index("hc")] = 1.0
+        self.ball = np.zeros((b, len(BALL_FIELDS)))
+        self.world = np.zeros((b, len(K.WORLD_FIELDS)))
+        self.world[:, K.DIFFICULTY] = self.world[:, K.NEXT_DIFFICULTY] = cfg.difficulty
+        self.steps = np.zeros(b, dtype=np.int64)  # integer: exact at any max_cycles
+        self.returns = np.zeros((b, self.num_agents), dtype=np.float32)
+        self.rng = new_rng_state(b)
+        self.scratch = np.zeros((b, N_ROBOTS, K.SCRATCH_FIELDS))
+        self.state = VSSSState(self)
+        self._all_worlds = np.arange(b, dtype=np.int64)
+        self._out_columns = self.ip[K.I_REWARD_COLUMN] + K.N_OUTPUT_COLUMNS
 
     # -- episodes ---------------------------------------------------------------------------
-    def reset(self, rng: Any, worlds: Array | None, difficulty: Array | float) -> None:
-        """Start new episodes in ``worlds`` (an index array; ``None`` for all) at ``difficulty``."""
-        ops, s = self.ops, self.state
-        num = self.num_worlds if worlds is None else int(worlds.shape[0])
-        if num == 0:
-            return
-        diff = ops.asarray(difficulty) + ops.zeros((num,))
-        rx, ry, hc, hs, bx, by = start_layout(ops, rng, num, diff, self.controlled_mask, self.cfg)
-        values = {"rx": rx, "ry": ry, "hc": hc, "hs": hs, "bx": bx, "by": by, "difficulty": diff}
-        for name in ("rvx", "rvy", "spin", "wl", "wr"):
-            values[name] = ops.zeros((N_ROBOTS, num))  # distinct arrays: tests and users may write into them
-        for name in ("bvx", "bvy"):
-            values[name] = ops.zeros((num,))
-        values["steps"] = ops.zeros((num,), dtype=ops.xp.int64)  # integer: exact at any max_cycles
-        values["potential"] = ball_potential(ops, bx, by, self.cfg)
-        for name, value in values.items():
-            if worlds is None:
-                setattr(s, name, value)
-            else:
-                getattr(s, name)[..., worlds] = value
+    def seed(self, seed: int | None, worlds: np.ndarray | None = None) -> int:
+        """Seed the worlds' generators (world ``i`` gets ``seed + i``; ``None``: a seed from
+        the operating system). Returns the seed used."""
+        seed = random_seed() if seed is None else seed
+        seed_worlds(self.rng, seed, worlds)
+        return seed
 
-    def step(self, action_l: Array, action_r: Array) -> StepResult:
-        """Advance every world one control step; ``action_*`` are ``(A, B)`` fractions in [-1, 1]."""
-        ops, cfg, s = self.ops, self.cfg, self.state
-        frac_l = ops.zeros((N_ROBOTS, self.num_worlds))
-        frac_r = ops.zeros((N_ROBOTS, self.num_worlds))
-        if self.builtin is not None and ops.any_positive(s.difficulty):
-            # at difficulty 0 the built-in robots stand still: NumPy skips computing zeros
-            frac_l[self.builtin.index], frac_r[self.builtin.index] = self.builtin.wheels(ops, s)
-        frac_l[self.agent_index] = action_l
-        frac_r[self.agent_index] = action_r
-        cmd_l = wheel_command(ops, frac_l, cfg)
-        cmd_r = wheel_command(ops, frac_r, cfg)
+    def set_next_difficulty(self, difficulty: Any) -> None:
+        """Difficulty the next episode of every world starts with (a number or ``(B,)``)."""
+        self.world[:, K.NEXT_DIFFICULTY] = difficulty
 
-        potential_before = s.potential
-        goal = world_step(ops, s, cmd_l, cmd_r, cfg, self.pairs)
-        s.potential = ball_potential(ops, s.bx, s.by, cfg)
-        s.steps = s.steps + 1
+    @property
+    def next_difficulty(self) -> np.ndarray:
+        return self.world[:, K.NEXT_DIFFICULTY]
 
-        terms = reward_terms(
-            ops, cfg, s, self.agent_index, self.team_sign, potential_before,
-            cmd_l[self.agent_index], cmd_r[self.agent_index], goal,
-        )  # fmt: skip
-        reward = terms["ball_potential"] + terms["move"] + terms["energy"] + terms["goal"]
-        terminated = goal != 0
-        truncated = (s.steps >= cfg.max_cycles) & ~terminated
-        return StepResult(reward, terms, goal, terminated, truncated)
+    def reset(self, worlds: np.ndarray | None = None) -> np.ndarray:
+        """Start new episodes in ``worlds`` (an index array; ``None`` for all) at their next
+        difficulty. Returns the observations of every world, ``(B, A, D)`` float32."""
+        worlds = self._all_worlds if worlds is None else np.ascontiguousarray(worlds, dtype=np.int64)
+        obs = self._observation_array()
+        if worlds.shape[0] < self.num_worlds:
+            K.observe_all(self.robots, self.ball, self.fp, self.ip, obs)
+        run_over_worlds(K.reset_serial, K.reset_parallel, self.num_threads, worlds.shape[0],
+                        self.robots, self.ball, self.world, self.steps, self.returns, self.rng, self.scratch,
+                        self.fp, self.ip, worlds, obs)  # fmt: skip
+        return obs
+
+    def step(self, actions: np.ndarray) -> StepResult:
+        """Advance every world one control step; ``actions`` ``(B, A, 2)`` are wheel fractions,
+        checked and clipped to [-1, 1] (float32, C-contiguous)."""
+        return StepResult.of(*self.step_arrays(actions), self.observation_size, self.autoreset)
+
+    def step_arrays(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`step` returning the kernel's own arrays ``(out, flags, lengths)`` (see
+        :mod:`.kernels`; :class:`StepResult` names their parts)."""
+        b = self.num_worlds
+        out = np.empty((b, self.num_agents, self._out_columns), dtype=np.float32)
+        flags = np.empty((b, 2), dtype=np.bool_)
+        lengths = np.empty(b, dtype=np.int64)
+        run_over_worlds(K.step_serial, K.step_parallel, self.num_threads, b,
+                        self.robots, self.ball, self.world, self.steps, self.returns, self.rng, self.scratch,
+                        self.fp, self.ip, actions, out, flags, lengths)  # fmt: skip
+        return out, flags, lengths
 
     # -- views ------------------------------------------------------------------------------
-    def observe(self, worlds: Array | None = None) -> Array:
-        """Observations of the learning robots, ``(A, D, B)`` (``(A, D, len(worlds))`` for some worlds)."""
-        s = self.state if worlds is None else self.state.take(worlds)
-        if self.cfg.obs == "egocentric":
-            return self.observer.egocentric(s)
-        return self.observer.rsoccer(s)
+    def observe(self) -> np.ndarray:
+        """Observations of the learning robots in the current state, ``(B, A, D)`` float32."""
+        obs = self._observation_array()
+        K.observe_all(self.robots, self.ball, self.fp, self.ip, obs)
+        return obs
 
-    def global_state(self) -> Array:
-        """World-frame state for centralised critics, ``(47, B)``."""
-        return global_state(self.ops, self.state, self.cfg)
+    def global_state(self) -> np.ndarray:
+        """World-frame state for centralised critics, ``(B, 47)`` float32."""
+        out = np.empty((self.num_worlds, K.STATE_SIZE), dtype=np.float32)
+        K.global_state_all(self.robots, self.ball, self.steps, self.fp, self.ip, out)
+        return out
+
+    def _observation_array(self) -> np.ndarray:
+        return np.empty((self.num_worlds, self.num_agents, self.observation_size), dtype=np.float32)
+
+    # the world arrays, by name (saving and restoring, see BatchedEnvBase.state_dict)
+    ARRAYS = ("robots", "ball", "world", "steps", "returns", "rng")

@@ -146,13 +146,11 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from ..engine.backend import numpy_ops
 from ..engine.batched import check_keywords
 from ..engine.parallel import SoccerParallelEnv, aec_constructors
 from ..engine.validation import check_seed, check_started, dict_actions, plain_int
 from .config import BallSpec, RewardWeights, RobotSpec, VSSSConfig, check_difficulty
 from .observations import EGO, RSOCCER_BOUND, RSOCCER_SIZE, STATE_SIZE
-from .rewards import TERMS
 from .simulation import VSSSSimulation
 
 __all__ = ["VSSSParallelEnv", "parallel_env", "raw_env", "env", "make_config", "check_arguments", "RENDER_FPS"]
@@ -233,10 +231,8 @@ class VSSSParallelEnv(SoccerParallelEnv):
         super().__init__(render_mode)
         check_arguments(kwargs)
         self.config = make_config(**kwargs)
-        self._ops = numpy_ops()
-        self._sim = VSSSSimulation(self._ops, self.config, 1)
-        self._difficulty = self.config.difficulty
-        self._rng = None
+        self._sim = VSSSSimulation(self.config, 1)
+        self._seeded = False
         self.possible_agents = list(self.config.controlled)
         self.agents: list[str] = []
         box = observation_box(self.config)
@@ -248,16 +244,18 @@ class VSSSParallelEnv(SoccerParallelEnv):
 
     # -- PettingZoo API -----------------------------------------------------------------------
     def reset(self, seed: int | None = None, options: dict | None = None):
+        """Start an episode. ``seed`` keys the world's generator (the same stream as world
+        ``i`` of a batch seeded ``seed - i``); without one, the episode continues the stream."""
         seed = check_seed(seed)
         options = self._reset_options(options, ("difficulty",))
         if "difficulty" in options:
             self.set_difficulty(options["difficulty"])
-        if seed is not None or self._rng is None:
-            self._rng = self._ops.make_rng(seed)
-        self._sim.reset(self._rng, None, self._difficulty)
+        if seed is not None or not self._seeded:
+            self._sim.seed(seed)
+            self._seeded = True
+        obs = self._sim.reset()[0]
         self.agents = list(self.possible_agents)
-        obs = self._sim.observe()[:, :, 0].astype(np.float32)
-        infos = {a: {"difficulty": self._difficulty} for a in self.agents}
+        infos = {a: {"difficulty": self.difficulty} for a in self.agents}
         if self.render_mode == "human":
             self.render()
         return {a: obs[i] for i, a in enumerate(self.agents)}, infos
@@ -266,20 +264,18 @@ class VSSSParallelEnv(SoccerParallelEnv):
         if not self.agents:
             raise RuntimeError("step() called on a finished episode (or before reset()); call reset() first")
         act = dict_actions(actions, self.agents, (2,))
-        res = self._sim.step(act[:, 0:1], act[:, 1:2])
-        obs = self._sim.observe()[:, :, 0].astype(np.float32)
+        out, flags, _ = self._sim.step_arrays(act[None])
+        terminated, truncated = flags[0].tolist()
+        size = self._sim.observation_size
+        c = size  # the reward column: no automatic reset here
         agents = self.agents
-        terminated = bool(res.terminated[0])
-        truncated = bool(res.truncated[0])
-        goal = float(res.goal[0])
-        terms = {k: v[:, 0].tolist() for k, v in res.terms.items()}
-        reward = res.reward[:, 0].tolist()
         observations, rewards, infos = {}, {}, {}
         for i, a in enumerate(agents):
-            observations[a] = obs[i]
-            rewards[a] = reward[i]
-            infos[a] = {name: terms[name][i] for name in TERMS}
-            infos[a]["scored"] = goal * self._team_sign[i]
+            observations[a] = out[0, i, :size]
+            reward, ball, move, energy, goal, _, scored = out[0, i, c:].tolist()  # the kernels' O_* columns
+            rewards[a] = reward
+            infos[a] = {"ball_potential": ball, "move": move, "energy": energy, "goal": goal,
+                        "scored": scored * self._team_sign[i]}  # fmt: skip
         terminations = dict.fromkeys(agents, terminated)
         truncations = dict.fromkeys(agents, truncated)
         if terminated or truncated:
@@ -290,8 +286,8 @@ class VSSSParallelEnv(SoccerParallelEnv):
 
     def state(self) -> np.ndarray:
         """The global state ``(47,)`` (see the module docs); ``RuntimeError`` before :meth:`reset`."""
-        check_started(self._rng is not None, "state")
-        return self._sim.global_state()[:, 0].astype(np.float32)
+        check_started(self._seeded, "state")
+        return self._sim.global_state()[0]
 
     def _frame(self) -> np.ndarray:
         if self._renderer is None:
@@ -304,11 +300,11 @@ class VSSSParallelEnv(SoccerParallelEnv):
     @property
     def difficulty(self) -> float:
         """Difficulty the next episode starts with."""
-        return self._difficulty
+        return float(self._sim.next_difficulty[0])
 
     def set_difficulty(self, difficulty: float) -> None:
         """Set the difficulty in [0, 1] of the episodes that start from now on."""
-        self._difficulty = check_difficulty(difficulty)
+        self._sim.set_next_difficulty(check_difficulty(difficulty))
 
 
 def parallel_env(**kwargs: Any) -> VSSSParallelEnv:
