@@ -1,7 +1,7 @@
-"""Throughput of SoccerZoo's environments, on one thread.
+"""Throughput of SoccerZoo's environments.
 
-    python -m soccerzoo.benchmark.throughput vsss [--seconds 3] [--batch-sizes 64 1024 4096]
-                                                  [--backends numpy torch] [--json FILE]
+    python -m soccerzoo.benchmark.throughput vsss [--seconds 3] [--batch-sizes 64 1024 4096 16384]
+                                                  [--threads 1 2] [--json FILE]
     python -m soccerzoo.benchmark.throughput corner_kick [--seconds 3] [--json FILE]
     python -m soccerzoo.benchmark.throughput full_match [--seconds 3] [--batch-sizes 64 1024]
                                                         [--backends numpy torch] [--json FILE]
@@ -22,17 +22,22 @@ For ``corner_kick``: macro episodes per second (random and scripted actions, wit
 opponents, both finishes), continuous-mode steps per second, and where the time goes (cycles
 per episode, physics steps in pybullet and rolled without it, pybullet's share of the time).
 
-For ``vsss``, steps per second of
+For ``vsss``:
 
-* ``api-floor``: a ParallelEnv with the same agents and spaces whose step only builds its
-  dicts: what the PettingZoo API itself costs in Python;
-* ``parallel_env``: vsss_v0's PettingZoo environment with uniformly random actions (drawn
-  beforehand, so sampling is not timed), episodes reset as they end;
+* cold and warm start: seconds to import ``vsss_v0`` and take the first steps of every kernel
+  in a fresh process, with an empty Numba cache (everything compiles) and with it filled;
+* ``api-floor``: steps per second of a ParallelEnv with the same agents and spaces whose step
+  only builds its dicts: what the PettingZoo API itself costs in Python;
+* ``parallel_env``: steps per second of vsss_v0's PettingZoo environment with uniformly random
+  actions (drawn beforehand, so sampling is not timed), episodes reset as they end, and as a
+  fraction of the floor; where its step's time goes (action checks, the kernel call, the rest);
 * ``batched_env``: environment steps per second (worlds x steps) of the batched API at each
-  batch size and backend, random actions, automatic resets.
+  batch size and number of threads (``--threads``), random actions, automatic resets; on a
+  machine with a CUDA GPU also with ``device="cuda"`` at 4,096 to 262,144 worlds.
 
-Speed is measured here, never asserted in tests. One thread: BLAS and torch are held to a
-single thread before they load, as a training loop on a 2-core machine would.
+Speed is measured here, never asserted in tests. BLAS and torch are held to a single thread
+before they load, as a training loop on a 2-core machine would; the vsss kernels take the
+threads they are given.
 """
 
 from __future__ import annotations
@@ -145,7 +150,7 @@ def bench_batched(make: Any, num_envs: int, seconds: float, seed: int = 0, skill
 
 
 def _machine() -> dict[str, Any]:
-    from .machine import cpu_model
+    from ..baselines.common.machine import cpu_model
 
     info = {"cpu": cpu_model(), "cores": os.cpu_count(), "python": platform.python_version(), "numpy": np.__version__}
     try:
@@ -159,26 +164,100 @@ def _machine() -> dict[str, Any]:
     return info
 
 
-def run_vsss(seconds: float, batch_sizes: list[int], backends: list[str]) -> list[dict[str, Any]]:
+def run_vsss(seconds: float, batch_sizes: list[int], threads: list[int], starts: bool = True) -> list[dict[str, Any]]:
     from soccerzoo.envs import vsss_v0
 
-    rows = []
+    rows = vsss_compile_times() if starts else []
     env = vsss_v0.parallel_env()
-    floor = FloorEnv(env.possible_agents, env.observation_space(env.possible_agents[0]).shape[0])
-    rows.append({"name": "api-floor (dicts only)", "batch": 1, "steps_per_s": bench_parallel(floor, seconds)})
-    rows.append({"name": "parallel_env", "batch": 1, "steps_per_s": bench_parallel(env, seconds)})
-    rows.append({"name": "parallel_env difficulty=0", "batch": 1,
-                 "steps_per_s": bench_parallel(vsss_v0.parallel_env(difficulty=0.0), seconds)})  # fmt: skip
+    floor_env = FloorEnv(env.possible_agents, env.observation_space(env.possible_agents[0]).shape[0])
+    floor = bench_parallel(floor_env, seconds)
+    rows.append({"name": "api-floor (dicts only)", "batch": 1, "rate": floor, "unit": "steps/s"})
+    for name, kwargs in (("parallel_env", {}), ("parallel_env difficulty=0", {"difficulty": 0.0})):
+        rate = bench_parallel(vsss_v0.parallel_env(**kwargs), seconds)
+        rows.append({"name": name, "batch": 1, "rate": rate, "unit": "steps/s"})
+        rows.append({"name": f"{name}: fraction of the api-floor", "batch": 1, "rate": rate / floor, "unit": "fraction"})
+    rows.extend(vsss_step_shares(seconds))
     try:
-        import torch  # noqa: F401
+        import torch
     except ImportError:
         print("torch is not installed: skipping the batched API")
         return rows
-    for backend in backends:
+    for n_threads in threads:
         for n in batch_sizes:
-            rate = bench_batched(lambda k, b=backend: vsss_v0.batched_env(k, backend=b), n, seconds)
-            rows.append({"name": f"batched_env backend={backend}", "batch": n, "steps_per_s": rate})
+            rate = bench_batched(lambda k, t=n_threads: vsss_v0.batched_env(k, num_threads=t), n, seconds)
+            rows.append({"name": f"batched_env num_threads={n_threads}", "batch": n, "rate": rate, "unit": "steps/s"})
+    if torch.cuda.is_available():
+        for n in (4096, 16384, 65536, 262144):
+            rate = bench_batched(lambda k: vsss_v0.batched_env(k, device="cuda"), n, seconds)
+            rows.append({"name": "batched_env device=cuda", "batch": n, "rate": rate, "unit": "steps/s"})
     return rows
+
+
+_COMPILE_SCRIPT = """
+import time
+start = time.perf_counter()
+import numpy as np, torch
+from soccerzoo.envs import vsss_v0
+from soccerzoo.envs.vsss import scripted_attacker
+imported = time.perf_counter()
+env = vsss_v0.parallel_env()
+obs, _ = env.reset(seed=0)
+env.step({"blue_0": scripted_attacker(obs["blue_0"])})
+env.state()
+batch = vsss_v0.batched_env(128, num_threads=2)
+batch.reset(seed=0)
+batch.step(torch.zeros(128, 1, 2))
+batch.state()
+print(imported - start, time.perf_counter() - start)
+"""
+
+
+def vsss_compile_times() -> list[dict[str, Any]]:
+    """Seconds to import vsss_v0 and run its first steps (ParallelEnv, scripted attacker, a
+    threaded batch): cold (an empty Numba cache, everything compiles) and warm (cached)."""
+    import subprocess
+    import sys
+    import tempfile
+
+    rows = []
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, "NUMBA_CACHE_DIR": cache}
+        for kind in ("cold", "warm"):
+            out = subprocess.run([sys.executable, "-c", _COMPILE_SCRIPT], env=env, capture_output=True, text=True,
+                                 check=True, timeout=600)  # fmt: skip
+            imported, first_steps = (float(v) for v in out.stdout.split())
+            rows.append({"name": f"{kind} start: import vsss_v0", "batch": 1, "rate": imported, "unit": "s"})
+            rows.append({"name": f"{kind} start: import and first steps of every kernel", "batch": 1,
+                         "rate": first_steps, "unit": "s"})  # fmt: skip
+    return rows
+
+
+def vsss_step_shares(seconds: float) -> list[dict[str, Any]]:
+    """Where a ParallelEnv step's time goes: checking the action dict, the kernel call (with its
+    output arrays), and the rest (building PettingZoo's dicts), as fractions of a step."""
+    from soccerzoo.envs import vsss_v0
+    from soccerzoo.envs.engine.validation import dict_actions
+
+    env = vsss_v0.parallel_env(max_cycles=10**9)
+    env.reset(seed=0)
+    actions = {"blue_0": np.array([0.3, 0.8], dtype=np.float32)}
+    checked = dict_actions(actions, env.agents, (2,))[None]
+    sim = env.unwrapped.simulation
+
+    def per_call(fn: Any) -> float:
+        calls, start = 0, time.perf_counter()
+        while time.perf_counter() - start < seconds / 3:
+            for _ in range(256):
+                fn()
+            calls += 256
+        return (time.perf_counter() - start) / calls
+
+    step = per_call(lambda: env.step(actions))
+    check = per_call(lambda: dict_actions(actions, env.agents, (2,)))
+    kernel = per_call(lambda: sim.step_arrays(checked))
+    shares = {"action checks": check, "kernel call": kernel, "dicts and the rest": max(step - check - kernel, 0.0)}
+    return [{"name": f"parallel_env step share: {k}", "batch": 1, "rate": v / step, "unit": "fraction"}
+            for k, v in shares.items()]  # fmt: skip
 
 
 def bench_macro(env: Any, seconds: float, policy: str, seed: int = 0) -> tuple[float, dict[str, float]]:
@@ -455,22 +534,27 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seconds", type=float, default=3.0, help="time per measurement (default 3)")
     parser.add_argument("--batch-sizes", type=int, nargs="+", help="batch sizes (default: vsss 1 64 1024 4096 "
                         "16384, full_match 64 1024 4096)")  # fmt: skip
-    parser.add_argument("--backends", nargs="+", default=["numpy", "torch"], choices=["numpy", "torch"])
+    parser.add_argument("--backends", nargs="+", default=["numpy", "torch"], choices=["numpy", "torch"],
+                        help="full_match: the array backends (vsss runs on its compiled kernels)")
+    parser.add_argument("--no-starts", action="store_true", help="vsss: skip the cold and warm start times")
+    parser.add_argument("--threads", type=int, nargs="+", help="vsss: CPU threads of the batched API "
+                        "(default: 1 and every core)")  # fmt: skip
     parser.add_argument("--half-time-s", type=float, default=300.0,
                         help="full_match, setplays: length of each half of the timed match (default 300)")  # fmt: skip
     parser.add_argument("--json", type=Path, help="also write the results to this JSON file")
     args = parser.parse_args(argv)
     if args.batch_sizes is None:
-        args.batch_sizes = [64, 1024, 4096] if args.env == "full_match" else [1, 64, 1024, 4096, 16384]
+        args.batch_sizes = [64, 1024, 4096] if args.env == "full_match" else [64, 1024, 4096, 16384]
     if args.seconds <= 0 or any(n < 1 for n in args.batch_sizes):
         parser.error("--seconds and --batch-sizes must be positive")
 
     machine = _machine()
     print(f"machine: {machine}")
     if args.env == "vsss":
-        rows = run_vsss(args.seconds, args.batch_sizes, args.backends)
-        for r in rows:
-            r["rate"], r["unit"] = r.pop("steps_per_s"), "steps/s"
+        threads = args.threads or sorted({1, os.cpu_count() or 1})
+        if any(n < 1 for n in threads):
+            parser.error("--threads must be positive")
+        rows = run_vsss(args.seconds, args.batch_sizes, threads, starts=not args.no_starts)
     elif args.env == "full_match":
         if not args.half_time_s > 0:
             parser.error("--half-time-s must be positive")

@@ -7,17 +7,12 @@ import pytest
 import torch
 
 from soccerzoo.envs import vsss_v0
-from soccerzoo.envs.engine.backend import numpy_ops, torch_ops
-from soccerzoo.envs.vsss.config import VSSSConfig
-from soccerzoo.envs.vsss.simulation import VSSSSimulation
-from soccerzoo.envs.vsss.world import VSSSState
 
 AGENTS = ("blue_0", "blue_2", "yellow_1")
 
 
-@pytest.mark.parametrize("backend", ["numpy", "torch"])
-def test_shapes_and_types(backend):
-    env = vsss_v0.batched_env(16, backend=backend, controlled=AGENTS)
+def test_shapes_and_types():
+    env = vsss_v0.batched_env(16, controlled=AGENTS)
     obs, info = env.reset(seed=0)
     assert obs.shape == (16, 3, 21) and obs.dtype == torch.float32 and info == {}
     obs, reward, term, trunc, info = env.step(torch.zeros(16, 3, 2))
@@ -28,13 +23,12 @@ def test_shapes_and_types(backend):
     assert all(v.shape == (16, 3) for v in info["reward_terms"].values())
     assert env.state().shape == (16, 47)
     assert env.render(3).shape[2] == 3
-    rs = vsss_v0.batched_env(4, backend=backend, obs="rsoccer")
+    rs = vsss_v0.batched_env(4, obs="rsoccer")
     assert rs.reset(seed=0)[0].shape == (4, 1, 40)
 
 
-@pytest.mark.parametrize("backend", ["numpy", "torch"])
-def test_finished_worlds_restart_in_the_same_step(backend):
-    env = vsss_v0.batched_env(8, backend=backend, max_cycles=25, difficulty=0.0)
+def test_finished_worlds_restart_in_the_same_step():
+    env = vsss_v0.batched_env(8, max_cycles=25, difficulty=0.0)
     obs, _ = env.reset(seed=1)
     gen = torch.Generator().manual_seed(0)
     returns = torch.zeros(8, 1)
@@ -54,45 +48,45 @@ def test_finished_worlds_restart_in_the_same_step(backend):
     assert env._sim.state.steps.max() < 25
 
 
-def test_one_simulation_for_both_apis():
-    """World 0 of a batch follows the PettingZoo env's trajectory from the same state."""
-    single = vsss_v0.parallel_env(controlled=AGENTS, difficulty=0.7)
-    single.reset(seed=4)
-    for backend in ("numpy", "torch"):
-        batch = vsss_v0.batched_env(5, backend=backend, controlled=AGENTS, difficulty=0.7)
-        batch.reset(seed=9)
-        src, dst = single._sim.state, batch._sim.state
-        ops = batch._ops
-        for name in VSSSState.ROBOT_FIELDS + ("bx", "by", "bvx", "bvy", "potential", "steps", "difficulty"):
-            column = getattr(dst, name)
-            column[..., 0] = ops.asarray(getattr(src, name)[..., 0])
-        twin = vsss_v0.parallel_env(controlled=AGENTS, difficulty=0.7)
-        twin.reset(seed=4)
-        gen = np.random.default_rng(3)
-        for _ in range(40):
-            act = gen.uniform(-1, 1, (3, 2))
-            o1, r1, *_ = twin.step(dict(zip(AGENTS, act)))
-            full = np.zeros((5, 3, 2), dtype=np.float32)
-            full[0] = act
-            o2, r2, *_ = batch.step(torch.as_tensor(full))
-            np.testing.assert_allclose(np.stack([o1[a] for a in AGENTS]), o2[0].numpy(), atol=2e-4)
-            np.testing.assert_allclose([r1[a] for a in AGENTS], r2[0].numpy(), atol=2e-3)
+@pytest.mark.parametrize("world", [0, 3])
+def test_world_i_of_a_batch_is_the_parallel_env_seeded_seed_plus_i(world):
+    """Same seeds, same actions: world ``i`` of a batch seeded ``s`` and a ParallelEnv seeded
+    ``s + i`` (reset without a seed after each episode) give bit-identical outputs."""
+    num, seed = 5, 40
+    batch = vsss_v0.batched_env(num, controlled=AGENTS, difficulty=0.7, max_cycles=60)
+    single = vsss_v0.parallel_env(controlled=AGENTS, difficulty=0.7, max_cycles=60)
+    obs_b, _ = batch.reset(seed=seed)
+    obs_s, _ = single.reset(seed=seed + world)
+    np.testing.assert_array_equal(np.stack([obs_s[a] for a in AGENTS]), obs_b[world].numpy())
+    gen = np.random.default_rng(3)
+    episodes = 0
+    for _ in range(200):
+        act = gen.uniform(-1.1, 1.1, (num, 3, 2)).astype(np.float32)
+        obs_b, rew_b, term_b, trunc_b, info = batch.step(torch.as_tensor(act))
+        o, r, term, trunc, _ = single.step(dict(zip(AGENTS, act[world])))
+        assert [r[a] for a in AGENTS] == rew_b[world].tolist()
+        assert term["blue_0"] == bool(term_b[world]) and trunc["blue_0"] == bool(trunc_b[world])
+        np.testing.assert_array_equal(np.stack([o[a] for a in AGENTS]), info["final_obs"][world].numpy())
+        if not single.agents:
+            episodes += 1
+            o, _ = single.reset()
+            np.testing.assert_array_equal(np.stack([o[a] for a in AGENTS]), obs_b[world].numpy())
+        np.testing.assert_array_equal(single.state(), batch.state()[world].numpy())
+    assert episodes >= 3
 
 
-def test_numpy_and_torch_backends_agree_in_double_precision():
-    cfg = VSSSConfig(controlled=AGENTS, difficulty=1.0)
-    sims = [VSSSSimulation(numpy_ops(np.float64), cfg, 32), VSSSSimulation(torch_ops("cpu", torch.float64), cfg, 32)]
-    sims[0].reset(sims[0].ops.make_rng(0), None, 1.0)
-    state = sims[0].state
-    for name in VSSSState.ROBOT_FIELDS + ("bx", "by", "bvx", "bvy", "potential", "steps", "difficulty"):
-        setattr(sims[1].state, name, torch.as_tensor(getattr(state, name)).clone())
-    gen = np.random.default_rng(0)
-    for _ in range(30):
-        a = gen.uniform(-1, 1, (2, 3, 32))
-        ra = sims[0].step(a[0], a[1])
-        rb = sims[1].step(torch.as_tensor(a[0]), torch.as_tensor(a[1]))
-        np.testing.assert_allclose(ra.reward, rb.reward.numpy(), atol=1e-9)
-    np.testing.assert_allclose(sims[0].observe(), sims[1].observe().numpy(), atol=1e-9)
+def test_threaded_and_serial_steps_are_bit_identical():
+    """``prange`` over worlds changes nothing: each world's numbers come from its own stream."""
+    envs = [vsss_v0.batched_env(96, num_threads=n, controlled=AGENTS, max_cycles=40) for n in (1, 2)]
+    outs = [env.reset(seed=1)[0] for env in envs]
+    torch.testing.assert_close(outs[0], outs[1], rtol=0, atol=0)
+    gen = torch.Generator().manual_seed(0)
+    for _ in range(120):
+        act = torch.rand(96, 3, 2, generator=gen) * 2 - 1
+        a, b = (env.step(act) for env in envs)
+        for x, y in zip(a[:4], b[:4]):
+            torch.testing.assert_close(x, y, rtol=0, atol=0)
+        torch.testing.assert_close(a[4]["final_obs"], b[4]["final_obs"], rtol=0, atol=0)
 
 
 def test_per_world_difficulty_and_state_of_a_subset():

@@ -68,14 +68,14 @@ def test_reseeding_restarts_the_same_episode():
     assert np.array_equal(env.reset(seed=5)[0]["blue_0"], first)
 
 
-@pytest.mark.parametrize("backend", ["numpy", "torch"])
-def test_batched_env_is_deterministic_over_many_steps(backend):
+@pytest.mark.parametrize("num_threads", [1, 2])
+def test_batched_env_is_deterministic_over_many_steps(num_threads):
     def run():
-        env = vsss_v0.batched_env(32, backend=backend, controlled=("blue_0", "yellow_1"), max_cycles=150)
+        env = vsss_v0.batched_env(64, num_threads=num_threads, controlled=("blue_0", "yellow_1"), max_cycles=150)
         gen = torch.Generator().manual_seed(3)
         outs = [env.reset(seed=9)]
         for _ in range(600):
-            actions = torch.rand(32, 2, 2, generator=gen) * 2.4 - 1.2
+            actions = torch.rand(64, 2, 2, generator=gen) * 2.4 - 1.2
             outs.append(env.step(actions))
             outs.append(env.state())
         return outs

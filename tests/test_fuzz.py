@@ -923,11 +923,11 @@ def _batched_full_match(args: dict) -> BatchedDriver:
                          state_bound=1.0, reset_options=batched_options({}))  # fmt: skip
 
 
-def _batched_args(draw: Callable) -> Callable:
+def _batched_args(draw: Callable, backends: tuple[str, ...]) -> Callable:
     def args(rng, budget):
         out = draw(rng, budget)
         out["num_envs"] = int(rng.integers(1, 4 if budget is FAST else 17))
-        out["backend"] = _choice(rng, ("auto", "numpy", "torch"))
+        out["backend"] = _choice(rng, backends)
         return out
 
     return args
@@ -937,14 +937,14 @@ TARGETS = [
     Target("vsss-parallel", vsss_args,
            lambda a: ParallelDriver(vsss_v0.parallel_env(**a), reset_options=vsss_options),
            invalid=("vsss", "render_mode")),
-    Target("vsss-batched", _batched_args(vsss_args), _batched_vsss, invalid=("vsss", "batched")),
+    Target("vsss-batched", _batched_args(vsss_args, ("auto", "numba")), _batched_vsss, invalid=("vsss", "batched")),
     Target("vsss-gymnasium", _vsss_gym_args,
            lambda a: GymDriver(_gym("soccerzoo/VSSSAttacker-v0", a), reset_options=vsss_options),
            invalid=("vsss", "vsss_gymnasium")),
     Target("full_match-parallel", full_match_args,
            lambda a: ParallelDriver(full_match_v0.parallel_env(**a), reset_options=generic_options,
                                     mask_some_allowed=players_mask), invalid=("full_match", "render_mode")),
-    Target("full_match-batched", _batched_args(full_match_args), _batched_full_match,
+    Target("full_match-batched", _batched_args(full_match_args, ("auto", "numpy", "torch")), _batched_full_match,
            steps=lambda b: b.steps // 2, invalid=("full_match", "batched")),
     Target("full_match-gymnasium", _player_gym_args,
            lambda a: GymDriver(_gym("soccerzoo/FullMatchPlayer-v0", a), mask_some_allowed=players_mask),

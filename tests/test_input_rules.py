@@ -32,8 +32,7 @@ FACTORIES = {
     "setplay-aec": lambda: full_match_v0.env(control="setplay"),
     "corner_kick-parallel": lambda: corner_kick_v0.parallel_env(),
     "corner_kick-aec": lambda: corner_kick_v0.env(),
-    "vsss-batched-numpy": lambda: vsss_v0.batched_env(2, backend="numpy"),
-    "vsss-batched-torch": lambda: vsss_v0.batched_env(2, backend="torch"),
+    "vsss-batched": lambda: vsss_v0.batched_env(2),
     "full_match-batched-numpy": lambda: full_match_v0.batched_env(2, backend="numpy"),
     "full_match-batched-torch": lambda: full_match_v0.batched_env(2, backend="torch"),
     "gymnasium-vsss": lambda: gymnasium.make("soccerzoo/VSSSAttacker-v0"),
@@ -109,8 +108,7 @@ STATEFUL = {
     "full_match-parallel": lambda: full_match_v0.parallel_env(),
     "setplay-parallel": lambda: full_match_v0.parallel_env(control="setplay"),
     "corner_kick-parallel": lambda: corner_kick_v0.parallel_env(),
-    "vsss-batched-numpy": lambda: vsss_v0.batched_env(2, backend="numpy"),
-    "vsss-batched-torch": lambda: vsss_v0.batched_env(2, backend="torch"),
+    "vsss-batched": lambda: vsss_v0.batched_env(2),
     "full_match-batched-numpy": lambda: full_match_v0.batched_env(2, backend="numpy"),
     "full_match-batched-torch": lambda: full_match_v0.batched_env(2, backend="torch"),
 }
@@ -235,12 +233,12 @@ def test_parallel_env_accepts_bfloat16_tensors():
 # -- batched actions ---------------------------------------------------------------------------
 def batched(kind: str, backend: str, **kwargs):
     if kind == "vsss":
-        return vsss_v0.batched_env(3, backend=backend, **kwargs)
+        return vsss_v0.batched_env(3, **kwargs)  # one backend: the compiled kernels
     return full_match_v0.batched_env(3, backend=backend, action_type="continuous", controlled=["left_9"], **kwargs)
 
 
 ACTION_SIZE = {"vsss": 2, "full_match": 6}
-KINDS_AND_BACKENDS = [(k, b) for k in ("vsss", "full_match") for b in ("numpy", "torch")]
+KINDS_AND_BACKENDS = [("vsss", "numba"), ("full_match", "numpy"), ("full_match", "torch")]
 
 
 def step_both(kind, backend, action, reference):
@@ -276,9 +274,8 @@ NOT_REAL = {
 
 
 @pytest.mark.parametrize("case", NOT_REAL)
-@pytest.mark.parametrize("backend", ["numpy", "torch"])
-def test_batched_bool_complex_and_string_actions_are_refused(backend, case):
-    env = batched("vsss", backend)
+def test_batched_bool_complex_and_string_actions_are_refused(case):
+    env = batched("vsss", "numba")
     env.reset(seed=0)
     bad, message = NOT_REAL[case]
     with pytest.raises(ValueError, match=message):
@@ -337,14 +334,13 @@ def test_full_match_batched_discrete_actions_take_any_integer_dtype(backend):
 
 
 # -- batched reset options -----------------------------------------------------------------------
-@pytest.mark.parametrize("backend", ["numpy", "torch"])
-def test_vsss_batched_reset_takes_the_difficulty_option(backend):
-    env = vsss_v0.batched_env(2, backend=backend)
+def test_vsss_batched_reset_takes_the_difficulty_option():
+    env = vsss_v0.batched_env(2)
     env.reset(seed=0, options={"difficulty": 0.25})
     assert torch.equal(env.difficulty, torch.full((2,), 0.25))
     env.reset(seed=0, options={"difficulty": [0.0, 1.0]})
     assert torch.equal(env.difficulty, torch.tensor([0.0, 1.0]))
-    reference = vsss_v0.batched_env(2, backend=backend, difficulty=0.0)
+    reference = vsss_v0.batched_env(2, difficulty=0.0)
     a, b = env.reset(seed=1, options={"difficulty": 0.0})[0], reference.reset(seed=1)[0]
     assert torch.equal(a, b)
 
@@ -383,9 +379,8 @@ def set_steps(env, value):
     assert int(steps.reshape(-1)[0]) == value  # the counter holds it exactly (an integer array)
 
 
-@pytest.mark.parametrize("backend", ["numpy", "torch"])
-def test_vsss_batched_truncates_at_max_cycles_beyond_2_24(backend):
-    env = vsss_v0.batched_env(2, backend=backend, max_cycles=LIMIT, difficulty=0.0)
+def test_vsss_batched_truncates_at_max_cycles_beyond_2_24():
+    env = vsss_v0.batched_env(2, max_cycles=LIMIT, difficulty=0.0)
     env.reset(seed=0)
     set_steps(env, LIMIT - 2)
     assert not env.step(torch.zeros(2, 1, 2))[3].any()
@@ -420,9 +415,8 @@ def test_full_match_clock_counters_are_integers():
 
 
 # -- internal state exposed writable -------------------------------------------------------------
-@pytest.mark.parametrize("backend", ["numpy", "torch"])
-def test_batched_difficulty_property_is_a_copy(backend):
-    env = vsss_v0.batched_env(4, backend=backend)
+def test_batched_difficulty_property_is_a_copy():
+    env = vsss_v0.batched_env(4)
     env.difficulty.fill_(float("nan"))
     assert torch.equal(env.difficulty, torch.ones(4))
     obs, _ = env.reset(seed=0)
@@ -566,8 +560,11 @@ def test_numpy_integer_world_indices_are_accepted():
         batch.statistics(True)
 
 
-@pytest.mark.parametrize("make", [vsss_v0.batched_env, full_match_v0.batched_env], ids=["vsss", "full_match"])
-@pytest.mark.parametrize("backend", ["numpy", "torch"])
+@pytest.mark.parametrize(
+    "make, backend",
+    [(vsss_v0.batched_env, "auto"), (full_match_v0.batched_env, "numpy"), (full_match_v0.batched_env, "torch")],
+    ids=["vsss", "full_match-numpy", "full_match-torch"],
+)
 @pytest.mark.parametrize("num_envs", [10**12, 2**64])
 def test_a_batch_too_large_to_allocate_is_refused_naming_num_envs(make, backend, num_envs):
     # refused before anything is allocated: no MemoryError, no torch allocator or overflow error

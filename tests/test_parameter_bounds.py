@@ -293,13 +293,13 @@ def test_vsss_runs_at_the_corners_of_its_ranges(name):
 def test_vsss_runs_with_the_longest_control_step():
     # the environments take no control_dt: the simulation is stepped straight from a config
     cfg = VSSSConfig(controlled=ALL_ROBOTS, control_dt=0.1, substeps=8, contact_iterations=20)
-    ops = numpy_ops()
-    sim = VSSSSimulation(ops, cfg, 4)
-    rng = ops.make_rng(0)
-    sim.reset(rng, None, 1.0)
-    actions = np.random.default_rng(1).uniform(-1, 1, (STEPS, 2, 6, 4))
+    sim = VSSSSimulation(cfg, 4)
+    sim.seed(0)
+    sim.set_next_difficulty(1.0)
+    sim.reset()
+    actions = np.random.default_rng(1).uniform(-1, 1, (STEPS, 4, 6, 2)).astype(np.float32)
     for k in range(STEPS):
-        sim.step(actions[k, 0], actions[k, 1])
+        sim.step(actions[k])
         s = sim.state
         for arr in (s.rx, s.ry, s.bx, s.by, s.rvx, s.bvx):
             assert np.isfinite(arr).all()

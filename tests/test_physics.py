@@ -9,13 +9,11 @@ import pytest
 import torch
 
 from soccerzoo.envs import vsss_v0
-from soccerzoo.envs.engine import physics2d
-from soccerzoo.envs.engine.backend import numpy_ops
+from soccerzoo.envs.engine import discs
 from soccerzoo.envs.engine.geometry import VSSS_3V3
 from soccerzoo.envs.vsss.config import BallSpec, RobotSpec, VSSSConfig
 from soccerzoo.envs.vsss.simulation import VSSSSimulation
 
-OPS = numpy_ops()
 CFG = VSSSConfig(difficulty=0.0, controlled=("blue_0", "blue_1", "blue_2", "yellow_0", "yellow_1", "yellow_2"))
 R = CFG.robot.radius
 RB = CFG.ball.radius
@@ -26,8 +24,10 @@ PARK = [(-0.55, 0.45), (-0.55, -0.45), (-0.2, 0.5), (0.2, -0.5), (0.35, 0.5), (0
 
 def world(robots=None, ball=(0.0, 0.0), ball_velocity=(0.0, 0.0), headings=None, cfg=CFG):
     """A one-world simulation with robots at ``robots`` (default: parked) and the ball given."""
-    sim = VSSSSimulation(OPS, cfg, 1)
-    sim.reset(OPS.make_rng(0), None, 0.0)
+    sim = VSSSSimulation(cfg, 1)
+    sim.seed(0)
+    sim.set_next_difficulty(0.0)
+    sim.reset()
     s = sim.state
     robots = robots or PARK
     headings = headings or [0.0] * 6
@@ -36,17 +36,22 @@ def world(robots=None, ball=(0.0, 0.0), ball_velocity=(0.0, 0.0), headings=None,
         s.hc[i, 0], s.hs[i, 0] = math.cos(h), math.sin(h)
     s.bx[0], s.by[0] = ball
     s.bvx[0], s.bvy[0] = ball_velocity
-    s.potential = OPS.zeros((1,)) + 0.0
+    s.potential = 0.0
     return sim
 
 
 def step(sim, wheels=None):
     """One control step; ``wheels`` maps robot index to (left, right) fractions."""
-    left = np.zeros((6, 1))
-    right = np.zeros((6, 1))
+    actions = np.zeros((1, sim.num_agents, 2), dtype=np.float32)
     for i, (lw, rw) in (wheels or {}).items():
-        left[i], right[i] = lw, rw
-    return sim.step(left, right)
+        actions[0, i] = lw, rw
+    return sim.step(actions)
+
+
+def confine_ball(x, y, vx, vy, radius, restitution, pitch=PITCH):
+    """The engine's wall contact of one ball (the compiled function, called as Python)."""
+    return discs.confine_ball(x, y, vx, vy, radius, restitution, pitch.half_length, pitch.half_width, pitch.half_goal,
+                              pitch.goal_depth, pitch.corner_leg, pitch.corner_line)  # fmt: skip
 
 
 def speed(sim):
@@ -72,17 +77,13 @@ def test_ball_rolls_out_as_damping_and_rolling_friction_predict():
 
 
 def test_ball_bounces_off_a_wall_with_its_restitution():
-    x, y, vx, vy = physics2d.confine_ball(
-        OPS, np.array([0.1]), np.array([0.64]), np.array([0.2]), np.array([1.0]), RB, 0.5, PITCH
-    )
-    assert float(y[0]) == pytest.approx(PITCH.half_width - RB)
-    assert float(vy[0]) == pytest.approx(-0.5)
-    assert float(vx[0]) == pytest.approx(0.2)  # no friction along the wall
+    x, y, vx, vy = confine_ball(0.1, 0.64, 0.2, 1.0, RB, 0.5)
+    assert y == pytest.approx(PITCH.half_width - RB)
+    assert vy == pytest.approx(-0.5)
+    assert vx == pytest.approx(0.2)  # no friction along the wall
     # a ball moving away from a wall it touches keeps its velocity
-    _, _, _, vy = physics2d.confine_ball(
-        OPS, np.array([0.1]), np.array([0.64]), np.array([0.0]), np.array([-1.0]), RB, 0.5, PITCH
-    )
-    assert float(vy[0]) == -1.0
+    _, _, _, vy = confine_ball(0.1, 0.64, 0.0, -1.0, RB, 0.5)
+    assert vy == -1.0
 
 
 def test_corner_walls_reflect_along_their_normal():
@@ -91,11 +92,9 @@ def test_corner_walls_reflect_along_their_normal():
     leg = PITCH.corner_leg
     mid_x, mid_y = PITCH.half_length - leg / 2, PITCH.half_width - leg / 2  # middle of the corner wall
     inset = (RB - 0.003) / math.sqrt(2)  # 3 mm into the wall along its normal
-    x, y, vx, vy = physics2d.confine_ball(
-        OPS, np.array([mid_x - inset]), np.array([mid_y - inset]), np.array([0.5]), np.array([0.5]), RB, 0.5, PITCH
-    )
-    assert float(x[0]) + float(y[0]) <= c - RB * math.sqrt(2) + 1e-12
-    assert float(vx[0]) == pytest.approx(-0.25) and float(vy[0]) == pytest.approx(-0.25)
+    x, y, vx, vy = confine_ball(mid_x - inset, mid_y - inset, 0.5, 0.5, RB, 0.5)
+    assert x + y <= c - RB * math.sqrt(2) + 1e-12
+    assert vx == pytest.approx(-0.25) and vy == pytest.approx(-0.25)
 
 
 @pytest.mark.parametrize("y, scores", [(0.0, 1.0), (0.15, 1.0), (-0.15, 1.0), (0.3, 0.0), (-0.45, 0.0)])

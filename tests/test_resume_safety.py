@@ -183,9 +183,9 @@ def test_resume_pt_with_bad_run_fields_names_the_file(tmp_path, killed_run, edit
 @pytest.mark.parametrize(
     "edit, message",
     [
-        (lambda s: s["env"]["batched"]["arrays"].update({"state.rx": torch.zeros(6, 5)}), "'state.rx' has shape"),
-        (lambda s: s["env"]["batched"]["arrays"].pop("state.bx"), "missing \\['state.bx'\\]"),
-        (lambda s: s["env"]["batched"]["rng"].update(state={"bit_generator": "MT19937"}), "'rng' is not a numpy"),
+        (lambda s: s["env"]["batched"]["arrays"].update({"sim.robots": torch.zeros(6, 5)}), "'sim.robots' has shape"),
+        (lambda s: s["env"]["batched"]["arrays"].pop("sim.ball"), "missing \\['sim.ball'\\]"),
+        (lambda s: s["env"]["batched"].update(rng={"kind": "numpy", "state": {}}), "'rng' must be None"),
         (lambda s: s.update(carrier={"x": torch.zeros(3)}), "cannot restore the environment"),
         (lambda s: s["buffer"].update(cursor=10**9), "buffer's cursor must be an int in"),
         (lambda s: s["modules"]["loss"].pop(next(iter(s["modules"]["loss"]))), "cannot restore 'loss'"),
@@ -264,24 +264,25 @@ def random_steps(env, steps: int, seed: int) -> list:
 
 
 ENVS = {
-    "vsss": lambda backend: vsss_v0.batched_env(3, backend=backend, max_cycles=20, difficulty=0.5),
+    "vsss": lambda backend: vsss_v0.batched_env(3, max_cycles=20, difficulty=0.5),
     "full_match": lambda backend: full_match_v0.batched_env(2, backend=backend, half_time_s=1.0),
     "full_match-continuous": lambda backend: full_match_v0.batched_env(
         2, backend=backend, half_time_s=1.0, action_type="continuous"
     ),
 }
-# an output of each cycle, rewritten before it is read: not state (see FullMatchBatchedEnv._state_fields)
-NOT_STATE = ("env._sim.ball_before_referee",)
+# (env, backend): vsss has one backend, its compiled kernels
+CASES = [("vsss", "numba")] + [(name, b) for name in ("full_match", "full_match-continuous") for b in ("numpy", "torch")]
+# outputs and work space of each cycle, rewritten before they are read: not state (see _state_fields)
+NOT_STATE = ("env._sim.ball_before_referee", "env._sim.scratch")
 
 
-@pytest.mark.parametrize("backend", ["numpy", "torch"])
-@pytest.mark.parametrize("name", sorted(ENVS))
+@pytest.mark.parametrize("name, backend", CASES)
 def test_batched_env_state_dict_restores_every_value_and_continues_exactly(name, backend):
     torch.set_num_threads(1)
     played = ENVS[name](backend)
-    # on NumPy past the first restarts (a 1 s-half match lasts 101 steps); torch on a CPU is
-    # slow, and the restarts are the same code on both
-    before, after = (70, 60) if backend == "numpy" else (10, 20)
+    # on NumPy and the kernels past the first restarts (a 1 s-half match lasts 101 steps); torch
+    # on a CPU is slow, and the restarts are the same code on both
+    before, after = (10, 20) if backend == "torch" else (70, 60)
     played.reset(seed=4)
     random_steps(played, before, seed=1)
     data = io.BytesIO()
@@ -298,7 +299,7 @@ def test_batched_env_state_dict_restores_every_value_and_continues_exactly(name,
 def test_batched_env_state_dict_before_reset_restores_a_fresh_env():
     env = vsss_v0.batched_env(2)
     state = env.state_dict()
-    assert state["rng"] is None
+    assert state["counters"]["started"] == 0
     other = vsss_v0.batched_env(2)
     other.reset(seed=0)
     other.load_state_dict(state)
@@ -312,25 +313,25 @@ STATE_EDITS = {
     "other-env": (lambda s: s.update(env="full_match_v0"), "env 'full_match_v0'"),
     "num-envs": (lambda s: s.update(num_envs=4), "num_envs 4"),
     "backend": (lambda s: s.update(backend="torch"), "backend 'torch'"),
-    "missing-array": (lambda s: s["arrays"].pop("state.rx"), "missing \\['state.rx'\\]"),
+    "missing-array": (lambda s: s["arrays"].pop("sim.robots"), "missing \\['sim.robots'\\]"),
     "unknown-array": (lambda s: s["arrays"].update(extra=torch.zeros(3)), "unknown \\['extra'\\]"),
-    "shape": (lambda s: s["arrays"].update({"state.bx": torch.zeros(5)}), "'state.bx' has shape \\(5,\\)"),
-    "dtype-kind": (lambda s: s["arrays"].update({"state.bx": torch.zeros(3, dtype=torch.int64)}), "torch.int64"),
-    "not-a-tensor": (lambda s: s["arrays"].update({"state.bx": [0.0, 0.0, 0.0]}), "must be a tensor"),
+    "shape": (lambda s: s["arrays"].update({"sim.ball": torch.zeros(5)}), "'sim.ball' has shape \\(5,\\)"),
+    "dtype-kind": (lambda s: s["arrays"].update({"sim.ball": torch.zeros(3, 4, dtype=torch.int64)}), "torch.int64"),
+    "not-a-tensor": (lambda s: s["arrays"].update({"sim.ball": [0.0, 0.0, 0.0]}), "must be a tensor"),
     "rng-kind": (lambda s: s.update(rng={"kind": "torch", "state": torch.zeros(5, dtype=torch.uint8)}), "'rng'"),
-    "rng-state": (lambda s: s["rng"].update(state={"bit_generator": "PCG64", "state": 5}), "not a numpy generator"),
+    "rng-words": (lambda s: s["arrays"].update({"sim.rng": torch.zeros(3, 3)}), "'sim.rng' has shape"),
 }
 
 
 @pytest.mark.parametrize("case", sorted(STATE_EDITS))
 def test_batched_env_state_that_does_not_fit_is_refused_and_changes_nothing(case):
     edit, message = STATE_EDITS[case]
-    source = vsss_v0.batched_env(3, backend="numpy", max_cycles=20)
+    source = vsss_v0.batched_env(3, max_cycles=20)
     source.reset(seed=1)
     random_steps(source, 5, seed=0)
     state = copy.deepcopy(source.state_dict())
     edit(state)
-    target = vsss_v0.batched_env(3, backend="numpy", max_cycles=20)
+    target = vsss_v0.batched_env(3, max_cycles=20)
     target.reset(seed=2)
     before = every_value(target)
     with pytest.raises(ValueError, match=message):

@@ -8,15 +8,13 @@ import numpy as np
 import pytest
 
 from soccerzoo.envs import vsss_v0
-from soccerzoo.envs.engine.backend import numpy_ops
 from soccerzoo.envs.vsss.observations import EGO
-from soccerzoo.envs.vsss.world import ball_potential
 
-OPS = numpy_ops()
+SIM = vsss_v0.VSSSParallelEnv().simulation
 
 
 def potential(x, y):
-    return float(ball_potential(OPS, np.array([x]), np.array([y]), vsss_v0.VSSSParallelEnv().config)[0])
+    return SIM.ball_potential(x, y)
 
 
 def test_ball_potential_landmarks():
@@ -39,7 +37,7 @@ def place(env, robot=None, ball=None, ball_v=(0.0, 0.0)):
     if ball is not None:
         s.bx[0], s.by[0] = ball
         s.bvx[0], s.bvy[0] = ball_v
-        s.potential = ball_potential(OPS, s.bx, s.by, env.config)
+        s.potential = env.unwrapped.simulation.ball_potential(s.bx[0], s.by[0])
 
 
 def test_reward_is_the_weighted_sum_of_its_terms(rng):
@@ -54,7 +52,7 @@ def test_reward_is_the_weighted_sum_of_its_terms(rng):
         for a, r in rewards.items():
             info = infos[a]
             total = info["ball_potential"] + info["move"] + info["energy"] + info["goal"]
-            assert r == pytest.approx(total, abs=1e-9)
+            assert r == pytest.approx(total, rel=1e-6, abs=1e-7)  # float32 reward and terms
             assert abs(info["goal"]) in (0.0, 3.0)
             assert info["energy"] <= 0.0
             assert abs(info["move"]) <= 5 * 1.5 + 1e-9
@@ -90,7 +88,7 @@ def test_move_and_potential_terms_reward_going_for_the_ball_and_pushing_it_forwa
         s.rx[:, 0] = [-0.6, -0.6, -0.6, 0.6, 0.6, 0.6]
         s.ry[:, 0] = [-0.5, 0.0, 0.5, -0.5, 0.0, 0.5]
         s.bx[0], s.by[0], s.bvx[0], s.bvy[0] = 0.0, 0.0, 1.0, 0.0
-        s.potential = ball_potential(OPS, s.bx, s.by, e.config)
+        s.potential = e.unwrapped.simulation.ball_potential(s.bx[0], s.by[0])
         info = e.step({agent: np.zeros(2)})[4][agent]
         assert sign * info["ball_potential"] > 0.5
 
@@ -127,7 +125,7 @@ def test_egocentric_observation_decodes_to_the_true_geometry():
     env = vsss_v0.parallel_env(difficulty=0.0)
     env.reset(seed=0)
     place(env, robot=(-0.2, 0.1, math.pi / 2), ball=(0.1, 0.5))
-    obs = env.unwrapped._sim.observe()[0, :, 0]
+    obs = env.unwrapped._sim.observe()[0, 0]
     diag = env.config.pitch.diagonal
     assert obs[EGO.index("ball_distance")] * diag == pytest.approx(0.5)
     # ball at (+0.3, +0.4) from a robot facing +y: ahead and to the right
@@ -155,7 +153,7 @@ def test_yellow_sees_the_mirrored_world_exactly_as_blue():
             getattr(sb, name)[0] = -getattr(sa, name)[0]
         sa.rvx[:, 0] = rng.uniform(-1, 1, 6)
         sb.rvx[:, 0] = -sa.rvx[swap, 0]
-        oa, ob = a._sim.observe()[:, :, 0], b._sim.observe()[:, :, 0]
+        oa, ob = a._sim.observe()[0], b._sim.observe()[0]
         np.testing.assert_allclose(oa[:3], ob[3:], atol=1e-12)
         np.testing.assert_allclose(oa[3:], ob[:3], atol=1e-12)
 

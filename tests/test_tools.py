@@ -28,11 +28,17 @@ def test_demo_rejects_a_bad_difficulty(capsys):
 
 def test_throughput_benchmark_writes_its_results(tmp_path, capsys):
     out = tmp_path / "speed.json"
-    assert throughput.main(["vsss", "--seconds", "0.05", "--batch-sizes", "1", "8", "--json", str(out)]) == 0
+    argv = ["vsss", "--seconds", "0.05", "--batch-sizes", "1", "80", "--threads", "1", "2", "--no-starts"]
+    assert throughput.main([*argv, "--json", str(out)]) == 0
     data = json.loads(out.read_text())
-    names = {row["name"] for row in data["results"]}
-    assert {"api-floor (dicts only)", "parallel_env", "batched_env backend=numpy", "batched_env backend=torch"} <= names
-    assert all(row["rate"] > 0 and row["unit"] == "steps/s" for row in data["results"])
+    rows = {(row["name"], row["batch"]): row for row in data["results"]}
+    for name in ("api-floor (dicts only)", "parallel_env", "parallel_env difficulty=0"):
+        assert rows[name, 1]["rate"] > 0 and rows[name, 1]["unit"] == "steps/s"
+    for threads in (1, 2):
+        for batch in (1, 80):
+            assert rows[f"batched_env num_threads={threads}", batch]["rate"] > 0
+    shares = [row["rate"] for (name, _), row in rows.items() if name.startswith("parallel_env step share")]
+    assert len(shares) == 3 and all(0 <= v <= 1 for v in shares) and sum(shares) == pytest.approx(1.0, abs=0.2)
     assert "steps/s" in capsys.readouterr().out
 
 

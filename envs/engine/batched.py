@@ -140,7 +140,8 @@ class BatchedEnvBase(abc.ABC):
         rng = self._checked_rng(state.get("rng"))
         for name, value in restored.items():
             _set(*fields[name], value)
-        self._rng = rng
+        if hasattr(self, "_rng"):
+            self._rng = rng
 
     def _check_state_header(self, state: Any) -> None:
         if not isinstance(state, dict) or state.get("format") != STATE_FORMAT:
@@ -170,7 +171,7 @@ class BatchedEnvBase(abc.ABC):
         if tuple(saved.shape) != tuple(current.shape) or saved.dtype not in allowed:
             raise ValueError(f"batched env state: {name!r} has shape {tuple(saved.shape)} and dtype {saved.dtype}, "
                              f"expected {tuple(current.shape)} and one of {[str(d) for d in allowed]}")  # fmt: skip
-        if self.backend == "numpy":
+        if isinstance(current, np.ndarray):
             return saved.detach().cpu().numpy().copy()
         return saved.detach().to(device=self.device, copy=True)
 
@@ -183,7 +184,13 @@ class BatchedEnvBase(abc.ABC):
         return {"kind": "torch", "state": rng.get_state()}
 
     def _checked_rng(self, saved: Any) -> Any:
-        """A new generator in the ``saved`` state (``None`` for an env never reset)."""
+        """A new generator in the ``saved`` state (``None`` for an env never reset, and for
+        envs whose generators are arrays among their state fields)."""
+        if not hasattr(self, "_rng"):
+            if saved is not None:
+                raise ValueError(f"batched env state: 'rng' must be None (this env's generators are arrays of "
+                                 f"its state), got {excerpt(saved)}")  # fmt: skip
+            return None
         if saved is None:
             return None
         kind = "numpy" if self.backend == "numpy" else "torch"

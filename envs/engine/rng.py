@@ -1,7 +1,7 @@
 """Counter-based random numbers for the compiled kernels: one Philox4x32-10 stream per world.
 
-A world's generator is three ``uint64`` words in the world arrays (``rng[w]``): the two
-32-bit halves of its key and a counter. Draw ``n`` of a world is Philox4x32-10 (Salmon et
+A world's generator is three words in the world arrays (``rng[w]``, int64, every value
+below 2**63 so it reads as the same uint64): the two 32-bit halves of its key and a counter. Draw ``n`` of a world is Philox4x32-10 (Salmon et
 al., *Parallel random numbers: as easy as 1, 2, 3*, SC 2011; the generator of cuRAND, JAX
 and NumPy's ``Philox``) applied to the counter ``n``: it depends on nothing but the key and
 ``n``, so a world gives the same numbers alone or in a batch, serial or threaded, on the CPU
@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 from numba.extending import register_jitable
 
-__all__ = ["RNG_WORDS", "new_rng_state", "seed_worlds", "uniform", "random_seed"]
+__all__ = ["RNG_WORDS", "new_rng_state", "seeded_state", "uniform", "random_seed"]
 
 RNG_WORDS = 3  # key low half, key high half, counter
 
@@ -38,9 +38,9 @@ _SIX = np.uint64(6)
 @register_jitable
 def uniform(rng, w):
     """A uniform number in [0, 1) with 53 random bits from world ``w``'s stream (advances it)."""
-    k0 = rng[w, 0]
-    k1 = rng[w, 1]
-    counter = rng[w, 2]
+    k0 = np.uint64(rng[w, 0])
+    k1 = np.uint64(rng[w, 1])
+    counter = np.uint64(rng[w, 2])
     rng[w, 2] = counter + _ONE
     c0 = counter & _LOW
     c1 = counter >> _HALF
@@ -57,8 +57,8 @@ def uniform(rng, w):
 
 
 def new_rng_state(num_worlds: int) -> np.ndarray:
-    """Generators of ``num_worlds`` worlds, unseeded (all zero): ``(num_worlds, RNG_WORDS)`` uint64."""
-    return np.zeros((num_worlds, RNG_WORDS), dtype=np.uint64)
+    """Generators of ``num_worlds`` worlds, unseeded (all zero): ``(num_worlds, RNG_WORDS)`` int64."""
+    return np.zeros((num_worlds, RNG_WORDS), dtype=np.int64)
 
 
 def _splitmix64(x: np.ndarray) -> np.ndarray:
@@ -69,14 +69,13 @@ def _splitmix64(x: np.ndarray) -> np.ndarray:
     return x ^ (x >> np.uint64(31))
 
 
-def seed_worlds(rng: np.ndarray, seed: int, worlds: np.ndarray | None = None) -> None:
-    """Key world ``i`` (of ``worlds``, default all) with the seed ``seed + i`` and rewind its counter."""
-    index = np.arange(rng.shape[0], dtype=np.uint64) if worlds is None else np.asarray(worlds, dtype=np.uint64)
-    keys = _splitmix64(np.uint64(seed) + index)
-    rows = slice(None) if worlds is None else np.asarray(worlds)
-    rng[rows, 0] = keys & np.uint64(0xFFFFFFFF)
-    rng[rows, 1] = keys >> np.uint64(32)
-    rng[rows, 2] = 0
+def seeded_state(seed: int, num_worlds: int) -> np.ndarray:
+    """Generators of ``num_worlds`` worlds, world ``i`` keyed with the seed ``seed + i``, counters at 0."""
+    keys = _splitmix64(np.uint64(seed) + np.arange(num_worlds, dtype=np.uint64))
+    rng = new_rng_state(num_worlds)
+    rng[:, 0] = keys & np.uint64(0xFFFFFFFF)
+    rng[:, 1] = keys >> np.uint64(32)
+    return rng
 
 
 def random_seed() -> int:

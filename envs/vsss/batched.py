@@ -58,12 +58,11 @@ class VSSSBatchedEnv(BatchedEnvBase):
         check_arguments(kwargs, extra=("backend", "num_threads"))
         self.config = make_config(**kwargs)
         check_choice("backend", backend, ("auto", "numba"))
-        super().__init__(num_envs, device, "numpy")
-        if self.device.type != "cpu":
-            raise ValueError(f"vsss_v0 batched_env runs on the CPU; {self.device} is not supported yet")
+        super().__init__(num_envs, device, "auto")  # actions are checked on NumPy on a CPU, on torch on a GPU
         self.backend = "numba"
         self.num_threads = check_num_threads(num_threads)
-        self._sim = VSSSSimulation(self.config, self.num_envs, autoreset=True, num_threads=self.num_threads)
+        self._sim = VSSSSimulation(self.config, self.num_envs, autoreset=True, num_threads=self.num_threads,
+                                   device="cpu" if self.device.type == "cpu" else self.device)  # fmt: skip
         self.agents = list(self.config.controlled)
         self.num_agents = len(self.agents)
         self.single_observation_space = observation_box(self.config)
@@ -95,7 +94,7 @@ class VSSSBatchedEnv(BatchedEnvBase):
         """Step every world; finished worlds start their next episode (see module docs)."""
         check_started(self._started, "step")
         act = batched_actions(self._ops, actions, (self.num_envs, self.num_agents, 2), self.agents)
-        res = self._sim.step(np.ascontiguousarray(act))
+        res = self._sim.step(act.contiguous() if self.device.type != "cpu" else np.ascontiguousarray(act))
         tensor = self._tensor
         info = {
             "final_obs": tensor(res.final_obs),

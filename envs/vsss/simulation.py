@@ -17,7 +17,7 @@ import numpy as np
 
 from ..engine.discs import BALL_FIELDS, ROBOT_FIELDS
 from ..engine.launch import check_num_threads, run_over_worlds
-from ..engine.rng import new_rng_state, random_seed, seed_worlds
+from ..engine.rng import new_rng_state, random_seed, seeded_state
 from . import kernels as K
 from .config import N_ROBOTS, ROBOT_NAMES, VSSSConfig, team_sign
 from .control import ROLE_SPEED, ROLES
@@ -134,96 +134,157 @@ class VSSSSimulation:
 
     ``autoreset``: a world whose episode ends starts the next one in the same step (the
     batched API); otherwise it stays as it ended (the PettingZoo API resets by hand).
-    ``num_threads``: threads that share the worlds of a step (1: the serial kernel).
+    ``num_threads``: CPU threads that share the worlds of a step (1: the serial kernel).
+    ``device``: ``"cpu"`` (NumPy arrays) or a CUDA device (torch tensors on it, the kernels of
+    :mod:`.cuda`).
     """
 
-    def __init__(self, cfg: VSSSConfig, num_worlds: int, *, autoreset: bool = False, num_threads: int = 1):
+    def __init__(self, cfg: VSSSConfig, num_worlds: int, *, autoreset: bool = False, num_threads: int = 1,
+                 device: Any = "cpu"):  # fmt: skip
         if isinstance(num_worlds, bool) or not isinstance(num_worlds, int) or num_worlds < 1:
             raise ValueError(f"num_worlds must be a positive integer, got {num_worlds!r}")
         self.cfg = cfg
         self.num_worlds = num_worlds
         self.num_threads = check_num_threads(num_threads)
         self.autoreset = autoreset
+        self.device = device
+        self._gpu = None
+        if str(device) != "cpu":
+            from . import cuda
+
+            self._gpu = cuda
         agents = [ROBOT_NAMES.index(name) for name in cfg.controlled]
         self.agent_index = np.asarray(agents, dtype=np.int64)  # (A,) robot index of each agent
         self.team_sign = np.asarray([team_sign(i) for i in agents])[:, None]  # (A, 1): +1 blue, -1 yellow
         self.num_agents = len(agents)
         self.observation_size = RSOCCER_SIZE if cfg.obs == "rsoccer" else EGO.size
-        self.fp, self.ip = kernel_parameters(cfg, autoreset)
+        fp, ip = kernel_parameters(cfg, autoreset)
+        self._host_fp = fp
         b = num_worlds
-        self.robots = np.zeros((b, N_ROBOTS, len(ROBOT_FIELDS)))
-        self.robots[..., ROBOT_FIELDS.index("hc")] = 1.0
-        self.ball = np.zeros((b, len(BALL_FIELDS)))
-        self.world = np.zeros((b, len(K.WORLD_FIELDS)))
-        self.world[:, K.DIFFICULTY] = self.world[:, K.NEXT_DIFFICULTY] = cfg.difficulty
-        self.steps = np.zeros(b, dtype=np.int64)  # integer: exact at any max_cycles
-        self.returns = np.zeros((b, self.num_agents), dtype=np.float32)
-        self.rng = new_rng_state(b)
-        self.scratch = np.zeros((b, N_ROBOTS, K.SCRATCH_FIELDS))
+        robots = np.zeros((b, N_ROBOTS, len(ROBOT_FIELDS)))
+        robots[..., ROBOT_FIELDS.index("hc")] = 1.0
+        world = np.zeros((b, len(K.WORLD_FIELDS)))
+        world[:, K.DIFFICULTY] = world[:, K.NEXT_DIFFICULTY] = cfg.difficulty
+        arrays = {
+            "fp": fp,
+            "ip": ip,
+            "robots": robots,
+            "ball": np.zeros((b, len(BALL_FIELDS))),
+            "world": world,
+            "steps": np.zeros(b, dtype=np.int64),  # integer: exact at any max_cycles
+            "returns": np.zeros((b, self.num_agents), dtype=np.float32),
+            "rng": new_rng_state(b),
+            "scratch": np.zeros((b, N_ROBOTS, K.SCRATCH_FIELDS)),
+            "_all_worlds": np.arange(b, dtype=np.int64),
+        }
+        for name, values in arrays.items():
+            setattr(self, name, self._device_array(values))
         self.state = VSSSState(self)
-        self._all_worlds = np.arange(b, dtype=np.int64)
-        self._out_columns = self.ip[K.I_REWARD_COLUMN] + K.N_OUTPUT_COLUMNS
+        self._out_columns = int(ip[K.I_REWARD_COLUMN]) + K.N_OUTPUT_COLUMNS
 
     # -- episodes ---------------------------------------------------------------------------
-    def seed(self, seed: int | None, worlds: np.ndarray | None = None) -> int:
+    def seed(self, seed: int | None) -> int:
         """Seed the worlds' generators (world ``i`` gets ``seed + i``; ``None``: a seed from
         the operating system). Returns the seed used."""
         seed = random_seed() if seed is None else seed
-        seed_worlds(self.rng, seed, worlds)
+        self._assign(self.rng, seeded_state(seed, self.num_worlds))
         return seed
 
     def set_next_difficulty(self, difficulty: Any) -> None:
         """Difficulty the next episode of every world starts with (a number or ``(B,)``)."""
-        self.world[:, K.NEXT_DIFFICULTY] = difficulty
+        self._assign(self.world[:, K.NEXT_DIFFICULTY], difficulty)
 
     @property
-    def next_difficulty(self) -> np.ndarray:
+    def next_difficulty(self) -> Any:
         return self.world[:, K.NEXT_DIFFICULTY]
 
-    def reset(self, worlds: np.ndarray | None = None) -> np.ndarray:
+    def reset(self, worlds: np.ndarray | None = None) -> Any:
         """Start new episodes in ``worlds`` (an index array; ``None`` for all) at their next
         difficulty. Returns the observations of every world, ``(B, A, D)`` float32."""
-        worlds = self._all_worlds if worlds is None else np.ascontiguousarray(worlds, dtype=np.int64)
+        if worlds is None:
+            worlds = self._all_worlds
+        else:
+            worlds = self._device_array(np.ascontiguousarray(worlds, dtype=np.int64))
         obs = self._observation_array()
-        if worlds.shape[0] < self.num_worlds:
-            K.observe_all(self.robots, self.ball, self.fp, self.ip, obs)
-        run_over_worlds(K.reset_serial, K.reset_parallel, self.num_threads, worlds.shape[0],
-                        self.robots, self.ball, self.world, self.steps, self.returns, self.rng, self.scratch,
-                        self.fp, self.ip, worlds, obs)  # fmt: skip
+        n = int(worlds.shape[0])
+        if n < self.num_worlds:
+            self._observe_into(obs)
+        args = (self.robots, self.ball, self.world, self.steps, self.returns, self.rng, self.scratch, self.fp, self.ip,
+                worlds, obs)  # fmt: skip
+        if self._gpu is not None:
+            self._gpu.launch_reset(n, *args)
+        else:
+            run_over_worlds(K.reset_serial, K.reset_parallel, self.num_threads, n, *args)
         return obs
 
-    def step(self, actions: np.ndarray) -> StepResult:
+    def step(self, actions: Any) -> StepResult:
         """Advance every world one control step; ``actions`` ``(B, A, 2)`` are wheel fractions,
-        checked and clipped to [-1, 1] (float32, C-contiguous)."""
+        checked and clipped to [-1, 1] (float32, C-contiguous, on the simulation's device)."""
         return StepResult.of(*self.step_arrays(actions), self.observation_size, self.autoreset)
 
-    def step_arrays(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def step_arrays(self, actions: Any) -> tuple[Any, Any, Any]:
         """:meth:`step` returning the kernel's own arrays ``(out, flags, lengths)`` (see
         :mod:`.kernels`; :class:`StepResult` names their parts)."""
         b = self.num_worlds
-        out = np.empty((b, self.num_agents, self._out_columns), dtype=np.float32)
-        flags = np.empty((b, 2), dtype=np.bool_)
-        lengths = np.empty(b, dtype=np.int64)
-        run_over_worlds(K.step_serial, K.step_parallel, self.num_threads, b,
-                        self.robots, self.ball, self.world, self.steps, self.returns, self.rng, self.scratch,
-                        self.fp, self.ip, actions, out, flags, lengths)  # fmt: skip
+        out = self._empty((b, self.num_agents, self._out_columns), np.float32)
+        flags = self._empty((b, 2), np.bool_)
+        lengths = self._empty((b,), np.int64)
+        args = (self.robots, self.ball, self.world, self.steps, self.returns, self.rng, self.scratch, self.fp, self.ip,
+                actions, out, flags, lengths)  # fmt: skip
+        if self._gpu is not None:
+            self._gpu.launch_step(b, *args)
+        else:
+            run_over_worlds(K.step_serial, K.step_parallel, self.num_threads, b, *args)
         return out, flags, lengths
 
+    def ball_potential(self, x: float, y: float) -> float:
+        """rSoccer's ball potential of a ball at ``(x, y)`` in blue's frame (:func:`.kernels.ball_potential`)."""
+        return K.ball_potential(float(x), float(y), self._host_fp)
+
     # -- views ------------------------------------------------------------------------------
-    def observe(self) -> np.ndarray:
+    def observe(self) -> Any:
         """Observations of the learning robots in the current state, ``(B, A, D)`` float32."""
         obs = self._observation_array()
-        K.observe_all(self.robots, self.ball, self.fp, self.ip, obs)
+        self._observe_into(obs)
         return obs
 
-    def global_state(self) -> np.ndarray:
+    def global_state(self) -> Any:
         """World-frame state for centralised critics, ``(B, 47)`` float32."""
-        out = np.empty((self.num_worlds, K.STATE_SIZE), dtype=np.float32)
-        K.global_state_all(self.robots, self.ball, self.steps, self.fp, self.ip, out)
+        out = self._empty((self.num_worlds, K.STATE_SIZE), np.float32)
+        args = (self.robots, self.ball, self.steps, self.fp, self.ip, out)
+        if self._gpu is not None:
+            self._gpu.launch_global_state(self.num_worlds, *args)
+        else:
+            K.global_state_all(*args)
         return out
 
-    def _observation_array(self) -> np.ndarray:
-        return np.empty((self.num_worlds, self.num_agents, self.observation_size), dtype=np.float32)
+    # -- arrays on the simulation's device ----------------------------------------------------
+    def _observe_into(self, obs: Any) -> None:
+        args = (self.robots, self.ball, self.fp, self.ip, obs)
+        if self._gpu is not None:
+            self._gpu.launch_observe(self.num_worlds, *args)
+        else:
+            K.observe_all(*args)
+
+    def _observation_array(self) -> Any:
+        return self._empty((self.num_worlds, self.num_agents, self.observation_size), np.float32)
+
+    def _empty(self, shape: tuple[int, ...], dtype: Any) -> Any:
+        if self._gpu is not None:
+            return self._gpu.empty(shape, dtype, self.device)
+        return np.empty(shape, dtype=dtype)
+
+    def _device_array(self, values: np.ndarray) -> Any:
+        return values if self._gpu is None else self._gpu.to_device(values, self.device)
+
+    def _assign(self, target: Any, values: Any) -> None:
+        """Write NumPy values (or a number) into an array of the simulation's device."""
+        if isinstance(target, np.ndarray):
+            target[...] = values
+        else:
+            import torch
+
+            target.copy_(torch.as_tensor(np.asarray(values), dtype=target.dtype).expand(target.shape))
 
     # the world arrays, by name (saving and restoring, see BatchedEnvBase.state_dict)
     ARRAYS = ("robots", "ball", "world", "steps", "returns", "rng")
