@@ -164,7 +164,7 @@ def _machine() -> dict[str, Any]:
     return info
 
 
-def run_vsss(seconds: float, batch_sizes: list[int], threads: list[int], starts: bool = True) -> list[dict[str, Any]]:
+def run_vsss(seconds: float, batch_sizes: list[int], threads: list[int], starts: bool = True) -> list[dict]:
     from soccerzoo.envs import vsss_v0
 
     rows = vsss_compile_times() if starts else []
@@ -175,7 +175,8 @@ def run_vsss(seconds: float, batch_sizes: list[int], threads: list[int], starts:
     for name, kwargs in (("parallel_env", {}), ("parallel_env difficulty=0", {"difficulty": 0.0})):
         rate = bench_parallel(vsss_v0.parallel_env(**kwargs), seconds)
         rows.append({"name": name, "batch": 1, "rate": rate, "unit": "steps/s"})
-        rows.append({"name": f"{name}: fraction of the api-floor", "batch": 1, "rate": rate / floor, "unit": "fraction"})
+        share = rate / floor
+        rows.append({"name": f"{name}: fraction of the api-floor", "batch": 1, "rate": share, "unit": "fraction"})
     rows.extend(vsss_step_shares(seconds))
     try:
         import torch
@@ -186,6 +187,7 @@ def run_vsss(seconds: float, batch_sizes: list[int], threads: list[int], starts:
         for n in batch_sizes:
             rate = bench_batched(lambda k, t=n_threads: vsss_v0.batched_env(k, num_threads=t), n, seconds)
             rows.append({"name": f"batched_env num_threads={n_threads}", "batch": n, "rate": rate, "unit": "steps/s"})
+    rows.extend(vsss_kernel_shares(4096, seconds))
     if torch.cuda.is_available():
         for n in (4096, 16384, 65536, 262144):
             rate = bench_batched(lambda k: vsss_v0.batched_env(k, device="cuda"), n, seconds)
@@ -230,6 +232,59 @@ def vsss_compile_times() -> list[dict[str, Any]]:
             rows.append({"name": f"{kind} start: import and first steps of every kernel", "batch": 1,
                          "rate": first_steps, "unit": "s"})  # fmt: skip
     return rows
+
+
+def vsss_kernel_shares(num_worlds: int, seconds: float) -> list[dict[str, Any]]:
+    """Where the step kernel's time goes, one thread, in a batch of ``num_worlds`` at difficulty 1:
+    the built-in team's decisions, the physics, the observations and the rest (rewards, ends of
+    episodes, resets), each part timed alone on the same worlds, as nanoseconds per world-step."""
+    from numba import njit
+
+    from soccerzoo.envs import vsss_v0
+    from soccerzoo.envs.vsss import kernels
+
+    @njit
+    def decisions(robots, ball, world, fp, scratch):
+        for w in range(robots.shape[0]):
+            for i in range(1, 6):
+                scratch[w, i, 7], scratch[w, i, 8] = kernels.builtin_wheels(robots, ball, world, fp, i, w)
+
+    @njit
+    def physics(robots, ball, scratch, fp, ip):
+        for w in range(robots.shape[0]):
+            kernels.world_physics(robots, ball, scratch, fp, ip, w)
+
+    @njit
+    def observations(robots, ball, fp, ip, out):
+        for w in range(robots.shape[0]):
+            kernels.observe_world(robots, ball, fp, ip, w, out, 0)
+
+    env = vsss_v0.batched_env(num_worlds, num_threads=1)
+    env.reset(seed=0)
+    for _ in range(50):  # into play: robots moving, contacts happening
+        env.step(np.zeros((num_worlds, 1, 2), np.float32))
+    sim = env.unwrapped.simulation if hasattr(env, "unwrapped") else env.simulation
+    out = np.empty((num_worlds, 1, sim.observation_size), np.float32)
+    actions = np.zeros((num_worlds, 1, 2), np.float32)
+
+    def ns_per_world(fn: Any, *args: Any) -> float:
+        fn(*args)  # compiles
+        calls, start = 0, time.perf_counter()
+        while time.perf_counter() - start < seconds / 4 or calls < 3:
+            fn(*args)
+            calls += 1
+        return (time.perf_counter() - start) / calls / num_worlds * 1e9
+
+    whole = ns_per_world(sim.step_arrays, actions)
+    parts = {
+        "built-in team": ns_per_world(decisions, sim.robots, sim.ball, sim.world, sim.fp, sim.scratch),
+        "physics (2 sub-steps)": ns_per_world(physics, sim.robots, sim.ball, sim.scratch, sim.fp, sim.ip),
+        "observations": ns_per_world(observations, sim.robots, sim.ball, sim.fp, sim.ip, out),
+    }
+    parts["rewards, episode ends, resets, call"] = max(whole - sum(parts.values()), 0.0)
+    unit = "ns/world-step"
+    rows = [{"name": "batched_env step kernel, one thread", "batch": num_worlds, "rate": whole, "unit": unit}]
+    return rows + [{"name": f"  of which {k}", "batch": num_worlds, "rate": v, "unit": unit} for k, v in parts.items()]
 
 
 def vsss_step_shares(seconds: float) -> list[dict[str, Any]]:

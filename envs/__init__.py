@@ -17,9 +17,10 @@ The list of environments is :mod:`soccerzoo.envs.catalog`. Importing this packag
 no environment: ``soccerzoo.envs.vsss_v0`` (and ``from soccerzoo.envs import vsss_v0``)
 imports the module on first use.
 
-Shared parts live in :mod:`soccerzoo.envs.engine` (array backend, pitch geometry, league rules,
-ball model, humanoid skills, 2-D physics, rendering, input validation); each environment's own
-parts in its folder.
+The simulation engine and the parts every environment shares live in
+:mod:`soccerzoo.envs.engine` (compiled 2-D physics and random numbers, pitch geometry, league
+rules, ball model, humanoid skills, rendering, input validation); each environment's own parts
+in its folder.
 """
 
 import importlib

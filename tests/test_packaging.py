@@ -25,7 +25,7 @@ def test_wheel_installs_and_runs_in_a_clean_venv(tmp_path):
     assert all(top == "soccerzoo" or top.endswith(".dist-info") for top in tops), tops
     assert not any(n.startswith(("soccerzoo/tests/", "soccerzoo/build/")) for n in names)
     for package in ("soccerzoo/__init__.py", "soccerzoo/__main__.py", "soccerzoo/cli.py", "soccerzoo/envs/catalog.py",
-                    "soccerzoo/envs/__init__.py", "soccerzoo/envs/engine/physics2d.py", "soccerzoo/envs/vsss/vsss.py",
+                    "soccerzoo/envs/__init__.py", "soccerzoo/envs/engine/discs.py", "soccerzoo/envs/vsss/vsss.py",
                     "soccerzoo/envs/corner_kick/scene.py", "soccerzoo/envs/engine/skills.py",
                     "soccerzoo/baselines/__init__.py", "soccerzoo/benchmark/throughput.py",
                     "soccerzoo/envs/recording/recorder.py", "soccerzoo/leaderboards/runner.py",

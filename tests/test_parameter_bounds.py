@@ -12,11 +12,11 @@ import numpy as np
 import pytest
 
 from soccerzoo.envs import corner_kick_v0, full_match_v0, vsss_v0
+from soccerzoo.envs.corner_kick.config import Regions
 from soccerzoo.envs.engine.backend import numpy_ops
 from soccerzoo.envs.engine.ball import BallModel
 from soccerzoo.envs.engine.geometry import ROBOCUP_3D, VSSS_3V3
 from soccerzoo.envs.engine.skills import MAX_LAUNCH_SPEED, NAO, SHORT_KICK, KickSpec, PlayerSpec
-from soccerzoo.envs.corner_kick.config import Regions
 from soccerzoo.envs.full_match.config import LEVELS, FullMatchConfig, TeamLevel
 from soccerzoo.envs.full_match.simulation import FullMatchSimulation
 from soccerzoo.envs.vsss.config import MAX_WHEEL_SPEED, BallSpec, RewardWeights, RobotSpec, VSSSConfig

@@ -271,7 +271,7 @@ ENVS = {
     ),
 }
 # (env, backend): vsss has one backend, its compiled kernels
-CASES = [("vsss", "numba")] + [(name, b) for name in ("full_match", "full_match-continuous") for b in ("numpy", "torch")]
+CASES = [("vsss", "numba")] + [(n, b) for n in ("full_match", "full_match-continuous") for b in ("numpy", "torch")]
 # outputs and work space of each cycle, rewritten before they are read: not state (see _state_fields)
 NOT_STATE = ("env._sim.ball_before_referee", "env._sim.scratch")
 

@@ -1,11 +1,23 @@
-"""Code shared by every SoccerZoo environment.
+"""The simulation engine: what every SoccerZoo environment is built on.
 
-* :mod:`.backend`: one array vocabulary for NumPy, torch and single floats (simulators are written once),
+The compiled engine, on which ``vsss_v0`` runs (state as flat arrays, each step one call into
+Numba kernels that serve one world or thousands, on CPU threads or a CUDA GPU):
+
+* :mod:`.discs`: 2-D physics of differential-drive discs and a ball in a walled pitch, as
+  functions that compile for the CPU and CUDA and run as plain Python,
+* :mod:`.rng`: counter-based random numbers, one stream per world (Philox4x32-10),
+* :mod:`.launch`: CPU threads for the kernels and which loop to call.
+
+Shared by every environment:
+
 * :mod:`.geometry`: pitch definitions (VSSS 3v3, RoboCup 3D),
 * :mod:`.league`: RoboCup 3D Soccer Simulation rules as predicates (corner spot, goal, out),
 * :mod:`.ball`: the league's ball and its rolling model,
 * :mod:`.skills`: humanoid players at skill level (walk, kicks, falls),
-* :mod:`.physics2d`: batched 2-D physics of discs and a ball,
 * :mod:`.render`: dependency-free rasteriser and the optional pygame window,
-* :mod:`.validation`: checks of actions and parameters with clear errors.
+* :mod:`.validation`: checks of actions and parameters with clear errors,
+* :mod:`.batched`, :mod:`.parallel`: the batched and PettingZoo environments' common plumbing.
+
+``full_match_v0`` still runs on :mod:`.backend` (one array vocabulary for NumPy, torch and
+single floats) until it moves to the compiled engine.
 """

@@ -1,11 +1,11 @@
 """Counter-based random numbers for the compiled kernels: one Philox4x32-10 stream per world.
 
-A world's generator is three words in the world arrays (``rng[w]``, int64, every value
-below 2**63 so it reads as the same uint64): the two 32-bit halves of its key and a counter. Draw ``n`` of a world is Philox4x32-10 (Salmon et
-al., *Parallel random numbers: as easy as 1, 2, 3*, SC 2011; the generator of cuRAND, JAX
-and NumPy's ``Philox``) applied to the counter ``n``: it depends on nothing but the key and
-``n``, so a world gives the same numbers alone or in a batch, serial or threaded, on the CPU
-or on a GPU.
+A world's generator is three words in the world arrays (``rng[w]``, int64, every value below
+2**63 so that it reads as the same uint64): the two 32-bit halves of its key and a counter.
+Draw ``n`` of a world is Philox4x32-10 (Salmon et al., *Parallel random numbers: as easy as
+1, 2, 3*, SC 2011; PyTorch's CUDA generator and NumPy's ``Philox``) applied to the
+counter ``n``: it depends on nothing but the key and ``n``, so a world gives the same
+numbers alone or in a batch, serial or threaded, on the CPU or on a GPU.
 
 Seeding follows Gymnasium's vector environments: a batch seeded ``s`` gives world ``i`` the
 seed ``s + i``, and a seed becomes a key through SplitMix64's mixing function, so that

@@ -37,8 +37,15 @@ import numpy as np
 
 from ..engine.batched import BatchedEnvBase
 from ..engine.launch import check_num_threads
-from ..engine.validation import batched_actions, check_choice, check_reset_options, check_seed, check_started
-from ..engine.validation import excerpt, real_values
+from ..engine.validation import (
+    batched_actions,
+    check_choice,
+    check_reset_options,
+    check_seed,
+    check_started,
+    excerpt,
+    real_values,
+)
 from .config import check_difficulty
 from .observations import STATE_SIZE
 from .rewards import TERMS

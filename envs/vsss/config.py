@@ -18,8 +18,8 @@ from dataclasses import dataclass, field, fields
 from typing import Any, ClassVar
 
 from ..engine.geometry import VSSS_3V3, Pitch
-from ..engine.validation import check_choice, check_fields, check_finite_number, check_in_range, check_int, excerpt
 from ..engine.validation import check_bounds as check_ranges
+from ..engine.validation import check_choice, check_fields, check_finite_number, check_in_range, check_int, excerpt
 
 __all__ = [
     "ROBOT_NAMES",

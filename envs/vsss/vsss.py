@@ -15,7 +15,7 @@
 | Observation Values | [-1, 1] (egocentric), [-1.2, 1.2] (rsoccer) |
 | State Shape | (47,) |
 | State Values | [-1.2, 1.2] |
-| Batched API | `vsss_v0.batched_env(num_envs, device)`: torch tensors, CPU or CUDA |
+| Batched API | `vsss_v0.batched_env(num_envs, device, num_threads=None)`: torch tensors, CPU or CUDA |
 
 An IEEE Very Small Size Soccer match on rSoccer's 3v3 field, set up as the attacker task
 of *A comparison between deep reinforcement learning methods applied to the control of a
@@ -34,7 +34,8 @@ physics sub-steps). Robots and ball collide with each other and with the walls; 
 leaves the arena except the ball into a goal. The episode *terminates* when the ball's centre
 crosses a goal line between the posts and is *truncated* after `max_cycles` (1200) steps.
 
-Physics (:mod:`soccerzoo.envs.engine.physics2d`): contacts are resolved by moving bodies apart
+Physics (:mod:`soccerzoo.envs.engine.discs`, stepped by the compiled kernels of
+:mod:`soccerzoo.envs.vsss.kernels`): contacts are resolved by moving bodies apart
 (the ball takes the share its mass gives it, and gets a restitution impulse), in up to two
 passes per sub-step; a robot held back by a contact loses the wheel speed it could not use,
 so a robot pushing an immovable one stalls instead of forcing its way in. Walls are exact:
@@ -86,6 +87,14 @@ against it. Defaults (0.8, 0.2, 2e-4, 10) are rSoccer's. `infos[agent]` holds th
 weighted terms of the step (`ball_potential`, `move`, `energy`, `goal`; they sum to the
 reward) and `scored` (+1 the agent's team scored this step, -1 it conceded, 0 otherwise).
 
+### Seeding
+
+`reset(seed=s)` keys the world's random generator (Philox4x32-10, :mod:`soccerzoo.envs.engine.rng`)
+with `s`; `reset()` without a seed continues its stream, so the same seed and actions give the
+same episodes, bit for bit. A batch (`batched_env`) seeded `s` gives world `i` the seed
+`s + i`, as Gymnasium's vector environments do: its world `i` follows the ParallelEnv seeded
+`s + i` exactly.
+
 ### Difficulty
 
 `difficulty` in [0, 1]; `set_difficulty(d)` or `reset(options={"difficulty": d})` changes it
@@ -135,7 +144,9 @@ pygame).
 
 ### Version History
 
-* v0: Initial release (SoccerZoo 0.1.0).
+* v0: Initial release (SoccerZoo 0.1.0). Before the release the simulation moved to compiled
+  kernels: the physics and rewards are unchanged, the random streams are new (per-world
+  Philox), and `batched_env` takes `num_threads` instead of the NumPy/torch `backend`.
 """
 
 from __future__ import annotations
