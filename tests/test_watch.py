@@ -8,6 +8,7 @@ import os
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from soccerzoo.baselines.common.evaluation import reference_policy, run_episodes
@@ -184,7 +185,10 @@ def test_heatmap_of_a_recording(vsss_recording, tmp_path):
     positions, pitch = ball_positions(vsss_recording)
     assert pitch == VSSS_3V3 and len(positions) == sum(e.frames for e in read_recording(vsss_recording))
     heat = ball_heatmap(positions, pitch, (6, 4))
-    assert heat.sum() == pytest.approx(1.0) and heat[3:].sum() > 0.5  # the scripted attacker plays toward +x
+    assert heat.sum() == pytest.approx(1.0)
+    # bins run along x first, -x to +x: the upper half of the bins holds the frames with the ball at x > 0
+    assert heat[3:].sum() == pytest.approx(np.mean(positions[:, 0] > 0))
+    assert heat[:, 2:].sum() == pytest.approx(np.mean(positions[:, 1] > 0))
 
 
 def test_heatmap_errors(tmp_path, capsys):
