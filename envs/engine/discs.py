@@ -124,6 +124,18 @@ def roll_ball(vx, vy, damping_factor, friction_step, stop_speed):
 
 
 @register_jitable
+def _to_ball(robots, w, i, bx, by, contact_distance):
+    """``(dx, dy, distance)`` from robot ``i`` to a ball at ``(bx, by)``; distance -1 where they
+    do not touch (no square root for the bodies that are apart, most of them)."""
+    dx = bx - robots[w, i, RX]
+    dy = by - robots[w, i, RY]
+    d2 = dx * dx + dy * dy
+    if d2 >= contact_distance * contact_distance:
+        return dx, dy, -1.0
+    return dx, dy, math.sqrt(d2)
+
+
+@register_jitable
 def push_ball(robots, ball, w, n, contact_distance, ball_share, restitution):
     """Contacts between the ``n`` robots of world ``w`` and its ball, all at once.
 
@@ -141,14 +153,10 @@ def push_ball(robots, ball, w, n, contact_distance, ball_share, restitution):
     push_y = 0.0
     kick_x = 0.0
     kick_y = 0.0
-    limit = contact_distance * contact_distance
     for i in range(n):
-        dx = bx - robots[w, i, RX]
-        dy = by - robots[w, i, RY]
-        d2 = dx * dx + dy * dy
-        if d2 >= limit:
+        dx, dy, dist = _to_ball(robots, w, i, bx, by, contact_distance)
+        if dist < 0.0:
             continue
-        dist = math.sqrt(d2)
         overlap = contact_distance - dist
         inv = 1.0 / max(dist, _EPS)
         nx = dx * inv
@@ -214,15 +222,11 @@ def unpin_from_ball(robots, ball, w, n, contact_distance):
     anything moved."""
     bx = ball[w, BX]
     by = ball[w, BY]
-    limit = contact_distance * contact_distance
     moved = False
     for i in range(n):
-        dx = bx - robots[w, i, RX]
-        dy = by - robots[w, i, RY]
-        d2 = dx * dx + dy * dy
-        if d2 >= limit:
+        dx, dy, dist = _to_ball(robots, w, i, bx, by, contact_distance)
+        if dist < 0.0:
             continue
-        dist = math.sqrt(d2)
         share = (contact_distance - dist) / max(dist, _EPS)
         robots[w, i, RX] -= share * dx
         robots[w, i, RY] -= share * dy

@@ -385,36 +385,45 @@ def observe_egocentric(robots, ball, fp, robot, w, out):
 
 
 @register_jitable
-def observe_rsoccer(robots, ball, fp, robot, w, out):
-    """rSoccer VSS-v0's 40 floats for ``robot`` of world ``w`` into ``out``, in its team's frame."""
-    sign = team_sign(robot)
-    pos = fp[F_RS_POSITION] * sign
-    vel = fp[F_RS_VELOCITY] * sign
-    ang = fp[F_RS_SPIN]
+def _scaled_ball(ball, w, pos, vel, out):
+    """The ball as rSoccer scales it into ``out[0:4]``: x, y, vx, vy."""
     b = RSOCCER_BOUND
     out[0] = _clip(ball[w, BX] * pos, -b, b)
     out[1] = _clip(ball[w, BY] * pos, -b, b)
     out[2] = _clip(ball[w, BVX] * vel, -b, b)
     out[3] = _clip(ball[w, BVY] * vel, -b, b)
-    k = 4
-    for m in range(3):  # the robot, then its teammates by index
-        r = robot if m == 0 else _other_robot(robot, m - 1)
-        out[k] = _clip(robots[w, r, RX] * pos, -b, b)
-        out[k + 1] = _clip(robots[w, r, RY] * pos, -b, b)
-        out[k + 2] = robots[w, r, HS] * sign
-        out[k + 3] = robots[w, r, HC] * sign
-        out[k + 4] = _clip(robots[w, r, RVX] * vel, -b, b)
-        out[k + 5] = _clip(robots[w, r, RVY] * vel, -b, b)
-        out[k + 6] = _clip(robots[w, r, SPIN] * ang, -b, b)
-        k += 7
-    for m in range(3):  # the opponents by index
-        r = _other_robot(robot, m + 2)
-        out[k] = _clip(robots[w, r, RX] * pos, -b, b)
-        out[k + 1] = _clip(robots[w, r, RY] * pos, -b, b)
-        out[k + 2] = _clip(robots[w, r, RVX] * vel, -b, b)
-        out[k + 3] = _clip(robots[w, r, RVY] * vel, -b, b)
-        out[k + 4] = _clip(robots[w, r, SPIN] * ang, -b, b)
-        k += 5
+
+
+@register_jitable
+def _scaled_robot(robots, r, w, pos, vel, ang, sign, heading, out, k):
+    """Robot ``r`` as rSoccer scales it into ``out[k:]``: x, y, (sin, cos of the heading,) vx, vy,
+    angular velocity. Returns the index after it."""
+    b = RSOCCER_BOUND
+    out[k] = _clip(robots[w, r, RX] * pos, -b, b)
+    out[k + 1] = _clip(robots[w, r, RY] * pos, -b, b)
+    k += 2
+    if heading:
+        out[k] = robots[w, r, HS] * sign
+        out[k + 1] = robots[w, r, HC] * sign
+        k += 2
+    out[k] = _clip(robots[w, r, RVX] * vel, -b, b)
+    out[k + 1] = _clip(robots[w, r, RVY] * vel, -b, b)
+    out[k + 2] = _clip(robots[w, r, SPIN] * ang, -b, b)
+    return k + 3
+
+
+@register_jitable
+def observe_rsoccer(robots, ball, fp, robot, w, out):
+    """rSoccer VSS-v0's 40 floats for ``robot`` of world ``w`` into ``out``, in its team's frame:
+    the ball, the robot and its teammates by index (with headings), the opponents by index."""
+    sign = team_sign(robot)
+    pos = fp[F_RS_POSITION] * sign
+    vel = fp[F_RS_VELOCITY] * sign
+    ang = fp[F_RS_SPIN]
+    _scaled_ball(ball, w, pos, vel, out)
+    k = _scaled_robot(robots, robot, w, pos, vel, ang, sign, True, out, 4)
+    for m in range(5):
+        k = _scaled_robot(robots, _other_robot(robot, m), w, pos, vel, ang, sign, m < 2, out, k)
 
 
 @register_jitable
@@ -430,25 +439,15 @@ def observe_world(robots, ball, fp, ip, w, out, column):
 
 @register_jitable
 def global_state_of(robots, ball, steps, fp, ip, w, out):
-    """World ``w`` in absolute coordinates for centralised critics into ``out`` (47 floats)."""
+    """World ``w`` in absolute coordinates for centralised critics into ``out`` (47 floats): the
+    ball and every robot as rSoccer scales them, then the fraction of ``max_cycles`` elapsed."""
     pos = fp[F_RS_POSITION]
     vel = fp[F_RS_VELOCITY]
-    ang = fp[F_RS_SPIN]
-    b = RSOCCER_BOUND
-    out[0] = _clip(ball[w, BX] * pos, -b, b)
-    out[1] = _clip(ball[w, BY] * pos, -b, b)
-    out[2] = _clip(ball[w, BVX] * vel, -b, b)
-    out[3] = _clip(ball[w, BVY] * vel, -b, b)
+    _scaled_ball(ball, w, pos, vel, out)
+    k = 4
     for r in range(N_ROBOTS):
-        k = 4 + 7 * r
-        out[k] = _clip(robots[w, r, RX] * pos, -b, b)
-        out[k + 1] = _clip(robots[w, r, RY] * pos, -b, b)
-        out[k + 2] = robots[w, r, HS]
-        out[k + 3] = robots[w, r, HC]
-        out[k + 4] = _clip(robots[w, r, RVX] * vel, -b, b)
-        out[k + 5] = _clip(robots[w, r, RVY] * vel, -b, b)
-        out[k + 6] = _clip(robots[w, r, SPIN] * ang, -b, b)
-    out[4 + 7 * N_ROBOTS] = _clip(steps[w] * (1.0 / ip[I_MAX_CYCLES]), -b, b)
+        k = _scaled_robot(robots, r, w, pos, vel, fp[F_RS_SPIN], 1.0, True, out, k)
+    out[k] = _clip(steps[w] * (1.0 / ip[I_MAX_CYCLES]), -RSOCCER_BOUND, RSOCCER_BOUND)
 
 
 # -- episodes ----------------------------------------------------------------------------------
