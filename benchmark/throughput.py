@@ -307,7 +307,7 @@ def vsss_step_shares(seconds: float) -> list[dict[str, Any]]:
             calls += 256
         return (time.perf_counter() - start) / calls
 
-    step = per_call(lambda: env.step(actions))
+    step = per_call(lambda: env.step(actions) if env.agents else env.reset())  # a goal ends the episode
     check = per_call(lambda: dict_actions(actions, env.agents, (2,)))
     kernel = per_call(lambda: sim.step_arrays(checked))
     shares = {"action checks": check, "kernel call": kernel, "dicts and the rest": max(step - check - kernel, 0.0)}

@@ -77,7 +77,7 @@ def _observe(robots, ball, fp, ip, obs):
 def _global_state(robots, ball, steps, fp, ip, out):
     w = cuda.grid(1)
     if w < robots.shape[0]:
-        global_state_of(robots, ball, steps, fp, ip, w, out[w])
+        global_state_of(robots, ball, steps, fp, ip, w, out)
 
 
 def launch_step(n: int, *args: Any) -> None:

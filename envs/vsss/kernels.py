@@ -353,8 +353,8 @@ def _other_robot(robot, k):
 
 
 @register_jitable
-def observe_egocentric(robots, ball, fp, robot, w, out):
-    """The seed's Table I for ``robot`` of world ``w`` into ``out`` (21 floats)."""
+def observe_egocentric(robots, ball, fp, robot, w, out, a, k):
+    """The seed's Table I for ``robot`` of world ``w`` into ``out[w, a, k:k + 21]``."""
     sign = team_sign(robot)
     ax = robots[w, robot, RX]
     ay = robots[w, robot, RY]
@@ -373,81 +373,85 @@ def observe_egocentric(robots, ball, fp, robot, w, out):
             rely = robots[w, other, RY] - ay
         fwd = relx * hc + rely * hs
         left = rely * hc - relx * hs
-        out[2 * t] = min(math.sqrt(fwd * fwd + left * left) * fp[F_INV_DIAGONAL], 1.0)
-        out[2 * t + 1] = math.atan2(left, fwd) * _INV_PI
-    out[14] = hs * sign
-    out[15] = hc * sign
-    out[16] = _clip(ball[w, BVX] * sign * fp[F_INV_BALL_SPEED], -1.0, 1.0)
-    out[17] = _clip(ball[w, BVY] * sign * fp[F_INV_BALL_SPEED], -1.0, 1.0)
-    out[18] = _clip(robots[w, robot, RVX] * sign * fp[F_INV_SPEED], -1.0, 1.0)
-    out[19] = _clip(robots[w, robot, RVY] * sign * fp[F_INV_SPEED], -1.0, 1.0)
-    out[20] = _clip(robots[w, robot, SPIN] * fp[F_INV_SPIN], -1.0, 1.0)
+        out[w, a, k + 2 * t] = min(math.sqrt(fwd * fwd + left * left) * fp[F_INV_DIAGONAL], 1.0)
+        out[w, a, k + 2 * t + 1] = math.atan2(left, fwd) * _INV_PI
+    out[w, a, k + 14] = hs * sign
+    out[w, a, k + 15] = hc * sign
+    out[w, a, k + 16] = _clip(ball[w, BVX] * sign * fp[F_INV_BALL_SPEED], -1.0, 1.0)
+    out[w, a, k + 17] = _clip(ball[w, BVY] * sign * fp[F_INV_BALL_SPEED], -1.0, 1.0)
+    out[w, a, k + 18] = _clip(robots[w, robot, RVX] * sign * fp[F_INV_SPEED], -1.0, 1.0)
+    out[w, a, k + 19] = _clip(robots[w, robot, RVY] * sign * fp[F_INV_SPEED], -1.0, 1.0)
+    out[w, a, k + 20] = _clip(robots[w, robot, SPIN] * fp[F_INV_SPIN], -1.0, 1.0)
 
 
 @register_jitable
-def _scaled_ball(ball, w, pos, vel, out):
-    """The ball as rSoccer scales it into ``out[0:4]``: x, y, vx, vy."""
+def _scaled_ball(ball, w, pos, vel, out, a, k):
+    """The ball as rSoccer scales it into ``out[w, a, k:k + 4]``: x, y, vx, vy."""
     b = RSOCCER_BOUND
-    out[0] = _clip(ball[w, BX] * pos, -b, b)
-    out[1] = _clip(ball[w, BY] * pos, -b, b)
-    out[2] = _clip(ball[w, BVX] * vel, -b, b)
-    out[3] = _clip(ball[w, BVY] * vel, -b, b)
+    out[w, a, k + 0] = _clip(ball[w, BX] * pos, -b, b)
+    out[w, a, k + 1] = _clip(ball[w, BY] * pos, -b, b)
+    out[w, a, k + 2] = _clip(ball[w, BVX] * vel, -b, b)
+    out[w, a, k + 3] = _clip(ball[w, BVY] * vel, -b, b)
 
 
 @register_jitable
-def _scaled_robot(robots, r, w, pos, vel, ang, sign, heading, out, k):
-    """Robot ``r`` as rSoccer scales it into ``out[k:]``: x, y, (sin, cos of the heading,) vx, vy,
+def _scaled_robot(robots, r, w, pos, vel, ang, sign, heading, out, a, k):
+    """Robot ``r`` as rSoccer scales it into ``out[w, a, k:]``: x, y, (sin, cos of the heading,) vx, vy,
     angular velocity. Returns the index after it."""
     b = RSOCCER_BOUND
-    out[k] = _clip(robots[w, r, RX] * pos, -b, b)
-    out[k + 1] = _clip(robots[w, r, RY] * pos, -b, b)
+    out[w, a, k] = _clip(robots[w, r, RX] * pos, -b, b)
+    out[w, a, k + 1] = _clip(robots[w, r, RY] * pos, -b, b)
     k += 2
     if heading:
-        out[k] = robots[w, r, HS] * sign
-        out[k + 1] = robots[w, r, HC] * sign
+        out[w, a, k] = robots[w, r, HS] * sign
+        out[w, a, k + 1] = robots[w, r, HC] * sign
         k += 2
-    out[k] = _clip(robots[w, r, RVX] * vel, -b, b)
-    out[k + 1] = _clip(robots[w, r, RVY] * vel, -b, b)
-    out[k + 2] = _clip(robots[w, r, SPIN] * ang, -b, b)
+    out[w, a, k] = _clip(robots[w, r, RVX] * vel, -b, b)
+    out[w, a, k + 1] = _clip(robots[w, r, RVY] * vel, -b, b)
+    out[w, a, k + 2] = _clip(robots[w, r, SPIN] * ang, -b, b)
     return k + 3
 
 
 @register_jitable
-def observe_rsoccer(robots, ball, fp, robot, w, out):
-    """rSoccer VSS-v0's 40 floats for ``robot`` of world ``w`` into ``out``, in its team's frame:
+def observe_rsoccer(robots, ball, fp, robot, w, out, a, k):
+    """rSoccer VSS-v0's 40 floats for ``robot`` of world ``w`` into ``out[w, a, k:k + 40]``, in its team's
+    frame:
     the ball, the robot and its teammates by index (with headings), the opponents by index."""
     sign = team_sign(robot)
     pos = fp[F_RS_POSITION] * sign
     vel = fp[F_RS_VELOCITY] * sign
     ang = fp[F_RS_SPIN]
-    _scaled_ball(ball, w, pos, vel, out)
-    k = _scaled_robot(robots, robot, w, pos, vel, ang, sign, True, out, 4)
+    _scaled_ball(ball, w, pos, vel, out, a, k)
+    k = _scaled_robot(robots, robot, w, pos, vel, ang, sign, True, out, a, k + 4)
     for m in range(5):
-        k = _scaled_robot(robots, _other_robot(robot, m), w, pos, vel, ang, sign, m < 2, out, k)
+        k = _scaled_robot(robots, _other_robot(robot, m), w, pos, vel, ang, sign, m < 2, out, a, k)
 
 
 @register_jitable
 def observe_world(robots, ball, fp, ip, w, out, column):
-    """Every agent's observation of world ``w`` into ``out[w, agent, column:column + D]``."""
+    """Every agent's observation of world ``w`` into ``out[w, agent, column:column + D]``.
+
+    The kernels write through indices, never through views (a view of an array is a new
+    reference to it, counted atomically: threads writing views of one array would contend)."""
     for a in range(ip[I_NUM_AGENTS]):
-        row = out[w, a, column : column + ip[I_OBS_SIZE]]
         if ip[I_RSOCCER_OBS]:
-            observe_rsoccer(robots, ball, fp, ip[I_AGENTS + a], w, row)
+            observe_rsoccer(robots, ball, fp, ip[I_AGENTS + a], w, out, a, column)
         else:
-            observe_egocentric(robots, ball, fp, ip[I_AGENTS + a], w, row)
+            observe_egocentric(robots, ball, fp, ip[I_AGENTS + a], w, out, a, column)
 
 
 @register_jitable
 def global_state_of(robots, ball, steps, fp, ip, w, out):
-    """World ``w`` in absolute coordinates for centralised critics into ``out`` (47 floats): the
-    ball and every robot as rSoccer scales them, then the fraction of ``max_cycles`` elapsed."""
+    """World ``w`` in absolute coordinates for centralised critics into ``out[w, 0]`` (47
+    floats): the ball and every robot as rSoccer scales them, then the fraction of
+    ``max_cycles`` elapsed."""
     pos = fp[F_RS_POSITION]
     vel = fp[F_RS_VELOCITY]
-    _scaled_ball(ball, w, pos, vel, out)
+    _scaled_ball(ball, w, pos, vel, out, 0, 0)
     k = 4
     for r in range(N_ROBOTS):
-        k = _scaled_robot(robots, r, w, pos, vel, fp[F_RS_SPIN], 1.0, True, out, k)
-    out[k] = _clip(steps[w] * (1.0 / ip[I_MAX_CYCLES]), -RSOCCER_BOUND, RSOCCER_BOUND)
+        k = _scaled_robot(robots, r, w, pos, vel, fp[F_RS_SPIN], 1.0, True, out, 0, k)
+    out[w, 0, k] = _clip(steps[w] * (1.0 / ip[I_MAX_CYCLES]), -RSOCCER_BOUND, RSOCCER_BOUND)
 
 
 # -- episodes ----------------------------------------------------------------------------------
@@ -594,40 +598,42 @@ def step_world(robots, ball, world, steps, returns, rng, scratch, fp, ip, action
 
 # -- compiled loops over worlds ------------------------------------------------------------------
 # Two copies of each loop (serial and threaded): numba's cache keys a function by its name, so one
-# function compiled with two sets of flags would share one cache entry.
-@njit(cache=True)
+# function compiled with two sets of flags would share one cache entry. The loops allocate nothing,
+# so they run without Numba's reference counting (_nrt=False): its atomic counts on the arrays
+# passed between the per-world functions cost 10-15% of a step, more with threads sharing them.
+@njit(cache=True, _nrt=False)
 def step_serial(robots, ball, world, steps, returns, rng, scratch, fp, ip, actions, out, flags, lengths):
     for w in range(robots.shape[0]):
         step_world(robots, ball, world, steps, returns, rng, scratch, fp, ip, actions, out, flags, lengths, w)
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, _nrt=False)
 def step_parallel(robots, ball, world, steps, returns, rng, scratch, fp, ip, actions, out, flags, lengths):
     for w in prange(robots.shape[0]):
         step_world(robots, ball, world, steps, returns, rng, scratch, fp, ip, actions, out, flags, lengths, w)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def reset_serial(robots, ball, world, steps, returns, rng, scratch, fp, ip, worlds, obs):
     for k in range(worlds.shape[0]):
         reset_world(robots, ball, world, steps, returns, rng, scratch, fp, ip, worlds[k])
         observe_world(robots, ball, fp, ip, worlds[k], obs, 0)
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, _nrt=False)
 def reset_parallel(robots, ball, world, steps, returns, rng, scratch, fp, ip, worlds, obs):
     for k in prange(worlds.shape[0]):
         reset_world(robots, ball, world, steps, returns, rng, scratch, fp, ip, worlds[k])
         observe_world(robots, ball, fp, ip, worlds[k], obs, 0)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def observe_all(robots, ball, fp, ip, obs):
     for w in range(robots.shape[0]):
         observe_world(robots, ball, fp, ip, w, obs, 0)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def global_state_all(robots, ball, steps, fp, ip, out):
     for w in range(robots.shape[0]):
-        global_state_of(robots, ball, steps, fp, ip, w, out[w])
+        global_state_of(robots, ball, steps, fp, ip, w, out)

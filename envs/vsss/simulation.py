@@ -250,13 +250,13 @@ class VSSSSimulation:
 
     def global_state(self) -> Any:
         """World-frame state for centralised critics, ``(B, 47)`` float32."""
-        out = self._empty((self.num_worlds, K.STATE_SIZE), np.float32)
+        out = self._empty((self.num_worlds, 1, K.STATE_SIZE), np.float32)
         args = (self.robots, self.ball, self.steps, self.fp, self.ip, out)
         if self._gpu is not None:
             self._gpu.launch_global_state(self.num_worlds, *args)
         else:
             K.global_state_all(*args)
-        return out
+        return out[:, 0]
 
     # -- arrays on the simulation's device ----------------------------------------------------
     def _observe_into(self, obs: Any) -> None:
