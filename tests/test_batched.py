@@ -49,14 +49,15 @@ def test_finished_worlds_restart_in_the_same_step():
 
 
 @pytest.mark.parametrize("world", [0, 3])
-def test_world_i_of_a_batch_is_the_parallel_env_seeded_seed_plus_i(world):
-    """Same seeds, same actions: world ``i`` of a batch seeded ``s`` and a ParallelEnv seeded
-    ``s + i`` (reset without a seed after each episode) give bit-identical outputs."""
+def test_world_i_of_a_batch_is_the_parallel_env_reset_as_that_world(world):
+    """Same seeds, same actions: world ``i`` of a batch seeded ``s`` and a ParallelEnv reset with
+    ``seed=s, options={"world": i}`` (reset without a seed after each episode) give
+    bit-identical outputs."""
     num, seed = 5, 40
     batch = vsss_v0.batched_env(num, controlled=AGENTS, difficulty=0.7, max_cycles=60)
     single = vsss_v0.parallel_env(controlled=AGENTS, difficulty=0.7, max_cycles=60)
     obs_b, _ = batch.reset(seed=seed)
-    obs_s, _ = single.reset(seed=seed + world)
+    obs_s, _ = single.reset(seed=seed, options={"world": world})
     np.testing.assert_array_equal(np.stack([obs_s[a] for a in AGENTS]), obs_b[world].numpy())
     gen = np.random.default_rng(3)
     episodes = 0
@@ -73,6 +74,23 @@ def test_world_i_of_a_batch_is_the_parallel_env_seeded_seed_plus_i(world):
             np.testing.assert_array_equal(np.stack([o[a] for a in AGENTS]), obs_b[world].numpy())
         np.testing.assert_array_equal(single.state(), batch.state()[world].numpy())
     assert episodes >= 3
+
+
+def test_batches_of_neighbouring_seeds_share_no_world():
+    starts = [vsss_v0.batched_env(64).reset(seed=s)[0][:, 0, :4].numpy() for s in (5, 6)]
+    for row in starts[1]:
+        assert not (np.abs(starts[0] - row).max(1) == 0).any()
+
+
+def test_the_world_option_needs_a_seed_and_a_world_index():
+    env = vsss_v0.parallel_env()
+    with pytest.raises(ValueError, match="pass the seed too"):
+        env.reset(options={"world": 2})
+    for bad in (-1, 2**24, 1.5, True, "3"):
+        with pytest.raises(ValueError, match="world"):
+            env.reset(seed=0, options={"world": bad})
+    first = env.reset(seed=3, options={"world": 0})[0]["blue_0"]
+    np.testing.assert_array_equal(first, env.reset(seed=3)[0]["blue_0"])  # world 0 is the default
 
 
 def test_threaded_and_serial_steps_are_bit_identical():

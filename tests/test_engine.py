@@ -56,7 +56,7 @@ def test_the_cuda_kernels_on_the_simulator_give_the_cpu_result(tmp_path, compile
 
 def test_a_world_draws_the_same_numbers_alone_or_in_a_batch():
     batch = seeded_state(7, 5)
-    alone = seeded_state(7 + 3, 1)
+    alone = seeded_state(7, 1, first_world=3)
     assert [uniform(batch, 3) for _ in range(50)] == [uniform(alone, 0) for _ in range(50)]
     assert batch[3, 2] == alone[0, 2] == 50  # the counter advanced once per draw
 

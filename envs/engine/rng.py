@@ -7,9 +7,10 @@ Draw ``n`` of a world is Philox4x32-10 (Salmon et al., *Parallel random numbers:
 counter ``n``: it depends on nothing but the key and ``n``, so a world gives the same
 numbers alone or in a batch, serial or threaded, on the CPU or on a GPU.
 
-Seeding follows Gymnasium's vector environments: a batch seeded ``s`` gives world ``i`` the
-seed ``s + i``, and a seed becomes a key through SplitMix64's mixing function, so that
-neighbouring seeds give unrelated keys. Everything in a kernel works on values below 2**32
+World ``i`` of a batch seeded ``s`` is keyed with ``mix(mix(s) + i)``, ``mix`` being SplitMix64's
+output function (a bijection of 64-bit words): every world of every seed has its own key, and
+batches seeded ``s`` and ``s + 1`` share no world (with Gymnasium's ``s + i`` convention they
+would share all but one). Everything in a kernel works on values below 2**32
 held in ``uint64``, so no product overflows and the same functions run as plain Python
 (``NUMBA_DISABLE_JIT=1``, the CUDA simulator) without overflow warnings.
 """
@@ -69,9 +70,11 @@ def _splitmix64(x: np.ndarray) -> np.ndarray:
     return x ^ (x >> np.uint64(31))
 
 
-def seeded_state(seed: int, num_worlds: int) -> np.ndarray:
-    """Generators of ``num_worlds`` worlds, world ``i`` keyed with the seed ``seed + i``, counters at 0."""
-    keys = _splitmix64(np.uint64(seed) + np.arange(num_worlds, dtype=np.uint64))
+def seeded_state(seed: int, num_worlds: int, first_world: int = 0) -> np.ndarray:
+    """Generators of ``num_worlds`` worlds: those of worlds ``first_world``, ``first_world + 1``,
+    ... of a batch seeded ``seed``, counters at 0."""
+    index = np.arange(first_world, first_world + num_worlds, dtype=np.uint64)
+    keys = _splitmix64(_splitmix64(np.array([seed], dtype=np.uint64)) + index)
     rng = new_rng_state(num_worlds)
     rng[:, 0] = keys & np.uint64(0xFFFFFFFF)
     rng[:, 1] = keys >> np.uint64(32)

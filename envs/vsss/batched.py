@@ -22,10 +22,10 @@ The simulation is :class:`~soccerzoo.envs.vsss.simulation.VSSSSimulation`, the s
 PettingZoo environment runs: one call into the compiled kernels per step for every world,
 shared out over ``num_threads`` CPU threads (default: every core, 1 inside pytest-xdist
 workers). The tensors it returns share memory with the kernels' output arrays
-(``torch.from_numpy``, no copies). ``reset(seed=s)`` seeds world ``i`` with ``s + i``
-(Gymnasium's vector convention), so world ``i`` follows the trajectory of a ``vsss_v0``
-ParallelEnv reset with seed ``s + i`` and the same actions, reset without a seed after each
-episode.
+(``torch.from_numpy``, no copies). After ``reset(seed=s)`` every world has a random stream of
+its own; world ``i`` follows the trajectory of a ``vsss_v0`` ParallelEnv reset with
+``seed=s, options={"world": i}`` and given the same actions (reset without a seed after each
+episode).
 """
 
 from __future__ import annotations
@@ -81,10 +81,10 @@ class VSSSBatchedEnv(BatchedEnvBase):
     def reset(self, seed: int | None = None, options: dict | None = None) -> tuple[Any, dict[str, Any]]:
         """Start new episodes in every world; returns ``(obs, info)``.
 
-        ``seed``: see :func:`~soccerzoo.envs.engine.validation.check_seed`; world ``i`` gets
-        ``seed + i``; without a seed every world continues its own stream (fresh ones from
-        the operating system's entropy at the first reset). ``options``: ``None`` or
-        ``{"difficulty": d}`` (a number or one per world, as :meth:`set_difficulty`, kept for
+        ``seed``: see :func:`~soccerzoo.envs.engine.validation.check_seed`; every world gets a
+        stream of its own (:mod:`soccerzoo.envs.engine.rng`); without a seed every world
+        continues its stream (fresh ones from the operating system's entropy at the first
+        reset). ``options``: ``None`` or ``{"difficulty": d}`` (a number or one per world, as :meth:`set_difficulty`, kept for
         later episodes too); other keys raise ``ValueError``. Nothing changes when an
         argument is refused.
         """

@@ -183,11 +183,11 @@ class VSSSSimulation:
         self._out_columns = int(ip[K.I_REWARD_COLUMN]) + K.N_OUTPUT_COLUMNS
 
     # -- episodes ---------------------------------------------------------------------------
-    def seed(self, seed: int | None) -> int:
-        """Seed the worlds' generators (world ``i`` gets ``seed + i``; ``None``: a seed from
-        the operating system). Returns the seed used."""
+    def seed(self, seed: int | None, first_world: int = 0) -> int:
+        """Seed the worlds' generators as worlds ``first_world, first_world + 1, ...`` of a batch
+        seeded ``seed`` (``None``: a seed from the operating system). Returns the seed used."""
         seed = random_seed() if seed is None else seed
-        self._assign(self.rng, seeded_state(seed, self.num_worlds))
+        self._assign(self.rng, seeded_state(seed, self.num_worlds, first_world))
         return seed
 
     def set_next_difficulty(self, difficulty: Any) -> None:

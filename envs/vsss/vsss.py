@@ -91,9 +91,10 @@ reward) and `scored` (+1 the agent's team scored this step, -1 it conceded, 0 ot
 
 `reset(seed=s)` keys the world's random generator (Philox4x32-10, :mod:`soccerzoo.envs.engine.rng`)
 with `s`; `reset()` without a seed continues its stream, so the same seed and actions give the
-same episodes, bit for bit. A batch (`batched_env`) seeded `s` gives world `i` the seed
-`s + i`, as Gymnasium's vector environments do: its world `i` follows the ParallelEnv seeded
-`s + i` exactly.
+same episodes, bit for bit. Every world of a batch (`batched_env`) reset with seed `s` has a
+stream of its own (batches seeded `s` and `s + 1` share none), and
+`reset(seed=s, options={"world": i})` plays world `i` of it: with the same actions, the
+ParallelEnv follows that world exactly, episode after episode.
 
 ### Difficulty
 
@@ -157,9 +158,9 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from ..engine.batched import check_keywords
+from ..engine.batched import MAX_NUM_ENVS, check_keywords
 from ..engine.parallel import SoccerParallelEnv, aec_constructors
-from ..engine.validation import check_seed, check_started, dict_actions, plain_int
+from ..engine.validation import check_int, check_seed, check_started, dict_actions, plain_int
 from .config import BallSpec, RewardWeights, RobotSpec, VSSSConfig, check_difficulty
 from .observations import EGO, RSOCCER_BOUND, RSOCCER_SIZE, STATE_SIZE
 from .simulation import VSSSSimulation
@@ -255,14 +256,20 @@ class VSSSParallelEnv(SoccerParallelEnv):
 
     # -- PettingZoo API -----------------------------------------------------------------------
     def reset(self, seed: int | None = None, options: dict | None = None):
-        """Start an episode. ``seed`` keys the world's generator (the same stream as world
-        ``i`` of a batch seeded ``seed - i``); without one, the episode continues the stream."""
+        """Start an episode. ``seed`` keys the world's generator; without one, the episode
+        continues its stream. Options: ``difficulty`` (see :meth:`set_difficulty`) and, with a
+        seed, ``world``: play world ``world`` of a batch (``batched_env``) reset with that seed."""
         seed = check_seed(seed)
-        options = self._reset_options(options, ("difficulty",))
+        options = self._reset_options(options, ("difficulty", "world"))
+        world = 0
+        if "world" in options:
+            world = check_int("reset option 'world'", options["world"], 0, MAX_NUM_ENVS - 1)
+            if seed is None:
+                raise ValueError("reset option 'world' names a world of a batch reset with a seed: pass the seed too")
         if "difficulty" in options:
             self.set_difficulty(options["difficulty"])
         if seed is not None or not self._seeded:
-            self._sim.seed(seed)
+            self._sim.seed(seed, first_world=world)
             self._seeded = True
         obs = self._sim.reset()[0]
         self.agents = list(self.possible_agents)
