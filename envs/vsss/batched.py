@@ -84,9 +84,9 @@ class VSSSBatchedEnv(BatchedEnvBase):
         ``seed``: see :func:`~soccerzoo.envs.engine.validation.check_seed`; every world gets a
         stream of its own (:mod:`soccerzoo.envs.engine.rng`); without a seed every world
         continues its stream (fresh ones from the operating system's entropy at the first
-        reset). ``options``: ``None`` or ``{"difficulty": d}`` (a number or one per world, as :meth:`set_difficulty`, kept for
-        later episodes too); other keys raise ``ValueError``. Nothing changes when an
-        argument is refused.
+        reset). ``options``: ``None`` or ``{"difficulty": d}`` (a number or one per world, as
+        :meth:`set_difficulty`, kept for later episodes too); other keys raise ``ValueError``.
+        Nothing changes when an argument is refused.
         """
         seed = check_seed(seed)
         options = check_reset_options("vsss_v0 batched_env", options, ("difficulty",))
