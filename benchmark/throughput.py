@@ -197,8 +197,8 @@ def run_vsss(seconds: float, batch_sizes: list[int], threads: list[int], starts:
 
 _COMPILE_SCRIPT = """
 import time
-start = time.perf_counter()
 import numpy as np, torch
+start = time.perf_counter()
 from soccerzoo.envs import vsss_v0
 from soccerzoo.envs.vsss import scripted_attacker
 imported = time.perf_counter()
@@ -215,8 +215,9 @@ print(imported - start, time.perf_counter() - start)
 
 
 def vsss_compile_times() -> list[dict[str, Any]]:
-    """Seconds to import vsss_v0 and run its first steps (ParallelEnv, scripted attacker, a
-    threaded batch): cold (an empty Numba cache, everything compiles) and warm (cached)."""
+    """Seconds to import vsss_v0 (NumPy and torch already imported) and run its first steps
+    (ParallelEnv, scripted attacker, a threaded batch): cold (an empty Numba cache, everything
+    compiles) and warm (cached)."""
     import subprocess
     import sys
     import tempfile

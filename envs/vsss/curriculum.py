@@ -39,8 +39,8 @@ __all__ = ["Curriculum", "difficulty_for", "DEFAULT_LAMBDA", "LEVELS", "THRESHOL
 LEVELS = (0.1, 0.25, 0.55, 1.0)
 THRESHOLDS = (0.6, 0.7, 0.8)
 # Best 100-episode mean return of the scripted attacker with the default reward weights at
-# difficulty 0: 91.2 over 1,000 episodes (python -m soccerzoo.benchmark.scripted_returns,
-# seed 0), rounded to 90. Returns hardly depend on the difficulty (91-99 for the best
+# difficulty 0: 91.4 over 1,000 episodes (python -m soccerzoo.benchmark.scripted_returns,
+# seed 0), rounded to 90. Returns hardly depend on the difficulty (91-97 for the best
 # window at every level): rSoccer's move-to-ball term pays for every step spent chasing,
 # which longer episodes at higher difficulty make up for with fewer goals.
 DEFAULT_LAMBDA = 90.0

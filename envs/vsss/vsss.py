@@ -40,10 +40,10 @@ Physics (:mod:`soccerzoo.envs.engine.discs`, stepped by the compiled kernels of
 passes per sub-step; a robot held back by a contact loses the wheel speed it could not use,
 so a robot pushing an immovable one stalls instead of forcing its way in. Walls are exact:
 nothing crosses them at any speed. Bodies may overlap a little where several press on one
-another. Measured over 768,000 world steps (256 worlds x 3000 steps, `python -m
-soccerzoo.benchmark.contact_overlap`): robot-robot overlap stays under 6 mm in the default
-task (99.9% of steps under 1.3 mm) and under 15 mm when all six robots ram the ball at full
-speed (99% under 8 mm); robot-ball overlap stays under 5 mm.
+another. Measured over 768,000 world steps per set-up (256 worlds x 3000 steps, `python -m
+soccerzoo.benchmark.contact_overlap`, seeds 0 and 1): robot-robot overlap stays under 7 mm in
+the default task (99.9% of steps under 1.4 mm) and under 17 mm when all six robots ram the
+ball at full speed (99% under 8 mm); robot-ball overlap stays under 5 mm.
 
 Robots that are not learning agents are driven by the built-in team
 (:mod:`soccerzoo.envs.vsss.control`): per team, robot 0 chases the ball toward the goal it
