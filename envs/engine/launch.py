@@ -1,8 +1,8 @@
 """Running the compiled kernels on CPU threads: how many threads, and which loop to call.
 
-Every simulator compiles two loops over its worlds from one per-world function: a serial one
-(one world, small batches, one thread) and a ``prange`` one that Numba's thread pool shares
-out. The number of threads is a parameter of each batched environment; the default is every
+Every simulator compiles its per-world function once, into a loop over a range of worlds (one
+world, small batches, one thread), and a ``prange`` loop that shares a batch's chunks out to
+Numba's thread pool. The number of threads is a parameter of each batched environment; the default is every
 core Numba sees, except inside pytest-xdist workers (1), where the workers already fill the
 machine and more threads would only oversubscribe it.
 """
@@ -20,6 +20,7 @@ __all__ = ["default_num_threads", "check_num_threads", "run_over_worlds", "PARAL
 
 # Below this many worlds a step is a few microseconds: handing it to threads costs more than it saves.
 PARALLEL_MIN_WORLDS = 64
+CHUNKS_PER_THREAD = 4
 
 
 def default_num_threads() -> int:
@@ -38,10 +39,12 @@ def check_num_threads(num_threads: Any) -> int:
 
 
 def run_over_worlds(serial: Any, parallel: Any, num_threads: int, num_worlds: int, *args: Any) -> None:
-    """Call the serial loop, or the threaded one with ``num_threads`` threads for large batches."""
+    """Run a kernel over ``num_worlds`` worlds: ``serial(*args, 0, num_worlds)``, or for large
+    batches ``parallel(*args, chunks)`` on ``num_threads`` threads, the worlds cut into a few
+    chunks per thread (threads that finish early take the next chunk)."""
     if num_threads == 1 or num_worlds < PARALLEL_MIN_WORLDS:
-        serial(*args)
+        serial(*args, 0, num_worlds)
         return
     if numba.get_num_threads() != num_threads:
         numba.set_num_threads(num_threads)
-    parallel(*args)
+    parallel(*args, min(num_threads * CHUNKS_PER_THREAD, num_worlds))

@@ -5,8 +5,8 @@ robots' decisions, the agents' wheel commands, the physics sub-steps with their 
 the ball potential, the reward and its terms, the end of the episode, the reset of a
 finished world (batched API) and the observations. :func:`reset_world` starts an episode.
 Both are :func:`~numba.extending.register_jitable` functions, compiled for the CPU by the
-loops at the bottom of this module (``step_serial`` for one world or a small batch,
-``step_parallel`` with ``prange`` over worlds) and for CUDA by :mod:`soccerzoo.envs.vsss.cuda`.
+loops at the bottom of this module (``step_range`` for one world or a small batch,
+``step_parallel`` sharing a batch out to threads with ``prange``) and for CUDA by :mod:`soccerzoo.envs.vsss.cuda`.
 
 The world arrays (batch first, see :mod:`soccerzoo.envs.engine.discs`):
 
@@ -104,7 +104,7 @@ N_OUTPUT_COLUMNS = 7
 TERMINATED, TRUNCATED = 0, 1
 
 EGO_SIZE = EGO.size
-__all__ = ["step_world", "reset_world", "step_serial", "step_parallel", "reset_serial", "reset_parallel",
+__all__ = ["step_world", "reset_world", "step_range", "step_parallel", "reset_range", "reset_parallel",
            "observe_all", "global_state_all", "steer", "attack_target", "ball_potential", "RSOCCER_SIZE", "STATE_SIZE"]
 
 _BEHIND = 0.09  # how far behind the ball the approach point lies, m
@@ -597,34 +597,38 @@ def step_world(robots, ball, world, steps, returns, rng, scratch, fp, ip, action
 
 
 # -- compiled loops over worlds ------------------------------------------------------------------
-# Two copies of each loop (serial and threaded): numba's cache keys a function by its name, so one
-# function compiled with two sets of flags would share one cache entry. The loops allocate nothing,
-# so they run without Numba's reference counting (_nrt=False): its atomic counts on the arrays
-# passed between the per-world functions cost 10-15% of a step, more with threads sharing them.
+# The per-world functions are compiled once, into loops over a range of worlds (``*_range``); the
+# threaded loops (``*_parallel``) share a batch's worlds out in chunks to those, so that the large
+# per-world code is not compiled a second time under ``prange``. The loops allocate nothing, so
+# they run without Numba's reference counting (_nrt=False): its atomic counts on the arrays passed
+# between the per-world functions cost 10-15% of a step, more with threads sharing them.
 @njit(cache=True, _nrt=False)
-def step_serial(robots, ball, world, steps, returns, rng, scratch, fp, ip, actions, out, flags, lengths):
-    for w in range(robots.shape[0]):
+def step_range(robots, ball, world, steps, returns, rng, scratch, fp, ip, actions, out, flags, lengths, first, last):
+    for w in range(first, last):
         step_world(robots, ball, world, steps, returns, rng, scratch, fp, ip, actions, out, flags, lengths, w)
 
 
 @njit(cache=True, parallel=True, _nrt=False)
-def step_parallel(robots, ball, world, steps, returns, rng, scratch, fp, ip, actions, out, flags, lengths):
-    for w in prange(robots.shape[0]):
-        step_world(robots, ball, world, steps, returns, rng, scratch, fp, ip, actions, out, flags, lengths, w)
+def step_parallel(robots, ball, world, steps, returns, rng, scratch, fp, ip, actions, out, flags, lengths, chunks):
+    n = robots.shape[0]
+    for c in prange(chunks):
+        step_range(robots, ball, world, steps, returns, rng, scratch, fp, ip, actions, out, flags, lengths,
+                   c * n // chunks, (c + 1) * n // chunks)  # fmt: skip
 
 
 @njit(cache=True, _nrt=False)
-def reset_serial(robots, ball, world, steps, returns, rng, scratch, fp, ip, worlds, obs):
-    for k in range(worlds.shape[0]):
+def reset_range(robots, ball, world, steps, returns, rng, scratch, fp, ip, worlds, obs, first, last):
+    for k in range(first, last):
         reset_world(robots, ball, world, steps, returns, rng, scratch, fp, ip, worlds[k])
         observe_world(robots, ball, fp, ip, worlds[k], obs, 0)
 
 
 @njit(cache=True, parallel=True, _nrt=False)
-def reset_parallel(robots, ball, world, steps, returns, rng, scratch, fp, ip, worlds, obs):
-    for k in prange(worlds.shape[0]):
-        reset_world(robots, ball, world, steps, returns, rng, scratch, fp, ip, worlds[k])
-        observe_world(robots, ball, fp, ip, worlds[k], obs, 0)
+def reset_parallel(robots, ball, world, steps, returns, rng, scratch, fp, ip, worlds, obs, chunks):
+    n = worlds.shape[0]
+    for c in prange(chunks):
+        reset_range(robots, ball, world, steps, returns, rng, scratch, fp, ip, worlds, obs,
+                    c * n // chunks, (c + 1) * n // chunks)  # fmt: skip
 
 
 @njit(cache=True, _nrt=False)

@@ -214,7 +214,7 @@ class VSSSSimulation:
         if self._gpu is not None:
             self._gpu.launch_reset(n, *args)
         else:
-            run_over_worlds(K.reset_serial, K.reset_parallel, self.num_threads, n, *args)
+            run_over_worlds(K.reset_range, K.reset_parallel, self.num_threads, n, *args)
         return obs
 
     def step(self, actions: Any) -> StepResult:
@@ -234,7 +234,7 @@ class VSSSSimulation:
         if self._gpu is not None:
             self._gpu.launch_step(b, *args)
         else:
-            run_over_worlds(K.step_serial, K.step_parallel, self.num_threads, b, *args)
+            run_over_worlds(K.step_range, K.step_parallel, self.num_threads, b, *args)
         return out, flags, lengths
 
     def ball_potential(self, x: float, y: float) -> float:
