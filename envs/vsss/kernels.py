@@ -6,7 +6,8 @@ the ball potential, the reward and its terms, the end of the episode, the reset 
 finished world (batched API) and the observations. :func:`reset_world` starts an episode.
 Both are :func:`~numba.extending.register_jitable` functions, compiled for the CPU by the
 loops at the bottom of this module (``step_range`` for one world or a small batch,
-``step_parallel`` sharing a batch out to threads with ``prange``) and for CUDA by :mod:`soccerzoo.envs.vsss.cuda`.
+``step_parallel`` sharing a batch out to threads with ``prange``) and for CUDA by
+:mod:`soccerzoo.envs.vsss.cuda`.
 
 The world arrays (batch first, see :mod:`soccerzoo.envs.engine.discs`):
 
@@ -16,7 +17,7 @@ The world arrays (batch first, see :mod:`soccerzoo.envs.engine.discs`):
 * ``world`` ``(B, 3)`` float64: ball potential after the last step, the episode's
   difficulty, the difficulty the next episode starts with;
 * ``steps`` ``(B,)`` int64, ``returns`` ``(B, A)`` float32 (the episode's return so far,
-  summed in float32 as a training loop would), ``rng`` ``(B, 3)`` uint64
+  summed in float32 as a training loop would), ``rng`` ``(B, 3)`` int64, the generators
   (:mod:`soccerzoo.envs.engine.rng`);
 * ``scratch`` ``(B, 6, 9)`` float64, work space of the step.
 
