@@ -8,6 +8,11 @@ Numba kernels that serve one world or thousands, on CPU threads or a CUDA GPU):
 * :mod:`.rng`: counter-based random numbers, one stream per world (Philox4x32-10),
 * :mod:`.launch`: CPU threads for the kernels and which loop to call.
 
+The kernels are compiled on first use and cached (``cache=True``, in ``__pycache__``). Numba
+checks a cached kernel against its own source file only: after editing a file it calls into
+(``discs.py``, ``rng.py``), delete the caches (``find . -name '*.nb[ic]' -delete``) or the
+kernels keep the old code.
+
 Shared by every environment:
 
 * :mod:`.geometry`: pitch definitions (VSSS 3v3, RoboCup 3D),

@@ -66,26 +66,17 @@ _SIN = tuple((-1.0) ** k / math.factorial(2 * k + 1) for k in range(1, 8))
 @register_jitable
 def cos_sin_small(x):
     """``(cos x, sin x)``: Taylor series to degree 14 and 15 for ``|x| <= 0.5`` (truncation
-    under 1e-18, so within rounding of the library functions at a third of their cost), the
-    library functions beyond. A robot turns less than 0.5 rad per sub-step in any valid
-    configuration of rSoccer's size."""
+    under 1e-18: they agree with the library functions to rounding, 1.1e-16, and cost less),
+    the library functions beyond. A robot of the default size turns at most 0.4 rad per
+    sub-step."""
     if abs(x) > 0.5:
         return math.cos(x), math.sin(x)
     x2 = x * x
-    c = _COS[6]
-    s = _SIN[6]
-    c = _COS[5] + x2 * c
-    s = _SIN[5] + x2 * s
-    c = _COS[4] + x2 * c
-    s = _SIN[4] + x2 * s
-    c = _COS[3] + x2 * c
-    s = _SIN[3] + x2 * s
-    c = _COS[2] + x2 * c
-    s = _SIN[2] + x2 * s
-    c = _COS[1] + x2 * c
-    s = _SIN[1] + x2 * s
-    c = _COS[0] + x2 * c
-    s = _SIN[0] + x2 * s
+    c = 0.0
+    s = 0.0
+    for k in range(len(_COS) - 1, -1, -1):  # Horner's rule in x^2
+        c = _COS[k] + x2 * c
+        s = _SIN[k] + x2 * s
     return 1.0 + x2 * c, x + x * (x2 * s)
 
 
