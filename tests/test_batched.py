@@ -116,6 +116,14 @@ def test_per_world_difficulty_and_state_of_a_subset():
     assert sub.rx.shape == (6, 2)
 
 
+@pytest.mark.parametrize("device", ["meta", "mps", "cuda"])
+def test_a_device_the_kernels_cannot_run_on_is_refused_naming_it(device):
+    if device == "cuda" and torch.cuda.is_available():
+        pytest.skip("this machine has a CUDA GPU")
+    with pytest.raises(ValueError, match=device):
+        vsss_v0.batched_env(4, device=device)
+
+
 @pytest.mark.skipif(not torch.cuda.is_available(), reason="needs a CUDA device")  # CI machines have none
 def test_runs_on_cuda():
     env = vsss_v0.batched_env(64, device="cuda")

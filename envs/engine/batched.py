@@ -1,9 +1,11 @@
 """Plumbing every SoccerZoo batched environment shares: the array backend for a device,
 handing simulation arrays out as torch tensors, and saving and restoring the worlds.
 
-A batched environment runs its simulation on NumPy float32 arrays on a CPU by default
-(measured faster there than torch eager for these workloads; the tensors it returns share
-their memory) and on torch on CUDA; ``backend="torch"`` forces torch on a CPU too.
+An environment on the compiled engine (``vsss_v0``) keeps its worlds in NumPy arrays on a CPU
+and in torch tensors on CUDA, and checks actions with the matching backend. One on the
+array vocabulary (``full_match_v0``) runs its simulation on NumPy float32 arrays on a CPU by
+default and on torch on CUDA; ``backend="torch"`` forces torch on a CPU too. Either way the
+tensors handed out share memory with the simulation's outputs.
 """
 
 from __future__ import annotations
@@ -16,7 +18,15 @@ import numpy as np
 from .backend import ArrayOps, numpy_ops, torch_ops
 from .validation import check_choice, check_int, excerpt
 
-__all__ = ["BatchedEnvBase", "MAX_NUM_ENVS", "select_backend", "check_keywords", "STATE_FORMAT", "STATE_VERSION"]
+__all__ = [
+    "BatchedEnvBase",
+    "MAX_NUM_ENVS",
+    "parse_device",
+    "select_backend",
+    "check_keywords",
+    "STATE_FORMAT",
+    "STATE_VERSION",
+]
 
 STATE_FORMAT = "soccerzoo-batched-state"  # the header of BatchedEnvBase.state_dict()
 STATE_VERSION = 1
@@ -29,14 +39,19 @@ def check_keywords(env_name: str, kwargs: dict[str, Any], arguments: tuple[str, 
         raise TypeError(f"unknown argument(s) {unknown} for {env_name}; valid arguments are {[*extra, *arguments]}")
 
 
-def select_backend(device: Any, backend: str) -> tuple[Any, str, ArrayOps]:
-    """``(torch.device, backend name, ArrayOps)`` for a batched simulation on ``device``."""
+def parse_device(device: Any) -> Any:
+    """``device`` as a ``torch.device``; ``ValueError`` naming it if it names none."""
     import torch
 
     try:
-        device = torch.device(device)
+        return torch.device(device)
     except (RuntimeError, TypeError) as err:
         raise ValueError(f"device must name a torch device such as 'cpu' or 'cuda:0', got {excerpt(device)}") from err
+
+
+def select_backend(device: Any, backend: str) -> tuple[Any, str, ArrayOps]:
+    """``(torch.device, backend name, ArrayOps)`` for a batched simulation on ``device``."""
+    device = parse_device(device)
     check_choice("backend", backend, ("auto", "numpy", "torch"))
     if backend == "auto":
         backend = "numpy" if device.type == "cpu" else "torch"
