@@ -116,12 +116,18 @@ def test_per_world_difficulty_and_state_of_a_subset():
     assert sub.rx.shape == (6, 2)
 
 
-@pytest.mark.parametrize("device", ["meta", "mps", "cuda"])
+@pytest.mark.parametrize("device", ["meta", "mps"])
 def test_a_device_the_kernels_cannot_run_on_is_refused_naming_it(device):
-    if device == "cuda" and torch.cuda.is_available():
-        pytest.skip("this machine has a CUDA GPU")
     with pytest.raises(ValueError, match=device):
         vsss_v0.batched_env(4, device=device)
+
+
+# On a machine with a GPU "cuda" is a device the kernels run on (test_runs_on_cuda below checks
+# it there); only without one must it be refused, which is the case on every CI machine.
+@pytest.mark.skipif(torch.cuda.is_available(), reason="this machine has a CUDA GPU: cuda is a valid device here")
+def test_cuda_without_a_gpu_is_refused_naming_the_device():
+    with pytest.raises(ValueError, match="'cuda' needs a CUDA GPU"):
+        vsss_v0.batched_env(4, device="cuda")
 
 
 @pytest.mark.skipif(not torch.cuda.is_available(), reason="needs a CUDA device")  # CI machines have none

@@ -49,6 +49,8 @@ def test_the_kernels_as_plain_python_give_the_compiled_result(tmp_path, compiled
 
 def test_the_cuda_kernels_on_the_simulator_give_the_cpu_result(tmp_path, compiled):
     """The CUDA path (one thread per world) through Numba's CUDA simulator, on a short run."""
+    # Numba 0.68 (what CI installs) ships the CUDA target and its simulator; later Numbas move
+    # them to numba-cuda, which a CPU install does not pull in: then there is nothing to test.
     pytest.importorskip("numba.cuda", reason="this Numba has no CUDA target (pip install 'soccerzoo[cuda]')")
     simulated = run_elsewhere(tmp_path, {"NUMBA_ENABLE_CUDASIM": "1"}, "cuda")
     assert simulated.pop("how").tolist() == [0, 1]

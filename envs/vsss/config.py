@@ -17,6 +17,8 @@ import math
 from dataclasses import dataclass, field, fields
 from typing import Any, ClassVar
 
+from numba.extending import register_jitable
+
 from ..engine.geometry import VSSS_3V3, Pitch
 from ..engine.validation import check_bounds as check_ranges
 from ..engine.validation import check_choice, check_fields, check_finite_number, check_in_range, check_int, excerpt
@@ -34,6 +36,7 @@ ROBOT_NAMES: tuple[str, ...] = ("blue_0", "blue_1", "blue_2", "yellow_0", "yello
 N_ROBOTS = len(ROBOT_NAMES)
 
 
+@register_jitable  # the kernels call it too
 def team_sign(robot: int) -> float:
     """+1 for a blue robot (index 0-2), -1 for a yellow one: multiplying world coordinates by
     it gives the team's frame (the world turned by pi for yellow), where the team attacks +x."""

@@ -64,9 +64,9 @@ from ..engine.discs import (
     unpin_from_ball,
 )
 from ..engine.rng import uniform
+from .config import N_ROBOTS, team_sign
 from .observations import EGO, RSOCCER_BOUND, RSOCCER_SIZE, STATE_SIZE
 
-N_ROBOTS = 6
 N_BODIES = N_ROBOTS + 1  # the ball is body 6 of a start layout
 START_ATTEMPTS = 16
 
@@ -122,12 +122,6 @@ def _positive(x):
 @register_jitable
 def _clip(x, lo, hi):
     return min(max(x, lo), hi)
-
-
-@register_jitable
-def team_sign(robot):
-    """+1 for a blue robot (0-2), -1 for a yellow one (its frame is the world turned by pi)."""
-    return 1.0 if robot < 3 else -1.0
 
 
 # -- decisions ---------------------------------------------------------------------------------

@@ -153,12 +153,10 @@ class VSSSSimulation:
             from . import cuda
 
             self._gpu = cuda
-        agents = [ROBOT_NAMES.index(name) for name in cfg.controlled]
-        self.agent_index = np.asarray(agents, dtype=np.int64)  # (A,) robot index of each agent
-        self.team_sign = np.asarray([team_sign(i) for i in agents])[:, None]  # (A, 1): +1 blue, -1 yellow
-        self.num_agents = len(agents)
-        self.observation_size = RSOCCER_SIZE if cfg.obs == "rsoccer" else EGO.size
         fp, ip = kernel_parameters(cfg, autoreset)
+        self.num_agents = int(ip[K.I_NUM_AGENTS])
+        self.observation_size = int(ip[K.I_OBS_SIZE])
+        self.team_sign = [team_sign(int(i)) for i in ip[K.I_AGENTS : K.I_AGENTS + self.num_agents]]  # +1 blue
         self._host_fp = fp
         b = num_worlds
         robots = np.zeros((b, N_ROBOTS, len(ROBOT_FIELDS)))

@@ -251,7 +251,7 @@ class VSSSParallelEnv(SoccerParallelEnv):
         self.observation_spaces = {a: box for a in self.possible_agents}
         self.action_spaces = {a: spaces.Box(-1.0, 1.0, (2,), np.float32) for a in self.possible_agents}
         self.state_space = spaces.Box(-RSOCCER_BOUND, RSOCCER_BOUND, (STATE_SIZE,), np.float32)
-        self._team_sign = self._sim.team_sign[:, 0].tolist()  # +1 blue, -1 yellow
+        self._team_sign = self._sim.team_sign  # +1 blue, -1 yellow, per agent
         self._renderer = None
 
     # -- PettingZoo API -----------------------------------------------------------------------

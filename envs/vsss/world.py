@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from ..engine.discs import BALL_FIELDS, ROBOT_FIELDS
+from .kernels import WORLD_FIELDS
 
 __all__ = ["VSSSState", "FIXED_LAYOUT", "START_REGION", "MIN_START_GAP"]
 
@@ -40,7 +41,8 @@ class VSSSState:
 
     ROBOT_FIELDS = ROBOT_FIELDS  # (6, B): x, y, vx, vy, heading cos, sin, angular velocity, wheel rim speeds
     BALL_FIELDS = BALL_FIELDS  # (B,): ball x, y, vx, vy
-    WORLD_FIELDS = ("potential", "difficulty")  # (B,): ball potential in blue's frame, the episode's difficulty
+    # (B,): ball potential in blue's frame, the episode's difficulty, the next episode's
+    WORLD_FIELDS = WORLD_FIELDS
     FIELDS = (*ROBOT_FIELDS, *BALL_FIELDS, *WORLD_FIELDS, "steps")
 
     def __init__(self, sim: Any):
