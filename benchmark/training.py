@@ -51,27 +51,25 @@ Measure on an otherwise idle machine: the start prints ``os.cpu_count()`` and th
 average, and warns when the machine is busy. Stable-Baselines3 is optional
 (``pip install 'soccerzoo[bench]'``); without it its rows are skipped.
 
-Measured on a 2-core AMD EPYC VM (torch 2.14.1 CPU, torchrl 0.15.0, rsl-rl-lib 5.5.1,
-stable-baselines3 2.9.2), 2026-12-15, ``python -m soccerzoo.benchmark.training`` (defaults;
-the 1-minute load was 1.8 at the start, from the test run before it, so the 2-thread row in
-particular is rough):
+Measured on a 2-core AMD EPYC VM (torch 2.14.1 CPU, torchrl 0.15.0, rsl-rl-lib 5.5.2,
+stable-baselines3 2.9.2), 2026-12-21, ``python -m soccerzoo.benchmark.training`` (defaults),
+twice in a row after vsss moved to its compiled engine (1-minute load 0.6 and 1.0 at the
+starts, from the shared host):
 
 | row | threads | updates/frame | frames/s | updates/s | ms/update |
 |---|---|---|---|---|---|
-| soccerzoo-sac | 1 | 0.25 | 208 | 52.0 | 18.7 |
-| soccerzoo-sac-2threads | 2 | 0.25 | 282 | 70.4 | 13.7 |
-| ppo | 1 | 0.013 | 3,879 | 50.5 | - |
-| sb3-sac | 1 | 0.25 | 197 | 49.2 | 16.2 |
-| sb3-sac-vec16 | 1 | 0.25 | 221 | 55.2 | 16.0 |
+| soccerzoo-sac | 1 | 0.25 | 131 / 146 | 32.8 / 36.5 | 29.7 / 26.8 |
+| soccerzoo-sac-2threads | 2 | 0.25 | 161 / 170 | 40.3 / 42.4 | 24.2 / 22.9 |
+| ppo | 1 | 0.013 | 2,445 / 3,380 | 31.8 / 44.0 | - |
+| sb3-sac | 1 | 0.25 | 146 / 182 | 36.6 / 45.5 | 23.5 / 18.9 |
+| sb3-sac-vec16 | 1 | 0.25 | 143 / 195 | 35.7 / 48.6 | 27.4 / 20.1 |
 
-SoccerZoo SAC / SB3 SAC frames/s: 1.06x on one thread (1.43x with two): the 2x target is
-**not met**. With ``--updates-per-frame 0.0625`` (load 0.7): SoccerZoo 768 frames/s, SB3
-503 (one env) and 644 (16 envs): 1.53x, not met either. At these update rates both SACs
-spend most of their time in gradient updates, and TorchRL's ``SACLoss`` update (18.7 ms at
-batch 256 and 256 x 256 networks, one thread) is slower than SB3's (16.2 ms) by its fixed
-overhead (tensordict parameter swapping and ``vmap`` over the two Q-networks; the matrix
-products alone take about 8 ms). SoccerZoo's collection costs about 0.16 ms a frame against
-SB3's 1 ms or so, which is where the lead at lower update rates comes from.
+SoccerZoo SAC / SB3 SAC frames/s: 0.90x and 0.80x on one thread (1.10x and 0.93x with two):
+the 2x target is **not met** (on 2026-12-15, before the engine, the same benchmark gave 1.06x).
+At 0.25 updates per frame both SACs spend almost all their time in gradient updates, and
+TorchRL's ``SACLoss`` update (27-30 ms here at batch 256 and 256 x 256 networks, one thread) is
+slower than SB3's (19-24 ms) by its fixed overhead (tensordict parameter swapping and ``vmap``
+over the two Q-networks); collection, which the engine made cheaper, is a small part of a frame.
 """
 
 from __future__ import annotations
