@@ -246,6 +246,7 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
+from ..engine.batched import check_keywords
 from ..engine.league import FREE_KICK_DISTANCE, FREE_KICK_MOVE_DISTANCE
 from ..engine.parallel import SoccerParallelEnv, aec_constructors
 from ..engine.skills import KickSpec
@@ -275,9 +276,7 @@ KICK_ANGLE = math.pi / 4  # continuous mode: kick directions within 45 degrees o
 
 def make_config(**kwargs: Any) -> CornerKickConfig:
     """Validated :class:`CornerKickConfig`; ``TypeError`` naming any unknown keyword."""
-    unknown = [k for k in kwargs if k not in ARGUMENTS]
-    if unknown:
-        raise TypeError(f"unknown argument(s) {unknown} for corner_kick_v0; valid arguments are {list(ARGUMENTS)}")
+    check_keywords("corner_kick_v0", kwargs, ARGUMENTS, ())
     return CornerKickConfig(**{name: plain_int(value) for name, value in kwargs.items()})
 
 

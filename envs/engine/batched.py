@@ -33,10 +33,18 @@ STATE_VERSION = 1
 
 
 def check_keywords(env_name: str, kwargs: dict[str, Any], arguments: tuple[str, ...], extra: tuple[str, ...]) -> None:
-    """``TypeError`` naming any keyword that is not one of an environment's ``arguments``."""
+    """``TypeError`` naming any keyword that is not one of an environment's ``arguments``.
+
+    The message opens with Python's own wording ("got an unexpected keyword argument 'x'"):
+    clients match on it, e.g. TorchRL's ``GymEnv`` retries without ``frameskip`` when it reads it.
+    """
     unknown = [k for k in kwargs if k not in arguments]
     if unknown:
-        raise TypeError(f"unknown argument(s) {unknown} for {env_name}; valid arguments are {[*extra, *arguments]}")
+        others = f" (and {', '.join(map(repr, unknown[1:]))})" if len(unknown) > 1 else ""
+        raise TypeError(
+            f"{env_name}() got an unexpected keyword argument {unknown[0]!r}{others}: unknown argument(s) "
+            f"{unknown}; valid arguments are {[*extra, *arguments]}"
+        )
 
 
 def parse_device(device: Any) -> Any:
