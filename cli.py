@@ -1,5 +1,6 @@
 """The ``soccerzoo`` command (also ``python -m soccerzoo``).
 
+    soccerzoo --version                               (the installed version and the commit it came from)
     soccerzoo demo [--worlds N] [--difficulties D ...] [--seed S]
     soccerzoo setplays generate|cluster|check ...   (see soccerzoo.envs.full_match.setplays.commands)
     soccerzoo train --env ENV --algo ALGO ...        (see soccerzoo.baselines.commands)
@@ -34,6 +35,19 @@ RUNNERS = {
 }
 
 
+class _VersionAction(argparse.Action):
+    """``--version``: the installed version and commit, looked up only when asked for."""
+
+    def __init__(self, option_strings: list[str], dest: str = argparse.SUPPRESS, **kwargs: object):
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, **kwargs)
+
+    def __call__(self, parser: argparse.ArgumentParser, namespace: object, values: object, option: object = None):
+        from .baselines.common.provenance import describe
+
+        print(describe())
+        parser.exit()
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``soccerzoo`` command's parser, every subcommand's arguments included."""
     from .baselines import commands as baselines
@@ -42,6 +56,7 @@ def build_parser() -> argparse.ArgumentParser:
     from .leaderboards import commands as leaderboard
 
     parser = argparse.ArgumentParser(prog="soccerzoo", description="SoccerZoo: robot-soccer benchmark environments")
+    parser.add_argument("--version", action=_VersionAction, help="print the version and the commit it came from")
     commands = parser.add_subparsers(dest="command", required=True)
     demo = commands.add_parser("demo", help="scripted and random policies on vsss_v0 and corner_kick_v0: goal rates")
     demo.add_argument("--worlds", type=int, default=100, help="episodes per row (policy and difficulty or defence)")

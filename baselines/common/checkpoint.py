@@ -29,7 +29,6 @@ import io
 import json
 import math
 import platform
-import subprocess
 from importlib import metadata as importlib_metadata
 from pathlib import Path
 from typing import Any
@@ -71,6 +70,12 @@ def package_versions() -> dict[str, str]:
     """Versions of Python and the packages a result depends on (``"missing"`` if not installed)."""
     versions = {"python": platform.python_version()}
     for name in PACKAGES:
+        if name == "soccerzoo":
+            from .provenance import version
+
+            installed = version()  # the distribution the commit comes from (see .provenance)
+            versions[name] = "missing" if installed == "unknown" else installed
+            continue
         try:
             versions[name] = importlib_metadata.version(name)
         except importlib_metadata.PackageNotFoundError:
@@ -79,22 +84,12 @@ def package_versions() -> dict[str, str]:
 
 
 def git_commit() -> str:
-    """The commit of the checkout SoccerZoo runs from, with ``+dirty`` for local changes; ``"unknown"`` otherwise."""
-    root = Path(__file__).resolve().parents[2]
-    try:
-        commit = subprocess.run(
-            ["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5, check=True
-        ).stdout.strip()
-        dirty = subprocess.run(
-            ["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
-            capture_output=True,
-            text=True,
-            timeout=5,
-            check=True,
-        ).stdout.strip()
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
-    return commit + ("+dirty" if dirty else "") if commit else "unknown"
+    """The commit SoccerZoo was installed from, as its installed metadata records it (PEP 610's
+    ``direct_url.json``; see :mod:`.provenance`): never the commit of a repository that merely
+    surrounds the installation. ``"unknown"`` where it is not known."""
+    from .provenance import commit
+
+    return commit()
 
 
 def save_checkpoint(path: str | Path, state: dict[str, dict[str, torch.Tensor]], metadata: dict[str, Any]) -> None:
