@@ -154,9 +154,8 @@ def test_dunder_version_is_the_installed_metadata():
 
 def test_python_dash_m_soccerzoo(tmp_path):
     # from a folder outside the checkout: the installed package, cheaply (no torch for --version)
-    code = "import runpy, sys; sys.argv = ['soccerzoo', '--version']; runpy.run_module('soccerzoo', run_name='__main__')"
-    out = subprocess.run([sys.executable, "-X", "importtime", "-c", code], capture_output=True, text=True,
-                         cwd=tmp_path)  # fmt: skip
+    out = subprocess.run([sys.executable, "-X", "importtime", "-m", "soccerzoo", "--version"], capture_output=True,
+                         text=True, cwd=tmp_path)  # fmt: skip
     assert out.returncode == 0, out.stderr
     assert out.stdout.startswith(f"soccerzoo {provenance.version()} (commit ")
     imported = {line.split("|")[-1].strip() for line in out.stderr.splitlines() if "|" in line}
