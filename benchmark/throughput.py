@@ -1,11 +1,16 @@
 """Throughput of SoccerZoo's environments.
 
     python -m soccerzoo.benchmark.throughput vsss [--seconds 3] [--batch-sizes 64 1024 4096 16384]
-                                                  [--threads 1 2] [--json FILE]
-    python -m soccerzoo.benchmark.throughput corner_kick [--seconds 3] [--json FILE]
+                                                  [--threads 1 2] [--output FILE]
+    python -m soccerzoo.benchmark.throughput corner_kick [--seconds 3] [--output FILE]
     python -m soccerzoo.benchmark.throughput full_match [--seconds 3] [--batch-sizes 64 1024]
-                                                        [--backends numpy torch] [--json FILE]
-    python -m soccerzoo.benchmark.throughput setplays [--seconds 3] [--half-time-s 300] [--json FILE]
+                                                        [--backends numpy torch] [--output FILE]
+    python -m soccerzoo.benchmark.throughput setplays [--seconds 3] [--half-time-s 300] [--output FILE]
+
+``--output FILE`` (also ``--json``) writes the report as JSON as well: the machine (CPU, cores,
+OS, versions, load average at the start), the date, the commit, the command, its settings and
+every row. ``benchmark/results/`` holds committed reports, which the documentation's *Measured
+performance* page renders.
 
 For ``setplays``: how long generating the 382 synthetic demonstrations, organising them (the
 seed's two-level fuzzy clustering with its search over C, 10 restarts each) and loading the
@@ -48,8 +53,11 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
 import argparse  # noqa: E402
+import contextlib  # noqa: E402
+import datetime  # noqa: E402
 import json  # noqa: E402
 import platform  # noqa: E402
+import sys  # noqa: E402
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 from typing import Any  # noqa: E402
@@ -150,9 +158,18 @@ def bench_batched(make: Any, num_envs: int, seconds: float, seed: int = 0, skill
 
 
 def _machine() -> dict[str, Any]:
+    """What the measurement ran on: CPU model and cores, the OS, the versions that set the speed
+    (Python, NumPy, Numba, torch and its threads, pybullet) and the load average before it started
+    (the machine may be shared)."""
+    from importlib import metadata
+
     from ..baselines.common.machine import cpu_model
 
-    info = {"cpu": cpu_model(), "cores": os.cpu_count(), "python": platform.python_version(), "numpy": np.__version__}
+    info: dict[str, Any] = {"cpu": cpu_model(), "cores": os.cpu_count(), "platform": platform.platform(),
+                            "python": platform.python_version(), "numpy": np.__version__}  # fmt: skip
+    for package in ("numba", "pybullet"):
+        with contextlib.suppress(metadata.PackageNotFoundError):
+            info[package] = metadata.version(package)
     try:
         import torch
 
@@ -161,7 +178,24 @@ def _machine() -> dict[str, Any]:
         info["torch_threads"] = torch.get_num_threads()
     except ImportError:
         pass
+    if hasattr(os, "getloadavg"):
+        info["load_average"] = [round(v, 2) for v in os.getloadavg()]  # 1, 5 and 15 minutes
     return info
+
+
+def _commit() -> str:
+    """The commit of the checkout this file runs from (``+dirty`` if tracked files differ), or ``"unknown"``."""
+    import subprocess
+
+    root = Path(__file__).resolve().parents[1]
+    try:
+        commit = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True,
+                                timeout=5, check=True).stdout.strip()  # fmt: skip
+        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, timeout=5, check=True).stdout.strip()  # fmt: skip
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    return commit + ("+dirty" if dirty else "") if commit else "unknown"
 
 
 def run_vsss(seconds: float, batch_sizes: list[int], threads: list[int], starts: bool = True) -> list[dict]:
@@ -591,13 +625,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--batch-sizes", type=int, nargs="+", help="batch sizes (default: vsss 1 64 1024 4096 "
                         "16384, full_match 64 1024 4096)")  # fmt: skip
     parser.add_argument("--backends", nargs="+", default=["numpy", "torch"], choices=["numpy", "torch"],
-                        help="full_match: the array backends (vsss runs on its compiled kernels)")
+                        help="full_match: the array backends (vsss runs on its compiled kernels)")  # fmt: skip
     parser.add_argument("--no-starts", action="store_true", help="vsss: skip the cold and warm start times")
     parser.add_argument("--threads", type=int, nargs="+", help="vsss: CPU threads of the batched API "
                         "(default: 1 and every core)")  # fmt: skip
     parser.add_argument("--half-time-s", type=float, default=300.0,
                         help="full_match, setplays: length of each half of the timed match (default 300)")  # fmt: skip
-    parser.add_argument("--json", type=Path, help="also write the results to this JSON file")
+    parser.add_argument("--output", "--json", dest="output", type=Path, metavar="PATH",
+                        help="also write the results to this JSON file (machine, date, commit, command, settings, "
+                        "rows; the docs' Measured performance page renders benchmark/results/)")  # fmt: skip
     args = parser.parse_args(argv)
     if args.batch_sizes is None:
         args.batch_sizes = [64, 1024, 4096] if args.env == "full_match" else [64, 1024, 4096, 16384]
@@ -605,6 +641,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("--seconds and --batch-sizes must be positive")
 
     machine = _machine()
+    started = datetime.datetime.now(datetime.UTC)
     print(f"machine: {machine}")
     if args.env == "vsss":
         threads = args.threads or sorted({1, os.cpu_count() or 1})
@@ -631,10 +668,33 @@ def main(argv: list[str] | None = None) -> int:
             extra = (f"   per episode: {r['cycles']:.0f} cycles, {r['bullet_steps']:.0f} pybullet steps, "
                      f"{r['rolled_steps']:.0f} rolled steps, {r['idle_cycles']:.0f} idle cycles")  # fmt: skip
         print(f"{r['name']:<{width}}  {r['batch']:>6}  {rate}  {r['unit']}{extra}")
-    if args.json:
-        tmp = args.json.with_suffix(args.json.suffix + ".tmp")
-        tmp.write_text(json.dumps({"machine": machine, "env": args.env, "results": rows}, indent=2))
-        tmp.replace(args.json)  # atomic: a crash never leaves half a file
+    if args.output:
+        settings = {"seconds": args.seconds}
+        if args.env in ("vsss", "full_match"):
+            settings["batch_sizes"] = args.batch_sizes
+        if args.env == "vsss":
+            settings.update(threads=threads, starts=not args.no_starts)
+        if args.env == "full_match":
+            settings["backends"] = args.backends
+        if args.env in ("full_match", "setplays"):
+            settings["half_time_s"] = args.half_time_s
+        report = {
+            "benchmark": "soccerzoo.benchmark.throughput",
+            "env": args.env,
+            "date": started.isoformat(timespec="seconds"),
+            "took_s": round((datetime.datetime.now(datetime.UTC) - started).total_seconds(), 1),
+            "commit": _commit(),
+            "command": " ".join(
+                ["python -m soccerzoo.benchmark.throughput", *(sys.argv[1:] if argv is None else argv)]
+            ),
+            "settings": settings,
+            "machine": machine,
+            "results": rows,
+        }
+        args.output.parent.mkdir(parents=True, exist_ok=True)
+        tmp = args.output.with_suffix(args.output.suffix + ".tmp")
+        tmp.write_text(json.dumps(report, indent=2) + "\n")
+        tmp.replace(args.output)  # atomic: a crash never leaves half a file
     return 0
 
 
