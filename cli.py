@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import sys
 
 __all__ = ["build_parser", "main"]
 
@@ -48,6 +49,39 @@ class _VersionAction(argparse.Action):
         parser.exit()
 
 
+# A package the commands import, by top-level module name -> the extra that installs it. torch
+# alone is the torch extra for ``demo`` (the batched simulators) and the rl extra for the others.
+EXTRAS = {
+    "torch": "rl",
+    "torchrl": "rl",
+    "tensordict": "rl",
+    "rsl_rl": "rl",
+    "scipy": "rl",
+    "tqdm": "rl",
+    "tensorboard": "rl",
+    "pybullet": "corner-kick",
+    "rerun": "viz",
+    "moviepy": "viz",
+    "imageio": "viz",
+    "imageio_ffmpeg": "viz",
+    "matplotlib": "plots",
+    "pygame": "render",
+    "ray": "ray",
+}
+
+
+def missing_extra(command: str, err: ImportError) -> str | None:
+    """What to tell a user whose ``command`` failed on ``err`` for want of an optional package:
+    which extra to install. ``None`` when ``err`` is no such case (a bug, to be shown as one)."""
+    if "pip install 'soccerzoo[" in str(err):  # import_optional's message names the extra already
+        return str(err)
+    name = (getattr(err, "name", None) or "").split(".")[0]
+    extra = "torch" if command == "demo" and name == "torch" else EXTRAS.get(name)
+    if extra is None:
+        return None
+    return f"it needs {name}, which is not installed; install it with: pip install 'soccerzoo[{extra}]'"
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``soccerzoo`` command's parser, every subcommand's arguments included."""
     from .baselines import commands as baselines
@@ -72,6 +106,17 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    try:
+        return _run(args, parser)
+    except ImportError as err:  # an extra that is not installed: say which, without a traceback
+        message = missing_extra(args.command, err)
+        if message is None:
+            raise
+        print(f"soccerzoo {args.command}: error: {message}", file=sys.stderr)
+        return 2
+
+
+def _run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     if args.command != "demo":
         return importlib.import_module(f"{__package__}.{RUNNERS[args.command]}").run(args, parser)
     from .benchmark.demo import run_demo

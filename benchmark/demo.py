@@ -74,6 +74,9 @@ def play_episodes(policy: str, difficulty: float, worlds: int, seed: int = 0) ->
 
 
 def run_demo(worlds: int, difficulties: list[float], seed: int = 0) -> None:
+    from soccerzoo.envs.engine.batched import import_torch
+
+    import_torch()  # the batched API needs torch: say which extra installs it before anything runs
     for d in difficulties:
         vsss_v0.parallel_env(difficulty=d)  # validates d with a clear message before anything runs
     print(f"vsss_v0: one episode in each of {worlds} worlds per row (blue_0 attacks; 1200-step limit)\n")

@@ -44,6 +44,7 @@ from typing import Any
 
 import numpy as np
 
+from soccerzoo.baselines.common.text import plural
 from soccerzoo.envs import catalog  # the registries and the list: no environment imported at start-up
 
 __all__ = ["add_parsers", "run", "record_episodes", "heatmap_positions"]
@@ -208,7 +209,8 @@ def _watch(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         where.append(f"{path} ({os.path.getsize(path) / 1e6:.2f} MB, {frames} frames)")
     if config.connect or spawn:
         where.append(f"the viewer at {config.connect or f'port {config.port}'}")
-    print(f"recorded {args.episodes} episode(s) of the {spec.label} in {seconds:.1f} s to {' and '.join(where)}")
+    recorded = plural(args.episodes, "episode")
+    print(f"recorded {recorded} of the {spec.label} in {seconds:.1f} s to {' and '.join(where)}")
     if path is not None:
         print(f"open it with: soccerzoo replay {path}")
     return 0
@@ -219,7 +221,7 @@ def _replay(args: argparse.Namespace) -> int:
 
     episodes = read_recording(args.file)  # FileNotFoundError / ValueError name the file
     if args.summary:
-        print(f"{args.file}: {len(episodes)} episode(s)")
+        print(f"{args.file}: {plural(len(episodes), 'episode')}")
         for e in episodes:
             print(f"  {e.name} [{e.env}]: {e.frames} frames, {e.duration:.2f} s")
             for entity in sorted(e.rows):

@@ -32,6 +32,8 @@ import time
 from pathlib import Path
 from typing import Any
 
+from soccerzoo.baselines.common.text import plural
+
 __all__ = ["add_parser", "run"]
 
 MAX_RECORDED_EPISODES = 1000  # a protocol has 100 at most
@@ -85,8 +87,19 @@ def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         return 2
 
 
+# What every run of a suite imports (the baselines' stack): checked before any run starts, so a
+# core install hears which extra to install once (soccerzoo.cli reports the ImportError) instead
+# of every run failing on it.
+RUN_MODULES = ("torch", "torchrl", "tensordict", "rsl_rl", "scipy", "tqdm")
+
+
 def _run(args: argparse.Namespace, suite: Any, out: Path, parser: argparse.ArgumentParser) -> int:
+    import importlib
+
     from .runner import MAX_WORKERS, output_lock, plan
+
+    for module in RUN_MODULES:
+        importlib.import_module(module)
 
     if args.address and args.backend != "ray":
         parser.error("--address needs --backend ray")
@@ -103,9 +116,9 @@ def _run(args: argparse.Namespace, suite: Any, out: Path, parser: argparse.Argum
 def _run_locked(args: argparse.Namespace, suite: Any, out: Path, specs: list[Any]) -> int:
     from .runner import hardware, run_suite
 
-    print(f"suite {suite.name}: {len(specs)} runs on {len({s.track for s in specs})} tracks into {out} "
-          f"({args.backend}, {args.workers} worker{'s' if args.workers > 1 else ''}); expected: "
-          f"{suite.expected_wall_time}", flush=True)  # fmt: skip
+    print(f"suite {suite.name}: {plural(len(specs), 'run')} on {plural(len({s.track for s in specs}), 'track')} "
+          f"into {out} ({args.backend}, {plural(args.workers, 'worker')}); expected: {suite.expected_wall_time}",
+          flush=True)  # fmt: skip
     bar = _progress(len(specs), disabled=args.no_progress)
     counts = {"done": 0, "skipped": 0, "failed": 0}
 
@@ -137,6 +150,7 @@ def _run_locked(args: argparse.Namespace, suite: Any, out: Path, specs: list[Any
         from soccerzoo.envs.engine.atomic import atomic_write_text
 
         atomic_write_text(out / "leaderboard.json", json.dumps(summary, indent=1) + "\n")
+    # "5 run" as in "were run" (tests/test_leaderboard.py reads this line)
     print(f"{counts['done']} run, {counts['skipped']} already finished, {counts['failed']} failed in {wall:.1f} s")
     if not _tables(out, suite.name):
         return 1
@@ -290,5 +304,5 @@ def _record(args: argparse.Namespace, suite: Any, out: Path, parser: argparse.Ar
     save = Path(args.save) if args.save else out / "recordings" / f"{track.slug}-{method}-seed{args.seed}.rrd"
     path = record_episodes(source.env, source.env_args, source.make_policy, episodes=episodes,
                            seed=protocol["eval_seed"], path=save)  # fmt: skip
-    print(f"recorded {episodes} evaluation episode(s) of {method} on {name}: {path} (soccerzoo replay {path})")
+    print(f"recorded {plural(episodes, 'evaluation episode')} of {method} on {name}: {path} (soccerzoo replay {path})")
     return 0

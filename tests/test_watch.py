@@ -72,7 +72,7 @@ def test_watch_without_a_file_spawns_a_viewer_which_needs_a_display(monkeypatch,
 def test_replay_summary_and_viewer(vsss_recording, tmp_path, monkeypatch, capsys):
     assert main(["replay", str(vsss_recording), "--summary"]) == 0
     out = capsys.readouterr().out
-    assert "2 episode(s)" in out and "field/players/blue" in out and "rewards/blue_0" in out
+    assert "2 episodes" in out and "field/players/blue" in out and "rewards/blue_0" in out
     assert "field/pitch" in out  # static
     launched = []
     monkeypatch.setenv("DISPLAY", ":0")

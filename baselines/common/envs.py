@@ -89,12 +89,18 @@ def check_applicable(env: str, algo: str, env_args: dict[str, Any]) -> EnvInfo:
 
 
 def make_parallel_env(env: str, env_args: dict[str, Any], **extra: Any) -> ParallelEnv:
-    """The environment's PettingZoo ParallelEnv (for evaluation and the PettingZoo path)."""
+    """The environment's PettingZoo ParallelEnv (for evaluation and the PettingZoo path).
+
+    Arguments the environment refuses (an unknown keyword, a value out of range) raise
+    :class:`ConfigError` with the environment's message: ``soccerzoo train``, ``evaluate`` and
+    the leaderboard report it as an input error (exit code 2), not a traceback."""
     module = importlib.import_module(catalog.get(env).module)
     try:
         return module.parallel_env(**env_args, **extra)
     except TypeError as err:  # unknown keyword: say it is an env argument
         raise ConfigError(f"bad --env-arg for {env}: {err}") from None
+    except ValueError as err:  # a value the environment refuses (it names it)
+        raise ConfigError(f"{env}: {err}") from None
 
 
 def make_train_env(env: str, env_args: dict[str, Any], *, num_envs: int, device: str, seed: int) -> Any:
@@ -117,6 +123,8 @@ def make_train_env(env: str, env_args: dict[str, Any], *, num_envs: int, device:
             batched = module.batched_env(num_envs, device, **env_args)
         except TypeError as err:
             raise ConfigError(f"bad --env-arg for {env}: {err}") from None
+        except ValueError as err:  # a value the environment refuses (it names it), as make_parallel_env
+            raise ConfigError(f"{env}: {err}") from None
         train_env = BatchedTorchRLEnv(batched)
     else:
         if device != "cpu":

@@ -24,6 +24,7 @@ __all__ = [
     "parse_device",
     "select_backend",
     "check_keywords",
+    "import_torch",
     "STATE_FORMAT",
     "STATE_VERSION",
 ]
@@ -47,9 +48,16 @@ def check_keywords(env_name: str, kwargs: dict[str, Any], arguments: tuple[str, 
         )
 
 
+def import_torch() -> Any:
+    """torch, or an ``ImportError`` that says to install ``soccerzoo[torch]`` (a core install has no torch)."""
+    from .parallel import import_optional
+
+    return import_optional("torch", "torch", "batched_env (the batched SoccerZoo simulators, on torch tensors)")
+
+
 def parse_device(device: Any) -> Any:
     """``device`` as a ``torch.device``; ``ValueError`` naming it if it names none."""
-    import torch
+    torch = import_torch()
 
     try:
         return torch.device(device)
@@ -80,7 +88,7 @@ class BatchedEnvBase(abc.ABC):
     num_envs: int
 
     def __init__(self, num_envs: int, device: Any, backend: str):
-        import torch
+        torch = import_torch()
 
         self.num_envs = num_envs = check_int("num_envs", num_envs, 1, MAX_NUM_ENVS)
         self.device, self.backend, self._ops = select_backend(device, backend)
