@@ -3,7 +3,7 @@
     soccerzoo train --env ENV --algo ALGO [--env-arg KEY=VALUE ...] [--config FILE]
                     [--set SECTION.KEY=VALUE ...] [--seed N] [--steps N] [--device cpu|cuda]
                     [--out DIR] [--resume] [--print-config] [--no-progress]
-    soccerzoo evaluate CHECKPOINT [--episodes N] [--opponent LEVEL] [--seed N] [--json]
+    soccerzoo evaluate CHECKPOINT [--episodes N] [--opponent LEVEL] [--seed N] [--json] [--no-progress]
     soccerzoo evaluate --policy random|scripted --env ENV [--env-arg KEY=VALUE ...] [--episodes N] ...
 
 ``train`` reads the shipped config of (ENV, ALGO) unless ``--config`` names another, applies
@@ -57,6 +57,7 @@ def add_parsers(commands: Any) -> None:
     evaluate.add_argument("--opponent", help=f"{', '.join(OPPONENT_ENVS)}: the opponent's level ({OPPONENT_LEVELS})")
     evaluate.add_argument("--seed", type=int, default=1_000_000, help="seed of the first episode (held out)")
     evaluate.add_argument("--json", action="store_true", help="print the metrics as JSON")
+    evaluate.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
 def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
@@ -126,7 +127,8 @@ def _evaluate(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
             parser.error(f"--opponent applies to {', '.join(OPPONENT_ENVS)} only")
         env_args["opponent"] = args.opponent
     try:
-        metrics = evaluate(source.env, env_args, source.make_policy, episodes=args.episodes, seed=args.seed)
+        metrics = evaluate(source.env, env_args, source.make_policy, episodes=args.episodes, seed=args.seed,
+                           progress=None if args.no_progress else f"evaluate {source.label}")  # fmt: skip
     except (TypeError, ValueError) as err:
         print(f"soccerzoo evaluate: error: {err}", file=sys.stderr)
         return 2

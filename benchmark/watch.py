@@ -2,9 +2,10 @@
 
     soccerzoo watch --env ENV [--checkpoint FILE | --policy random|scripted] [--env-arg KEY=VALUE ...]
                     [--episodes N] [--seed S] [--save FILE.rrd] [--connect URL] [--spawn] [--row-logging]
+                    [--no-progress]
     soccerzoo replay FILE.rrd [--summary]
     soccerzoo heatmap SOURCE [SOURCE] [--env ENV] [--env-arg KEY=VALUE ...] [--episodes N] [--seed S]
-                      [--bins NX NY] [--labels A [B]] [--out FILE.png] [--save FILE.rrd]
+                      [--bins NX NY] [--labels A [B]] [--out FILE.png] [--save FILE.rrd] [--no-progress]
 
 ``watch`` records episodes of a trained policy (``--checkpoint``, its environment and
 arguments come with it) or a reference policy (``--policy``, default ``scripted``, with
@@ -61,6 +62,7 @@ def record_episodes(
     seed: int,
     path: str | os.PathLike[str] | None,
     config: Any = None,
+    progress: str | None = None,
 ) -> Path | None:
     """Record ``episodes`` episodes (seeds ``seed, seed + 1, ...``, as the evaluation plays them)
     of ``make_policy(env)`` on the ParallelEnv of ``env_name`` (``vsss``, ``corner_kick``,
@@ -70,8 +72,10 @@ def record_episodes(
     ``config`` (a :class:`~soccerzoo.envs.recording.RecordingConfig`) replaces ``path`` to
     stream to a viewer or record differently (``columnar=False``, ...); its ``path`` is used.
     The output is checked before anything runs (bad paths and unwritable folders raise).
+    ``progress``: a progress bar over the episodes with this label (and each one's steps).
     """
     from soccerzoo.baselines.common.envs import make_parallel_env
+    from soccerzoo.baselines.common.progress import progress_bar, tick
     from soccerzoo.envs.recording import RecordingConfig, RecordingWrapper
 
     if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
@@ -81,24 +85,32 @@ def record_episodes(
     elif path is not None:
         raise ValueError("give path or config, not both")
     env = RecordingWrapper(make_parallel_env(env_name, env_args), config, name=f"{env_name}")
+    bar = progress_bar(episodes, progress, unit="episode", enabled=progress is not None)
     try:
         policy = make_policy(env)
         for i in range(episodes):
             obs, infos = env.reset(seed=seed + i)
+            steps = 0
             while env.agents:
                 obs, _rewards, _terminations, _truncations, infos = env.step(policy(obs, infos))
+                steps += 1
+                tick(bar, steps, i, episodes)
+            bar.update(1)
     except BaseException:
+        bar.close()
         env.abort()  # an old file at path keeps its contents
         raise
+    bar.close()
     env.close()
     return env.path
 
 
 # -- heat maps --------------------------------------------------------------------------------
-def heatmap_positions(source: str, *, env: str | None, env_args: dict, episodes: int, seed: int) -> tuple:
+def heatmap_positions(source: str, *, env: str | None, env_args: dict, episodes: int, seed: int,
+                      progress: str | None = None) -> tuple:  # fmt: skip
     """``(ball positions (n, 2), pitch)`` of a heat-map SOURCE: an ``.rrd`` recording, a
     checkpoint, or ``random`` / ``scripted`` on ``env`` (evaluation episodes), home team
-    attacking +x."""
+    attacking +x. ``progress``: a labelled progress bar over the episodes played."""
     from soccerzoo.envs.recording.reading import ball_positions, refuse_special_file
 
     if source.endswith(".rrd"):
@@ -121,12 +133,12 @@ def heatmap_positions(source: str, *, env: str | None, env_args: dict, episodes:
         from soccerzoo.envs.engine.geometry import ROBOCUP_3D
 
         records = run_episodes(spec.env, spec.env_args, spec.make_policy, episodes=episodes, seed=seed,
-                               keep_ball_positions=True)  # fmt: skip
+                               keep_ball_positions=True, progress=progress)  # fmt: skip
         parts = [np.asarray(r.extra["ball_positions"], dtype=np.float64).reshape(-1, 2) for r in records]
         return np.concatenate(parts), ROBOCUP_3D
     with tempfile.TemporaryDirectory(prefix="soccerzoo-heatmap-") as tmp:
         path = record_episodes(spec.env, spec.env_args, spec.make_policy, episodes=episodes, seed=seed,
-                               path=Path(tmp) / "episodes.rrd")  # fmt: skip
+                               path=Path(tmp) / "episodes.rrd", progress=progress)  # fmt: skip
         return ball_positions(path)
 
 
@@ -144,6 +156,7 @@ def add_parsers(commands: Any) -> None:
     watch.add_argument("--connect", metavar="URL", help="stream to a viewer at rerun+http://HOST:PORT/proxy")
     watch.add_argument("--spawn", action="store_true", help="spawn a viewer (the default without --save/--connect)")
     watch.add_argument("--row-logging", action="store_true", help="log frame by frame instead of in columns")
+    watch.add_argument("--no-progress", action="store_true", help="no progress bar")
 
     replay = commands.add_parser("replay", help="open a recording (.rrd) in the rerun viewer")
     replay.add_argument("file", help="an .rrd file written by soccerzoo watch")
@@ -160,6 +173,7 @@ def add_parsers(commands: Any) -> None:
     heat.add_argument("--labels", nargs="+", help="panel titles (default: the sources)")
     heat.add_argument("--out", default="heatmap.png", help="the PNG to write (default heatmap.png)")
     heat.add_argument("--save", metavar="FILE.rrd", help="also log the heat maps to this rerun recording")
+    heat.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
 def run(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
@@ -200,8 +214,9 @@ def _watch(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         refuse_special_file(args.checkpoint, "checkpoint")
     spec = resolve_policy(args.env, checkpoint=args.checkpoint, policy=args.policy, env_args=_env_args(args.env_arg))
     start = time.perf_counter()
+    label = None if args.no_progress else f"watch {spec.label}"
     path = record_episodes(spec.env, spec.env_args, spec.make_policy, episodes=args.episodes, seed=args.seed,
-                           path=None, config=config)  # fmt: skip
+                           path=None, config=config, progress=label)  # fmt: skip
     seconds = time.perf_counter() - start
     where = []
     if path is not None:
@@ -259,8 +274,9 @@ def _heatmap(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     bins = tuple(args.bins) if args.bins else DEFAULT_BINS
     maps, pitch = {}, None
     for source, label in zip(args.sources, labels):
+        bar = None if args.no_progress or source.endswith(".rrd") else f"heatmap {label}"
         positions, p = heatmap_positions(source, env=args.env, env_args=env_args, episodes=args.episodes,
-                                         seed=args.seed)  # fmt: skip
+                                         seed=args.seed, progress=bar)  # fmt: skip
         if pitch is not None and p != pitch:
             raise ValueError("the two sources are on different pitches: their heat maps do not compare")
         pitch = p

@@ -28,6 +28,7 @@ import numpy as np
 from ..metrics import EpisodeRecord, summarise_episodes
 from .config import ENVS
 from .envs import env_info, make_parallel_env
+from .progress import tick
 
 __all__ = [
     "Policy",
@@ -51,18 +52,29 @@ def run_episodes(
     episodes: int,
     seed: int,
     keep_ball_positions: bool = False,
+    progress: str | None = None,
+    leave: bool = True,
 ) -> list[EpisodeRecord]:
     """Play ``episodes`` episodes with seeds ``seed, seed + 1, ...``; one record each.
 
     ``make_policy(env)`` builds the policy for the environment instance (reference policies
-    need its spaces or configuration).
+    need its spaces or configuration). ``progress``: a progress bar over the episodes with this
+    label (``leave=False``: it disappears when done).
     """
+    from .progress import progress_bar
+
     info = env_info(env_name, env_args)
     env = make_parallel_env(env_name, env_args)
+    bar = progress_bar(episodes, progress, unit="episode", enabled=progress is not None, leave=leave)
     try:
         policy = make_policy(env)
-        return [_episode(env, info.kind, policy, seed + i, keep_ball_positions) for i in range(episodes)]
+        records = []
+        for i in range(episodes):
+            records.append(_episode(env, info.kind, policy, seed + i, keep_ball_positions, bar, (i, episodes)))
+            bar.update(1)
+        return records
     finally:
+        bar.close()
         env.close()
 
 
@@ -74,28 +86,37 @@ def evaluate(
     episodes: int,
     seed: int,
     final_difficulty: float | None = None,
+    progress: str | None = None,
+    leave: bool = True,
 ) -> dict[str, Any]:
-    """The standard per-run metrics (:func:`~soccerzoo.baselines.metrics.summarise_episodes`)."""
-    records = run_episodes(env_name, env_args, make_policy, episodes=episodes, seed=seed)
+    """The standard per-run metrics (:func:`~soccerzoo.baselines.metrics.summarise_episodes`);
+    ``progress``, ``leave``: a labelled progress bar, as :func:`run_episodes`."""
+    records = run_episodes(env_name, env_args, make_policy, episodes=episodes, seed=seed, progress=progress,
+                           leave=leave)  # fmt: skip
     return summarise_episodes(records, final_difficulty=final_difficulty)
 
 
-def _episode(env: Any, kind: str, policy: Policy, seed: int, keep_ball_positions: bool) -> EpisodeRecord:
+def _episode(env: Any, kind: str, policy: Policy, seed: int, keep_ball_positions: bool, bar: Any = None,
+             which: tuple[int, int] = (0, 1)) -> EpisodeRecord:  # fmt: skip
     obs, infos = env.reset(seed=seed)
     agents = list(env.agents)
     returns = dict.fromkeys(agents, 0.0)
-    steps, goal_time, last_infos = 0, None, infos
+    # infos hold numbers only: outcomes, scores and match statistics are in env.details
+    steps, goal_time, last_infos = 0, None, dict(env.details)
     dt = _step_seconds(env, kind)
     while env.agents:
         actions = policy(obs, infos)
         obs, rewards, terminations, truncations, infos = env.step(actions)
         steps += 1
+        if bar is not None:
+            tick(bar, steps, *which)
         for agent, reward in rewards.items():
             returns[agent] += float(reward)
-        if infos:
-            last_infos = infos
+        details = env.details
+        if details:
+            last_infos = dict(details)
         if goal_time is None:
-            goal_time = _goal_time(kind, infos, steps, dt)
+            goal_time = _goal_time(kind, details, steps, dt)
         if all(terminations.get(a, False) or truncations.get(a, False) for a in agents):
             break
     return _record(kind, agents, returns, steps, goal_time, last_infos, keep_ball_positions)

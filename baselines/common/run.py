@@ -61,6 +61,7 @@ from .resume import (
     write_resume,
 )
 from .run_log import RunLog
+from .text import plural
 from .torchrl_env import GROUP, BatchedTorchRLEnv
 
 __all__ = ["Run", "Interrupted", "RESULT_VERSION", "ResumeError", "rng_state", "set_rng_state"]
@@ -143,7 +144,9 @@ class Run:
             self.env.set_difficulty(self.curriculum.difficulty)
         self.out.mkdir(parents=True, exist_ok=True)
         atomic_write_text(self.out / "config.toml", to_toml(config))
-        self.log = RunLog(self.out, self.total_steps, resume_step=self.progress.steps, progress=progress)
+        self.show_progress = progress
+        self.log = RunLog(self.out, self.total_steps, resume_step=self.progress.steps, progress=progress,
+                          label=f"train {config.algo} on {config.env}")  # fmt: skip
         self.curve: list[dict[str, Any]] = list(self.resume_state["curve"]) if self.resume_state else []
         self.wall = float(self.resume_state["wall"]) if self.resume_state else 0.0  # training seconds so far
         self._clock: float | None = None  # when the running piece of training started
@@ -292,8 +295,11 @@ class Run:
             scalars["train/difficulty"] = difficulty
         return scalars
 
-    def evaluate(self, policy: Any) -> dict[str, float]:
-        """The standard metrics of ``policy`` on the held-out seeds, as ``eval/...`` scalars."""
+    def evaluate(self, policy: Any, *, final: bool = False) -> dict[str, float]:
+        """The standard metrics of ``policy`` on the held-out seeds, as ``eval/...`` scalars.
+
+        With the progress bar on, the evaluation has its own labelled bar under training's (the
+        final one stays; the periodic ones disappear when done)."""
         train = self.config.train
         env_args = dict(self.config.env_args)
         if self.curriculum is not None:
@@ -307,12 +313,18 @@ class Run:
                 episodes=train.eval_episodes,
                 seed=train.eval_seed,
                 final_difficulty=self.curriculum.difficulty if self.curriculum is not None else None,
+                progress=self._evaluation_label(final) if self.show_progress else None,
+                leave=final,
             )
         finally:
             policy.train()
         entry = {"step": self.progress.steps, **{k: _plain(v) for k, v in metrics.items()}}
         self.curve.append(entry)
         return {f"eval/{k}": v for k, v in metrics.items() if isinstance(v, (int, float)) and not isinstance(v, bool)}
+
+    def _evaluation_label(self, final: bool) -> str:
+        what = "final evaluation" if final else f"evaluation at step {self.progress.steps}"
+        return f"{what} ({plural(self.config.train.eval_episodes, 'held-out episode')})"
 
     def metadata(self) -> dict[str, Any]:
         return {
@@ -363,7 +375,8 @@ class Run:
 
     def finish(self, policy: Any, modules: dict[str, Any]) -> dict[str, Any]:
         """Final evaluation, final checkpoint and ``result.json``; returns the result."""
-        scalars = self.evaluate(policy)
+        self.log.finish_training()  # training's bar closes at 100%; the evaluation gets its own
+        scalars = self.evaluate(policy, final=True)
         self.log.log(self.progress.steps, scalars)
         self.log.close()
         save_checkpoint(self.out / "checkpoints" / "final.pt", {"policy": policy.state_dict()}, self.metadata())

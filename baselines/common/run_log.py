@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import json
 import math
-import sys
 import time
 from pathlib import Path
 from typing import Any
@@ -24,7 +23,7 @@ class RunLog:
     """Scalars of one run in ``out`` (see the module docs)."""
 
     def __init__(self, out: Path, total_steps: int, *, resume_step: int = 0, progress: bool = True,
-                 tensorboard: bool = True):  # fmt: skip
+                 tensorboard: bool = True, label: str = "train"):  # fmt: skip
         self.out = Path(out)
         self.out.mkdir(parents=True, exist_ok=True)
         self.jsonl = self.out / "log.jsonl"
@@ -46,9 +45,9 @@ class RunLog:
                 self._writer = None
         self._bar = None
         if progress:
-            from tqdm import tqdm
+            from .progress import progress_bar
 
-            self._bar = tqdm(total=total_steps, initial=resume_step, unit="step", dynamic_ncols=True, file=sys.stderr)
+            self._bar = progress_bar(total_steps, label, unit="step", initial=resume_step)
         self._step = resume_step
         self.last_eval: dict[str, float] = {}
 
@@ -82,13 +81,18 @@ class RunLog:
         if shown:
             self._bar.set_postfix(shown, refresh=False)
 
+    def finish_training(self) -> None:
+        """Training is over: close its progress bar (what follows, the final evaluation, has its own)."""
+        if self._bar is not None:
+            self._bar.close()
+            self._bar = None
+
     def close(self) -> None:
         self._jsonl.close()
         self._csv.close()
         if self._writer is not None:
             self._writer.close()
-        if self._bar is not None:
-            self._bar.close()
+        self.finish_training()
 
     def _cut(self, step: int) -> None:
         """Drop what a killed run logged after the checkpoint it resumes from (``step`` 0: start anew)."""
