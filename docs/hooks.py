@@ -1,0 +1,258 @@
+"""MkDocs hooks: the pages' text that comes from the code and from committed files.
+
+A page asks for generated text with a directive alone on its line:
+
+* ``{{ docstring("soccerzoo.envs.vsss.vsss", picture="../images/vsss_v0.gif", alt="...") }}``: the
+  module's docstring (read from its source file, so building imports nothing of SoccerZoo's
+  simulators), with the picture inserted right after its first table (the PettingZoo standard
+  table) and Sphinx cross-reference roles (``:mod:`x```) turned into inline code;
+* ``{{ include("baselines/README.md") }}``: a file of the repository, links rewritten to stay
+  inside the site (a link to a file the site does not carry becomes its path in code);
+* ``{{ cli_help() }}``: ``--help`` of the ``soccerzoo`` command and of every subcommand, from
+  ``soccerzoo.cli.build_parser()``;
+* ``{{ benchmark_results("benchmark/results") }}``: every committed benchmark JSON file of the
+  folder as tables, with the machine, date, commit and command that produced it.
+
+The leaderboard's committed tables (``leaderboards/**/*.md`` and their plots) are added to the
+site under ``leaderboard/`` as they are, so that their links between pages work.
+
+An unknown directive, a module without a docstring or a missing file stops the build.
+"""
+
+from __future__ import annotations
+
+import ast
+import importlib
+import json
+import os
+import posixpath
+import re
+from pathlib import Path
+from typing import Any
+
+ROOT = Path(__file__).resolve().parents[1]  # the repository root: the soccerzoo package
+LEADERBOARD_DIR = "leaderboard"  # where the leaderboard's tables go in the site
+
+DIRECTIVE = re.compile(r"^\{\{\s*(\w+)\((.*)\)\s*\}\}\s*$", re.MULTILINE)
+ROLE = re.compile(r":(?:py:)?(?:mod|class|meth|func|data|attr|obj|exc|const|ref):`(~?)([^`]+)`")
+LINK = re.compile(r"(!?\[[^\]]*\])\(([^)\s]+)\)")
+
+
+# -- reading the code ----------------------------------------------------------------------------
+def module_path(module: str) -> Path:
+    """The source file of a ``soccerzoo.*`` module (the repository root is the package)."""
+    parts = module.split(".")
+    if parts[0] != "soccerzoo":
+        raise ValueError(f"not a soccerzoo module: {module}")
+    base = ROOT.joinpath(*parts[1:])
+    for candidate in (base.with_suffix(".py"), base / "__init__.py"):
+        if candidate.is_file():
+            return candidate
+    raise FileNotFoundError(f"no source file for {module} (looked for {base}.py and {base}/__init__.py)")
+
+
+def module_docstring(module: str) -> str:
+    """``module.__doc__``, cleaned as ``inspect.cleandoc`` does: read from the source file where
+    the docstring is a literal (no import, so no kernels compile), imported otherwise."""
+    text = ast.get_docstring(ast.parse(module_path(module).read_text(encoding="utf-8")), clean=True)
+    if not text:
+        import inspect
+
+        text = inspect.cleandoc(importlib.import_module(module).__doc__ or "")
+    if not text:
+        raise ValueError(f"{module} has no docstring")
+    return text
+
+
+def markdown_of_docstring(text: str) -> str:
+    """A docstring as Markdown: Sphinx roles to inline code, reST's ``Text::`` to ``Text:``."""
+    text = ROLE.sub(lambda m: f"`{m.group(2).split('.')[-1] if m.group(1) else m.group(2)}`", text)
+    return re.sub(r"(\S)::\n\n", r"\1:\n\n", text)
+
+
+def insert_after_first_table(text: str, block: str) -> str:
+    """``block`` after the first Markdown table of ``text`` (at the end when there is none)."""
+    lines = text.splitlines()
+    start = next((i for i, line in enumerate(lines) if line.lstrip().startswith("|")), None)
+    if start is None:
+        return text.rstrip() + "\n\n" + block + "\n"
+    end = start
+    while end < len(lines) and lines[end].lstrip().startswith("|"):
+        end += 1
+    return "\n".join([*lines[:end], "", block, "", *lines[end:]]) + "\n"
+
+
+def docstring(module: str, picture: str | None = None, alt: str = "", caption: str = "") -> str:
+    text = markdown_of_docstring(module_docstring(module))
+    if picture:
+        figure = f"![{alt or module}]({picture})"
+        if caption:
+            figure += f"\n\n*{caption}*"
+        text = insert_after_first_table(text, figure)
+    source = module_path(module).relative_to(ROOT).as_posix()
+    return text.rstrip() + f"\n\n---\n\n*This page is the docstring of `{module}` (`{source}`).*\n"
+
+
+# -- repository files ------------------------------------------------------------------------------
+def _rewrite_links(text: str, source: str, page_uri: str, files: Any) -> str:
+    """Links of the repository file ``source`` as included in the page ``page_uri``: a target the
+    site carries (a page or an image of the docs, or a leaderboard table) is linked relative to the
+    page; anything else becomes its repository path in code."""
+
+    def fix(match: re.Match[str]) -> str:
+        label, target = match.group(1), match.group(2)
+        if re.match(r"^[a-z][a-z0-9+.-]*:", target) or target.startswith("#"):
+            return match.group(0)  # a URL or an anchor of this page
+        path, _, anchor = target.partition("#")
+        repo_path = posixpath.normpath(posixpath.join(posixpath.dirname(source), path))
+        candidates = [repo_path]
+        if repo_path.startswith("leaderboards/"):
+            candidates.append(LEADERBOARD_DIR + repo_path[len("leaderboards") :])
+        for uri in candidates:
+            if files is not None and files.get_file_from_path(uri) is not None:
+                rel = posixpath.relpath(uri, posixpath.dirname(page_uri) or ".")
+                return f"{label}({rel}{'#' + anchor if anchor else ''})"
+        if label.startswith("!"):
+            raise FileNotFoundError(f"{source} shows {target}, which the site does not carry")
+        return f"{label[1:-1]} (`{repo_path}`)"
+
+    return LINK.sub(fix, text)
+
+
+def include(path: str, shift_headings: int = 0, _page: Any = None, _files: Any = None) -> str:
+    file = ROOT / path
+    if not file.is_file():
+        raise FileNotFoundError(f"include: no file {path}")
+    text = file.read_text(encoding="utf-8")
+    if shift_headings:
+        text = re.sub(r"^(#+) ", lambda m: "#" * (len(m.group(1)) + shift_headings) + " ", text, flags=re.M)
+    return _rewrite_links(text, path, _page.file.src_uri, _files)
+
+
+# -- the command line ------------------------------------------------------------------------------
+def _subcommands(parser: Any, prefix: str) -> list[tuple[str, Any]]:
+    import argparse
+
+    found = [(prefix, parser)]
+    for action in parser._actions:  # argparse keeps its subparsers here, there is no public accessor
+        if isinstance(action, argparse._SubParsersAction):
+            for name, sub in action.choices.items():
+                found.extend(_subcommands(sub, f"{prefix} {name}"))
+    return found
+
+
+def cli_help() -> str:
+    """Every ``--help`` of ``soccerzoo``, generated from the argparse parser at build time."""
+    saved = os.environ.get("COLUMNS")
+    os.environ["COLUMNS"] = "100"  # argparse wraps at the terminal's width: make it the same everywhere
+    try:
+        from soccerzoo.cli import build_parser
+
+        parser = build_parser()
+        parts = []
+        for prog, sub in _subcommands(parser, "soccerzoo"):
+            body = sub.format_help().rstrip()
+            level = "##" if prog.count(" ") <= 1 else "###"
+            parts.append(f"{level} `{prog}`\n\n```text\n$ {prog} --help\n{body}\n```\n")
+        return "\n".join(parts)
+    finally:
+        if saved is None:
+            os.environ.pop("COLUMNS", None)
+        else:
+            os.environ["COLUMNS"] = saved
+
+
+# -- committed benchmark output --------------------------------------------------------------------
+def _rate(row: dict[str, Any]) -> str:
+    rate, unit = float(row["rate"]), row["unit"]
+    if unit == "fraction":
+        return f"{rate:.3f}"
+    if unit == "s" or abs(rate) < 100:
+        return f"{rate:,.3f}"
+    return f"{rate:,.0f}"
+
+
+def _number(value: Any) -> str:
+    return f"{value:,.1f}" if isinstance(value, float) else str(value)
+
+
+def _machine_line(machine: dict[str, Any]) -> str:
+    words = [f"{machine.get('cpu', 'unknown CPU')}, {machine.get('cores', '?')} cores"]
+    if machine.get("platform"):
+        words.append(machine["platform"])
+    versions = ", ".join(f"{k} {machine[k]}" for k in ("python", "numpy", "numba", "torch", "pybullet") if k in machine)
+    if versions:
+        words.append(versions)
+    if machine.get("load_average"):
+        load = " / ".join(f"{v:.2f}" for v in machine["load_average"])
+        words.append(f"load average {load} (1 / 5 / 15 min, at the start)")
+    return "; ".join(words)
+
+
+def benchmark_results(folder: str, shift_headings: int = 0) -> str:
+    directory = ROOT / folder
+    files = sorted(directory.glob("*.json"))
+    if not files:
+        raise FileNotFoundError(f"benchmark_results: no JSON file in {folder}")
+    parts = []
+    for file in files:
+        data = json.loads(file.read_text(encoding="utf-8"))
+        rel = file.relative_to(ROOT).as_posix()
+        head = "#" * (2 + shift_headings)
+        lines = [f"{head} `{data.get('env', file.stem)}`", ""]
+        facts = [
+            ("file", f"`{rel}`"),
+            ("command", f"`{data['command']}`" if data.get("command") else None),
+            ("date", data.get("date")),
+            ("commit", f"`{data['commit']}`" if data.get("commit") else None),
+            ("machine", _machine_line(data.get("machine", {}))),
+        ]
+        lines += [f"* {k}: {v}" for k, v in facts if v]
+        known = {"name", "batch", "rate", "unit"}
+        details = any(set(row) - known for row in data["results"])  # e.g. the corner kick's counters
+        lines += ["", "| what | batch | rate | unit |" + (" details |" if details else "")]
+        lines.append("|---|---:|---:|---|" + ("---|" if details else ""))
+        for row in data["results"]:
+            name = str(row["name"])
+            indent = len(name) - len(name.lstrip(" "))  # "  of which ...": parts of the row above
+            name = "&emsp;" * (indent // 2) + name.strip().replace("|", "\\|")
+            line = f"| {name} | {row['batch']:,} | {_rate(row)} | {row['unit']} |"
+            if details:
+                extra = ", ".join(f"{k.replace('_', ' ')} {_number(v)}" for k, v in row.items() if k not in known)
+                line += f" {extra} |"
+            lines.append(line)
+        parts.append("\n".join(lines) + "\n")
+    return "\n".join(parts)
+
+
+# -- the hooks -----------------------------------------------------------------------------------
+DIRECTIVES = {"docstring": docstring, "include": include, "cli_help": cli_help, "benchmark_results": benchmark_results}
+
+
+def _call(source: str, page: Any, files: Any) -> str:
+    call = ast.parse(source.strip(), mode="eval").body
+    if not isinstance(call, ast.Call) or not isinstance(call.func, ast.Name) or call.func.id not in DIRECTIVES:
+        raise ValueError(f"{page.file.src_uri}: unknown directive {{{{ {source.strip()} }}}}")
+    args = [ast.literal_eval(a) for a in call.args]
+    kwargs = {k.arg: ast.literal_eval(k.value) for k in call.keywords}
+    if call.func.id == "include":
+        kwargs.update(_page=page, _files=files)
+    return DIRECTIVES[call.func.id](*args, **kwargs)
+
+
+def on_page_markdown(markdown: str, page: Any, config: Any, files: Any, **kwargs: Any) -> str:
+    return DIRECTIVE.sub(lambda m: _call(f"{m.group(1)}({m.group(2)})", page, files), markdown)
+
+
+def on_files(files: Any, config: Any, **kwargs: Any) -> Any:
+    """The leaderboard's committed tables and plots, under ``leaderboard/``."""
+    from mkdocs.structure.files import File
+
+    base = ROOT / "leaderboards"
+    for path in sorted(base.rglob("*")):
+        rel = path.relative_to(base)
+        if not path.is_file() or rel.parts[0] in ("results", "runs") or "results" in rel.parts:
+            continue
+        if path.suffix == ".md" or (path.suffix == ".png" and "plots" in rel.parts):
+            files.append(File.generated(config, f"{LEADERBOARD_DIR}/{rel.as_posix()}", abs_src_path=str(path)))
+    return files
