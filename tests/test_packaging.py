@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import email.parser
 import subprocess
 import sys
 import sysconfig
@@ -31,6 +32,20 @@ def test_wheel_installs_and_runs_in_a_clean_venv(tmp_path):
                     "soccerzoo/envs/recording/recorder.py", "soccerzoo/leaderboards/runner.py",
                     "soccerzoo/baselines/configs/vsss_sac.toml"):  # fmt: skip
         assert package in names, package
+    # the licence (PEP 639: an SPDX expression and the file in the metadata) and the PEP 561 marker
+    assert "soccerzoo/py.typed" in names
+    (dist_info,) = {n.split("/")[0] for n in names if n.split("/")[0].endswith(".dist-info")}
+    assert f"{dist_info}/licenses/LICENSE" in names, sorted(n for n in names if n.startswith(dist_info))
+    with zipfile.ZipFile(wheel) as zf:
+        metadata = email.parser.Parser().parsestr(zf.read(f"{dist_info}/METADATA").decode())
+        licence = zf.read(f"{dist_info}/licenses/LICENSE").decode()
+    assert metadata["License-Expression"] == "MIT"
+    assert metadata.get_all("License-File") == ["LICENSE"]
+    assert "MIT License" in licence and "Copyright (c) 2026 SoccerZoo developers" in licence
+    classifiers = metadata.get_all("Classifier")
+    assert "Programming Language :: Python :: 3.11" in classifiers and "Typing :: Typed" in classifiers
+    assert not any(c.startswith("License ::") for c in classifiers)  # not with a license expression
+    assert metadata["Requires-Python"] == ">=3.11" and "Project-URL" not in metadata  # no public host yet
 
     env_dir = tmp_path / "venv"
     venv.create(env_dir, with_pip=False)
