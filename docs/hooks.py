@@ -35,7 +35,10 @@ LEADERBOARD_DIR = "leaderboard"  # where the leaderboard's tables go in the site
 
 DIRECTIVE = re.compile(r"^\{\{\s*(\w+)\((.*)\)\s*\}\}\s*$", re.MULTILINE)
 ROLE = re.compile(r":(?:py:)?(?:mod|class|meth|func|data|attr|obj|exc|const|ref):`(~?)([^`]+)`")
-LINK = re.compile(r"(!?\[[^\]]*\])\(([^)\s]+)\)")
+# code (fenced blocks, inline spans) is matched first so that links are looked for outside it only
+LINK = re.compile(
+    r"(?P<code>^```.*?^```|``.+?``|`[^`\n]+`)|(?P<label>!?\[[^\]\n]*\])\((?P<target>[^)\s]+)\)", re.S | re.M
+)
 
 
 # -- reading the code ----------------------------------------------------------------------------
@@ -82,25 +85,32 @@ def insert_after_first_table(text: str, block: str) -> str:
     return "\n".join([*lines[:end], "", block, "", *lines[end:]]) + "\n"
 
 
-def docstring(module: str, picture: str | None = None, alt: str = "", caption: str = "") -> str:
+def docstring(
+    module: str, picture: str | None = None, alt: str = "", caption: str = "", _page: Any = None, _files: Any = None
+) -> str:
+    source = module_path(module).relative_to(ROOT).as_posix()
     text = markdown_of_docstring(module_docstring(module))
+    if _page is not None:  # a docstring's links to repository files, as an included file's
+        text = _rewrite_links(text, source, _page.file.src_uri, _files, missing_images="text")
     if picture:
         figure = f"![{alt or module}]({picture})"
         if caption:
             figure += f"\n\n*{caption}*"
         text = insert_after_first_table(text, figure)
-    source = module_path(module).relative_to(ROOT).as_posix()
     return text.rstrip() + f"\n\n---\n\n*This page is the docstring of `{module}` (`{source}`).*\n"
 
 
 # -- repository files ------------------------------------------------------------------------------
-def _rewrite_links(text: str, source: str, page_uri: str, files: Any) -> str:
+def _rewrite_links(text: str, source: str, page_uri: str, files: Any, missing_images: str = "error") -> str:
     """Links of the repository file ``source`` as included in the page ``page_uri``: a target the
     site carries (a page or an image of the docs, or a leaderboard table) is linked relative to the
-    page; anything else becomes its repository path in code."""
+    page; anything else becomes its repository path in code (a missing image stops the build
+    unless ``missing_images="text"``)."""
 
     def fix(match: re.Match[str]) -> str:
-        label, target = match.group(1), match.group(2)
+        if match.group("code"):
+            return match.group(0)
+        label, target = match.group("label"), match.group("target")
         if re.match(r"^[a-z][a-z0-9+.-]*:", target) or target.startswith("#"):
             return match.group(0)  # a URL or an anchor of this page
         path, _, anchor = target.partition("#")
@@ -108,13 +118,15 @@ def _rewrite_links(text: str, source: str, page_uri: str, files: Any) -> str:
         candidates = [repo_path]
         if repo_path.startswith("leaderboards/"):
             candidates.append(LEADERBOARD_DIR + repo_path[len("leaderboards") :])
+        if repo_path.startswith("docs/"):
+            candidates.append(repo_path[len("docs/") :])
         for uri in candidates:
             if files is not None and files.get_file_from_path(uri) is not None:
                 rel = posixpath.relpath(uri, posixpath.dirname(page_uri) or ".")
                 return f"{label}({rel}{'#' + anchor if anchor else ''})"
-        if label.startswith("!"):
+        if label.startswith("!") and missing_images == "error":
             raise FileNotFoundError(f"{source} shows {target}, which the site does not carry")
-        return f"{label[1:-1]} (`{repo_path}`)"
+        return f"{label.lstrip('!')[1:-1]} (`{repo_path}`)"
 
     return LINK.sub(fix, text)
 
@@ -235,12 +247,16 @@ def _call(source: str, page: Any, files: Any) -> str:
         raise ValueError(f"{page.file.src_uri}: unknown directive {{{{ {source.strip()} }}}}")
     args = [ast.literal_eval(a) for a in call.args]
     kwargs = {k.arg: ast.literal_eval(k.value) for k in call.keywords}
-    if call.func.id == "include":
+    if call.func.id in ("include", "docstring"):
         kwargs.update(_page=page, _files=files)
     return DIRECTIVES[call.func.id](*args, **kwargs)
 
 
 def on_page_markdown(markdown: str, page: Any, config: Any, files: Any, **kwargs: Any) -> str:
+    uri = page.file.src_uri
+    if uri.startswith(LEADERBOARD_DIR + "/"):  # a committed table: links to what the site lacks become paths
+        source = "leaderboards" + uri[len(LEADERBOARD_DIR) :]
+        return _rewrite_links(markdown, source, uri, files, missing_images="text")
     return DIRECTIVE.sub(lambda m: _call(f"{m.group(1)}({m.group(2)})", page, files), markdown)
 
 
