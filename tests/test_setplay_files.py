@@ -34,6 +34,7 @@ from soccerzoo.envs.full_match.setplays.files import (
 from soccerzoo.envs.full_match.setplays.language import (
     ACTIONS,
     CONDITION_LEAVES,
+    CONDITION_OPS,
     LIMITS,
     TRUE,
     Behaviour,
@@ -334,10 +335,12 @@ def test_schema_file_in_sync():
 
 def test_schema_covers_the_vocabulary():
     assert SCHEMA["$schema"] == "https://json-schema.org/draft/2020-12/schema"
-    leaves = [v["properties"]["op"].get("const") for v in SCHEMA["$defs"]["condition"]["oneOf"]]
+    leaves = [v["if"]["properties"]["op"].get("const") for v in SCHEMA["$defs"]["condition"]["allOf"]]
     assert set(CONDITION_LEAVES) <= set(leaves)
-    actions = [v["properties"]["action"]["const"] for v in SCHEMA["$defs"]["behaviour"]["oneOf"]]
+    assert SCHEMA["$defs"]["condition"]["properties"]["op"]["enum"] == [*CONDITION_OPS, *CONDITION_LEAVES]
+    actions = [v["if"]["properties"]["action"]["const"] for v in SCHEMA["$defs"]["behaviour"]["allOf"]]
     assert actions == list(ACTIONS)
+    assert SCHEMA["$defs"]["region"]["properties"]["zone"]["enum"] == files.zone_names()
     assert set(SCHEMA["properties"]) == set(small_dict())
     assert set(SCHEMA["$defs"]["step"]["properties"]) == set(small_dict()["steps"][0])
 
@@ -482,7 +485,9 @@ def test_condition_fields_checked(tmp_path):
     d["abort"] = {"op": "ball_owner", "target": "nobody"}
     assert_error(write_json(tmp_path, d), "abort.target", "nobody")
     d["abort"] = {"op": "not", "children": [{"op": "true"}, {"op": "false"}]}
-    assert_error(write_json(tmp_path, d), "abort", "exactly one operand")
+    assert_error(write_json(tmp_path, d), "abort.children", "a list of one condition", "2 items")
+    d["abort"] = {"op": "and", "children": [{"op": "true"}]}
+    assert_error(write_json(tmp_path, d), "abort.children", "1 items, fewer than the 2 needed")
 
 
 def test_cycle_of_steps(tmp_path):
@@ -502,7 +507,8 @@ def test_cycle_of_steps(tmp_path):
         (lambda d: d["steps"][0]["ours"][0].update(y=True), "steps[0].ours[0].y", ["number", "true"]),
         (lambda d: d["steps"][0].update(wait_time=None), "steps[0].wait_time", ["number", "null"]),
         (lambda d: d.update(invertible=1), "invertible", ["true or false"]),
-        (lambda d: d["steps"][0].update(id=0.0), "steps[0].id", ["integer"]),
+        (lambda d: d["steps"][0].update(id=0.5), "steps[0].id", ["integer", "0.5"]),  # 0.0 is JSON Schema's 0
+        (lambda d: d["steps"][0].update(id=10_000), "steps[0].id", ["integer in 0..9999"]),
         (lambda d: d["steps"][0].update(next_step="1"), "steps[0].next_step", ["integer"]),
         (lambda d: d.update(version="1"), "version", ["version 1"]),
         (lambda d: d.update(version=True), "version", ["version 1"]),
@@ -552,8 +558,21 @@ def test_setplay_from_dict_strict_on_python_values():
     assert info.value.where == "steps[0].id"
     d = small_dict()
     d["name"] = 10**5000
-    with pytest.raises(SetplayError, match="must be a string"):
+    with pytest.raises(SetplayError, match="name: is too large an integer"):
         setplay_from_dict(d)
+    d["name"] = 7
+    with pytest.raises(SetplayError, match="name: must be a string, got 7"):
+        setplay_from_dict(d)
+    d = small_dict()
+    d["steps"][0]["ours"] = tuple(d["steps"][0]["ours"])  # tuples read as lists
+    assert setplay_from_dict(d) == small_setplay()
+
+
+def test_integral_float_is_an_integer_as_in_json_schema():
+    d = small_dict()
+    d["steps"][0]["id"], d["steps"][0]["next_step"], d["steps"][1]["id"] = 0.0, 1.0, 1.0
+    sp = setplay_from_dict(d)
+    assert sp == small_setplay() and type(sp.steps[0].id) is int and type(sp.steps[0].next_step) is int
 
 
 def test_missing_file_and_not_a_file(tmp_path):

@@ -90,7 +90,9 @@ A condition is ``{"op": "and" | "or", "children": [two or more conditions]}``,
 ``{"op": "time_after", "value": SECONDS}`` (since the step began),
 ``{"op": "play_mode", "mode": PLAY_MODE}``. At most 16 levels deep and 256 nodes in all.
 
-A region is ``{"zone": Z}``, one of BahiaRT's named regions (``"field"``, a horizontal band
+A region is ``{"zone": Z}``, a named region (``"field"``; a fixed area of
+:data:`~.language.AREAS`: ``our_area``, ``their_area`` (the penalty areas), ``our_goal_mouth``,
+``their_goal_mouth``, ``our_half``, ``their_half``; or one of BahiaRT's bands: a horizontal band
 ``our_back``, ``our_middle``, ``our_front``, ``their_front``, ``their_middle``,
 ``their_back``, a vertical band ``far_right``, ``middle_right``, ``center_right``,
 ``center_left``, ``middle_left``, ``far_left``, or a horizontal and a vertical band joined
@@ -99,7 +101,8 @@ writer writes a named region as ``{"zone": Z}``; only a named region whose box i
 exactly the zone's (a mirrored one, off by rounding) is written with both keys, which reads
 back as that box labelled with the zone.
 
-Numbers may be written as integers where decimals are wanted (``5`` reads as ``5.0``);
+Numbers may be written as integers where decimals are wanted (``5`` reads as ``5.0``), and
+integers with a zero fraction (a step id ``1.0`` is ``1``, as JSON Schema counts it);
 ``true``/``false`` are never numbers; ``NaN`` and ``Infinity`` are rejected. The writer
 prints floats in Python's shortest round-tripping form, so reading a written set play gives
 back an equal one. Lines of the written file are at most about 100 characters, keys in
@@ -112,9 +115,29 @@ A *library* file holds several set plays::
 each entry a set play as above, with or without its own ``format`` and ``version`` keys.
 :func:`read_setplays` reads a one-set-play file, a library, an ``.sexp`` file, or a folder
 (every ``*.json`` and ``*.sexp`` file directly in it, sorted by name, hidden files skipped).
-:data:`SCHEMA` (also ``setplay.schema.json`` next to this module) is a JSON Schema of the
-one-set-play format for editors; it cannot say everything (roles that must exist, the step
-chain), which the readers check.
+Structure and meaning
+---------------------
+:data:`SCHEMA` (shipped as ``setplay.schema.json`` next to this module, Draft 2020-12) is the
+one description of the format's structure: it is generated here from :mod:`.language`'s
+vocabulary and limits (zones, play modes, actions, condition leaves and their fields, sizes),
+``python -m soccerzoo.envs.full_match.setplays.files --write-schema`` rewrites the file, and a
+test asserts the file equals it. Anyone can check a file without SoccerZoo::
+
+    import json, jsonschema
+    schema = json.load(open("setplay.schema.json"))
+    jsonschema.Draft202012Validator(schema).validate(json.load(open("my_play.json")))
+
+The reader checks a set play's structure against this same schema (compiled once to Python
+checks, the first rule broken reported with the JSON path of the place; the tests check the
+compiled checks against the ``jsonschema`` package on good and bad files), after the JSON text
+itself has passed the limits below (size, nesting, keys given twice, NaN and Infinity, huge
+integers, lone surrogates: what a schema cannot see once the text is parsed). Then
+:func:`~.language.check_setplay` checks what a schema cannot say: the roles used exist (and
+are not both ours and theirs), every step is on one chain from the first without cycles,
+behaviours and conditions name the right team's roles, ``abort_time`` is 0 or at least
+``wait_time``, boxes are not inverted, conditions are at most 16 levels and 256 nodes. A
+library's wrapper (``format``, ``version``, ``setplays``) is checked by the reader; each entry
+follows the schema, ``format`` and ``version`` optional.
 
 Strings hold no control characters (Unicode category Cc, such as a NUL byte or an escape, nor
 the line and paragraph separators U+2028 and U+2029); only the ``comment`` may hold tabs and
@@ -220,6 +243,7 @@ from ...engine.atomic import atomic_write_text
 from ...engine.validation import excerpt
 from .language import (
     ACTIONS,
+    AREAS,
     CONDITION_LEAVES,
     CONDITION_OPS,
     HORIZONTAL_ZONES,
@@ -266,6 +290,8 @@ __all__ = [
     "parse_sexprs",
     "schema_text",
     "write_schema",
+    "zone_names",
+    "schema_error",
 ]
 
 FORMAT = "soccerzoo-setplay"
@@ -369,6 +395,8 @@ def _parse_constant(text: str) -> _Invalid:
 # to the end of the text: were it left unmatched, the search would start again at each of
 # its quotes, quadratic time on '"\\"\\"\\"...'
 _JSON_NESTING = re.compile(r'"[^"\\]*(?:\\.[^"\\]*)*(?:"|\\?\Z)|[\[\]{}]', re.S)
+_SURROGATE_ESCAPE = re.compile(r"\\u[dD][89a-fA-F]")  # how a lone surrogate gets into parsed text
+_SURROGATE = re.compile("[\ud800-\udfff]")
 
 
 def _line_col(text: str, pos: int) -> str:
@@ -407,7 +435,32 @@ def _decode(data: bytes, source: str | None) -> str:
         ) from None
 
 
+def _check_text_values(where: str, value: Any) -> None:
+    """The first key given twice, number JSON cannot hold here (:class:`_Invalid`) or lone
+    surrogate, in document order: what a JSON Schema cannot see once the text is parsed."""
+    if isinstance(value, _Invalid):
+        problem = "is too large an integer" if value.text.startswith("an integer") else "must be a finite number"
+        raise SetplayError(where, f"{problem}, got {value.text}")
+    if isinstance(value, str):
+        if _SURROGATE.search(value):
+            raise SetplayError(where, "holds a lone surrogate (a \\ud800-\\udfff escape): not Unicode text")
+    elif isinstance(value, dict):
+        duplicates = getattr(value, "duplicates", ())
+        if duplicates:
+            raise SetplayError(_join(where, _clip(duplicates[0])), "key given twice in one object")
+        for k, v in value.items():
+            if _SURROGATE.search(k):
+                raise SetplayError(f"{where} (a key)", "holds a lone surrogate: not Unicode text")
+            _check_text_values(_join(where, _clip(k)), v)
+    elif isinstance(value, list):
+        for i, v in enumerate(value):
+            _check_text_values(f"{where}[{i}]", v)
+
+
 def _parse_json(text: str | bytes, source: str | None, limit: int = MAX_FILE_BYTES) -> Any:
+    """The JSON value of ``text``, every object an :class:`_Object`; :class:`SetplayError` for
+    text over ``limit``, nested deeper than :data:`MAX_DEPTH`, with a key given twice, NaN,
+    Infinity, an integer of more than 20 digits or a lone surrogate, naming the place."""
     if isinstance(text, (bytes, bytearray)):
         if len(text) > limit:
             raise SetplayError("", f"{len(text)} bytes, more than the limit of {limit}", source)
@@ -417,9 +470,29 @@ def _parse_json(text: str | bytes, source: str | None, limit: int = MAX_FILE_BYT
     if len(text) > limit:
         raise SetplayError("", f"{len(text)} characters, more than the limit of {limit}", source)
     text = text.removeprefix("\ufeff")
+    odd: list[bool] = []  # whether anything needs _check_text_values (rarely: it walks the whole value)
+
+    def pairs(items: list[tuple[str, Any]]) -> _Object:
+        obj = _object_pairs(items)
+        if obj.duplicates:
+            odd.append(True)
+        return obj
+
+    def integer(digits: str) -> int | _Invalid:
+        if len(digits) > 20:
+            odd.append(True)
+        return _parse_int(digits)
+
+    def constant(name: str) -> _Invalid:
+        odd.append(True)
+        return _parse_constant(name)
+
     try:
         _check_json_depth(text, max(1, limit // _BYTES_PER_CONTAINER))
-        return json.loads(text, object_pairs_hook=_object_pairs, parse_constant=_parse_constant, parse_int=_parse_int)
+        value = json.loads(text, object_pairs_hook=pairs, parse_constant=constant, parse_int=integer)
+        if odd or _SURROGATE_ESCAPE.search(text):
+            _check_text_values("", value)
+        return value
     except SetplayError as err:
         raise _resourced(err, source) from None
     except json.JSONDecodeError as err:
@@ -430,7 +503,35 @@ def _parse_json(text: str | bytes, source: str | None, limit: int = MAX_FILE_BYT
         raise SetplayError("", f"invalid JSON: {err}", source) from None
 
 
-# -- JSON values to set plays ------------------------------------------------------------------------
+def _plain_json(where: str, value: Any, depth: int = 1) -> Any:
+    """A value built in Python as the parser would have given it: tuples as lists, every key a
+    string, nesting at most :data:`MAX_DEPTH` (a cyclic value stops there), finite floats,
+    integers of at most 20 digits, no lone surrogates; :class:`SetplayError` naming the place."""
+    if depth > MAX_DEPTH:
+        raise SetplayError(where, f"nested deeper than {MAX_DEPTH} levels")
+    if isinstance(value, Mapping):
+        out = {}
+        for k, v in value.items():
+            if not isinstance(k, str):
+                raise SetplayError(where, f"keys must be strings, got {_show(k)}")
+            if _SURROGATE.search(k):
+                raise SetplayError(f"{where} (a key)", "holds a lone surrogate: not Unicode text")
+            out[k] = _plain_json(_join(where, _clip(k)), v, depth + 1)
+        return out
+    if isinstance(value, (list, tuple)):
+        return [_plain_json(f"{where}[{i}]", v, depth + 1) for i, v in enumerate(value)]
+    if isinstance(value, bool) or value is None:
+        return value
+    if isinstance(value, int) and abs(value) >= 10**20:
+        raise SetplayError(where, f"is too large an integer, got {_show(value)}")
+    if isinstance(value, float) and not math.isfinite(value):
+        raise SetplayError(where, f"must be a finite number, got {_show(value)}")
+    if isinstance(value, str) and _SURROGATE.search(value):
+        raise SetplayError(where, "holds a lone surrogate (a \\ud800-\\udfff escape): not Unicode text")
+    return value  # anything else is the schema's to refuse (not a JSON type)
+
+
+# -- JSON values: checks of single values (also the clustering artefact's) ----------------------
 def _obj(where: str, value: Any, required: Sequence[str], optional: Sequence[str], what: str) -> Mapping:
     if not isinstance(value, Mapping):
         raise SetplayError(where, f"must be an object {{...}} ({what}), got {_show(value)}")
@@ -502,169 +603,102 @@ def _pair(where: str, value: Any) -> tuple[float, float]:
     return (_num(f"{where}[0]", value[0]), _num(f"{where}[1]", value[1]))
 
 
-def _region(where: str, value: Any) -> Region:
-    d = _obj(where, value, (), ("zone", "box"), "a region")
-    if not d:
-        raise SetplayError(where, 'a region needs "zone" (a named region) or "box" ([x_min, x_max, y_min, y_max])')
-    zone, named = None, None
-    if "zone" in d:
-        zone = _str(_join(where, "zone"), d["zone"])
-        try:
-            named = Region.named(zone)
-        except SetplayError as err:
-            raise SetplayError(_join(where, "zone"), err.message) from None
+# -- JSON values to set plays: the schema checks the structure, check_setplay the meaning ------------
+def _region(d: Mapping) -> Region:
     if "box" not in d:
-        return named
-    w = _join(where, "box")
-    box = d["box"]
-    if not isinstance(box, (list, tuple)) or len(box) != 4:
-        raise SetplayError(w, f"must be [x_min, x_max, y_min, y_max], got {_show(box)}")
-    x0, x1, y0, y1 = (_num(f"{w}[{i}]", v) for i, v in enumerate(box))
-    return Region(x0, x1, y0, y1, zone)
+        return Region.named(d["zone"])
+    x0, x1, y0, y1 = (float(v) for v in d["box"])
+    return Region(x0, x1, y0, y1, d.get("zone"))
 
 
-def _condition(where: str, value: Any, depth: int = 1) -> Condition:
-    if not isinstance(value, Mapping):
-        raise SetplayError(where, f"must be an object {{...}} (a condition), got {_show(value)}")
-    # checked here as well as in check_setplay: a dict built in Python (or a cyclic one) must not recurse forever
-    if depth > LIMITS["condition_depth"]:
-        raise SetplayError(where, f"condition nested deeper than {LIMITS['condition_depth']} levels")
-    if "op" not in value:
-        raise SetplayError(where, 'missing key "op" (a condition needs one)')
-    op = _str(_join(where, "op"), value["op"])
+def _condition(d: Mapping) -> Condition:
+    op = d["op"]
     if op in CONDITION_OPS:
-        fields: tuple[str, ...] = ("children",)
-    elif op in CONDITION_LEAVES:
-        fields = CONDITION_LEAVES[op]
-    else:
-        known = list(CONDITION_OPS) + list(CONDITION_LEAVES)
-        raise SetplayError(_join(where, "op"), f"unknown condition {_clip(op)!r}; known: {known}")
-    d = _obj(where, value, ("op", *fields), (), f"a {op!r} condition")
-    if op in CONDITION_OPS:
-        w = _join(where, "children")
-        kids = _list(w, d["children"], LIMITS["condition_nodes"], "conditions")
-        children = tuple(_condition(f"{w}[{i}]", c, depth + 1) for i, c in enumerate(kids))
-        return Condition(op, children)
+        return Condition(op, tuple(_condition(c) for c in d["children"]))
     args: dict[str, Any] = {}
-    for name in fields:
-        w, v = _join(where, name), d[name]
-        if name == "region":
-            args[name] = _region(w, v)
-        elif name == "value":
-            args[name] = _num(w, v)
-        else:  # role, target, mode
-            args[name] = _str(w, v)
+    for name in CONDITION_LEAVES[op]:
+        v = d[name]
+        args[name] = _region(v) if name == "region" else float(v) if name == "value" else v
     return Condition(op, **args)
 
 
-def _placement(where: str, value: Any) -> Placement:
-    d = _obj(where, value, ("role", "x", "y"), (), "a placement")
-    role = _str(_join(where, "role"), d["role"])
-    return Placement(role, _num(_join(where, "x"), d["x"]), _num(_join(where, "y"), d["y"]))
-
-
-def _behaviour(where: str, value: Any) -> Behaviour:
-    d = _obj(where, value, ("role", "action"), ("point", "target"), "a behaviour")
-    point = _pair(_join(where, "point"), d["point"]) if "point" in d else None
-    target = _str(_join(where, "target"), d["target"]) if "target" in d else None
-    return Behaviour(_str(_join(where, "role"), d["role"]), _str(_join(where, "action"), d["action"]), point, target)
-
-
-def _step(where: str, value: Any) -> Step:
-    d = _obj(where, value, _STEP_REQUIRED, _STEP_OPTIONAL, "a step")
-    players = LIMITS["players"]
-    places = {}
-    for side in ("ours", "theirs"):
-        w = _join(where, side)
-        items = _list(w, d[side], players, "placements") if side in d else ()
-        places[side] = tuple(_placement(f"{w}[{i}]", p) for i, p in enumerate(items))
-    w = _join(where, "behaviours")
-    items = _list(w, d["behaviours"], players, "behaviours")
-    behaviours = tuple(_behaviour(f"{w}[{i}]", b) for i, b in enumerate(items))
+def _step(d: Mapping) -> Step:
+    place = lambda key: tuple(Placement(p["role"], float(p["x"]), float(p["y"])) for p in d.get(key, ()))
+    behaviours = tuple(
+        Behaviour(
+            b["role"],
+            b["action"],
+            (float(b["point"][0]), float(b["point"][1])) if "point" in b else None,
+            b.get("target"),
+        )
+        for b in d["behaviours"]
+    )
     next_step = d.get("next_step")
-    if next_step is not None:
-        next_step = _int(_join(where, "next_step"), next_step)
     return Step(
-        _int(_join(where, "id"), d["id"]),
-        _num(_join(where, "wait_time"), d["wait_time"]),
-        _num(_join(where, "abort_time"), d["abort_time"]),
-        places["ours"],
-        places["theirs"],
+        int(d["id"]),
+        float(d["wait_time"]),
+        float(d["abort_time"]),
+        place("ours"),
+        place("theirs"),
         behaviours,
-        next_step,
-        _condition(_join(where, "condition"), d["condition"]) if "condition" in d else TRUE,
+        None if next_step is None else int(next_step),
+        _condition(d["condition"]) if "condition" in d else TRUE,
     )
 
 
-def _check_header(where: str, d: Mapping, expected: str) -> None:
-    if "format" in d:
-        fmt = d["format"]
-        if fmt != expected or not isinstance(fmt, str):
-            other = LIBRARY_FORMAT if expected == FORMAT else FORMAT
-            hint = " (a library: read it with read_setplays)" if fmt == LIBRARY_FORMAT else ""
-            raise SetplayError(
-                _join(where, "format"),
-                f"must be {expected!r}{hint}, got {_show(fmt)}" + ("" if hint else f" (or {other!r} at the top)"),
-            )
-    if "version" in d:
-        version = d["version"]
-        if isinstance(version, bool) or version != VERSION or not isinstance(version, int):
-            raise SetplayError(_join(where, "version"), f"this SoccerZoo reads version {VERSION}, got {_show(version)}")
-
-
-def _setplay(where: str, value: Any, top: bool) -> Setplay:
-    header = ("format", "version")
-    required = (*header, *_SETPLAY_REQUIRED) if top else _SETPLAY_REQUIRED
-    optional = _SETPLAY_OPTIONAL if top else (*header, *_SETPLAY_OPTIONAL)
-    d = _obj(where, value, required, optional, "a set play")
-    _check_header(where, d, FORMAT)
-    roles = {}
-    for side in ("our_players", "their_players"):
-        w = _join(where, side)
-        items = _list(w, d[side], LIMITS["players"], "role names") if side in d else ()
-        roles[side] = tuple(_str(f"{w}[{i}]", r) for i, r in enumerate(items))
-    w = _join(where, "steps")
-    steps = _list(w, d["steps"], LIMITS["steps"], "steps")
+def _setplay(d: Mapping) -> Setplay:
+    """The set play of a value that follows :data:`SCHEMA` (not yet :func:`check_setplay`'d)."""
     return Setplay(
-        name=_str(_join(where, "name"), d["name"]),
-        play_mode=_str(_join(where, "play_mode"), d["play_mode"]),
-        kind=_str(_join(where, "kind"), d["kind"]),
-        ball=_pair(_join(where, "ball"), d["ball"]),
-        our_players=roles["our_players"],
-        their_players=roles["their_players"],
-        abort=_condition(_join(where, "abort"), d["abort"]) if "abort" in d else _FALSE,
-        steps=tuple(_step(f"{w}[{i}]", s) for i, s in enumerate(steps)),
-        invertible=_bool(_join(where, "invertible"), d["invertible"]) if "invertible" in d else True,
-        idea=_str(_join(where, "idea"), d["idea"]) if "idea" in d else "",
-        author=_str(_join(where, "author"), d["author"]) if "author" in d else "",
-        comment=_str(_join(where, "comment"), d["comment"], _COMMENT, lines=True) if "comment" in d else "",
+        name=d["name"],
+        play_mode=d["play_mode"],
+        kind=d["kind"],
+        ball=(float(d["ball"][0]), float(d["ball"][1])),
+        our_players=tuple(d["our_players"]),
+        their_players=tuple(d.get("their_players", ())),
+        abort=_condition(d["abort"]) if "abort" in d else _FALSE,
+        steps=tuple(_step(s) for s in d["steps"]),
+        invertible=d.get("invertible", True),
+        idea=d.get("idea", ""),
+        author=d.get("author", ""),
+        comment=d.get("comment", ""),
     )
+
+
+def _read_setplay(value: Any, entry: bool = False) -> Setplay:
+    """The set play of a parsed JSON value: its structure checked against :data:`SCHEMA`, then
+    its meaning by :func:`check_setplay` (``entry``: a library's, ``format`` and ``version`` optional)."""
+    _check_structure(value, entry)
+    return check_setplay(_setplay(value))
 
 
 def setplay_from_dict(d: Mapping[str, Any], source: str | None = None) -> Setplay:
     """The set play a dict of the JSON format describes (see the module docs), checked.
 
     Strict: unknown or missing keys and wrong types are :class:`SetplayError` naming the
-    place (``steps[2].behaviours[0].action``) and ``source`` (a file name, for messages).
+    place (``steps[2].behaviours[0].action``) and ``source`` (a file name, for messages). The
+    structure is :data:`SCHEMA`'s; a dict built in Python may hold tuples for lists.
     """
     try:
-        sp = _setplay("", d, top=True)
+        if not isinstance(d, _Object):  # not from the JSON reader, which has checked these already
+            d = _plain_json("", d)
+        return _read_setplay(d)
     except SetplayError as err:
         raise _resourced(err, source) from None
-    return check_setplay(sp, source)
 
 
 def _library(value: Any, source: str | None) -> list[Setplay]:
     try:
         d = _obj("", value, ("format", "version", "setplays"), (), "a set-play library")
-        _check_header("", d, LIBRARY_FORMAT)
+        version = d["version"]
+        if isinstance(version, bool) or version != VERSION or not isinstance(version, int):
+            raise SetplayError("version", f"this SoccerZoo reads version {VERSION}, got {_show(version)}")
         entries = _list("setplays", d["setplays"], MAX_SETPLAYS, "set plays")
     except SetplayError as err:
         raise _resourced(err, source) from None
     out = []
     for i, entry in enumerate(entries):
         try:
-            out.append(check_setplay(_setplay("", entry, top=False)))
+            out.append(_read_setplay(entry, entry=True))
         except SetplayError as err:
             raise _resourced(err, source, f"setplays[{i}]") from None
     return out
@@ -677,7 +711,10 @@ def _from_json(value: Any, source: str | None, library: bool) -> list[Setplay]:
         if not library:
             raise SetplayError("format", "this file is a library of set plays: read it with read_setplays", source)
         return _library(value, source)
-    return [setplay_from_dict(value, source)]
+    try:
+        return [_read_setplay(value)]
+    except SetplayError as err:
+        raise _resourced(err, source) from None
 
 
 def loads(text: str | bytes, source: str | None = None) -> Setplay:
@@ -1361,142 +1398,186 @@ def parse_sexpr(text: str, source: str | None = None) -> Setplay:
     return _parse_sexprs(text, source, MAX_FILE_BYTES, one=True)[0]
 
 
-# -- JSON Schema ---------------------------------------------------------------------------------------
+# -- JSON Schema: the one description of the format's structure ------------------------------------------
+# The schema is built here from language.py's vocabulary and limits; setplay.schema.json is its text
+# (a test asserts the file equals schema_text()). The reader checks a set play's structure against
+# this same dict, through _compile below, which implements exactly the keywords the schema uses
+# with JSON Schema 2020-12's meaning (the tests check it against the jsonschema package case by
+# case); what a schema cannot say (roles that exist, the step chain, condition depth) is
+# check_setplay's.
+def zone_names() -> list[str]:
+    """Every name a region's ``zone`` may take: what :meth:`~.language.Region.named` accepts."""
+    h, v = HORIZONTAL_ZONES, VERTICAL_ZONES
+    return ["field", *AREAS, *h, *v, *(f"{a}/{b}" for a in h for b in v), *(f"{b}/{a}" for a in h for b in v)]
+
+
 def _build_schema() -> dict[str, Any]:
     c, t, n, players = LIMITS["coordinate"], LIMITS["time"], _NAME, LIMITS["players"]
     ref = lambda name: {"$ref": f"#/$defs/{name}"}
     number = lambda lo, hi: {"type": "number", "minimum": lo, "maximum": hi}
     coordinate = number(-c, c)
-    printable = {"pattern": f"^[^{UNPRINTABLE}]*$"}  # no control characters
+    # "not": {"pattern": "[...]"} rather than "pattern": "^[^...]*$": Python's "$" also matches
+    # before a final newline, so the anchored form would let "name\n" through
+    printable = {"not": {"pattern": f"[{UNPRINTABLE}]"}}  # no control characters
     text = lambda limit: {"type": "string", "maxLength": limit, **printable}
-    h, v = "|".join(HORIZONTAL_ZONES), "|".join(VERTICAL_ZONES)
+    word = lambda title, values: {**text(n), "title": title, "enum": list(values)}
     leaf_fields = {
         "role": ref("role"),
-        "target": {"type": "string", "maxLength": n, "description": '"us", "them" or one of our roles'},
+        "target": {**text(n), "description": '"us", "them" or one of our roles'},
         "region": ref("region"),
         "value": {**number(0, t), "description": "seconds since the step began"},
-        "mode": {"enum": list(PLAY_MODES)},
+        "mode": word("play mode", PLAY_MODES),
     }
-    conditions: list[dict[str, Any]] = [
-        {
-            "properties": {
-                "op": {"enum": ["and", "or"]},
-                "children": {"type": "array", "minItems": 2, "items": ref("condition")},
-            },
-            "required": ["op", "children"],
-            "additionalProperties": False,
-        },
-        {
-            "properties": {
-                "op": {"const": "not"},
-                "children": {"type": "array", "minItems": 1, "maxItems": 1, "items": ref("condition")},
-            },
-            "required": ["op", "children"],
-            "additionalProperties": False,
-        },
-    ]
+
+    def variant(title: str, key: str, value: str | list[str], props: dict[str, Any], required: list[str]):
+        """One kind of a condition or behaviour, chosen by the value of ``key``."""
+        match = {"const": value} if isinstance(value, str) else {"enum": value}
+        then = {"title": title, "additionalProperties": False, "required": required, "properties": props}
+        return {"if": {"properties": {key: match}}, "then": then}
+
+    children = lambda low, high: {
+        "type": "array",
+        "title": "a list of conditions" if high > 1 else "a list of one condition",
+        "maxItems": high,
+        "minItems": low,
+        "items": ref("condition"),
+    }
+    conditions = [
+        variant("an 'and' or 'or' condition", "op", ["and", "or"], {"op": {}, "children": children(2, LIMITS["condition_nodes"])},
+                ["op", "children"]),
+        variant("a 'not' condition", "op", "not", {"op": {}, "children": children(1, 1)}, ["op", "children"]),
+    ]  # fmt: skip
     for leaf, fields in CONDITION_LEAVES.items():
-        conditions.append(
-            {
-                "properties": {"op": {"const": leaf}, **{f: leaf_fields[f] for f in fields}},
-                "required": ["op", *fields],
-                "additionalProperties": False,
-            }
-        )
+        props = {"op": {}, **{f: leaf_fields[f] for f in fields}}
+        conditions.append(variant(f"a {leaf!r} condition", "op", leaf, props, ["op", *fields]))
     behaviours = []
     for action, needs in ACTIONS.items():
-        props: dict[str, Any] = {"role": ref("role"), "action": {"const": action}}
-        variant: dict[str, Any] = {"properties": props, "required": ["role", "action"], "additionalProperties": False}
+        props = {"role": {}, "action": {}}
+        required = ["role", "action"]
+        either = []
         for need in needs:
             names = need.split("|")
             for name in names:
                 props[name] = ref("point") if name == "point" else ref("role")
             if len(names) == 1:
-                variant["required"].append(names[0])
+                required.append(names[0])
             else:
-                variant["oneOf"] = [{"required": [name]} for name in names]
-        behaviours.append(variant)
+                either = [{"required": [name]} for name in names]
+        behaviours.append(variant(f"a {action!r} behaviour", "action", action, props, required))
+        if either:
+            behaviours[-1]["then"]["oneOf"] = either
     roles = lambda low: {
         "type": "array",
-        "items": ref("role"),
-        "minItems": low,
+        "title": "a list of role names",
         "maxItems": players,
+        "minItems": low,
         "uniqueItems": True,
+        "items": ref("role"),
     }
+    ops = [*CONDITION_OPS, *CONDITION_LEAVES]
     return {
         "$schema": "https://json-schema.org/draft/2020-12/schema",
         "$id": "urn:soccerzoo:setplay:1",
-        "title": "SoccerZoo set play",
+        "title": "a set play",
         "description": (
-            "One set play (soccerzoo.envs.full_match.setplays.files). Team frame: metres, attacking +x. "
-            "The readers also check what a schema cannot: roles exist, steps chain without cycles, "
+            "One SoccerZoo set play (soccerzoo.envs.full_match.setplays.files), generated from the "
+            "set-play language; SoccerZoo's reader checks these same rules. Team frame: metres, attacking +x. "
+            "The reader also checks what a schema cannot: roles exist, steps chain without cycles, "
             f"conditions at most {LIMITS['condition_depth']} levels and {LIMITS['condition_nodes']} nodes."
         ),
         "type": "object",
+        "additionalProperties": False,
+        "required": ["format", "version", *_SETPLAY_REQUIRED],
         "properties": {
             "format": {"const": FORMAT},
             "version": {"const": VERSION},
-            "name": {"type": "string", "minLength": 1, "maxLength": n, **printable},
-            "play_mode": {"enum": list(PLAY_MODES)},
-            "kind": {"enum": list(KINDS)},
+            "name": {**text(n), "minLength": 1},
+            "play_mode": word("play mode", PLAY_MODES),
+            "kind": word("kind", KINDS),
             "ball": ref("point"),
             "invertible": {"type": "boolean", "default": True},
             "idea": {**text(n), "default": ""},
             "author": {**text(n), "default": ""},
-            "comment": {**text(_COMMENT), "pattern": f"^[^{UNPRINTABLE_IN_TEXT}]*$", "default": ""},
+            "comment": {**text(_COMMENT), "not": {"pattern": f"[{UNPRINTABLE_IN_TEXT}]"}, "default": ""},
             "our_players": roles(1),
             "their_players": {**roles(0), "default": []},
             "abort": {**ref("condition"), "default": {"op": "false"}},
-            "steps": {"type": "array", "items": ref("step"), "minItems": 1, "maxItems": LIMITS["steps"]},
+            "steps": {"type": "array", "title": "a list of steps", "maxItems": LIMITS["steps"], "minItems": 1,
+                      "items": ref("step")},  # fmt: skip
         },
-        "required": ["format", "version", *_SETPLAY_REQUIRED],
-        "additionalProperties": False,
         "$defs": {
-            "role": {"type": "string", "pattern": ROLE_PATTERN.pattern, "not": {"enum": ["us", "them"]}},
+            "role": {
+                "type": "string",
+                "title": "a role name (a letter or _, then letters, digits or _, at most 32 in all)",
+                "maxLength": n,
+                **printable,
+                "pattern": ROLE_PATTERN.pattern,
+                "allOf": [{"not": {"enum": ["us", "them"]}}],
+            },
             "point": {
                 "type": "array",
-                "prefixItems": [coordinate, coordinate],
-                "items": False,
+                "title": "a pair [x, y] of numbers",
                 "minItems": 2,
+                "maxItems": 2,
+                "prefixItems": [coordinate, coordinate],
                 "description": "[x, y], metres",
             },
             "region": {
                 "type": "object",
+                "title": "a region",
+                "additionalProperties": False,
+                "minProperties": 1,
                 "properties": {
-                    "zone": {"type": "string", "pattern": f"^(field|({h})(/({v}))?|({v})(/({h}))?)$"},
+                    "zone": word("zone", zone_names()),
                     "box": {
                         "type": "array",
-                        "prefixItems": [coordinate] * 4,
-                        "items": False,
+                        "title": "[x_min, x_max, y_min, y_max]",
                         "minItems": 4,
-                        "description": "[x_min, x_max, y_min, y_max]",
+                        "maxItems": 4,
+                        "prefixItems": [coordinate] * 4,
+                        "description": "[x_min, x_max, y_min, y_max], metres",
                     },
                 },
-                "minProperties": 1,
-                "additionalProperties": False,
             },
-            "condition": {"type": "object", "oneOf": conditions},
+            "condition": {
+                "type": "object",
+                "title": "a condition",
+                "required": ["op"],
+                "properties": {"op": word("condition", ops)},
+                "allOf": conditions,
+            },
             "placement": {
                 "type": "object",
-                "properties": {"role": ref("role"), "x": coordinate, "y": coordinate},
-                "required": ["role", "x", "y"],
+                "title": "a placement",
                 "additionalProperties": False,
+                "required": ["role", "x", "y"],
+                "properties": {"role": ref("role"), "x": coordinate, "y": coordinate},
             },
-            "behaviour": {"type": "object", "oneOf": behaviours},
+            "behaviour": {
+                "type": "object",
+                "title": "a behaviour",
+                "required": ["role", "action"],
+                "properties": {"role": ref("role"), "action": word("behaviour", ACTIONS)},
+                "allOf": behaviours,
+            },
             "step": {
                 "type": "object",
+                "title": "a step",
+                "additionalProperties": False,
+                "required": list(_STEP_REQUIRED),
                 "properties": {
                     "id": {"type": "integer", "minimum": 0, "maximum": 9999},
                     "wait_time": number(0, t),
                     "abort_time": {**number(0, t), "description": "seconds; 0: no limit"},
-                    "ours": {"type": "array", "items": ref("placement"), "minItems": 1, "maxItems": players},
-                    "theirs": {"type": "array", "items": ref("placement"), "maxItems": players, "default": []},
-                    "behaviours": {"type": "array", "items": ref("behaviour"), "maxItems": players},
-                    "next_step": {"type": ["integer", "null"], "default": None},
+                    "ours": {"type": "array", "title": "a list of placements", "maxItems": players, "minItems": 1,
+                             "items": ref("placement")},  # fmt: skip
+                    "theirs": {"type": "array", "title": "a list of placements", "maxItems": players,
+                               "items": ref("placement"), "default": []},  # fmt: skip
+                    "behaviours": {"type": "array", "title": "a list of behaviours", "maxItems": players,
+                                   "items": ref("behaviour")},  # fmt: skip
+                    "next_step": {"type": ["integer", "null"], "minimum": 0, "maximum": 9999, "default": None},
                     "condition": {**ref("condition"), "default": {"op": "true"}},
                 },
-                "required": list(_STEP_REQUIRED),
-                "additionalProperties": False,
             },
         },
     }
@@ -1513,6 +1594,440 @@ def schema_text() -> str:
 def write_schema(path: str | os.PathLike[str] = SCHEMA_PATH) -> None:
     """(Re)write the schema file from :data:`SCHEMA`."""
     atomic_write_text(path, schema_text())
+
+
+# -- the schema, compiled to checks ------------------------------------------------------------------------
+class _Fail(Exception):
+    """The first place a value breaks the schema: the failing ``keyword`` of the (sub)schema
+    ``schema`` on ``instance``; ``path`` is filled in reverse while the checks unwind."""
+
+    def __init__(self, keyword: str, schema: dict[str, Any], instance: Any):
+        super().__init__(keyword)
+        self.keyword, self.schema, self.instance = keyword, schema, instance
+        self.path: list[str | int] = []
+
+
+def _is_number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _is_integer(v: Any) -> bool:  # JSON Schema's: 1.0 is the integer 1
+    return (isinstance(v, int) and not isinstance(v, bool)) or (isinstance(v, float) and v.is_integer())
+
+
+_TYPES = {
+    "object": lambda v: isinstance(v, dict),
+    "array": lambda v: isinstance(v, list),
+    "string": lambda v: isinstance(v, str),
+    "number": _is_number,
+    "integer": _is_integer,
+    "boolean": lambda v: isinstance(v, bool),
+    "null": lambda v: v is None,
+}
+_ANNOTATIONS = frozenset({"$schema", "$id", "$defs", "$comment", "title", "description", "default", "then"})
+
+
+def _json_equal(a: Any, b: Any) -> bool:
+    """JSON equality as JSON Schema's ``const`` and ``enum`` use it: ``true != 1``, ``1 == 1.0``."""
+    if isinstance(a, str) or isinstance(b, str):
+        return a == b
+    if isinstance(a, bool) or isinstance(b, bool):
+        return type(a) is type(b) and a == b
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(_json_equal(x, y) for x, y in zip(a, b))
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(_json_equal(a[k], b[k]) for k in a)
+    return _is_number(a) and _is_number(b) and a == b or (a is None and b is None)
+
+
+class _Compiler:
+    """Turns a schema (the subset of JSON Schema 2020-12 that :data:`SCHEMA` uses) into a function
+    that returns ``None`` for a valid value and raises :class:`_Fail` at the first keyword it breaks,
+    in the order the schema lists them (as the jsonschema package reports its first error). A
+    keyword it does not implement is refused when compiling, so the schema cannot grow one that
+    the reader would silently skip."""
+
+    def __init__(self, root: dict[str, Any]):
+        self.root = root
+        self.refs: dict[str, Any] = {}
+
+    def ref(self, target: str):
+        if target not in self.refs:
+            if not target.startswith("#/$defs/"):
+                raise ValueError(f"unsupported $ref {target!r}")
+            cell: list[Any] = []
+            self.refs[target] = lambda v: cell[0](v)
+            cell.append(self.compile(self.root["$defs"][target[len("#/$defs/") :]]))
+        return self.refs[target]
+
+    def compile(self, schema: dict[str, Any]):
+        checks = [self.keyword(schema, k, v) for k, v in schema.items() if k not in _ANNOTATIONS]
+        leaf = self.leaf(schema)
+        if leaf is not None and len(checks) > 1:  # one test for the usual, valid value; the checks in order otherwise
+            def fused(v: Any) -> None:
+                if not leaf(v):
+                    for c in checks:
+                        c(v)
+
+            return fused
+        shape = self.shape(schema)
+        if shape is not None:  # an object's keys tested at once; then only the checks that descend
+            descend = [c for (k, _), c in zip(((k, v) for k, v in schema.items() if k not in _ANNOTATIONS), checks)
+                       if k in ("properties", "allOf", "$ref", "items", "prefixItems")]  # fmt: skip
+
+            def shaped(v: Any) -> None:
+                for c in descend if shape(v) else checks:
+                    c(v)
+
+            return shaped
+        if "then" in schema and "if" not in schema:
+            raise ValueError("'then' without 'if'")
+        if not checks:
+            return lambda v: None
+        if len(checks) == 1:
+            return checks[0]
+
+        def check(v: Any) -> None:
+            for c in checks:
+                c(v)
+
+        return check
+
+    def valid(self, schema: dict[str, Any]):
+        """A test ``value -> bool`` of ``schema``; without exceptions for the simple schemas that
+        ``not`` and ``if`` take here (a pattern, an enum, a const under properties)."""
+        simple = self.simple(schema)
+        if simple is not None:
+            return simple
+        check = self.compile(schema)
+
+        def is_valid(v: Any) -> bool:
+            try:
+                check(v)
+            except _Fail:
+                return False
+            return True
+
+        return is_valid
+
+    def simple(self, schema: dict[str, Any]):
+        """``valid(schema)`` without exceptions, or ``None`` when ``schema`` is not one of the simple forms."""
+        if schema.keys() == {"pattern"}:
+            search = re.compile(schema["pattern"]).search
+            return lambda v: not isinstance(v, str) or search(v) is not None
+        if schema.keys() == {"enum"} and all(isinstance(e, str) for e in schema["enum"]):
+            strings = frozenset(schema["enum"])
+            return lambda v: isinstance(v, str) and v in strings
+        if schema.keys() == {"const"} and isinstance(schema["const"], str):
+            const = schema["const"]
+            return lambda v: isinstance(v, str) and v == const
+        if schema.keys() == {"properties"} and len(schema["properties"]) == 1:
+            (key, sub), = schema["properties"].items()
+            test = self.simple(sub)
+            if test is not None:
+                return lambda v: not isinstance(v, dict) or key not in v or test(v[key])
+        return None
+
+    def leaf(self, schema: dict[str, Any]):
+        """One test ``value -> bool`` of a schema of a number or a string (its type, bounds, length,
+        enum and a ``not`` pattern), or ``None`` for other schemas."""
+        keys = schema.keys() - _ANNOTATIONS
+        kind = schema.get("type")
+        if kind == "number" and keys <= {"type", "minimum", "maximum"}:
+            lo, hi = schema.get("minimum", -math.inf), schema.get("maximum", math.inf)
+            return lambda v: (type(v) is float or type(v) is int) and lo <= v <= hi
+        if kind == "string" and keys == {"type", "maxLength", "not", "pattern", "allOf"}:  # a role
+            bad = schema["not"].get("pattern") if schema["not"].keys() == {"pattern"} else None
+            reserved = [sub.get("not", {}).get("enum") for sub in schema["allOf"]]
+            if bad is None or len(reserved) != 1 or not reserved[0] or set(schema["allOf"][0]) != {"not"}:
+                return None
+            search, match, high = re.compile(bad).search, re.compile(schema["pattern"]).search, schema["maxLength"]
+            taken = frozenset(reserved[0])
+            return lambda v: (type(v) is str and len(v) <= high and search(v) is None and match(v) is not None
+                              and v not in taken)  # fmt: skip
+        if kind == "string" and keys <= {"type", "maxLength", "minLength", "not", "enum"}:
+            bad = self.simple(schema["not"]) if "not" in schema else None
+            if "not" in schema and (bad is None or schema["not"].keys() != {"pattern"}):
+                return None
+            search = re.compile(schema["not"]["pattern"]).search if "not" in schema else None
+            low, high = schema.get("minLength", 0), schema.get("maxLength", math.inf)
+            strings = frozenset(schema["enum"]) if "enum" in schema else None
+            if strings is not None and not all(isinstance(e, str) for e in schema["enum"]):
+                return None
+            return lambda v: (
+                type(v) is str
+                and low <= len(v) <= high
+                and (search is None or search(v) is None)
+                and (strings is None or v in strings)
+            )
+        return None
+
+    def shape(self, schema: dict[str, Any]):
+        """For an object's schema (type, additionalProperties: false, required, minProperties, and
+        keywords that descend), one test that its keys are right, or ``None`` for other schemas."""
+        keys = schema.keys() - _ANNOTATIONS
+        if schema.get("type") == "array" and keys <= {"type", "minItems", "maxItems", "uniqueItems", "items",
+                                                      "prefixItems"}:  # fmt: skip
+            low, high, unique = schema.get("minItems", 0), schema.get("maxItems", math.inf), schema.get("uniqueItems")
+            return lambda v: type(v) is list and low <= len(v) <= high and (
+                not unique or (all(type(e) is str for e in v) and len(set(v)) == len(v)))  # fmt: skip
+        if schema.get("type") != "object" or not keys <= {"type", "additionalProperties", "required",
+                                                           "minProperties", "properties", "allOf"}:  # fmt: skip
+            return None
+        known = frozenset(schema.get("properties", ())) if schema.get("additionalProperties") is False else None
+        required = frozenset(schema.get("required", ()))
+        least = schema.get("minProperties", 0)
+        return lambda v: (
+            type(v) is dict or isinstance(v, dict)) and (known is None or known.issuperset(v)) and required.issubset(
+            v) and len(v) >= least  # fmt: skip
+
+    def dispatch(self, branches: list[dict[str, Any]]):
+        """``allOf`` of ``if {properties: {KEY: {const or enum of strings}}} then ...``, the way a
+        condition's ``op`` or a behaviour's ``action`` picks its fields: a look-up of the value's
+        ``KEY`` instead of trying each ``if`` (the same result; ``None`` for any other ``allOf``)."""
+        table: dict[str, list[Any]] = {}
+        keys = set()
+        for b in branches:
+            if b.keys() != {"if", "then"} or b["if"].keys() != {"properties"} or len(b["if"]["properties"]) != 1:
+                return None
+            (key, match), = b["if"]["properties"].items()
+            values = [match["const"]] if match.keys() == {"const"} else match.get("enum") if match.keys() == {"enum"} else None
+            if not values or not all(isinstance(e, str) for e in values):
+                return None
+            keys.add(key)
+            then = self.compile(b["then"])
+            for e in values:
+                table.setdefault(e, []).append(then)
+        if len(keys) != 1:
+            return None
+        (key,) = keys
+        generic = self.keyword({"allOf": branches}, "allOf", branches, fast=False)
+        none: list[Any] = []
+
+        def pick(v: Any) -> None:
+            if isinstance(v, dict) and isinstance(v.get(key), str):  # every if fails but those of v[key]
+                for then in table.get(v[key], none):
+                    then(v)
+            else:
+                generic(v)
+
+        return pick
+
+    def keyword(self, s: dict[str, Any], k: str, x: Any, fast: bool = True):  # noqa: C901 - one branch per keyword
+        def fail(v: Any):
+            raise _Fail(k, s, v)
+
+        if k == "$ref":
+            return self.ref(x)
+        if k == "type":
+            types = [x] if isinstance(x, str) else list(x)
+            classes = {"object": dict, "array": list, "string": str, "null": type(None)}
+            if len(types) == 1 and types[0] in classes:
+                cls = classes[types[0]]
+                return lambda v: None if isinstance(v, cls) else fail(v)
+            tests = [_TYPES[t] for t in types]
+            return lambda v: None if any(t(v) for t in tests) else fail(v)
+        if k == "const":
+            return lambda v: None if _json_equal(v, x) else fail(v)
+        if k == "enum":
+            if all(isinstance(e, str) for e in x):
+                strings = frozenset(x)
+                return lambda v: None if isinstance(v, str) and v in strings else fail(v)
+            return lambda v: None if any(_json_equal(v, e) for e in x) else fail(v)
+        if k in ("minimum", "maximum"):
+            below = k == "minimum"
+            return lambda v: fail(v) if _is_number(v) and (v < x if below else v > x) else None
+        if k in ("minLength", "maxLength", "minItems", "maxItems", "minProperties"):
+            kind = {"L": str, "I": list, "P": dict}[k[3]]
+            low = k.startswith("min")
+            return lambda v: fail(v) if isinstance(v, kind) and (len(v) < x if low else len(v) > x) else None
+        if k == "pattern":
+            search = re.compile(x).search
+            return lambda v: fail(v) if isinstance(v, str) and not search(v) else None
+        if k == "uniqueItems":
+            def unique(v: Any) -> None:
+                if x and isinstance(v, list):
+                    if all(isinstance(e, str) for e in v):
+                        if len(set(v)) != len(v):
+                            fail(v)
+                    elif any(_json_equal(a, b) for i, a in enumerate(v) for b in v[i + 1 :]):
+                        fail(v)
+
+            return unique
+        if k == "required":
+            return lambda v: fail(v) if isinstance(v, dict) and any(r not in v for r in x) else None
+        if k == "additionalProperties":
+            if x is not False:
+                raise ValueError("only additionalProperties: false is supported")
+            known = frozenset(s.get("properties", ()))
+            return lambda v: fail(v) if isinstance(v, dict) and any(key not in known for key in v) else None
+        if k == "properties":
+            props = [(name, self.compile(sub)) for name, sub in x.items()]
+
+            def properties(v: Any) -> None:
+                if isinstance(v, dict):
+                    for name, check in props:
+                        if name in v:
+                            try:
+                                check(v[name])
+                            except _Fail as err:
+                                err.path.append(name)
+                                raise
+
+            return properties
+        if k in ("items", "prefixItems"):
+            if k == "items" and x is False:
+                raise ValueError("items: false is not supported (use maxItems)")
+            checks = [self.compile(sub) for sub in x] if k == "prefixItems" else None
+            start = len(s.get("prefixItems", ())) if k == "items" else 0
+            each = self.compile(x) if k == "items" else None
+
+            def items(v: Any) -> None:
+                if isinstance(v, list):
+                    for i in range(start, len(v) if checks is None else min(len(v), len(checks))):
+                        try:
+                            (each if checks is None else checks[i])(v[i])
+                        except _Fail as err:
+                            err.path.append(i)
+                            raise
+
+            return items
+        if k == "allOf":
+            picked = self.dispatch(x) if fast else None
+            if picked is not None:
+                return picked
+            subs = [self.compile(sub) for sub in x]
+
+            def all_of(v: Any) -> None:
+                for sub in subs:
+                    sub(v)
+
+            return all_of
+        if k == "oneOf":
+            subs = [self.valid(sub) for sub in x]
+            return lambda v: None if sum(sub(v) for sub in subs) == 1 else fail(v)
+        if k == "not":
+            sub = self.valid(x)
+            return lambda v: fail(v) if sub(v) else None
+        if k == "if":
+            test, then = self.valid(x), self.compile(s.get("then", {}))
+            return lambda v: then(v) if test(v) else None
+        raise ValueError(f"the set-play schema compiler does not implement {k!r}")
+
+
+_CHECKS: dict[str, Any] = {}  # compiled once, at the first read
+
+
+def _structure_check(entry: bool = False):
+    """The compiled check of :data:`SCHEMA` (``entry``: of a library entry, which may leave out
+    ``format`` and ``version``)."""
+    key = "entry" if entry else "file"
+    if key not in _CHECKS:
+        schema = SCHEMA
+        if entry:
+            schema = {**SCHEMA, "required": [r for r in SCHEMA["required"] if r not in ("format", "version")]}
+        _CHECKS[key] = _Compiler(SCHEMA).compile(schema)
+    return _CHECKS[key]
+
+
+def schema_error(value: Any, entry: bool = False) -> tuple[tuple[str | int, ...], str] | None:
+    """``(path, keyword)`` of the first place ``value`` breaks :data:`SCHEMA`, or ``None`` if it
+    follows it (the path as a tuple of keys and indices; for tests against other validators)."""
+    try:
+        _structure_check(entry)(value)
+    except _Fail as err:
+        return tuple(reversed(err.path)), err.keyword
+    return None
+
+
+_TYPE_WORDS = {"object": "an object {...}", "array": "a list [...]", "string": "a string", "number": "a number",
+               "integer": "an integer", "boolean": "true or false", "null": "null"}  # fmt: skip
+
+
+def _where(path: Sequence[str | int]) -> str:
+    where = ""
+    for p in path:
+        where = f"{where}[{p}]" if isinstance(p, int) else _join(where, _clip(p))
+    return where
+
+
+def _schema_message(err: _Fail, path: list[str | int]) -> SetplayError:  # noqa: C901 - one message per keyword
+    """The :class:`SetplayError` for the first place a value breaks the schema, worded as the
+    reader's other errors (the place, then what is wrong and what was expected)."""
+    k, s, v = err.keyword, err.schema, err.instance
+    where, title = _where(path), s.get("title")
+    key = path[-1] if path and isinstance(path[-1], str) else ""
+    if k == "type":
+        types = [s["type"]] if isinstance(s["type"], str) else s["type"]
+        if "array" in types and s.get("minItems") == s.get("maxItems") and title:  # a pair, a box
+            return SetplayError(where, f"must be {title}, got {_show(v)}")
+        of = f" ({title})" if title and "object" in types else ""
+        return SetplayError(where, f"must be {' or '.join(_TYPE_WORDS[t] for t in types)}{of}, got {_show(v)}")
+    if k in ("minItems", "maxItems") and s.get("minItems") == s.get("maxItems") and title:
+        return SetplayError(where, f"must be {title}, got {_show(v)}")
+    if k == "maxItems":
+        return SetplayError(where, f"has {len(v)} items, more than the limit of {s[k]}")
+    if k == "minItems":
+        return SetplayError(where, f"has {len(v)} items, fewer than the {s[k]} needed")
+    if k == "maxLength":
+        return SetplayError(where, f"is {len(v)} characters long, more than the limit of {s[k]}")
+    if k == "minLength":
+        return SetplayError(where, "must not be empty")
+    if k == "required":
+        missing = next(r for r in s["required"] if r not in v)
+        return SetplayError(where, f"missing key {missing!r} ({title or 'the object'} needs {list(s['required'])})")
+    if k == "additionalProperties":
+        extra = next(key for key in v if key not in s.get("properties", {}))
+        known = list(s.get("properties", {}))
+        return SetplayError(_join(where, _clip(extra)), f"unknown key; the keys of {title or 'the object'} are {known}")
+    if k == "minProperties":
+        return SetplayError(where, f"{title or 'the object'} needs one of {list(s.get('properties', {}))}")
+    if k == "const":
+        if key == "format":
+            hint = " (a library: read it with read_setplays)" if v == LIBRARY_FORMAT else f" (or {LIBRARY_FORMAT!r} at the top)"
+            return SetplayError(where, f"must be {s[k]!r}{hint}, got {_show(v)}")
+        if key == "version":
+            return SetplayError(where, f"this SoccerZoo reads version {s[k]}, got {_show(v)}")
+        return SetplayError(where, f"must be {s[k]!r}, got {_show(v)}")
+    if k == "enum":
+        if title == "zone":
+            try:
+                Region.named(v)
+            except SetplayError as bad:
+                return SetplayError(where, bad.message)
+        if title in ("condition", "behaviour", "play mode"):
+            return SetplayError(where, f"unknown {title} {excerpt(v)}; known: {s[k]}")
+        return SetplayError(where, f"must be one of {s[k]}, got {_show(v)}")
+    if k == "not":
+        pattern = s["not"].get("pattern")
+        if pattern is not None:
+            bad = re.search(pattern, v)
+            code = f"U+{ord(bad.group()):04X}"
+            return SetplayError(where, f"holds a control character ({code}) at position {bad.start()}: {excerpt(v)}")
+        return SetplayError(where, f"{excerpt(v)} is not allowed here")
+    if k == "allOf":  # not reached: allOf reports its subschema's keyword
+        return SetplayError(where, f"must be {title}, got {_show(v)}")
+    if k == "pattern":
+        return SetplayError(where, f"must be {title or 'matching ' + s[k]}, got {_show(v)}")
+    if k in ("minimum", "maximum"):
+        lo, hi = s.get("minimum", "-inf"), s.get("maximum", "inf")
+        if "integer" in (s.get("type") or ()):
+            return SetplayError(where, f"must be an integer in {lo}..{hi}, got {_show(v)}")
+        return SetplayError(where, f"must be a number in [{lo:g}, {hi:g}], got {_show(v)}")
+    if k == "uniqueItems":
+        return SetplayError(where, f"a role is named twice: {excerpt(v)}")
+    if k == "oneOf":
+        names = [n for sub in s["oneOf"] for n in sub.get("required", ())]
+        return SetplayError(where, f"{title or 'the object'} needs exactly one of {names}")
+    return SetplayError(where, f"does not follow the schema ({k}), got {_show(v)}")  # pragma: no cover
+
+
+def _check_structure(value: Any, entry: bool = False) -> None:
+    """:class:`SetplayError` at the first place ``value`` breaks :data:`SCHEMA`."""
+    try:
+        _structure_check(entry)(value)
+    except _Fail as err:
+        raise _schema_message(err, list(reversed(err.path))) from None
 
 
 def main(argv: Sequence[str] | None = None) -> int:
