@@ -203,7 +203,10 @@ def _machine_line(machine: dict[str, Any]) -> str:
 
 def benchmark_results(folder: str, shift_headings: int = 0) -> str:
     directory = ROOT / folder
-    files = sorted(directory.glob("*.json"))
+    order = ["vsss", "corner_kick", "full_match", "setplays"]  # the environments' order in the nav
+    files = sorted(
+        directory.glob("*.json"), key=lambda f: (next((i for i, e in enumerate(order) if e in f.stem), 9), f.name)
+    )
     if not files:
         raise FileNotFoundError(f"benchmark_results: no JSON file in {folder}")
     parts = []
@@ -215,7 +218,10 @@ def benchmark_results(folder: str, shift_headings: int = 0) -> str:
         facts = [
             ("file", f"`{rel}`"),
             ("command", f"`{data['command']}`" if data.get("command") else None),
-            ("date", data.get("date")),
+            (
+                "date",
+                data.get("date") and data["date"] + (f" (took {data['took_s']:.0f} s)" if "took_s" in data else ""),
+            ),
             ("commit", f"`{data['commit']}`" if data.get("commit") else None),
             ("machine", _machine_line(data.get("machine", {}))),
         ]
