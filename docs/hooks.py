@@ -14,7 +14,8 @@ A page asks for generated text with a directive alone on its line:
   folder as tables, with the machine, date, commit and command that produced it.
 
 The leaderboard's committed tables (``leaderboards/**/*.md`` and their plots) are added to the
-site under ``leaderboard/`` as they are, so that their links between pages work.
+site under ``leaderboard/`` as they are, so that their links between pages work; their links to
+anything else (and a docstring's links to repository files) become the file's path in code.
 
 An unknown directive, a module without a docstring or a missing file stops the build.
 """
@@ -273,7 +274,7 @@ def on_files(files: Any, config: Any, **kwargs: Any) -> Any:
     base = ROOT / "leaderboards"
     for path in sorted(base.rglob("*")):
         rel = path.relative_to(base)
-        if not path.is_file() or rel.parts[0] in ("results", "runs") or "results" in rel.parts:
+        if not path.is_file() or {"results", "runs"} & set(rel.parts):  # result files, local runs
             continue
         if path.suffix == ".md" or (path.suffix == ".png" and "plots" in rel.parts):
             files.append(File.generated(config, f"{LEADERBOARD_DIR}/{rel.as_posix()}", abs_src_path=str(path)))
