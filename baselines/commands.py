@@ -97,6 +97,7 @@ def _train(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         print(to_toml(config), end="")
         return 0
     out = args.out or f"runs/{config.env}_{config.algo}_seed{config.train.seed}"
+    _quiet_torchrl()
     try:
         result = train(config, out, resume=args.resume, progress=not args.no_progress)
     except Interrupted as err:  # pragma: no cover - only with stop_after
@@ -107,6 +108,16 @@ def _train(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         return 130
     print(_format(result["metrics"], f"{config.algo} on {config.env}, {result['steps']} steps, {out}"))
     return 0
+
+
+def _quiet_torchrl() -> None:
+    """TorchRL logs at INFO to stdout ("Initialized LazyTensorStorage with ..."), into the
+    command's output; it keeps its warnings. ``RL_LOGGING_LEVEL`` (TorchRL's own variable) wins."""
+    import logging
+    import os
+
+    if "RL_LOGGING_LEVEL" not in os.environ:
+        logging.getLogger("torchrl").setLevel(logging.WARNING)
 
 
 def _evaluate(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:

@@ -111,8 +111,10 @@ def run_demo(worlds: int, difficulties: list[float], seed: int = 0) -> None:
 
 def run_corner_kick_demo(episodes: int, seed: int = 0) -> None:
     """Scripted set play and random actions on corner_kick_v0 (macro mode), if pybullet is installed."""
+    from soccerzoo.envs.corner_kick.scene import import_pybullet
+
     try:
-        import pybullet  # noqa: F401
+        import_pybullet()  # the one place pybullet is imported (without its build banner)
     except ImportError:
         print("\ncorner_kick_v0: skipped (needs pybullet: pip install 'soccerzoo[corner-kick]')")
         return

@@ -175,12 +175,16 @@ class Run:
             with self.restoring("the environment"):
                 self.env.restore(self.resume_state["env"], self.resume_state["carrier"])
         done = self.progress.steps
+        # random actions for whole batches, as the collector plays them (and as the budget is
+        # rounded): a multiple of frames_per_batch, so TorchRL has nothing to warn about
+        batch = train.frames_per_batch
+        init_random = -(-train.init_random_frames // batch) * batch
         return Collector(
             self.env,
             policy,
             frames_per_batch=train.frames_per_batch,
             total_frames=self.total_steps - done,
-            init_random_frames=max(0, train.init_random_frames - done) or None,
+            init_random_frames=max(0, init_random - done) or None,
             device=self.device,
             storing_device=self.device,
             trust_policy=True,

@@ -18,7 +18,10 @@ cylinders; the nets are thin boxes with no bounce, so a ball that enters the goa
 from __future__ import annotations
 
 import contextlib
+import ctypes
 import math
+import os
+import sys
 from typing import Any
 
 from ..engine.ball import BallModel
@@ -38,7 +41,30 @@ NET_THICKNESS = 0.03
 
 
 def import_pybullet() -> Any:
-    return import_optional("pybullet", "corner-kick", "corner_kick_v0")
+    """pybullet (the ``ImportError`` of a missing one names the extra), without the "pybullet
+    build time: ..." line its C code prints when it is imported (to file descriptor 2 in
+    pybullet 3.2.7, to 1 in some builds: both are sent to /dev/null for the import)."""
+    if sys.modules.get("pybullet") is not None:  # imported already: nothing to silence
+        return sys.modules["pybullet"]
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(AttributeError, OSError, ValueError):
+            stream.flush()
+    saved = {fd: os.dup(fd) for fd in (1, 2)}
+    try:
+        with open(os.devnull, "wb") as devnull:
+            for fd in saved:
+                os.dup2(devnull.fileno(), fd)
+        return import_optional("pybullet", "corner-kick", "corner_kick_v0")
+    finally:
+        _flush_c_stdio()  # the banner may sit in C's buffer (not a terminal): out to /dev/null with it
+        for fd, copy in saved.items():
+            os.dup2(copy, fd)
+            os.close(copy)
+
+
+def _flush_c_stdio() -> None:
+    with contextlib.suppress(OSError, AttributeError, TypeError):
+        ctypes.CDLL(None).fflush(None)
 
 
 class BulletScene:
