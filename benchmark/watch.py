@@ -2,7 +2,7 @@
 
     soccerzoo watch --env ENV [--checkpoint FILE | --policy random|scripted] [--env-arg KEY=VALUE ...]
                     [--episodes N] [--seed S] [--save FILE.rrd] [--connect URL] [--spawn] [--row-logging]
-                    [--no-progress]
+                    [--video FILE.mp4] [--no-progress]
     soccerzoo replay FILE.rrd [--summary]
     soccerzoo heatmap SOURCE [SOURCE] [--env ENV] [--env-arg KEY=VALUE ...] [--episodes N] [--seed S]
                       [--bins NX NY] [--labels A [B]] [--out FILE.png] [--save FILE.rrd] [--no-progress]
@@ -11,9 +11,10 @@
 arguments come with it) or a reference policy (``--policy``, default ``scripted``, with
 ``--env``) with :mod:`soccerzoo.envs.recording`: to ``--save FILE.rrd`` (headless), to a
 viewer at ``--connect URL``, or to a viewer it spawns (``--spawn``, the default when neither
-is given; it needs a display). Episode ``i`` has seed ``--seed + i`` (default 1,000,000,
-the held-out seeds of ``soccerzoo evaluate``): ``watch`` shows the episodes ``evaluate``
-scores. ``--row-logging`` logs every frame with ``rr.log`` instead of columns.
+is given; it needs a display), and with ``--video FILE.mp4`` to an MP4 video of the
+environment's ``rgb_array`` frames (then no viewer unless ``--spawn``). Episode ``i`` has
+seed ``--seed + i`` (default 1,000,000, the held-out seeds of ``soccerzoo evaluate``):
+``watch`` shows the episodes ``evaluate`` scores. ``--row-logging`` logs every frame with ``rr.log`` instead of columns.
 
 ``replay`` opens a recording in the rerun viewer; ``--summary`` prints its episodes, entities
 and frames instead (no display needed). A recording that is not a regular file (a FIFO, a
@@ -63,46 +64,82 @@ def record_episodes(
     path: str | os.PathLike[str] | None,
     config: Any = None,
     progress: str | None = None,
+    video: str | os.PathLike[str] | None = None,
 ) -> Path | None:
     """Record ``episodes`` episodes (seeds ``seed, seed + 1, ...``, as the evaluation plays them)
     of ``make_policy(env)`` on the ParallelEnv of ``env_name`` (``vsss``, ``corner_kick``,
     ``full_match``) with ``env_args``; one rerun recording per episode, all in the ``.rrd`` file
-    ``path``. Returns the file's path.
+    ``path``. Returns the file's path (``None`` without one).
 
     ``config`` (a :class:`~soccerzoo.envs.recording.RecordingConfig`) replaces ``path`` to
     stream to a viewer or record differently (``columnar=False``, ...); its ``path`` is used.
-    The output is checked before anything runs (bad paths and unwritable folders raise).
+    ``video``: also (or, with neither ``path`` nor ``config``, only) an MP4 video of the
+    environment's ``rgb_array`` frames, one per step, every episode one after the other
+    (:class:`~soccerzoo.envs.recording.video.VideoWriter`; no rerun needed for it alone).
+    The outputs are checked before anything runs (bad paths and unwritable folders raise).
     ``progress``: a progress bar over the episodes with this label (and each one's steps).
     """
     from soccerzoo.baselines.common.envs import make_parallel_env
     from soccerzoo.baselines.common.progress import progress_bar, tick
-    from soccerzoo.envs.recording import RecordingConfig, RecordingWrapper
 
     if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
         raise ValueError(f"episodes must be a positive integer, got {episodes!r}")
-    if config is None:
-        config = RecordingConfig(path=path)
-    elif path is not None:
+    if config is not None and path is not None:
         raise ValueError("give path or config, not both")
-    env = RecordingWrapper(make_parallel_env(env_name, env_args), config, name=f"{env_name}")
+    rerun = config is not None or path is not None or video is None
+    if rerun:
+        from soccerzoo.envs.recording import RecordingConfig
+
+        config = config if config is not None else RecordingConfig(path=path)
+    writer = None
+    if video is not None:
+        from soccerzoo.envs.recording.video import check_video_path
+
+        check_video_path(video)
+    base = make_parallel_env(env_name, env_args, **({"render_mode": "rgb_array"} if video is not None else {}))
+    if video is not None:
+        from soccerzoo.envs.recording.video import VideoWriter
+
+        writer = VideoWriter(video, fps=base.metadata.get("render_fps", 30))
+    if rerun:
+        from soccerzoo.envs.recording import RecordingWrapper
+
+        try:
+            env = RecordingWrapper(base, config, name=f"{env_name}")
+        except BaseException:
+            base.close()
+            raise
+    else:
+        env = base
     bar = progress_bar(episodes, progress, unit="episode", enabled=progress is not None)
     try:
         policy = make_policy(env)
         for i in range(episodes):
             obs, infos = env.reset(seed=seed + i)
+            if writer is not None:
+                writer.append(base.render())
             steps = 0
             while env.agents:
                 obs, _rewards, _terminations, _truncations, infos = env.step(policy(obs, infos))
+                if writer is not None:
+                    writer.append(base.render())
                 steps += 1
                 tick(bar, steps, i, episodes)
             bar.update(1)
+        if writer is not None:
+            writer.close()
     except BaseException:
         bar.close()
-        env.abort()  # an old file at path keeps its contents
+        if writer is not None:
+            writer.abort()  # an old video at the path keeps its contents
+        if rerun:
+            env.abort()  # an old file at path keeps its contents
+        else:
+            env.close()
         raise
     bar.close()
     env.close()
-    return env.path
+    return env.path if rerun else None
 
 
 # -- heat maps --------------------------------------------------------------------------------
@@ -156,6 +193,7 @@ def add_parsers(commands: Any) -> None:
     watch.add_argument("--connect", metavar="URL", help="stream to a viewer at rerun+http://HOST:PORT/proxy")
     watch.add_argument("--spawn", action="store_true", help="spawn a viewer (the default without --save/--connect)")
     watch.add_argument("--row-logging", action="store_true", help="log frame by frame instead of in columns")
+    watch.add_argument("--video", metavar="FILE.mp4", help="write an MP4 video of the episodes (rgb_array frames)")
     watch.add_argument("--no-progress", action="store_true", help="no progress bar")
 
     replay = commands.add_parser("replay", help="open a recording (.rrd) in the rerun viewer")
@@ -205,8 +243,10 @@ def _watch(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         parser.error("--episodes must be at least 1")
     if args.checkpoint is None and args.env is None:
         parser.error("watch needs --env (or --checkpoint FILE, which brings its environment)")
-    spawn = args.spawn or (args.save is None and args.connect is None)
-    config = RecordingConfig(path=args.save, spawn=spawn, connect=args.connect, columnar=not args.row_logging)
+    spawn = args.spawn or (args.save is None and args.connect is None and args.video is None)
+    config = None
+    if args.save is not None or args.connect is not None or spawn:  # a rerun recording (--video alone: none)
+        config = RecordingConfig(path=args.save, spawn=spawn, connect=args.connect, columnar=not args.row_logging)
     from soccerzoo.baselines.common.evaluation import resolve_policy
     from soccerzoo.envs.recording.reading import refuse_special_file
 
@@ -216,13 +256,15 @@ def _watch(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     start = time.perf_counter()
     label = None if args.no_progress else f"watch {spec.label}"
     path = record_episodes(spec.env, spec.env_args, spec.make_policy, episodes=args.episodes, seed=args.seed,
-                           path=None, config=config, progress=label)  # fmt: skip
+                           path=None, config=config, progress=label, video=args.video)  # fmt: skip
     seconds = time.perf_counter() - start
     where = []
+    if args.video is not None:
+        where.append(f"{args.video} ({os.path.getsize(args.video) / 1e6:.2f} MB video)")
     if path is not None:
         frames = sum(e.frames for e in read_recording(path))
         where.append(f"{path} ({os.path.getsize(path) / 1e6:.2f} MB, {frames} frames)")
-    if config.connect or spawn:
+    if config is not None and (config.connect or spawn):
         where.append(f"the viewer at {config.connect or f'port {config.port}'}")
     recorded = plural(args.episodes, "episode")
     print(f"recorded {recorded} of the {spec.label} in {seconds:.1f} s to {' and '.join(where)}")
