@@ -27,6 +27,19 @@ A result file (``<out>/results/<track-slug>/<method>/seed<N>.json``) holds::
       "created": "2026-12-15T02:00:00Z"
     }
 
+The structure is published as a JSON Schema (Draft 2020-12), ``result.schema.json`` next to
+this module, so that a submitter can check a file without SoccerZoo::
+
+    import json, jsonschema
+    schema = json.load(open("result.schema.json"))
+    jsonschema.Draft202012Validator(schema).validate(json.load(open("seed0.json")))
+
+:func:`result_schema` builds it from the constants below (formats, names, kinds, suites, the
+tracks, integer and seed ranges); ``python -m soccerzoo.leaderboards.results --write-schema``
+rewrites the file and a test asserts the file equals it. :func:`validate_result` checks a
+result against that schema (with ``jsonschema``), after the JSON-level checks a schema cannot
+make on parsed values, then in code what a schema cannot say.
+
 :func:`validate_result` checks all of it: every field's type, names over their whole length
 (a method is ``[a-z0-9][a-z0-9_.+-]{0,63}``), seeds within ``0..2**63-1``, every number
 finite and every integer within 64 bits, nesting and size bounded; the evaluation protocol
@@ -55,6 +68,8 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
+import jsonschema
+
 from soccerzoo.envs.engine.atomic import atomic_write_text
 from soccerzoo.envs.engine.validation import SEED_MAX, excerpt
 
@@ -82,6 +97,10 @@ __all__ = [
     "SEED_MAX",
     "MAX_FILE_BYTES",
     "MAX_DEPTH",
+    "SCHEMA_PATH",
+    "result_schema",
+    "schema_text",
+    "write_schema",
 ]
 
 FORMAT = "soccerzoo-leaderboard-result"
@@ -114,6 +133,9 @@ REQUIRED = {
     "created": str,
 }
 MATCH_METRICS = ("wins", "draws", "losses", "goals_for_mean", "goals_against_mean", "goal_difference")
+OPTIONAL = {"commit": (str, type(None)), "ball_heatmap": (list, type(None))}
+PROTOCOL = {"env": str, "env_args": dict, "episodes": int, "eval_seed": int}
+SCHEMA_PATH = Path(__file__).with_name("result.schema.json")
 
 
 class ResultError(ValueError):
@@ -135,6 +157,169 @@ def _close(a: float, b: float) -> bool:
     return math.isclose(a, b, rel_tol=1e-6, abs_tol=1e-6)
 
 
+# -- the JSON Schema: structure -----------------------------------------------------------------------------------
+_JSON_TYPE = {str: "string", int: "integer", float: "number", dict: "object", list: "array", bool: "boolean",
+              type(None): "null"}  # fmt: skip
+
+
+def _typed(kind: type | tuple[type, ...]) -> dict[str, Any]:
+    kinds = kind if isinstance(kind, tuple) else (kind,)
+    names = ["number" if k is float else _JSON_TYPE[k] for k in kinds]
+    if "number" in names and "integer" in names:
+        names.remove("integer")
+    return {"type": names[0] if len(names) == 1 else names}
+
+
+def _whole(pattern: re.Pattern[str]) -> dict[str, Any]:
+    """A name matching ``pattern`` over its whole length: Python's ``$`` also matches before a final
+    newline, which no name may end with (``fullmatch`` refuses it; so does the schema)."""
+    return {"pattern": f"^{pattern.pattern}$", "not": {"pattern": "\n"}}
+
+
+def result_schema() -> dict[str, Any]:
+    """The JSON Schema of a result file (``result.schema.json``), from this module's constants."""
+    integer = lambda low=-INT_LIMIT: {"type": "integer", "minimum": low, "maximum": INT_LIMIT - 1}
+    number = {"type": "number"}
+    value = {"type": ["number", "null"]}
+    fields: dict[str, Any] = {name: _typed(kind) for name, kind in REQUIRED.items()}
+    fields |= {name: _typed(kind) for name, kind in OPTIONAL.items()}
+    fields |= {
+        "format": {"const": FORMAT},
+        "version": {"const": VERSION},
+        "track": {"type": "string", "enum": sorted(TRACKS), "description": "soccerzoo.leaderboards.tracks.TRACKS"},
+        "suite": {"type": "string", "enum": list(SUITE_NAMES)},
+        "method": {"type": "string", **_whole(METHOD_NAME),
+                   "description": "random | scripted | a baseline | an external method's name"},  # fmt: skip
+        "kind": {"type": "string", "enum": list(KINDS)},
+        "seed": {**integer(0), "maximum": SEED_MAX, "description": "the training seed (references: 0, 1, ...)"},
+        "protocol": {
+            "type": "object",
+            "required": list(PROTOCOL),
+            "additionalProperties": False,
+            "properties": {
+                **{name: _typed(kind) for name, kind in PROTOCOL.items()},
+                "episodes": {**integer(1), "description": "evaluation episodes"},
+                "eval_seed": {**integer(), "description": "the first held-out evaluation seed"},
+            },
+        },
+        "metrics": {
+            "type": "object",
+            "required": ["episodes", "return_mean", "return_std", "score"],
+            "propertyNames": _whole(METRIC_NAME),
+            "properties": {
+                "episodes": integer(1),
+                "success_rate": {**value, "minimum": 0, "maximum": 1},
+            },
+            "additionalProperties": value,
+            "description": "score is the track's ranking metric; match tracks also have "
+            + ", ".join(MATCH_METRICS),
+        },
+        "episode_returns": {"type": "array", "minItems": 1, "items": number, "description": "one per episode"},
+        "ball_heatmap": {
+            "type": ["array", "null"],
+            "minItems": 1,
+            "items": {"type": "array", "minItems": 1, "items": {"type": "number", "minimum": 0}},
+            "description": "match tracks: share of ball samples per 2 m cell; rectangular, summing to 1",
+        },
+        "learning_curve": {
+            "type": "array",
+            "items": {
+                "type": "object",
+                "required": ["step", "return_mean"],
+                "propertyNames": {"type": "string"},
+                "properties": {"step": {"type": "number", "minimum": 0}, "return_mean": number},
+                "additionalProperties": value,
+            },
+            "description": "evaluations during training, steps in order within env_steps; [] for references",
+        },
+        "env_steps": {**integer(0), "description": "environment steps of training (0 for references)"},
+        "wall_time_s": {"type": "number", "minimum": 0},
+        "commit": {"type": ["string", "null"]},
+        "created": {"type": "string", "description": "UTC, ISO 8601"},
+    }
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "$id": f"urn:soccerzoo:leaderboard-result:{VERSION}",
+        "title": "SoccerZoo leaderboard result",
+        "description": (
+            "One (track, method, seed) result (soccerzoo.leaderboards.results). SoccerZoo also checks "
+            "what a schema cannot: numbers finite and integers within 64 bits anywhere, nesting at most "
+            f"{MAX_DEPTH} levels; the method allowed for the kind and track; the suite's evaluation protocol; "
+            "episodes = len(episode_returns), return_mean and return_std their mean and std, wins + draws + "
+            "losses = episodes, goal_difference, score = the track's metric, the learning curve in order."
+        ),
+        "type": "object",
+        "required": list(REQUIRED),
+        "additionalProperties": False,
+        "properties": fields,
+    }
+
+
+SCHEMA: dict[str, Any] = result_schema()
+
+
+def schema_text() -> str:
+    """The text of ``result.schema.json``."""
+    return json.dumps(SCHEMA, indent=2) + "\n"
+
+
+def write_schema(path: str | os.PathLike[str] = SCHEMA_PATH) -> Path:
+    """(Re)write ``result.schema.json`` from :func:`result_schema`."""
+    atomic_write_text(path, schema_text())
+    return Path(path)
+
+
+_VALIDATOR: list[Any] = []  # built once, at the first result checked
+
+
+def _schema_problem(data: Any) -> tuple[str, str] | None:
+    """``(field, problem)`` of the first place ``data`` breaks the schema, or ``None``."""
+    if not _VALIDATOR:
+        _VALIDATOR.append(jsonschema.Draft202012Validator(SCHEMA))
+    err = next(iter(_VALIDATOR[0].iter_errors(data)), None)
+    if err is None:
+        return None
+    path = ""
+    for p in err.absolute_path:
+        path = f"{path}[{p}]" if isinstance(p, int) else _field(path, p)
+    k, s, v = err.validator, err.schema, err.instance
+    names = lambda t: " or ".join({"string": "str", "integer": "int", "number": "int or float", "object": "dict",
+                                   "array": "list", "boolean": "bool", "null": "None"}[x]
+                                  for x in ([t] if isinstance(t, str) else t))  # fmt: skip
+    if "propertyNames" in err.absolute_schema_path:
+        where = "metrics" if path == "metrics" else path
+        return where, f"{excerpt(v)} is not a metric name (lower case letters, digits and _; up to 64)"
+    if k == "required":
+        missing = next(r for r in s["required"] if r not in v)
+        return _field(path, missing), "missing"
+    if k == "additionalProperties":
+        unknown = sorted(key for key in v if key not in s.get("properties", {}))
+        return ", ".join(_field(path, key) for key in unknown), "unknown field(s)"
+    if k == "type":
+        shown = "bool" if isinstance(v, bool) else type(v).__name__
+        return path or "result", f"must be {names(s['type'])}, got {shown}"
+    if path == "method":
+        return path, f"{excerpt(v)} is not a method name (lower case letters, digits, _ . + -; up to 64)"
+    if k == "const" and path == "version":
+        return path, f"this SoccerZoo reads version {VERSION}, got {excerpt(v)}"
+    if k == "const":
+        return path, f"must be {s['const']!r}, got {excerpt(v)}"
+    if k == "enum" and path == "track":
+        return path, f"unknown track {excerpt(v)}; tracks are {sorted(TRACKS)}"
+    if k == "enum":
+        return path, f"must be one of {s['enum']}, got {excerpt(v)}"
+    if k in ("minimum", "maximum"):
+        low, high = s.get("minimum"), s.get("maximum")
+        if path == "seed":
+            return path, f"must be within 0..{SEED_MAX} (2**63 - 1), got {excerpt(v)}"
+        if high is None or high == INT_LIMIT - 1:
+            return path, f"must be at least {low}, got {excerpt(v)}"
+        return path, f"must be within [{low}, {high}], got {excerpt(v)}"
+    if k == "minItems":
+        return path, f"must have at least {s['minItems']} item(s), got {len(v)}"
+    return path or "result", err.message[:300]  # pragma: no cover - the keywords above are those the schema uses
+
+
 def validate_result(data: Any, source: str = "<result>", *, protocol: dict[str, Any] | None = None) -> dict[str, Any]:
     """Check a result (parsed JSON) against the schema; returns it, or raises :class:`ResultError`.
 
@@ -150,30 +335,16 @@ def validate_result(data: Any, source: str = "<result>", *, protocol: dict[str, 
     if not isinstance(data, dict):
         raise ResultError(f"{source}: a result must be a JSON object, got {type(data).__name__}")
     _check_values(data, fail)  # first: everything below may then recurse and compare safely
-    for name, kind in REQUIRED.items():
-        if name not in data:
-            raise fail(name, "missing")
-        value = data[name]
-        bad_bool = isinstance(value, bool) and kind is not bool
-        if not isinstance(value, kind) or bad_bool:
-            expected = kind.__name__ if isinstance(kind, type) else " or ".join(k.__name__ for k in kind)
-            raise fail(name, f"must be {expected}, got {type(value).__name__}")
-    unknown = sorted(set(data) - set(REQUIRED) - {"commit", "ball_heatmap"})
-    if unknown:
-        raise fail(", ".join(unknown), "unknown field(s)")
-    if data["format"] != FORMAT:
-        raise fail("format", f"must be {FORMAT!r}, got {excerpt(data['format'])}")
-    if data["version"] != VERSION:
-        raise fail("version", f"this SoccerZoo reads version {VERSION}, got {excerpt(data['version'])}")
-    if data["track"] not in TRACKS:
-        raise fail("track", f"unknown track {excerpt(data['track'])}; tracks are {sorted(TRACKS)}")
+    problem = _schema_problem(data)  # the structure: result.schema.json
+    if problem is not None:
+        raise fail(*problem)
+    for where, name in ((data, "seed"), (data, "env_steps"), (data["protocol"], "episodes"),
+                        (data["protocol"], "eval_seed")):  # fmt: skip
+        where[name] = int(where[name])  # JSON Schema's integers include 1.0; a file name needs seed0, not seed0.0
+    # what a schema cannot say: from here on, consistency
     track = TRACKS[data["track"]]
-    if data["suite"] not in SUITE_NAMES:
-        raise fail("suite", f"must be one of {list(SUITE_NAMES)}, got {excerpt(data['suite'])}")
-    if data["kind"] not in KINDS:
-        raise fail("kind", f"must be one of {list(KINDS)}, got {excerpt(data['kind'])}")
     method, kind = data["method"], data["kind"]
-    if not METHOD_NAME.fullmatch(method):
+    if not METHOD_NAME.fullmatch(method):  # the schema's pattern says the same; kept for file names
         raise fail("method", f"{excerpt(method)} is not a method name (lower case letters, digits, _ . + -; up to 64)")
     if kind == "reference" and method not in ("random", "scripted"):
         raise fail("method", f"a reference is 'random' or 'scripted', got {method!r}")
@@ -184,48 +355,27 @@ def validate_result(data: Any, source: str = "<result>", *, protocol: dict[str, 
         raise fail("method", f"an external method may not take a built-in method's name ({method!r})")
     if (kind == "external") != (data["suite"] == "external"):
         raise fail("suite", "external submissions have suite 'external', and only they do")
-    if not 0 <= data["seed"] <= SEED_MAX:
-        raise fail("seed", f"must be within 0..{SEED_MAX} (2**63 - 1), got {excerpt(data['seed'])}")
-    if data["env_steps"] < 0:
-        raise fail("env_steps", f"must not be negative, got {data['env_steps']}")
-    if not math.isfinite(data["wall_time_s"]) or data["wall_time_s"] < 0:
-        raise fail("wall_time_s", f"must be a finite non-negative number, got {data['wall_time_s']}")
-    if "commit" in data and data["commit"] is not None and not isinstance(data["commit"], str):
-        raise fail("commit", "must be a string or null")
 
     _check_protocol(data, track, protocol, fail)
     episodes = data["protocol"]["episodes"]
     returns = data["episode_returns"]
     if len(returns) != episodes:
         raise fail("episode_returns", f"{len(returns)} returns for {episodes} episodes of the protocol")
-    if not all(_is_number(r) and math.isfinite(r) for r in returns):
-        raise fail("episode_returns", "must be finite numbers")
     _check_metrics(data["metrics"], track, returns, fail)
     _check_curve(data["learning_curve"], data["env_steps"], kind, fail)
     heat = data.get("ball_heatmap")
     if heat is not None:
-        ok = (isinstance(heat, list) and heat and all(isinstance(row, list) and row for row in heat)
-              and len({len(row) for row in heat}) == 1
-              and all(_is_number(v) and math.isfinite(v) and v >= 0 for row in heat for v in row))  # fmt: skip
-        if not ok:
-            raise fail("ball_heatmap", "must be a rectangular list of lists of non-negative numbers, or null")
+        if len({len(row) for row in heat}) != 1:  # the schema: a list of lists of non-negative numbers
+            raise fail("ball_heatmap", "must be rectangular: every row as long as the first")
         if not _close(sum(sum(row) for row in heat), 1.0) and any(v for row in heat for v in row):
             raise fail("ball_heatmap", "shares must sum to 1")
     return data
 
 
 def _check_protocol(data: dict[str, Any], track: Track, expected: dict[str, Any] | None, fail) -> None:
-    given = data["protocol"]
-    for key, kind in (("env", str), ("env_args", dict), ("episodes", int), ("eval_seed", int)):
-        if key not in given or not isinstance(given[key], kind) or isinstance(given[key], bool):
-            raise fail(f"protocol.{key}", f"missing or not {kind.__name__}")
-    unknown = sorted(set(given) - {"env", "env_args", "episodes", "eval_seed"})
-    if unknown:
-        raise fail("protocol", f"unknown field(s) {excerpt(unknown)}")
+    given = data["protocol"]  # its fields and their types: the schema's
     if given["env"] != track.env:
         raise fail("protocol.env", f"track {track.name!r} is played on {track.env!r}, not {excerpt(given['env'])}")
-    if given["episodes"] < 1:
-        raise fail("protocol.episodes", "must be at least 1")
     if expected is not None:
         candidates = [("the expected", expected)]
     elif data["kind"] == "external":  # any suite's protocol; the board it is added to checks its own
@@ -365,17 +515,7 @@ def _check_leaf(value: Any, path: str, fail) -> None:
 
 
 def _check_metrics(metrics: dict[str, Any], track: Track, returns: list[float], fail) -> None:
-    for key in ("episodes", "return_mean", "return_std", "score"):
-        if key not in metrics:
-            raise fail(f"metrics.{key}", "missing")
-    for key in metrics:
-        if not METRIC_NAME.fullmatch(key):
-            raise fail("metrics", f"{excerpt(key)} is not a metric name (lower case letters, digits and _; up to 64)")
-    for key, value in metrics.items():
-        if value is not None and not _is_number(value):
-            raise fail(f"metrics.{key}", f"must be a number or null, got {type(value).__name__}")
-        if _is_number(value) and not math.isfinite(value):
-            raise fail(f"metrics.{key}", "is not finite")
+    # names, types and the required metrics: the schema's; here, what they must agree with
     if metrics["episodes"] != len(returns):
         raise fail("metrics.episodes", f"{metrics['episodes']} but {len(returns)} episode returns")
     mean = sum(returns) / len(returns)
@@ -384,9 +524,6 @@ def _check_metrics(metrics: dict[str, Any], track: Track, returns: list[float], 
     std = math.sqrt(sum((r - mean) ** 2 for r in returns) / len(returns))
     if not _close(metrics["return_std"], std):
         raise fail("metrics.return_std", f"{metrics['return_std']} is not the std of episode_returns ({std})")
-    rate = metrics.get("success_rate")
-    if rate is not None and not 0 <= rate <= 1:
-        raise fail("metrics.success_rate", f"must be within [0, 1], got {rate}")
     if track.kind == "match":
         for key in MATCH_METRICS:
             if metrics.get(key) is None:
@@ -402,11 +539,7 @@ def _check_metrics(metrics: dict[str, Any], track: Track, returns: list[float], 
 
 def _check_curve(curve: list[Any], env_steps: int, kind: str, fail) -> None:
     last = -1
-    for i, point in enumerate(curve):
-        if not isinstance(point, dict) or not _is_number(point.get("step")) or not _is_number(point.get("return_mean")):
-            raise fail(f"learning_curve[{i}]", "must be an object with numbers step and return_mean")
-        if not all(v is None or (_is_number(v) and math.isfinite(v)) for v in point.values()):
-            raise fail(f"learning_curve[{i}]", "values must be finite numbers or null")
+    for i, point in enumerate(curve):  # each an object with numbers step and return_mean: the schema's
         if point["step"] < last or point["step"] > env_steps:
             raise fail(f"learning_curve[{i}].step", f"{point['step']} is not in order within 0..{env_steps}")
         last = point["step"]
@@ -506,3 +639,11 @@ def split_by_protocol(
         else:
             ranked.append(data)
     return ranked, apart
+
+
+if __name__ == "__main__":  # python -m soccerzoo.leaderboards.results --write-schema
+    import sys
+
+    if sys.argv[1:] != ["--write-schema"]:
+        sys.exit("usage: python -m soccerzoo.leaderboards.results --write-schema")
+    print(f"wrote {write_schema()}")

@@ -274,3 +274,93 @@ def test_schema_compiler_refuses_keywords_it_does_not_implement():
         files._Compiler({}).compile({"type": "string", "format": "email"})
     with pytest.raises(ValueError, match="additionalProperties"):
         files._Compiler({}).compile({"additionalProperties": {"type": "string"}})
+
+
+# -- leaderboard results ------------------------------------------------------------------------------------
+from soccerzoo.leaderboards import results  # noqa: E402
+from soccerzoo.leaderboards.results import ResultError, load_result, validate_result  # noqa: E402
+
+RESULT_FILES = sorted((REPO / "leaderboards").glob("**/results/**/*.json"))
+GOOD_RESULT = REPO / "leaderboards" / "results" / "corner_kick-macro" / "scripted" / "seed0.json"
+
+
+def test_result_schema_file_is_the_generated_schema():
+    assert results.SCHEMA_PATH.read_text(encoding="utf-8") == results.schema_text(), (
+        "rerun: python -m soccerzoo.leaderboards.results --write-schema"
+    )
+    assert results.SCHEMA_PATH.name == "result.schema.json" and results.SCHEMA_PATH.parent.name == "leaderboards"
+
+
+def test_every_committed_result_file_validates_with_plain_jsonschema():
+    validator = plain_validator(results.SCHEMA_PATH)
+    assert len(RESULT_FILES) >= 40 and GOOD_RESULT in RESULT_FILES
+    for path in RESULT_FILES:
+        data = json.loads(path.read_text(encoding="utf-8"))
+        errors = [e.message[:200] for e in validator.iter_errors(data)]
+        assert not errors, (path, errors[:3])
+        load_result(path)  # and SoccerZoo's reader, consistency included
+
+
+RESULT_CASES = {
+    "metrics missing": (lambda d: d.pop("metrics"), "metrics", "missing"),
+    "metric missing": (lambda d: d["metrics"].pop("score"), "metrics.score", "missing"),
+    "unknown field": (lambda d: d.update(extra=1), "extra", "unknown field"),
+    "seed bool": (lambda d: d.update(seed=True), "seed", "must be int, got bool"),
+    "seed negative": (lambda d: d.update(seed=-1), "seed", "within 0..9223372036854775807"),
+    "method newline": (lambda d: d.update(method="abc\n"), "method", "is not a method name"),
+    "method spaces": (lambda d: d.update(method="Sac Plus"), "method", "is not a method name"),
+    "metric name": (lambda d: d["metrics"].update({"Bad-Name": 1.0}), "metrics", "is not a metric name"),
+    "metric string": (lambda d: d["metrics"].update(return_min="x"), "metrics.return_min", "must be int or float or None"),
+    "success rate": (lambda d: d["metrics"].update(success_rate=1.5), "metrics.success_rate", "within [0, 1]"),
+    "track": (lambda d: d.update(track="vsss/keeper"), "track", "unknown track"),
+    "suite": (lambda d: d.update(suite="huge"), "suite", "must be one of"),
+    "version": (lambda d: d.update(version=2), "version", "reads version 1"),
+    "protocol field": (lambda d: d["protocol"].update(seeds=[1]), "protocol.seeds", "unknown field"),
+    "protocol episodes": (lambda d: d["protocol"].update(episodes=0), "protocol.episodes", "at least 1"),
+    "curve step": (lambda d: d["learning_curve"].append({"step": "0", "return_mean": 0.0}), "learning_curve[0].step",
+                   "must be int or float"),
+    "heatmap negative": (lambda d: d.update(ball_heatmap=[[0.5, -0.5]]), "ball_heatmap[0][1]", "at least 0"),
+    "returns strings": (lambda d: d["episode_returns"].__setitem__(0, "1"), "episode_returns[0]", "must be"),
+    "wall time": (lambda d: d.update(wall_time_s=-1.0), "wall_time_s", "at least 0"),
+    "commit": (lambda d: d.update(commit=7), "commit", "must be str or None"),
+}
+
+
+@pytest.mark.parametrize("name", list(RESULT_CASES))
+def test_result_structural_errors_name_the_file_and_the_place(tmp_path, name):
+    edit, where, words = RESULT_CASES[name]
+    data = json.loads(GOOD_RESULT.read_text(encoding="utf-8"))
+    edit(data)
+    assert not plain_validator(results.SCHEMA_PATH).is_valid(data)  # plain jsonschema refuses it too
+    path = tmp_path / "seed0.json"
+    path.write_text(json.dumps(data), encoding="utf-8")
+    with pytest.raises(ResultError) as info:
+        load_result(path)
+    assert str(info.value).startswith(f"{path}: {where}: "), str(info.value)
+    assert words in str(info.value), str(info.value)
+
+
+def test_result_consistency_is_checked_in_code_past_the_schema():
+    """What a schema cannot say: the schema accepts these, SoccerZoo's reader refuses them."""
+    validator = plain_validator(results.SCHEMA_PATH)
+    good = json.loads(GOOD_RESULT.read_text(encoding="utf-8"))
+    for edit, field in (
+        (lambda d: d["metrics"].update(return_mean=d["metrics"]["return_mean"] + 1), "metrics.return_mean"),
+        (lambda d: d["episode_returns"].append(0.0), "episode_returns"),
+        (lambda d: d["protocol"].update(env="vsss"), "protocol.env"),
+        (lambda d: d.update(method="dqn"), "method"),
+        (lambda d: d.update(ball_heatmap=[[0.5], [0.25, 0.25]]), "ball_heatmap"),
+    ):
+        data = copy.deepcopy(good)
+        edit(data)
+        assert validator.is_valid(data)
+        with pytest.raises(ResultError, match=f": {field}"):
+            validate_result(data, "x.json")
+
+
+def test_result_integers_with_a_zero_fraction_read_as_integers():
+    data = json.loads(GOOD_RESULT.read_text(encoding="utf-8"))
+    data["seed"], data["protocol"]["episodes"] = 0.0, float(data["protocol"]["episodes"])
+    assert plain_validator(results.SCHEMA_PATH).is_valid(data)
+    out = validate_result(data)
+    assert type(out["seed"]) is int and type(out["protocol"]["episodes"]) is int
