@@ -188,8 +188,11 @@ def result_schema() -> dict[str, Any]:
         "version": {"const": VERSION},
         "track": {"type": "string", "enum": sorted(TRACKS), "description": "soccerzoo.leaderboards.tracks.TRACKS"},
         "suite": {"type": "string", "enum": list(SUITE_NAMES)},
-        "method": {"type": "string", **_whole(METHOD_NAME),
-                   "description": "random | scripted | a baseline | an external method's name"},  # fmt: skip
+        "method": {
+            "type": "string",
+            **_whole(METHOD_NAME),
+            "description": "random | scripted | a baseline | an external method's name",
+        },  # fmt: skip
         "kind": {"type": "string", "enum": list(KINDS)},
         "seed": {**integer(0), "maximum": SEED_MAX, "description": "the training seed (references: 0, 1, ...)"},
         "protocol": {
@@ -211,8 +214,7 @@ def result_schema() -> dict[str, Any]:
                 "success_rate": {**value, "minimum": 0, "maximum": 1},
             },
             "additionalProperties": value,
-            "description": "score is the track's ranking metric; match tracks also have "
-            + ", ".join(MATCH_METRICS),
+            "description": "score is the track's ranking metric; match tracks also have " + ", ".join(MATCH_METRICS),
         },
         "episode_returns": {"type": "array", "minItems": 1, "items": number, "description": "one per episode"},
         "ball_heatmap": {

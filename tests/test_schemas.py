@@ -66,7 +66,8 @@ def test_every_shipped_setplay_validates_against_the_shipped_schema():
     validator = plain_validator(SCHEMA_PATH)
     shipped = json.loads(DEFAULT_CLUSTERING.read_text(encoding="utf-8"))["setplays"]
     assert len(shipped) == 382
-    bad = [(i, e.message[:200]) for i, play in enumerate(shipped) for e in [next(validator.iter_errors(play), None)] if e]
+    errors = [(i, next(validator.iter_errors(play), None)) for i, play in enumerate(shipped)]
+    bad = [(i, e.message[:200]) for i, e in errors if e is not None]
     assert not bad, bad[:5]
     assert any(c.get("region", {}).get("zone") in AREAS for play in shipped for c in _conditions(play))
 
@@ -310,15 +311,18 @@ RESULT_CASES = {
     "method newline": (lambda d: d.update(method="abc\n"), "method", "is not a method name"),
     "method spaces": (lambda d: d.update(method="Sac Plus"), "method", "is not a method name"),
     "metric name": (lambda d: d["metrics"].update({"Bad-Name": 1.0}), "metrics", "is not a metric name"),
-    "metric string": (lambda d: d["metrics"].update(return_min="x"), "metrics.return_min", "must be int or float or None"),
+    "metric string": (lambda d: d["metrics"].update(return_min="x"), "metrics.return_min", "int or float or None"),
     "success rate": (lambda d: d["metrics"].update(success_rate=1.5), "metrics.success_rate", "within [0, 1]"),
     "track": (lambda d: d.update(track="vsss/keeper"), "track", "unknown track"),
     "suite": (lambda d: d.update(suite="huge"), "suite", "must be one of"),
     "version": (lambda d: d.update(version=2), "version", "reads version 1"),
     "protocol field": (lambda d: d["protocol"].update(seeds=[1]), "protocol.seeds", "unknown field"),
     "protocol episodes": (lambda d: d["protocol"].update(episodes=0), "protocol.episodes", "at least 1"),
-    "curve step": (lambda d: d["learning_curve"].append({"step": "0", "return_mean": 0.0}), "learning_curve[0].step",
-                   "must be int or float"),
+    "curve step": (
+        lambda d: d["learning_curve"].append({"step": "0", "return_mean": 0.0}),
+        "learning_curve[0].step",
+        "must be int or float",
+    ),
     "heatmap negative": (lambda d: d.update(ball_heatmap=[[0.5, -0.5]]), "ball_heatmap[0][1]", "at least 0"),
     "returns strings": (lambda d: d["episode_returns"].__setitem__(0, "1"), "episode_returns[0]", "must be"),
     "wall time": (lambda d: d.update(wall_time_s=-1.0), "wall_time_s", "at least 0"),

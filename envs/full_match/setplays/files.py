@@ -1443,8 +1443,8 @@ def _build_schema() -> dict[str, Any]:
         "items": ref("condition"),
     }
     conditions = [
-        variant("an 'and' or 'or' condition", "op", ["and", "or"], {"op": {}, "children": children(2, LIMITS["condition_nodes"])},
-                ["op", "children"]),
+        variant("an 'and' or 'or' condition", "op", ["and", "or"],
+                {"op": {}, "children": children(2, LIMITS["condition_nodes"])}, ["op", "children"]),
         variant("a 'not' condition", "op", "not", {"op": {}, "children": children(1, 1)}, ["op", "children"]),
     ]  # fmt: skip
     for leaf, fields in CONDITION_LEAVES.items():
@@ -1502,8 +1502,13 @@ def _build_schema() -> dict[str, Any]:
             "our_players": roles(1),
             "their_players": {**roles(0), "default": []},
             "abort": {**ref("condition"), "default": {"op": "false"}},
-            "steps": {"type": "array", "title": "a list of steps", "maxItems": LIMITS["steps"], "minItems": 1,
-                      "items": ref("step")},  # fmt: skip
+            "steps": {
+                "type": "array",
+                "title": "a list of steps",
+                "maxItems": LIMITS["steps"],
+                "minItems": 1,
+                "items": ref("step"),
+            },  # fmt: skip
         },
         "$defs": {
             "role": {
@@ -1569,12 +1574,26 @@ def _build_schema() -> dict[str, Any]:
                     "id": {"type": "integer", "minimum": 0, "maximum": 9999},
                     "wait_time": number(0, t),
                     "abort_time": {**number(0, t), "description": "seconds; 0: no limit"},
-                    "ours": {"type": "array", "title": "a list of placements", "maxItems": players, "minItems": 1,
-                             "items": ref("placement")},  # fmt: skip
-                    "theirs": {"type": "array", "title": "a list of placements", "maxItems": players,
-                               "items": ref("placement"), "default": []},  # fmt: skip
-                    "behaviours": {"type": "array", "title": "a list of behaviours", "maxItems": players,
-                                   "items": ref("behaviour")},  # fmt: skip
+                    "ours": {
+                        "type": "array",
+                        "title": "a list of placements",
+                        "maxItems": players,
+                        "minItems": 1,
+                        "items": ref("placement"),
+                    },  # fmt: skip
+                    "theirs": {
+                        "type": "array",
+                        "title": "a list of placements",
+                        "maxItems": players,
+                        "items": ref("placement"),
+                        "default": [],
+                    },  # fmt: skip
+                    "behaviours": {
+                        "type": "array",
+                        "title": "a list of behaviours",
+                        "maxItems": players,
+                        "items": ref("behaviour"),
+                    },  # fmt: skip
                     "next_step": {"type": ["integer", "null"], "minimum": 0, "maximum": 9999, "default": None},
                     "condition": {**ref("condition"), "default": {"op": "true"}},
                 },
@@ -1664,6 +1683,7 @@ class _Compiler:
         checks = [self.keyword(schema, k, v) for k, v in schema.items() if k not in _ANNOTATIONS]
         leaf = self.leaf(schema)
         if leaf is not None and len(checks) > 1:  # one test for the usual, valid value; the checks in order otherwise
+
             def fused(v: Any) -> None:
                 if not leaf(v):
                     for c in checks:
@@ -1722,7 +1742,7 @@ class _Compiler:
             const = schema["const"]
             return lambda v: isinstance(v, str) and v == const
         if schema.keys() == {"properties"} and len(schema["properties"]) == 1:
-            (key, sub), = schema["properties"].items()
+            ((key, sub),) = schema["properties"].items()
             test = self.simple(sub)
             if test is not None:
                 return lambda v: not isinstance(v, dict) or key not in v or test(v[key])
@@ -1790,8 +1810,9 @@ class _Compiler:
         for b in branches:
             if b.keys() != {"if", "then"} or b["if"].keys() != {"properties"} or len(b["if"]["properties"]) != 1:
                 return None
-            (key, match), = b["if"]["properties"].items()
-            values = [match["const"]] if match.keys() == {"const"} else match.get("enum") if match.keys() == {"enum"} else None
+            ((key, match),) = b["if"]["properties"].items()
+            values = [match["const"]] if match.keys() == {"const"} else None
+            values = match["enum"] if match.keys() == {"enum"} else values
             if not values or not all(isinstance(e, str) for e in values):
                 return None
             keys.add(key)
@@ -1845,6 +1866,7 @@ class _Compiler:
             search = re.compile(x).search
             return lambda v: fail(v) if isinstance(v, str) and not search(v) else None
         if k == "uniqueItems":
+
             def unique(v: Any) -> None:
                 if x and isinstance(v, list):
                     if all(isinstance(e, str) for e in v):
@@ -1984,7 +2006,8 @@ def _schema_message(err: _Fail, path: list[str | int]) -> SetplayError:  # noqa:
         return SetplayError(where, f"{title or 'the object'} needs one of {list(s.get('properties', {}))}")
     if k == "const":
         if key == "format":
-            hint = " (a library: read it with read_setplays)" if v == LIBRARY_FORMAT else f" (or {LIBRARY_FORMAT!r} at the top)"
+            library = v == LIBRARY_FORMAT
+            hint = " (a library: read it with read_setplays)" if library else f" (or {LIBRARY_FORMAT!r} at the top)"
             return SetplayError(where, f"must be {s[k]!r}{hint}, got {_show(v)}")
         if key == "version":
             return SetplayError(where, f"this SoccerZoo reads version {s[k]}, got {_show(v)}")
