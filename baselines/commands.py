@@ -3,6 +3,7 @@
     soccerzoo train --env ENV --algo ALGO [--env-arg KEY=VALUE ...] [--config FILE]
                     [--set SECTION.KEY=VALUE ...] [--seed N] [--steps N] [--device cpu|cuda]
                     [--out DIR] [--resume] [--print-config] [--no-progress]
+                    [--logger csv|tensorboard|wandb|mlflow ...]
     soccerzoo evaluate CHECKPOINT [--episodes N] [--opponent LEVEL] [--seed N] [--json] [--no-progress]
     soccerzoo evaluate --policy random|scripted --env ENV [--env-arg KEY=VALUE ...] [--episodes N] ...
 
@@ -23,6 +24,10 @@ from typing import Any
 from soccerzoo.envs import catalog
 
 from .registry import ALGORITHMS
+
+# the choices of --logger (soccerzoo.baselines.common.run_log's; written out so that the parser needs no torch)
+LOGGERS = ("csv", "tensorboard", "wandb", "mlflow")
+DEFAULT_LOGGERS = ("csv", "tensorboard")
 
 __all__ = ["add_parsers", "run"]
 
@@ -47,6 +52,9 @@ def add_parsers(commands: Any) -> None:
     train.add_argument("--resume", action="store_true", help="carry on the run in --out from its last checkpoint")
     train.add_argument("--print-config", action="store_true", help="print the resolved config and exit")
     train.add_argument("--no-progress", action="store_true", help="no progress bar")
+    train.add_argument("--logger", action="append", choices=LOGGERS, metavar="{" + ",".join(LOGGERS) + "}",
+                       help="where the scalars go besides log.jsonl and scalars.csv, through TorchRL's loggers; "
+                            f"repeat for several (default: {' and '.join(DEFAULT_LOGGERS)})")  # fmt: skip
 
     evaluate = commands.add_parser("evaluate", help="standard metrics of a checkpoint or a reference policy")
     evaluate.add_argument("checkpoint", nargs="?", help="a checkpoint written by soccerzoo train")
@@ -99,7 +107,8 @@ def _train(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     out = args.out or f"runs/{config.env}_{config.algo}_seed{config.train.seed}"
     _quiet_torchrl()
     try:
-        result = train(config, out, resume=args.resume, progress=not args.no_progress)
+        result = train(config, out, resume=args.resume, progress=not args.no_progress,
+                       loggers=args.logger or DEFAULT_LOGGERS)  # fmt: skip
     except Interrupted as err:  # pragma: no cover - only with stop_after
         print(err, file=sys.stderr)
         return 1

@@ -9,7 +9,9 @@ action distributions only: PPO runs on the VSSS attacker and continuous full-mat
 
 Between chunks of learning iterations the run evaluates the deterministic policy (the
 Gaussian's mean, clipped to [-1, 1]) on the held-out seeds and checkpoints it like every
-other baseline; rsl-rl's own TensorBoard log goes to ``OUT/rsl_rl``. One iteration collects
+other baseline. rsl-rl writes no log of its own (no ``log_dir``: no second TensorBoard folder,
+no model files, no console tables): its losses, learning rate and action std reach the run's
+loggers as ``loss/...`` and ``train/...`` scalars, averaged over each chunk. One iteration collects
 ``num_steps_per_env`` steps in every world; the budget ``train.steps`` counts world steps.
 """
 
@@ -134,8 +136,10 @@ def train(run: Run) -> dict[str, Any]:
             vec_env = RslRlVecEnv(run.env.batched, critic_state=cfg.critic_state, restore=resume["vec_env"])
 
     # -- the runner: rsl-rl builds actor, critic, storage and PPO from train_cfg ---------------
-    runner = OnPolicyRunner(vec_env, copy.deepcopy(_train_cfg(cfg, run.config)), log_dir=str(run.out / "rsl_rl"),
-                            device=str(run.device))  # fmt: skip
+    # no log_dir: the run's own log (and loggers) get rsl-rl's numbers through _IterationLog
+    runner = OnPolicyRunner(vec_env, copy.deepcopy(_train_cfg(cfg, run.config)), log_dir=None, device=str(run.device))
+    iterations = _IterationLog()
+    runner.logger.log = iterations  # what rsl-rl hands its logger each iteration, kept for ours
     policy = _policy_module(runner.alg.actor)
     if resume is not None:
         with run.restoring("PPO's networks and optimiser"):
@@ -159,6 +163,7 @@ def train(run: Run) -> dict[str, Any]:
             progress.batches += n
             progress.steps = min(progress.updates * per_iteration, run.total_steps)
             scalars = {
+                **iterations.scalars(),
                 "speed/frames_per_s": n * per_iteration / max(time.perf_counter() - chunk_start, 1e-9),
                 "train/updates": progress.updates,
             }
@@ -166,6 +171,25 @@ def train(run: Run) -> dict[str, Any]:
     finally:
         run.stop_clock()
     return run.finish(policy, {})
+
+
+class _IterationLog:
+    """Stands in for rsl-rl's ``Logger.log``: keeps each iteration's losses, learning rate and
+    action std; :meth:`scalars` gives their means since the last call, as the run logs them."""
+
+    def __init__(self) -> None:
+        self._rows: list[dict[str, float]] = []
+
+    def __call__(self, *, loss_dict: dict[str, Any], learning_rate: float, action_std: Any, **_: Any) -> None:
+        row = {f"loss/{k}": float(v) for k, v in loss_dict.items()}
+        row["train/learning_rate"] = float(learning_rate)
+        row["train/action_std"] = float(torch.as_tensor(action_std).detach().float().mean())
+        self._rows.append(row)
+
+    def scalars(self) -> dict[str, float]:
+        rows, self._rows = self._rows, []
+        names = sorted({k for row in rows for k in row})
+        return {k: sum(r[k] for r in rows if k in r) / sum(1 for r in rows if k in r) for k in names}
 
 
 def _resume_state(runner: Any, vec_env: Any) -> dict[str, Any]:

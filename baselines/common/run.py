@@ -4,7 +4,7 @@ Every algorithm module builds its networks and loss, then hands them to a :class
 which owns everything that is the same for all of them. A run's folder::
 
     OUT/config.toml           the resolved config (every hyperparameter)
-    OUT/log.jsonl, scalars.csv, tensorboard/   scalars (see run_log)
+    OUT/log.jsonl, scalars.csv   scalars (see run_log), and the loggers': csv/, tensorboard/, ...
     OUT/checkpoints/step_000050000.pt, final.pt   policy checkpoints (weights_only loadable)
     OUT/resume.pt             the whole training state at the last checkpoint (for --resume; plain data, see resume)
     OUT/result.json           final metrics, learning curve, wall time, versions (written last)
@@ -60,7 +60,7 @@ from .resume import (
     tensordict_state,
     write_resume,
 )
-from .run_log import RunLog
+from .run_log import DEFAULT_LOGGERS, RunLog, check_loggers
 from .text import plural
 from .torchrl_env import GROUP, BatchedTorchRLEnv
 
@@ -90,15 +90,18 @@ class Run:
         out: the run's folder (created).
         resume: carry on from ``out/resume.pt``.
         progress: show the progress bar.
+        loggers: TorchRL's loggers the scalars go to besides the run's own files
+            (:mod:`.run_log`: ``csv``, ``tensorboard``, ``wandb``, ``mlflow``).
         stop_after: stop (raise :class:`Interrupted`) once this many environment steps are
             done, without a final checkpoint: a stand-in for a killed run.
     """
 
     def __init__(self, config: RunConfig, out: str | Path, *, resume: bool = False, progress: bool = True,
-                 stop_after: int | None = None):  # fmt: skip
+                 stop_after: int | None = None, loggers: Any = DEFAULT_LOGGERS):  # fmt: skip
         self.config = config
         self.out = Path(out)
         self.info = check_applicable(config.env, config.algo, config.env_args)
+        loggers = check_loggers(loggers)  # a logger whose package is missing: refused before anything runs
         train = config.train
         self.device = torch.device(train.device)
         if self.device.type == "cuda" and not torch.cuda.is_available():
@@ -146,7 +149,7 @@ class Run:
         atomic_write_text(self.out / "config.toml", to_toml(config))
         self.show_progress = progress
         self.log = RunLog(self.out, self.total_steps, resume_step=self.progress.steps, progress=progress,
-                          label=f"train {config.algo} on {config.env}")  # fmt: skip
+                          loggers=loggers, label=f"train {config.algo} on {config.env}")  # fmt: skip
         self.curve: list[dict[str, Any]] = list(self.resume_state["curve"]) if self.resume_state else []
         self.wall = float(self.resume_state["wall"]) if self.resume_state else 0.0  # training seconds so far
         self._clock: float | None = None  # when the running piece of training started
