@@ -5,8 +5,10 @@
 * ``<track slug>-curves.png`` (:func:`learning_curves`), where a method has a learning curve:
   per trained method, the mean over seeds of the evaluation return against environment
   steps, with a 95% band (mean ± 1.96 standard errors over seeds; the min-max range with
-  fewer than 3 seeds), and the ``random`` and ``scripted`` references' mean returns as
-  dashed lines;
+  fewer than 3 seeds), the table's return of each method (its final evaluation on the
+  protocol's episodes) as a cross at the curve's end, and the ``random`` and ``scripted``
+  references' table returns as dashed lines; a note says that the curves' evaluations use
+  fewer episodes than the table's (:func:`curve_data` holds the numbers);
 * ``<track slug>-wdl.png`` (:func:`wdl_bars`), on match tracks: each method's wins, draws and
   losses as stacked fractions of its matches;
 * ``<track slug>-heatmap.png`` (:func:`heatmaps`), on match tracks with ball heat maps: the
@@ -35,7 +37,7 @@ from soccerzoo.envs.engine.atomic import atomic_write_bytes
 from .tables import curve_on_grid, planned_plots, plot_path, rank, summarise
 from .tracks import TRACKS, Track
 
-__all__ = ["learning_curves", "wdl_bars", "heatmaps", "write_plots"]
+__all__ = ["curve_data", "learning_curves", "wdl_bars", "heatmaps", "write_plots"]
 
 _REFERENCE_STYLE = {"random": "0.45", "scripted": "black"}
 
@@ -87,19 +89,29 @@ def _average_heatmap(runs: Sequence[dict[str, Any]]) -> np.ndarray | None:
     return np.mean(maps, axis=0)
 
 
-def learning_curves(results_of_track: Sequence[dict[str, Any]], path: str | os.PathLike[str]) -> Path:
-    """Plot the track's learning curves (see the module docstring) to the PNG ``path``.
+def curve_data(results_of_track: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    """The numbers :func:`learning_curves` draws, for one track's results.
+
+    ``{"track", "methods": {method: {"steps", "mean", "low", "high", "seeds", "curve_episodes",
+    "table_return"}}, "references": {ref: return}, "note"}``: per trained method the curve (mean
+    over seeds and its band, on :func:`~soccerzoo.leaderboards.tables.curve_on_grid`'s grid) and
+    the table's number (``table_return``: the mean over seeds of the final protocol
+    evaluation's ``return_mean``, the track table's "return" column), drawn as a marker at the
+    curve's last step; the references' table returns (the dashed lines). The curve's points are
+    training-time evaluations on fewer episodes (``curve_episodes``) than the protocol's, so its
+    last point need not be the table's number: ``note`` says so on the plot.
 
     ``ValueError`` if the results are not of one track or no method has a learning curve.
     """
     track = _one_track(results_of_track)
-    summarise(results_of_track)  # validates them
+    summaries = summarise(results_of_track)[track.name]  # validates them
     methods = _by_method(results_of_track)
     trained = {m: runs for m, runs in methods.items() if _has_curve(runs)}
     if not trained:
         raise ValueError(f"{track.name}: no method has a learning curve")
-    fig = _figure(6.4, 4.0)
-    ax = fig.subplots()
+    out: dict[str, Any] = {"track": track.name, "methods": {}, "references": {}}
+    protocol_episodes = sorted({int(r["protocol"]["episodes"]) for r in results_of_track})
+    curve_episodes: set[int] = set()
     for method, runs in trained.items():
         grid = curve_on_grid(runs, "return_mean")
         assert grid is not None
@@ -111,18 +123,49 @@ def learning_curves(results_of_track: Sequence[dict[str, Any]], path: str | os.P
             low, high = mean - half, mean + half
         else:  # too few seeds for a standard error: show their range
             low, high = values.min(axis=0), values.max(axis=0)
-        (line,) = ax.plot(
-            steps, mean, label=f"{method} ({n} seed{'s' if n != 1 else ''})", marker="." if len(steps) < 3 else None
-        )
-        ax.fill_between(steps, low, high, color=line.get_color(), alpha=0.2, linewidth=0)
+        episodes = sorted({int(p["episodes"]) for r in runs for p in r["learning_curve"]
+                           if isinstance(p.get("episodes"), int)})  # fmt: skip
+        curve_episodes.update(episodes)
+        out["methods"][method] = {
+            "steps": steps.tolist(),
+            "mean": mean.tolist(),
+            "low": low.tolist(),
+            "high": high.tolist(),
+            "seeds": n,
+            "curve_episodes": episodes,
+            "table_return": float(summaries[method].return_mean),
+        }
     for ref in ("random", "scripted"):
         if ref in methods:
-            value = float(np.mean([r["metrics"]["return_mean"] for r in methods[ref]]))
-            ax.axhline(value, linestyle="--", color=_REFERENCE_STYLE[ref], linewidth=1.0, label=ref)
+            out["references"][ref] = float(summaries[ref].return_mean)
+    shown = ", ".join(map(str, sorted(curve_episodes))) or "?"
+    out["note"] = (f"curves: evaluations during training ({shown} episode{'s' if shown != '1' else ''} each); "
+                   f"x and dashed lines: the table's final evaluation ({', '.join(map(str, protocol_episodes))} "
+                   "held-out episodes)")  # fmt: skip
+    return out
+
+
+def learning_curves(results_of_track: Sequence[dict[str, Any]], path: str | os.PathLike[str]) -> Path:
+    """Plot the track's learning curves (see the module docstring and :func:`curve_data`) to the PNG ``path``.
+
+    ``ValueError`` if the results are not of one track or no method has a learning curve.
+    """
+    data = curve_data(results_of_track)
+    fig = _figure(6.4, 4.2)
+    ax = fig.subplots()
+    for method, curve in data["methods"].items():
+        steps, n = curve["steps"], curve["seeds"]
+        (line,) = ax.plot(steps, curve["mean"], label=f"{method} ({n} seed{'s' if n != 1 else ''})",
+                          marker="." if len(steps) < 3 else None)  # fmt: skip
+        ax.fill_between(steps, curve["low"], curve["high"], color=line.get_color(), alpha=0.2, linewidth=0)
+        ax.plot([steps[-1]], [curve["table_return"]], marker="x", linestyle="none", color=line.get_color(),
+                markersize=8)  # fmt: skip
+    for ref, value in data["references"].items():
+        ax.axhline(value, linestyle="--", color=_REFERENCE_STYLE[ref], linewidth=1.0, label=ref)
     ax.set_xlabel("environment steps")
     ax.set_ylabel("evaluation return (mean over seeds)")
     band = "95% band: mean ± 1.96 SE over seeds (min–max with fewer than 3 seeds)"
-    ax.set_title(f"{track.name}\n{band}", fontsize=9)
+    ax.set_title(f"{data['track']}\n{band}\n{data['note']}", fontsize=7)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
