@@ -63,7 +63,7 @@ def evaluate(kwargs: dict[str, Any], policy: str, episodes: int, seed: int) -> d
             obs, r, _, _, infos = env.step(actions)
             for a in rewards:
                 rewards[a] += r[a] / episodes
-        outcomes[infos["kicker"]["outcome"]] += 1
+        outcomes[env.details["kicker"]["outcome"]] += 1
     env.close()
     goals = outcomes["goal"]
     return {

@@ -59,7 +59,7 @@ def play_match(policy: str, opponent: str, half_time_s: float, seed: int, setpla
         mask = infos["left_selector"]["action_mask"]
         action = int(rng.choice(np.flatnonzero(mask))) if mask.any() else 0
         _, _, _, _, infos = env.step({"left_selector": action})
-    match = infos["left_selector"]["match"]
+    match = env.details["left_selector"]["match"]
     return {
         "result": match["result"],
         "goals_for": match["goals"]["left"],

@@ -6,6 +6,7 @@ environment is created, so importing this module needs only SoccerZoo's core dep
 """
 
 from .corner_kick import corner_kick as _module
+from .corner_kick.config import OUTCOMES
 from .corner_kick.corner_kick import CornerKickParallelEnv, env, parallel_env, raw_env
 from .corner_kick.scripted import random_actions, scripted_actions, scripted_continuous_actions
 
@@ -15,6 +16,7 @@ __all__ = [
     "parallel_env",
     "env",
     "raw_env",
+    "OUTCOMES",
     "CornerKickParallelEnv",
     "scripted_actions",
     "scripted_continuous_actions",

@@ -9,9 +9,10 @@ repeated below.
 from .full_match import full_match as _module
 from .full_match import selection as _selection
 from .full_match.batched import FullMatchBatchedEnv, batched_env
-from .full_match.full_match import FullMatchParallelEnv, env, parallel_env, raw_env
+from .full_match.full_match import MODE_NAMES, FullMatchParallelEnv, env, parallel_env, raw_env
 from .full_match.selection import SetplaySelectionEnv
 from .full_match.setplays.reward import setplay_reward
+from .full_match.state import EVENTS
 
 __doc__ = (__doc__ or "") + (_module.__doc__ or "") + (_selection.__doc__ or "")
 
@@ -21,6 +22,8 @@ __all__ = [
     "raw_env",
     "batched_env",
     "setplay_reward",
+    "MODE_NAMES",
+    "EVENTS",
     "FullMatchParallelEnv",
     "FullMatchBatchedEnv",
     "SetplaySelectionEnv",

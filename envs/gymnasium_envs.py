@@ -35,7 +35,10 @@ default). ``gymnasium.make(..., max_episode_steps=N)`` adds a limit of your own.
 The selector's rewards (the seed's Equation 2, ``2^|dx|``) span many orders of magnitude;
 ``reward_dx_scale=0.2`` (a 30 m move gives 2^6) keeps them in a range that value networks learn.
 
-``info`` is the agent's entry of the PettingZoo infos. Where the wrapped environment gives
+``info`` is the agent's entry of the PettingZoo infos: numbers and fixed-shape arrays, the
+same keys at ``reset`` and every step (so ``gymnasium.make_vec`` and TorchRL's ``GymEnv`` stack
+them); ``env.unwrapped.details`` has the rest (outcomes by name, events, match statistics).
+Where the wrapped environment gives
 an ``action_mask`` (the player with discrete actions: the skills available; the selector:
 the clusters with an applicable play, all zero at the end of the match), it stays in
 ``info["action_mask"]`` (``int8``, 1 = allowed), and :meth:`SingleAgentEnv.action_masks`
@@ -148,6 +151,12 @@ class SingleAgentEnv(gymnasium.Env):
         info = infos.get(a, {})
         self._mask = _own_mask(info)
         return observations[a], float(rewards[a]), bool(terminations[a]), bool(truncations[a]), info
+
+    @property
+    def details(self) -> dict[str, Any]:
+        """The agent's entry of the ParallelEnv's ``details`` after the latest ``reset`` or
+        ``step``: outcomes by name, events, match statistics (``info`` keeps numbers only)."""
+        return getattr(self._env, "details", {}).get(self.agent, {})
 
     def render(self) -> Any:
         return self._env.render()

@@ -28,6 +28,12 @@ pytestmark = [
 ]
 
 
+def play_outcome(env, *args, **kwargs) -> str:
+    """The outcome of :func:`play`'s episode, by name (``env.details``; infos hold its code)."""
+    play(env, *args, **kwargs)
+    return env.details["kicker"]["outcome"]
+
+
 def play(env, seed, policy="scripted", rng=None, options=None):
     obs, _ = env.reset(seed=seed, options=options)
     if policy == "scripted":
@@ -92,10 +98,10 @@ def test_macro_episode_is_one_step_with_outcome_and_summary():
     obs, rewards, terms, truncs, infos = play(env, 0)
     assert not env.agents  # one step simulates the whole set play
     assert all(terms.values()) or all(truncs.values())
-    info = infos["kicker"]
+    info = env.details["kicker"]
     assert info["outcome"] in OUTCOMES
     assert info["kicks"][0]["player"] == "crosser"
-    assert {"cross_target"} == set(infos["crosser"]["action"])
+    assert {"cross_target"} == set(env.details["crosser"]["action"])
     assert {"run_point", "orientation", "kick_target"} == set(info["action"])
     assert set(info["ball"]) >= {"final", "max_height", "path_length", "goal_line_crossing"}
     assert info["events"][-1] == {"time": info["time"], "event": "end", "outcome": info["outcome"]}
@@ -108,7 +114,7 @@ def test_rewards_are_the_seeds():
     rng = np.random.default_rng(0)
     for seed in range(80):
         _, rewards, _, _, infos = play(env, seed, "random" if seed % 2 else "scripted", rng)
-        info = infos["kicker"]
+        info = env.details["kicker"]
         outcome = info["outcome"]
         seen[outcome] += 1
         terms = info["reward_terms"]
@@ -123,7 +129,7 @@ def test_rewards_are_the_seeds():
         if outcome == "short":  # the seed's goalLine: the ball's centre went past x = 15
             assert terms["goal_line"] == float(info["ball"]["goal_line_crossing"] is not None)
         # crosser: minus the distance from the ball to the kicker when the cross was over
-        assert rewards["crosser"] == pytest.approx(-infos["crosser"]["cross"]["distance_to_kicker"])
+        assert rewards["crosser"] == pytest.approx(-env.details["crosser"]["cross"]["distance_to_kicker"])
         assert rewards["crosser"] <= 0
     assert seen["goal"] and seen["wide"] and seen["short"], seen
 
@@ -131,7 +137,7 @@ def test_rewards_are_the_seeds():
 def test_post_reward_parameter_scales_posts_term():
     env = corner_kick_v0.parallel_env(post_reward=2.0)
     _, rewards, _, _, infos = play(env, 0)
-    assert infos["kicker"]["outcome"] == "goal"
+    assert env.details["kicker"]["outcome"] == "goal"
     assert rewards["kicker"] == pytest.approx(3.0)
 
 
@@ -141,7 +147,7 @@ def test_scripted_set_play_beats_random_by_a_wide_margin():
     for policy in ("scripted", "random"):
         env = corner_kick_v0.parallel_env()
         rng = np.random.default_rng(1)
-        goals = sum(play(env, seed, policy, rng)[4]["kicker"]["outcome"] == "goal" for seed in range(n))
+        goals = sum(play_outcome(env, seed, policy, rng) == "goal" for seed in range(n))
         rates[policy] = goals / n
     assert rates["scripted"] >= 0.8, rates
     assert rates["random"] <= 0.3, rates
@@ -155,31 +161,31 @@ def test_scripted_set_play_in_continuous_mode_scores():
         obs, _ = env.reset(seed=seed)
         while env.agents:
             obs, rewards, _, _, infos = env.step(corner_kick_v0.scripted_continuous_actions(obs, env.config))
-        goals += infos["kicker"]["outcome"] == "goal"
-        if infos["kicker"]["outcome"] == "goal":
+        goals += env.details["kicker"]["outcome"] == "goal"
+        if env.details["kicker"]["outcome"] == "goal":
             assert rewards["kicker"] == pytest.approx(1.5)
     assert goals >= 9, goals
 
 
 def test_tap_in_finish_walks_the_ball_in():
     env = corner_kick_v0.parallel_env(finish="tap_in")
-    outcomes = collections.Counter(play(env, seed)[4]["kicker"]["outcome"] for seed in range(30))
+    outcomes = collections.Counter(play_outcome(env, seed) for seed in range(30))
     assert outcomes["goal"] >= 15, outcomes
     _, _, _, _, infos = play(env, 0)
-    assert "tap_target" in infos["kicker"]["action"]
-    assert not any(k["player"] == "kicker" for k in infos["kicker"]["kicks"])  # no kick: a walk into the ball
+    assert "tap_target" in env.details["kicker"]["action"]
+    assert not any(k["player"] == "kicker" for k in env.details["kicker"]["kicks"])  # no kick: a walk into the ball
 
 
 def test_defence_makes_it_harder():
     def goals(**kw):
         env = corner_kick_v0.parallel_env(**kw)
-        return sum(play(env, s)[4]["kicker"]["outcome"] == "goal" for s in range(30))
+        return sum(play_outcome(env, s) == "goal" for s in range(30))
 
     open_goal = goals()
     defended = goals(goalkeeper=True, n_defenders=2, difficulty=1.0)
     assert defended < open_goal / 2, (open_goal, defended)
     env = corner_kick_v0.parallel_env(goalkeeper=True, n_defenders=4)
-    seen = collections.Counter(play(env, s)[4]["kicker"]["outcome"] for s in range(20))
+    seen = collections.Counter(play_outcome(env, s) for s in range(20))
     assert seen["saved"] > 0, seen
 
 
@@ -209,7 +215,8 @@ def test_side_is_mirrored_away():
     assert not np.array_equal(frame_l, frame_r)
     np.testing.assert_array_equal(frame_l, frame_r[::-1])  # the world view is mirrored
     acts = corner_kick_v0.scripted_actions(obs_l, left.config)
-    assert left.step(acts)[4]["kicker"]["outcome"] == right.step(acts)[4]["kicker"]["outcome"]
+    left.step(acts), right.step(acts)
+    assert left.details["kicker"]["outcome"] == right.details["kicker"]["outcome"]
     obs, info = left.reset(seed=5, options={"side": -1})
     assert info["kicker"]["side"] == -1
 
@@ -224,9 +231,9 @@ def test_continuous_mode_plays_cycle_by_cycle():
         if env.agents:
             assert rewards == {"crosser": 0.0, "kicker": 0.0}
         if env.agents:
-            assert infos["kicker"]["outcome"] is None  # the play is still on
+            assert env.details["kicker"]["outcome"] is None  # the play is still on
     assert steps == 500 and all(truncs.values())  # 10 s of 20 ms cycles, nobody moved
-    assert infos["kicker"]["outcome"] == "timeout"
+    assert env.details["kicker"]["outcome"] == "timeout"
 
 
 def test_continuous_kick_moves_the_ball():
@@ -252,13 +259,13 @@ def test_shaping_is_potential_based(max_time, seed):
         actions = {a: np.clip(v + rng.normal(0, 0.05, 5), -1, 1) for a, v in actions.items()}
         obs, rewards, terms, truncs, infos = env.step(actions)
         for a in rewards:  # every step's terms sum to its reward
-            assert sum(infos[a]["reward_terms"].values()) == pytest.approx(rewards[a], abs=1e-12)
-            shaping[a] += infos[a]["reward_terms"]["shaping"]
+            assert sum(env.details[a]["reward_terms"].values()) == pytest.approx(rewards[a], abs=1e-12)
+            shaping[a] += env.details[a]["reward_terms"]["shaping"]
     # telescoping: the end's potential is 0 when the episode terminates (kept when truncated)
     end = (0.0, 0.0) if all(terms.values()) else env._potentials()
     for i, a in enumerate(("crosser", "kicker")):
         assert shaping[a] == pytest.approx(end[i] - start[i], abs=1e-9)
-    assert {"goal_line", "posts", "shaping"} == set(infos["kicker"]["reward_terms"])
+    assert {"goal_line", "posts", "shaping"} == set(env.details["kicker"]["reward_terms"])
 
 
 def test_continuous_kick_power_sets_the_distance():
@@ -277,8 +284,8 @@ def test_falls_end_macro_episodes_as_the_seed_resets():
     clumsy = PlayerSpec(run_fall_rate=200.0)
     env = corner_kick_v0.parallel_env(player=clumsy)
     _, rewards, terms, _, infos = play(env, 0)
-    assert infos["kicker"]["outcome"] == "fall" and all(terms.values())
-    assert infos["kicker"]["falls"]
+    assert env.details["kicker"]["outcome"] == "fall" and all(terms.values())
+    assert env.details["kicker"]["falls"]
     assert rewards["kicker"] == -0.5
     # in continuous mode a fall costs the get-up time instead
     env = corner_kick_v0.parallel_env(player=clumsy, mode="continuous")

@@ -53,7 +53,7 @@ def play_out(env, limit=400):
 def test_outcomes_after_the_kickers_action(ball, velocity, outcome, kicker_reward):
     env = situation(ball, velocity)
     rewards, infos = play_out(env)
-    assert infos["kicker"]["outcome"] == outcome
+    assert env.details["kicker"]["outcome"] == outcome
     assert rewards["kicker"] == pytest.approx(kicker_reward)
     assert rewards["crosser"] == pytest.approx(-1.25)
 
@@ -61,13 +61,14 @@ def test_outcomes_after_the_kickers_action(ball, velocity, outcome, kicker_rewar
 def test_a_cross_that_leaves_the_field_is_out_and_pays_no_goal_line():
     env = situation((14.9, 3.0, R), (3.0, 0.0, 0.0), kicker_acted=False)
     rewards, infos = play_out(env)
-    assert infos["kicker"]["outcome"] == "out"
-    assert infos["kicker"]["reward_terms"] == {"goal_line": 0.0, "posts": -0.5}
+    assert env.details["kicker"]["outcome"] == "out"
+    assert env.details["kicker"]["reward_terms"] == {"goal_line": 0.0, "posts": -0.5}
 
 
 def test_a_cross_straight_into_the_goal_counts():
     env = situation((14.5, 0.0, R), (6.0, 0.0, 0.0), kicker_acted=False)
-    assert play_out(env)[1]["kicker"]["outcome"] == "goal"  # corners are direct (the league's rule)
+    play_out(env)
+    assert env.details["kicker"]["outcome"] == "goal"  # corners are direct (the league's rule)
 
 
 def test_the_crosser_may_not_touch_the_ball_twice():
@@ -88,12 +89,12 @@ def test_an_opponent_touch_is_a_save_unless_the_ball_goes_in():
     keeper = env._sim.opponents[0]
     keeper.x, keeper.y, keeper.h = 14.0, 0.0, math.pi  # in the ball's path
     rewards, infos = play_out(env)
-    assert infos["kicker"]["outcome"] == "saved"
-    assert any(e.get("player") == "goalkeeper" for e in infos["kicker"]["events"])
+    assert env.details["kicker"]["outcome"] == "saved"
+    assert any(e.get("player") == "goalkeeper" for e in env.details["kicker"]["events"])
 
 
 def test_time_limit_truncates():
     env = situation((10.0, 0.0, R), (0.0, 0.0, 0.0), kicker_acted=False, max_time=0.5)
     rewards, infos = play_out(env)
-    assert infos["kicker"]["outcome"] == "timeout"
+    assert env.details["kicker"]["outcome"] == "timeout"
     assert STAND_STILL.kick is None

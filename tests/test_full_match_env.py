@@ -159,20 +159,20 @@ def run_fixed(action):
 def test_infos_play_modes_masks_and_match_statistics():
     env = full_match_v0.parallel_env(**SHORT)
     obs, infos = env.reset(seed=1)
-    assert infos["left_0"]["play_mode"] == "BeforeKickOff"
-    assert infos["left_0"]["action_mask"].shape == (16,)
+    assert env.details["left_0"]["play_mode"] == "BeforeKickOff"
+    assert env.details["left_0"]["action_mask"].shape == (16,)
     seen_modes, seen_events = set(), set()
     rng = np.random.default_rng(0)
     last = None
     while env.agents:
         obs, rew, term, trunc, infos = env.step(random_actions(env, rng))
-        info = infos["left_0"]
+        info = env.details["left_0"]
         seen_modes.add(info["play_mode"])
         seen_events.update(info["events"])
         assert info["play_mode"] in MODE_NAMES and set(info["reward_terms"]) == {"goal", "ball_progress"}
         mask = info["action_mask"]
         assert mask.dtype == np.int8 and mask[SKILLS.index("idle")] == 1
-        last = infos
+        last = dict(env.details)
     assert {"KickOff_Left", "KickOff_Right"} & seen_modes and "PlayOn" in seen_modes and "GameOver" in seen_modes
     assert {"kick_off", "half_time", "game_over"} <= seen_events
     match = last["left_0"]["match"]
@@ -189,11 +189,12 @@ def test_goal_rewards_both_teams():
     s.mode[:] = PlayMode.PLAY_ON
     s.bx[:], s.by[:], s.bz[:], s.bvx[:] = 15.02, 0.2, 0.042, 3.0  # rolling into the right team's goal
     obs, rew, *_, infos = env.step({a: 0 for a in env.agents})
-    assert rew["left_3"] == pytest.approx(1.0 + infos["left_3"]["reward_terms"]["ball_progress"])
-    assert rew["right_3"] == pytest.approx(-1.0 + infos["right_3"]["reward_terms"]["ball_progress"])
-    assert infos["left_3"]["reward_terms"]["ball_progress"] > 0 > infos["right_3"]["reward_terms"]["ball_progress"]
-    assert infos["left_0"]["events"] == ["goal"] and infos["left_0"]["score"] == (1, 0)
-    assert infos["right_0"]["score"] == (0, 1)
+    assert rew["left_3"] == pytest.approx(1.0 + env.details["left_3"]["reward_terms"]["ball_progress"])
+    assert rew["right_3"] == pytest.approx(-1.0 + env.details["right_3"]["reward_terms"]["ball_progress"])
+    progress = {a: env.details[a]["reward_terms"]["ball_progress"] for a in ("left_3", "right_3")}
+    assert progress["left_3"] > 0 > progress["right_3"]
+    assert env.details["left_0"]["events"] == ["goal"] and env.details["left_0"]["score"] == (1, 0)
+    assert env.details["right_0"]["score"] == (0, 1)
 
 
 def test_render_rgb_array():
@@ -365,7 +366,7 @@ def test_a_goal_kick_whose_ball_stays_in_the_area_ends_by_a_drop_ball():
     modes = []
     for _ in range(800):  # 16 s of everybody idle
         *_, infos = env.step({a: 0 for a in env.agents})
-        modes.append(infos["left_0"]["play_mode"])
+        modes.append(env.details["left_0"]["play_mode"])
     assert modes[0] == "goal_kick_left" and modes[-1] == "PlayOn"
     assert s.events["drop_ball"][0] == 1
 
@@ -435,5 +436,5 @@ def test_heat_map_samples_every_tenth_of_a_second_whatever_the_step():
         infos = {}
         while env.agents:
             *_, infos = env.step({a: 0 for a in env.agents})
-        positions = infos["left_0"]["match"]["ball_positions"]
+        positions = env.details["left_0"]["match"]["ball_positions"]
         assert positions.shape == (40, 2)  # 2 x 2 s

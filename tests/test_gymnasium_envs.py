@@ -187,7 +187,7 @@ def test_setplay_selection():
         assert obs in env.observation_space and isinstance(reward, float) and not truncated
         assert "action_mask" in info
         if terminated:
-            assert "match" in info
+            assert "match" in env.unwrapped.details  # the statistics (infos keep numbers only)
             break
     env.close()
 

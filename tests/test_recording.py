@@ -38,7 +38,7 @@ def play(env, policy_factory, seeds):
             obs, rewards, _te, _tr, infos = env.step(policy(obs, infos))
             trace["obs"].append(np.concatenate([np.ravel(obs[a]) for a in sorted(obs)]))
             trace["rewards"].append([rewards[a] for a in sorted(rewards)])
-        trace["infos"] = infos
+        trace["infos"] = dict(env.details)  # the last step's details: outcomes, statistics
         out.append(trace)
     return out
 

@@ -233,17 +233,18 @@ def first_valid(infos, agents, rng=None) -> dict:
 
 
 def play_match(env, seed, policy=None, max_steps=500):
-    """A whole match; a list of ``(actions, obs, rewards, terms, infos)`` (the first: reset)."""
+    """A whole match; a list of ``(actions, obs, rewards, terms, details)`` (the first: reset),
+    ``details`` the environment's :attr:`details` after the step (infos keep numbers only)."""
     rng = np.random.default_rng(1)
     obs, infos = env.reset(seed=seed)
-    out = [(None, obs, None, None, infos)]
+    out = [(None, obs, None, None, dict(env.details))]
     for _ in range(max_steps):
         if not env.agents:
             return out
         actions = policy(infos, env.agents) if policy is not None else first_valid(infos, env.agents, rng)
         obs, rew, term, trunc, infos = env.step(actions)
         assert not any(trunc.values())
-        out.append((actions, obs, rew, term, infos))
+        out.append((actions, obs, rew, term, dict(env.details)))
     raise AssertionError("the match did not end")
 
 
@@ -1033,7 +1034,7 @@ def test_observation_layout_at_the_kick_off():
     s = env._sim.state
     kicker = "left_selector" if int(s.mode[0]) == int(PM.KICK_OFF_LEFT) else "right_selector"
     other = "right_selector" if kicker == "left_selector" else "left_selector"
-    assert infos[kicker]["deciding"] and infos[kicker]["decision"] == {"kind": "offensive", "mode": "kick_off"}
+    assert infos[kicker]["deciding"] and env.details[kicker]["decision"] == {"kind": "offensive", "mode": "kick_off"}
     assert not infos[other]["deciding"]  # no defensive kick-off play in the library
     o, p = obs[kicker], obs[other]
     assert o[44:46].tolist() == pytest.approx([0.0, 0.0], abs=1e-6)  # the ball at the centre
@@ -1080,7 +1081,7 @@ def test_masked_out_cluster_runs_no_play():
     stats = env._stats["left_selector"]
     assert stats["no_play"] == before["no_play"] + 1 and stats["started"] == before["started"]
     assert stats["decisions"] == before["decisions"] + 1
-    assert rew["left_selector"] == 0.0 and infos["left_selector"]["setplays"] == []
+    assert rew["left_selector"] == 0.0 and env.details["left_selector"]["setplays"] == []
     assert env._selectors[0].running is None and not env._executors[1].active
 
 
@@ -1183,7 +1184,7 @@ def test_decision_interval_in_open_play():
         modes = []
         while env.agents:
             if infos["left_selector"]["deciding"]:
-                mode = infos["left_selector"]["decision"]["mode"]
+                mode = env.details["left_selector"]["decision"]["mode"]
                 modes.append(mode)
                 if mode == "play_on" and last is not None:
                     assert env._sim.cycle - last >= round(interval / CYCLE)
@@ -1261,7 +1262,7 @@ def test_a_library_without_applicable_plays_gives_no_decisions():
         steps += 1
         assert rew["left_selector"] == 0.0
     # reset ran the whole match (nothing to decide): one step ends it
-    assert steps == 1 and infos["left_selector"]["match"]["setplay_stats"]["decisions"] == 0
+    assert steps == 1 and env.details["left_selector"]["match"]["setplay_stats"]["decisions"] == 0
 
 
 @pytest.mark.parametrize(

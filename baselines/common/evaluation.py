@@ -102,7 +102,7 @@ def _episode(env: Any, kind: str, policy: Policy, seed: int, keep_ball_positions
     agents = list(env.agents)
     returns = dict.fromkeys(agents, 0.0)
     # infos hold numbers only: outcomes, scores and match statistics are in env.details
-    steps, goal_time, last_infos = 0, None, dict(env.details)
+    steps, goal_time, last_infos = 0, None, dict(_details(env, infos))
     dt = _step_seconds(env, kind)
     while env.agents:
         actions = policy(obs, infos)
@@ -112,7 +112,7 @@ def _episode(env: Any, kind: str, policy: Policy, seed: int, keep_ball_positions
             tick(bar, steps, *which)
         for agent, reward in rewards.items():
             returns[agent] += float(reward)
-        details = env.details
+        details = _details(env, infos)
         if details:
             last_infos = dict(details)
         if goal_time is None:
@@ -120,6 +120,11 @@ def _episode(env: Any, kind: str, policy: Policy, seed: int, keep_ball_positions
         if all(terminations.get(a, False) or truncations.get(a, False) for a in agents):
             break
     return _record(kind, agents, returns, steps, goal_time, last_infos, keep_ball_positions)
+
+
+def _details(env: Any, infos: dict[str, dict]) -> dict[str, dict]:
+    """The environment's ``details`` (SoccerZoo's envs), else its infos (any other ParallelEnv)."""
+    return getattr(env, "details", infos)
 
 
 def _step_seconds(env: Any, kind: str) -> float | None:

@@ -125,6 +125,7 @@ class Regions:
 MAX_REWARD_WEIGHT = 1e3
 # Longest episode, simulated seconds: 10 minutes, two of the league's halves.
 MAX_TIME = 600.0
+MAX_CYCLES = round(MAX_TIME / CYCLE)  # the same in continuous steps of one cycle
 
 
 @dataclass(frozen=True)
@@ -134,9 +135,9 @@ class CornerKickConfig:
     Valid ranges (checked at construction; ``ValueError`` naming the parameter):
     ``difficulty`` 0-1; ``post_reward`` (K, the seed's 0.5) and ``shaping`` 0-1000
     (:data:`MAX_REWARD_WEIGHT`); ``max_time`` ``None`` or 0.02-600 s (one 20 ms cycle to two
-    of the league's 300 s halves); ``kicker_reach`` 0.1-30 m (the seed's 1.5; 30 m is the
-    pitch); ``physics_substeps`` 2-16; ``n_defenders`` 0-4. ``ball``, ``player`` and the two
-    kicks keep their own ranges (:class:`~soccerzoo.envs.engine.ball.BallModel`,
+    of the league's 300 s halves); ``max_cycles`` ``None`` or 1-30,000 steps; ``kicker_reach``
+    0.1-30 m (the seed's 1.5; 30 m is the pitch); ``physics_substeps`` 2-16; ``n_defenders``
+    0-4. ``ball``, ``player`` and the two kicks keep their own ranges (:class:`~soccerzoo.envs.engine.ball.BallModel`,
     :class:`~soccerzoo.envs.engine.skills.PlayerSpec`, :class:`~soccerzoo.envs.engine.skills.KickSpec`,
     from the league's figures), and together: the pitch is an open one with 3-D goals that
     the ball fits (diameter below the goal's width and height); both kicks launch the ball at
@@ -153,6 +154,7 @@ class CornerKickConfig:
     difficulty: float = 0.5
     post_reward: float = 0.5
     max_time: float | None = None
+    max_cycles: int | None = None
     shaping: float = 0.0
     end_on_fall: bool | None = None
     kicker_reach: float = 1.5
@@ -183,6 +185,8 @@ class CornerKickConfig:
             if not check_finite_number("max_time", self.max_time) > 0:
                 raise ValueError(f"max_time must be positive seconds, got {excerpt(self.max_time)}")
             check_in_range("max_time", self.max_time, CYCLE, MAX_TIME)
+        if self.max_cycles is not None:
+            check_int("max_cycles", self.max_cycles, 1, MAX_CYCLES)
         if check_finite_number("shaping", self.shaping) < 0:
             raise ValueError(f"shaping must not be negative, got {excerpt(self.shaping)}")
         check_in_range("shaping", self.shaping, 0.0, MAX_REWARD_WEIGHT)
@@ -230,10 +234,14 @@ class CornerKickConfig:
 
     @property
     def time_limit(self) -> float:
-        """Simulated seconds after which an episode is truncated (macro 20 s, continuous 10 s)."""
-        if self.max_time is not None:
-            return float(self.max_time)
-        return 20.0 if self.mode == "macro" else 10.0
+        """Simulated seconds after which an episode is truncated (macro 20 s, continuous 10 s,
+        or ``max_time``). ``max_cycles`` is PettingZoo's limit on steps: a continuous step is
+        one 20 ms cycle, so it caps the limit at ``max_cycles`` cycles; a macro step is the
+        whole set play, which any ``max_cycles`` lets finish."""
+        limit = float(self.max_time) if self.max_time is not None else (20.0 if self.mode == "macro" else 10.0)
+        if self.max_cycles is not None and self.mode == "continuous":
+            limit = min(limit, self.max_cycles * CYCLE)
+        return limit
 
     @property
     def ends_on_fall(self) -> bool:

@@ -112,20 +112,31 @@ kicker `goalLine + posts`, where goalLine is 1 if the ball's centre crossed the 
 (x > 15) after the kicker's action (or went into the goal), and posts is `+K` for a goal (in between the posts and
 under the bar, by the league's rule) and `-K` otherwise (`post_reward`, K = 0.5). A goal is
 worth 1.5, a shot wide or over 0.5, anything else -0.5; the seed's 1.42 is about nine goals
-in ten. `infos[agent]["reward_terms"]` holds the terms (they sum to the reward). In
+in ten. `env.details[agent]["reward_terms"]` holds the terms (they sum to the reward). In
 continuous mode the same rewards come on the last step; with `shaping > 0` every step also
 pays `shaping x (Phi(s') - Phi(s))` (the term `shaping` in `reward_terms`) with `Phi` =
 -distance(ball, kicker) / 10 for the crosser (frozen when the cross is over) and
 -distance(ball, goal centre) / 10 for the kicker, and `Phi = 0` in a terminal state (kept as it
 is at a truncation): potential-based (Ng et al., 1999), so the best policy does not change.
 
-### Episode end and `infos`
+### Episode end, `infos` and `details`
 
 The episode ends on a goal, the ball leaving the pitch, the ball at rest after the kicker's
 action, an opponent clearing the ball, a cross out of the kicker's reach (macro mode), a fall
 before an agent's action (the seed's resets: the crosser before its kick, the kicker before its
 shot; `end_on_fall`, on by default in macro mode only), or the time limit (20 s macro, 10 s
-continuous: a truncation). `infos[agent]` on the last step: `outcome` (one of `goal`,
+continuous: a truncation).
+
+`infos[agent]` holds numbers only, with the same keys at `reset` and at every step (clients
+such as TorchRL's `PettingZooWrapper` build their specs from the first infos): `side` (+1 or
+-1), `outcome_id` (-1 until the episode ends, then the index of its outcome in
+`corner_kick_v0.OUTCOMES`), `goal` (1.0 on a goal, else 0.0), `time` (simulated s) and
+the agent's reward terms as `reward_<term>` (they sum to the reward: `reward_cross_distance`
+for the crosser, `reward_goal_line` and `reward_posts` for the kicker, and `reward_shaping`
+with `shaping > 0`; 0 until they are paid).
+
+`env.details[agent]`, after each `reset` and `step`, holds everything about the episode,
+numbers or not: `mode` and `side`, and on the last step `outcome` (one of `goal`,
 `saved`, `wide`, `over`, `short`, `out`, `fall`, `foul`, `timeout`), `side`, `time`, `cross`
 (where the cross ended and its distance to the kicker), `ball` (final position, greatest
 height, path length, where it crossed the goal line after the kicker's action, last touch),
@@ -133,7 +144,7 @@ height, path length, where it crossed the goal line after the kicker's action, l
 `events` (kicks, touches, falls, get-ups, the end), `falls` and `touches` (per player),
 `reward_terms` and, in macro mode, `action` (where the agent's action sent it: cross target;
 run point, orientation, kick or tap target). Positions are canonical. Before the last step
-`infos[agent]["outcome"]` is `None`.
+`details[agent]["outcome"]` is `None`.
 
 ### Opponents
 
@@ -187,7 +198,7 @@ the rest. The host is shared: under contention the same runs gave 30% less.
 ``` python
 corner_kick_v0.parallel_env(mode="macro", finish="kick", side=None, n_defenders=0,
                             goalkeeper=False, difficulty=0.5, post_reward=0.5,
-                            max_time=None, shaping=0.0, end_on_fall=None,
+                            max_time=None, max_cycles=None, shaping=0.0, end_on_fall=None,
                             kicker_reach=1.5, physics_substeps=2, render_mode=None,
                             pitch=ROBOCUP_3D, ball=ROBOCUP_BALL, player=NAO,
                             cross_kick=SHORT_KICK, shot=CONTROLLED_KICK, regions=Regions())
@@ -205,6 +216,10 @@ corner_kick_v0.parallel_env(mode="macro", finish="kick", side=None, n_defenders=
 
 `max_time`: time limit in simulated seconds (default 20 macro, 10 continuous), rounded up to
 whole 20 ms cycles.
+
+`max_cycles`: PettingZoo's limit on steps (`pettingzoo.make(..., max_cycles=N)`): a
+continuous episode is truncated after `max_cycles` 20 ms steps (or `max_time`, whichever comes
+first); a macro episode is one step, which any `max_cycles` lets finish.
 
 `shaping`: weight of the potential-based shaping (continuous mode).
 
@@ -251,7 +266,7 @@ from ..engine.league import FREE_KICK_DISTANCE, FREE_KICK_MOVE_DISTANCE
 from ..engine.parallel import SoccerParallelEnv, aec_constructors
 from ..engine.skills import KickSpec
 from ..engine.validation import check_seed, check_started, named_actions, plain_int
-from .config import AGENTS, CornerKickConfig, check_side
+from .config import AGENTS, OUTCOMES, CornerKickConfig, check_side
 from .controllers import CrosserSkill, KickerSkill
 from .observations import OBS_BOUND, global_state, obs_size, observe
 from .opponents import GOALKEEPER_START, ZONES, OpponentTeam
@@ -358,6 +373,9 @@ class CornerKickParallelEnv(SoccerParallelEnv):
         self._rng: np.random.Generator | None = None
         self.possible_agents = list(AGENTS)
         self.agents: list[str] = []
+        self._side = 1
+        shaping = ("shaping",) if cfg.shaping else ()
+        self._reward_terms = {"crosser": ("cross_distance", *shaping), "kicker": ("goal_line", "posts", *shaping)}
         box = spaces.Box(-OBS_BOUND, OBS_BOUND, (obs_size(cfg),), np.float32)
         self.observation_spaces = dict.fromkeys(AGENTS, box)
         self.action_spaces = {
@@ -384,7 +402,8 @@ class CornerKickParallelEnv(SoccerParallelEnv):
         self._potential = self._potentials()
         self.agents = list(self.possible_agents)
         obs = observe(self._sim)
-        infos = {a: {"side": self._side, "mode": cfg.mode} for a in self.agents}
+        self._details = {a: {"side": self._side, "mode": cfg.mode, "outcome": None} for a in self.agents}
+        infos = {a: self._numeric_info(a, {}) for a in self.agents}
         if self.render_mode == "human":
             self.render()
         return dict(zip(self.agents, obs)), infos
@@ -403,7 +422,9 @@ class CornerKickParallelEnv(SoccerParallelEnv):
             sim.cycle(commands + self._team.commands())
         done = sim.done
         rewards = dict.fromkeys(AGENTS, 0.0)
-        infos: dict[str, dict[str, Any]] = {a: {"side": self._side, "mode": cfg.mode, "outcome": None} for a in AGENTS}
+        details: dict[str, dict[str, Any]] = {
+            a: {"side": self._side, "mode": cfg.mode, "outcome": None} for a in AGENTS
+        }
         shaping = dict.fromkeys(AGENTS, 0.0)
         if cfg.shaping:
             # potential-based: the potential of a terminal state is 0 (Ng et al. 1999), so the
@@ -414,7 +435,7 @@ class CornerKickParallelEnv(SoccerParallelEnv):
             self._potential = new
             for a in AGENTS:
                 rewards[a] = shaping[a]
-                infos[a]["reward_terms"] = {"shaping": shaping[a]}
+                details[a]["reward_terms"] = {"shaping": shaping[a]}
         if done:
             terms = self._final_rewards()
             for a in AGENTS:
@@ -423,10 +444,12 @@ class CornerKickParallelEnv(SoccerParallelEnv):
                     terms[a]["shaping"] = shaping[a]
             summary = self._summary()
             for a in AGENTS:
-                infos[a].update(summary)
-                infos[a]["reward_terms"] = terms[a]
+                details[a].update(summary)
+                details[a]["reward_terms"] = terms[a]
                 if a in targets:
-                    infos[a]["action"] = targets[a]
+                    details[a]["action"] = targets[a]
+        self._details = details
+        infos = {a: self._numeric_info(a, details[a].get("reward_terms", {})) for a in AGENTS}
         obs = dict(zip(AGENTS, observe(sim)))
         truncated = done and sim.referee.outcome == "timeout"
         terminations = dict.fromkeys(AGENTS, done and not truncated)
@@ -442,6 +465,19 @@ class CornerKickParallelEnv(SoccerParallelEnv):
         :meth:`close` it still gives the last state (it does not need pybullet)."""
         check_started(bool(self._sim.players), "state")
         return global_state(self._sim)
+
+    def _numeric_info(self, agent: str, terms: dict[str, float]) -> dict[str, float]:
+        """``infos[agent]``: the same numeric keys at every step (see the module docs)."""
+        outcome = self._sim.referee.outcome
+        info = {
+            "side": self._side,
+            "outcome_id": -1 if outcome is None else OUTCOMES.index(outcome),
+            "goal": 1.0 if outcome == "goal" else 0.0,
+            "time": round(self._sim.t, 4),
+        }
+        for term in self._reward_terms[agent]:
+            info[f"reward_{term}"] = terms.get(term, 0.0)
+        return info
 
     def _check_open(self) -> None:
         """``RuntimeError`` once :meth:`close` has disconnected the pybullet client."""

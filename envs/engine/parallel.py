@@ -4,7 +4,9 @@ rendering to an array or a window, closing, and the AEC constructors.
 An environment subclasses :class:`SoccerParallelEnv`, sets ``metadata`` (``name``,
 ``render_fps``), the dicts ``observation_spaces`` and ``action_spaces``, and implements
 :meth:`SoccerParallelEnv._frame` (an RGB image of the current world); it keeps its simulation in
-``_sim``, which :attr:`SoccerParallelEnv.simulation` shows read-only.
+``_sim``, which :attr:`SoccerParallelEnv.simulation` shows read-only, and puts the full
+information of each reset and step in ``_details`` (:attr:`SoccerParallelEnv.details`), where
+its ``infos`` keep numbers only.
 """
 
 from __future__ import annotations
@@ -48,6 +50,17 @@ class SoccerParallelEnv(ParallelEnv, abc.ABC):
         check_choice("render_mode", render_mode, RENDER_MODES)
         self.render_mode = render_mode
         self._window = None
+        self._details: dict[str, dict[str, Any]] = {}
+
+    @property
+    def details(self) -> dict[str, dict[str, Any]]:
+        """Everything the latest :meth:`reset` or :meth:`step` knows about each agent's episode,
+        numbers or not (outcomes by name, events, statistics, nested records).
+
+        ``infos`` hold numbers and fixed-shape arrays only, under the same keys at every step, so
+        that clients which build specs from them (TorchRL's ``PettingZooWrapper``, Gymnasium's
+        vector envs) work unmodified; the environment's docs say what each mapping holds."""
+        return self._details
 
     def observation_space(self, agent: str) -> gymnasium.Space:
         return self.observation_spaces[agent]

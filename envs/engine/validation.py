@@ -28,6 +28,8 @@ __all__ = [
     "check_in_range",
     "check_bounds",
     "check_int",
+    "check_max_cycles",
+    "MAX_CYCLES",
     "check_fields",
     "check_seed",
     "SEED_MAX",
@@ -102,6 +104,16 @@ def check_int(name: str, value: Any, low: int, high: int) -> int:
     if isinstance(value, bool) or not isinstance(value, numbers.Integral) or not low <= value <= high:
         raise ValueError(f"{name} must be an integer in {low}..{high}, got {excerpt(value)}")
     return int(value)
+
+
+# The longest a max_cycles may ask: 10 million steps, far beyond any episode's natural end.
+MAX_CYCLES = 10_000_000
+
+
+def check_max_cycles(value: Any) -> int | None:
+    """PettingZoo's ``max_cycles``: ``None`` (the environment's own end) or an integer in
+    1..:data:`MAX_CYCLES`, the steps after which an episode is truncated; else ``ValueError``."""
+    return None if value is None else check_int("max_cycles", value, 1, MAX_CYCLES)
 
 
 # The largest seed: every generator a SoccerZoo environment builds takes 0..2**63-1 (NumPy's

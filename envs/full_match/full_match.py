@@ -138,12 +138,20 @@ concedes, plus `shaping` (default 0) times the ball's progress toward the goal i
 pitch lengths; jumps at restarts are not counted). `infos[agent]["reward_terms"]` has both
 terms.
 
-### Episodes and infos
+### Episodes, infos and details
 
-A match ends (`terminations` all True) at GameOver, after two halves; there is no
-truncation. Every step, `infos[agent]` holds `reward_terms`, `play_mode`, `score` (ours,
-theirs), `events` (the rule events of the step, e.g. `["kick_in"]`) and, for discrete actions,
-`action_mask`. At the end it also holds `match`: goals, possession, shots, passes and event
+A match ends (`terminations` all True) at GameOver, after two halves; `max_cycles=N` (PettingZoo's
+limit on steps) truncates it after N steps instead. Every step (and at `reset`),
+`infos[agent]` holds numbers only, under the same keys, so that clients which build specs from
+the first infos (TorchRL's `PettingZooWrapper`, Gymnasium's vector envs) work: `play_mode_id`
+(the play mode's code: `full_match_v0.MODE_NAMES[id]` is the league's name), `score` (ours,
+theirs; int64), `rule_events` (how many of each rule event the step had, in the order of
+`full_match_v0.EVENTS`), the reward terms `reward_goal` and `reward_ball_progress` and, for
+discrete actions, `action_mask`.
+
+`env.details[agent]` has the same information by name: `reward_terms`, `play_mode`, `score`,
+`events` (the rule events of the step, e.g. `["kick_in"]`) and `action_mask`; at the end of a
+match (or at its truncation) it also holds `match`: goals, possession, shots, passes and event
 counts of both teams, and `ball_positions`, the ball's (x, y) every 0.1 s in the left team's
 attacking frame, for heat maps like the seed's Figure 6. The batched API reports each step's
 rule events and, for matches that end, their statistics in `info["final"]` (see
@@ -154,7 +162,8 @@ rule events and, for matches that end, their statistics in `info["final"]` (see
 ``` python
 full_match_v0.parallel_env(controlled="left", action_type="discrete", opponent="medium",
                            team="medium", half_time_s=300.0, k_nearest=4, shaping=0.0,
-                           goal_reward=1.0, cycles_per_step=1, render_mode=None)
+                           goal_reward=1.0, cycles_per_step=1, max_cycles=None,
+                           render_mode=None)
 ```
 
 `control="players"` (the default) gives this environment; `control="setplay"` the set-play
@@ -187,7 +196,15 @@ from gymnasium import spaces
 from ..engine.backend import numpy_ops
 from ..engine.batched import check_keywords
 from ..engine.parallel import SoccerParallelEnv, aec_constructors
-from ..engine.validation import check_action_keys, check_choice, check_seed, check_started, named_actions, plain_int
+from ..engine.validation import (
+    check_action_keys,
+    check_choice,
+    check_max_cycles,
+    check_seed,
+    check_started,
+    named_actions,
+    plain_int,
+)
 from .actions import CONTINUOUS_SIZE, NUM_SKILLS
 from .config import AGENTS, SKILLS, TEAM_SIZE, FullMatchConfig, PlayMode
 from .observations import STATE_SIZE
@@ -203,6 +220,7 @@ __all__ = [
     "check_arguments",
     "resolve_controlled",
     "RENDER_FPS",
+    "MODE_NAMES",
 ]
 
 RENDER_FPS = 50
@@ -341,11 +359,13 @@ class FullMatchParallelEnv(MatchViews, SoccerParallelEnv):
     metadata = {"name": "full_match_v0", "render_modes": ["human", "rgb_array"], "render_fps": RENDER_FPS,
                 "is_parallelizable": True}  # fmt: skip
 
-    def __init__(self, render_mode: str | None = None, **kwargs: Any):
+    def __init__(self, render_mode: str | None = None, max_cycles: int | None = None, **kwargs: Any):
         super().__init__(render_mode)
-        check_arguments(kwargs)
+        check_arguments(kwargs, extra=("render_mode", "max_cycles"))
+        self.max_cycles = check_max_cycles(max_cycles)
         self.config = make_config(**kwargs)
         self._ops = numpy_ops()
+        self._steps = 0
         self._sim = FullMatchSimulation(self._ops, self.config, 1)
         self._sim.trace_every = BALL_SAMPLE_CYCLES
         self._rng = None
@@ -366,6 +386,7 @@ class FullMatchParallelEnv(MatchViews, SoccerParallelEnv):
         if seed is not None or self._rng is None:
             self._rng = self._ops.make_rng(seed)
         self._sim.reset(self._rng)
+        self._steps = 0
         self.agents = list(self.possible_agents)
         obs = self._sim.observe()[:, :, 0].astype(np.float32)
         observations = {a: obs[i] for i, a in enumerate(self.agents)}
@@ -385,45 +406,52 @@ class FullMatchParallelEnv(MatchViews, SoccerParallelEnv):
             checked = named_actions(actions, agents, dict.fromkeys(agents, (CONTINUOUS_SIZE,)))
             act = np.stack([checked[a] for a in agents]).astype(np.float64)[:, :, None]
         res = self._sim.step(self._rng, act)
+        self._steps += 1
         obs = self._sim.observe()[:, :, 0].astype(np.float32)
         reward = res.reward[:, 0].tolist()
         done = bool(res.done[0])
+        cut = not done and self.max_cycles is not None and self._steps >= self.max_cycles
         events = [e for e in EVENTS if res.events[e][0] > 0]
         observations = {a: obs[i] for i, a in enumerate(agents)}
         rewards = {a: reward[i] for i, a in enumerate(agents)}
-        infos = self._infos(res, events, final=done)
+        infos = self._infos(res, events, final=done or cut)
         terminations = dict.fromkeys(agents, done)
-        truncations = dict.fromkeys(agents, False)
-        if done:
+        truncations = dict.fromkeys(agents, cut)
+        if done or cut:
             self.agents = []
         if self.render_mode == "human":
             self.render()
         return observations, rewards, terminations, truncations, infos
 
     def _infos(self, res: Any, events: list[str], final: bool) -> dict[str, dict]:
+        """The step's numeric ``infos``; the full information goes to :attr:`details`."""
         s = self._sim.state
-        mode = MODE_NAMES[int(s.mode[0])]
+        code = int(s.mode[0])
         left, right = int(s.score_left[0]), int(s.score_right[0])
         masks = self._sim.masks()[:, :, 0].astype(np.int8) if self._discrete else None
         terms = {k: v[:, 0].tolist() for k, v in res.terms.items()} if res is not None else None
+        counts = np.array([res.events[e][0] for e in EVENTS] if res is not None else [0] * len(EVENTS), np.int64)
         match = None
         if final:
             match = self._sim.statistics(0)
             match["ball_positions"] = np.asarray(self._sim.ball_trace, dtype=np.float32).reshape(-1, 2)
-        infos = {}
+        infos, self._details = {}, {}
         for i, a in enumerate(self.possible_agents if res is None else self.agents):
-            side = self._sides[i]
+            score = (left, right) if self._sides[i] > 0 else (right, left)
+            reward_terms = {k: (terms[k][i] if terms else 0.0) for k in REWARD_TERMS}
             info: dict[str, Any] = {
-                "reward_terms": {k: (terms[k][i] if terms else 0.0) for k in REWARD_TERMS},
-                "play_mode": mode,
-                "score": (left, right) if side > 0 else (right, left),
-                "events": list(events),
+                "play_mode_id": code,
+                "score": np.array(score, np.int64),
+                "rule_events": counts.copy(),
+                **{f"reward_{k}": v for k, v in reward_terms.items()},
             }
+            detail: dict[str, Any] = {"reward_terms": reward_terms, "play_mode": MODE_NAMES[code], "score": score,
+                                      "events": list(events)}  # fmt: skip
             if masks is not None:
-                info["action_mask"] = masks[i]
+                info["action_mask"] = detail["action_mask"] = masks[i]
             if match is not None:
-                info["match"] = match
-            infos[a] = info
+                detail["match"] = match
+            infos[a], self._details[a] = info, detail
         return infos
 
     @property

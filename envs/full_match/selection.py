@@ -85,18 +85,27 @@ offensive play) a new restart of its own team interrupt it (neither flag). `dx` 
 where play left the ball in the cycle the play ended, before the referee placed it for a
 restart. See `soccerzoo.envs.full_match.setplays.executor`.
 
-### Episodes and infos
+### Episodes, infos and details
 
-One match (two halves of `half_time_s`), terminated at GameOver. Every step, `infos[agent]`
-holds `action_mask`, `deciding`, `decision` (kind and play mode, or None), `play_mode`,
-`score` (ours, theirs) and `setplays`: the plays of that selector that ended in the step,
-each a dict with `decision_step` (the step whose action chose it: in self-play a play can end
-in a later step than the one it was chosen in), `name`, `idea`, `cluster`, `outcome`
-(`succeeded`, `failed`, `interrupted`), `reason`, `duration_s`, `steps_done`, `delta_x`,
-`goal_scored`, `goal_conceded` and `reward`. At the end, `match`
-holds the full match's statistics (goals, possession, shots, passes, events, ball positions
-every 0.1 s for the seed's Figure 6 heat maps), the `result` (win, draw, loss) and
-`setplay_stats` (decisions, plays started, succeeded, failed, interrupted, uses per cluster).
+One match (two halves of `half_time_s`), terminated at GameOver; `max_cycles=N` (PettingZoo's
+limit on steps) truncates it after N decisions' steps. Every step (and at `reset`),
+`infos[agent]` holds numbers only, under the same keys: `action_mask`, `deciding` (whether the
+agent's action of this step is used), `decision_kind` (-1 none, else the index in
+`DECISION_KINDS`: offensive, defensive), `decision_mode` (-1 none, else the index in
+`DECISION_MODES`: the restart, or `play_on`), `play_mode_id` (see `full_match_v0.MODE_NAMES`),
+`score` (ours, theirs), `setplays_ended` and `setplays_succeeded` (the selector's plays that
+ended in the step, and how many of them succeeded).
+
+`env.details[agent]` holds the same by name: `action_mask`, `deciding`, `decision` (kind and
+play mode, or None), `play_mode`, `score` and `setplays`: the plays of that selector that
+ended in the step, each a dict with `decision_step` (the step whose action chose it: in
+self-play a play can end in a later step than the one it was chosen in), `name`, `idea`,
+`cluster`, `outcome` (`succeeded`, `failed`, `interrupted`), `reason`, `duration_s`,
+`steps_done`, `delta_x`, `goal_scored`, `goal_conceded` and `reward`. At the end (or the
+truncation), `match` holds the full match's statistics (goals, possession, shots, passes,
+events, ball positions every 0.1 s for the seed's Figure 6 heat maps), the `result` (win,
+draw, loss) and `setplay_stats` (decisions, plays started, succeeded, failed, interrupted,
+uses per cluster).
 
 ### Reference policies, measured
 
@@ -133,7 +142,7 @@ organising the 382 set plays takes 9.0 s, generating them 0.14 s, loading the sh
 full_match_v0.parallel_env(control="setplay", setplays=None, opponent="medium", team="medium",
                            half_time_s=300.0, selection="policy", self_play=False,
                            min_decision_interval_s=3.0, reward_dx_scale=1.0,
-                           keep_case_history=False, render_mode=None)
+                           keep_case_history=False, max_cycles=None, render_mode=None)
 ```
 
 `keep_case_history=True` keeps the case base's success histories from one match to the next
@@ -157,9 +166,10 @@ from gymnasium import spaces
 from ..engine.backend import numpy_ops
 from ..engine.batched import check_keywords
 from ..engine.parallel import SoccerParallelEnv
-from ..engine.validation import check_action_keys, check_choice, check_finite_number, check_seed
+from ..engine.validation import check_action_keys, check_choice, check_finite_number, check_max_cycles, check_seed
 from .config import TEAM_SIZE, FullMatchConfig, PlayMode
 from .full_match import MODE_NAMES, MatchViews
+from .observations import STATE_SIZE
 from .setplays.artefact import SetplayClustering, load_clustering
 from .setplays.casebase import CaseBase, Decision
 from .setplays.executor import OWNER_RADIUS, Outcome, SetplayExecutor, mode_name, situation
@@ -167,9 +177,18 @@ from .setplays.language import HORIZONTAL_ZONES, VERTICAL_ZONES, field_zone
 from .setplays.reward import setplay_reward
 from .simulation import FullMatchSimulation
 
-__all__ = ["SetplaySelectionEnv", "setplay_reward", "SELECTION_ARGUMENTS", "OBSERVATION_SIZE"]
+__all__ = [
+    "SetplaySelectionEnv",
+    "setplay_reward",
+    "SELECTION_ARGUMENTS",
+    "OBSERVATION_SIZE",
+    "DECISION_KINDS",
+    "DECISION_MODES",
+]
 
 _RESTARTS = ("kick_off", "kick_in", "corner", "goal_kick", "free_kick")
+DECISION_KINDS = ("offensive", "defensive")  # infos' decision_kind
+DECISION_MODES = (*_RESTARTS, "play_on")  # infos' decision_mode
 OBSERVATION_SIZE = 4 * TEAM_SIZE + 2 + 2 * len(_RESTARTS) + 1 + len(HORIZONTAL_ZONES) + len(VERTICAL_ZONES) + 2
 _GAME_OVER = int(PlayMode.GAME_OVER)
 _PLAY_ON = int(PlayMode.PLAY_ON)
@@ -210,8 +229,10 @@ class SetplaySelectionEnv(MatchViews, SoccerParallelEnv):
         min_decision_interval_s: float = 3.0,
         reward_dx_scale: float = 1.0,
         keep_case_history: bool = False,
+        max_cycles: int | None = None,
     ):
         super().__init__(render_mode)
+        self.max_cycles = check_max_cycles(max_cycles)
         check_choice("control", control, ("setplay",))
         check_choice("selection", selection, ("policy", "case_based"))
         for name, value in (("self_play", self_play), ("keep_case_history", keep_case_history)):
@@ -242,6 +263,7 @@ class SetplaySelectionEnv(MatchViews, SoccerParallelEnv):
         box = spaces.Box(-1.0, 1.0, (OBSERVATION_SIZE,), np.float32)
         self.observation_spaces = {a: box for a in self.possible_agents}
         self.action_spaces = {a: spaces.Discrete(self.num_clusters) for a in self.possible_agents}
+        self.state_space = spaces.Box(-1.0, 1.0, (STATE_SIZE,), np.float32)  # MatchViews.state()
         self._rng = None
         self._renderer = None
         self._stats: dict[str, dict] = {}
@@ -290,11 +312,12 @@ class SetplaySelectionEnv(MatchViews, SoccerParallelEnv):
         for sel in self._selectors:
             if sel.agent is not None:
                 rewards[sel.agent] = float(sum(e["reward"] for e in sel.ended))
+        cut = not done and self.max_cycles is not None and self._steps >= self.max_cycles
         observations = self._observations()
-        infos = self._infos(done)
+        infos = self._infos(done, final=done or cut)
         terminations = dict.fromkeys(self.agents, done)
-        truncations = dict.fromkeys(self.agents, False)
-        if done:
+        truncations = dict.fromkeys(self.agents, cut)
+        if done or cut:
             self.agents = []
         if self.render_mode == "human":
             self.render()
@@ -465,30 +488,45 @@ class SetplaySelectionEnv(MatchViews, SoccerParallelEnv):
             obs[k + (0 if sel.decision.kind == "offensive" else 1)] = 1.0
         return np.clip(obs, -1.0, 1.0)
 
-    def _infos(self, done: bool) -> dict[str, dict]:
+    def _infos(self, done: bool, final: bool | None = None) -> dict[str, dict]:
+        """The step's numeric ``infos``; the full information goes to :attr:`details`.
+        ``final`` (the match's statistics): at its end or its truncation (default ``done``)."""
         s = self._sim.state
+        code = int(s.mode[0])
         left, right = int(s.score_left[0]), int(s.score_right[0])
-        infos = {}
+        infos, self._details = {}, {}
         for sel in self._selectors:
             if sel.agent is None:
                 continue
             ours, theirs = (left, right) if sel.side > 0 else (right, left)
-            info: dict[str, Any] = {
-                # a copy: the selector's own mask decides what the next step may start
-                "action_mask": sel.mask.copy() if sel.mask is not None else np.zeros(self.num_clusters, dtype=np.int8),
-                "deciding": sel.decision is not None,
-                "decision": None if sel.decision is None else {"kind": sel.decision.kind, "mode": sel.decision.mode},
-                "play_mode": MODE_NAMES[int(s.mode[0])],
+            # a copy: the selector's own mask decides what the next step may start
+            mask = sel.mask.copy() if sel.mask is not None else np.zeros(self.num_clusters, dtype=np.int8)
+            decision = sel.decision
+            infos[sel.agent] = {
+                "action_mask": mask,
+                "deciding": decision is not None,
+                "decision_kind": -1 if decision is None else DECISION_KINDS.index(decision.kind),
+                "decision_mode": -1 if decision is None else DECISION_MODES.index(decision.mode),
+                "play_mode_id": code,
+                "score": np.array((ours, theirs), np.int64),
+                "setplays_ended": len(sel.ended),
+                "setplays_succeeded": sum(e["outcome"] == "succeeded" for e in sel.ended),
+            }
+            detail: dict[str, Any] = {
+                "action_mask": mask,
+                "deciding": decision is not None,
+                "decision": None if decision is None else {"kind": decision.kind, "mode": decision.mode},
+                "play_mode": MODE_NAMES[code],
                 "score": (ours, theirs),
                 "setplays": [dict(entry) for entry in sel.ended],
             }
-            if done:
+            if done if final is None else final:
                 match = self._sim.statistics(0)
                 match["ball_positions"] = np.asarray(self._sim.ball_trace, dtype=np.float32).reshape(-1, 2)
                 match["result"] = "win" if ours > theirs else ("loss" if ours < theirs else "draw")
                 match["setplay_stats"] = copy.deepcopy(self._stats[sel.agent])
-                info["match"] = match
-            infos[sel.agent] = info
+                detail["match"] = match
+            self._details[sel.agent] = detail
         return infos
 
 

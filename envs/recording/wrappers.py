@@ -96,7 +96,7 @@ class RecordingWrapper(BaseParallelWrapper):
             self.scene.before_step(actions)
         observations, rewards, terminations, truncations, infos = self.env.step(actions)
         if recording:
-            terms, events = self.scene.parallel_step_data(infos)
+            terms, events = self.scene.parallel_step_data(self.env.details)  # infos keep numbers only
             done = not self.env.agents
             self.scene.after_step(rewards, terms, events, done)
             if done:

@@ -85,7 +85,10 @@ Per agent, the seed's Eqs. 1-4 with rSoccer's constants
 move-to-ball + `W_e` x energy, + `G_p` on a goal of the agent's team and - `G_p` on a goal
 against it. Defaults (0.8, 0.2, 2e-4, 10) are rSoccer's. `infos[agent]` holds the four
 weighted terms of the step (`ball_potential`, `move`, `energy`, `goal`; they sum to the
-reward) and `scored` (+1 the agent's team scored this step, -1 it conceded, 0 otherwise).
+reward), `scored` (+1 the agent's team scored this step, -1 it conceded, 0 otherwise) and the
+episode's `difficulty`: floats only, the same keys at `reset` (terms 0) and at every step, so
+that clients which build specs from the first infos (TorchRL's `PettingZooWrapper`) work.
+`env.details` holds the same (the other environments put their non-numeric details there).
 
 ### Seeding
 
@@ -168,6 +171,8 @@ from .simulation import VSSSSimulation
 __all__ = ["VSSSParallelEnv", "parallel_env", "raw_env", "env", "make_config", "check_arguments", "RENDER_FPS"]
 
 RENDER_FPS = 40  # one frame per 25 ms control step
+# infos hold the same keys at reset and at every step (TorchRL's PettingZooWrapper builds its specs from reset's)
+_NO_REWARD_TERMS = {"ball_potential": 0.0, "move": 0.0, "energy": 0.0, "goal": 0.0, "scored": 0.0}
 
 
 def make_config(
@@ -245,6 +250,7 @@ class VSSSParallelEnv(SoccerParallelEnv):
         self.config = make_config(**kwargs)
         self._sim = VSSSSimulation(self.config, 1)
         self._seeded = False
+        self._episode_difficulty = self.config.difficulty
         self.possible_agents = list(self.config.controlled)
         self.agents: list[str] = []
         box = observation_box(self.config)
@@ -273,7 +279,9 @@ class VSSSParallelEnv(SoccerParallelEnv):
             self._seeded = True
         obs = self._sim.reset()[0]
         self.agents = list(self.possible_agents)
-        infos = {a: {"difficulty": self.difficulty} for a in self.agents}
+        self._episode_difficulty = self.difficulty
+        infos = {a: {"difficulty": self._episode_difficulty, **_NO_REWARD_TERMS} for a in self.agents}
+        self._details = {a: dict(info) for a, info in infos.items()}  # everything is a number here
         if self.render_mode == "human":
             self.render()
         return {a: obs[i] for i, a in enumerate(self.agents)}, infos
@@ -287,13 +295,15 @@ class VSSSParallelEnv(SoccerParallelEnv):
         size = self._sim.observation_size
         c = size  # the reward column: no automatic reset here
         agents = self.agents
+        difficulty = self._episode_difficulty
         observations, rewards, infos = {}, {}, {}
         for i, a in enumerate(agents):
             observations[a] = out[0, i, :size]
             reward, ball, move, energy, goal, _, scored = out[0, i, c:].tolist()  # the kernels' O_* columns
             rewards[a] = reward
-            infos[a] = {"ball_potential": ball, "move": move, "energy": energy, "goal": goal,
-                        "scored": scored * self._team_sign[i]}  # fmt: skip
+            infos[a] = {"difficulty": difficulty, "ball_potential": ball, "move": move, "energy": energy,
+                        "goal": goal, "scored": scored * self._team_sign[i]}  # fmt: skip
+        self._details = {a: dict(info) for a, info in infos.items()}
         terminations = dict.fromkeys(agents, terminated)
         truncations = dict.fromkeys(agents, truncated)
         if terminated or truncated:
