@@ -34,6 +34,7 @@ class GymnasiumEntry:
 
     id: str  # e.g. "soccerzoo/VSSSAttacker-v0"
     entry_point: str  # "module:function"
+    vector_entry_point: str = ""  # "module:function" of the batched vector env ("": none)
 
 
 @dataclass(frozen=True)
@@ -92,7 +93,13 @@ ENVIRONMENTS: tuple[Environment, ...] = (
         pettingzoo_id="soccerzoo/vsss-v0",
         summary="IEEE Very Small Size Soccer attacker with curriculum difficulty",
         variants=(TrainingVariant("attacker", discrete=False, batched=True, algorithms=CONTINUOUS_ALGORITHMS),),
-        gymnasium=(GymnasiumEntry("soccerzoo/VSSSAttacker-v0", "soccerzoo.envs.gymnasium_envs:make_vsss_attacker"),),
+        gymnasium=(
+            GymnasiumEntry(
+                "soccerzoo/VSSSAttacker-v0",
+                "soccerzoo.envs.gymnasium_envs:make_vsss_attacker",
+                "soccerzoo.envs.gymnasium_vector:make_vsss_attacker_vector",
+            ),
+        ),
         batched=True,
         curriculum=True,
         episode_limits=_frozen({"max_cycles": 100_000}),  # control steps (default 1200, 30 s of play)
@@ -112,16 +119,33 @@ ENVIRONMENTS: tuple[Environment, ...] = (
         pettingzoo_id="soccerzoo/full-match-v0",
         summary="11 v 11 matches in the style of the RoboCup 3D Soccer Simulation league",
         variants=(
-            TrainingVariant("setplay", discrete=True, batched=False, algorithms=("dqn",),
-                            when=_frozen({"control": "setplay"}), config_stem="full_match_setplay",
-                            scripted_env_args=_frozen({"selection": "case_based"})),
-            TrainingVariant("match", discrete=True, batched=True, algorithms=("dqn",),
-                            when=_frozen({"action_type": "discrete"}), switch="action_type=continuous"),
-            TrainingVariant("match", discrete=False, batched=True, algorithms=CONTINUOUS_ALGORITHMS,
-                            switch="action_type=discrete"),
+            TrainingVariant(
+                "setplay",
+                discrete=True,
+                batched=False,
+                algorithms=("dqn",),
+                when=_frozen({"control": "setplay"}),
+                config_stem="full_match_setplay",
+                scripted_env_args=_frozen({"selection": "case_based"}),
+            ),
+            TrainingVariant(
+                "match",
+                discrete=True,
+                batched=True,
+                algorithms=("dqn",),
+                when=_frozen({"action_type": "discrete"}),
+                switch="action_type=continuous",
+            ),
+            TrainingVariant(
+                "match", discrete=False, batched=True, algorithms=CONTINUOUS_ALGORITHMS, switch="action_type=discrete"
+            ),
         ),  # fmt: skip
         gymnasium=(
-            GymnasiumEntry("soccerzoo/FullMatchPlayer-v0", "soccerzoo.envs.gymnasium_envs:make_full_match_player"),
+            GymnasiumEntry(
+                "soccerzoo/FullMatchPlayer-v0",
+                "soccerzoo.envs.gymnasium_envs:make_full_match_player",
+                "soccerzoo.envs.gymnasium_vector:make_full_match_player_vector",
+            ),
             GymnasiumEntry("soccerzoo/SetplaySelection-v0", "soccerzoo.envs.gymnasium_envs:make_setplay_selection"),
         ),
         batched=True,

@@ -1,7 +1,10 @@
 """Single-agent configurations of SoccerZoo's environments as Gymnasium environments.
 
 Importing :mod:`soccerzoo.envs` registers them in Gymnasium's registry, so that libraries
-written for Gymnasium (Stable-Baselines3, CleanRL, ...) can train on them directly:
+written for Gymnasium (Stable-Baselines3, CleanRL, ...) can train on them directly. In a
+process that has not imported it (a ``SubprocVecEnv`` worker, a fresh script), give the id
+with its module, ``"soccerzoo.envs:soccerzoo/VSSSAttacker-v0"``: Gymnasium imports
+``soccerzoo.envs`` itself before it looks the id up (Gymnasium 1.x loads no plugins).
 
 | Id | Wraps | Observation space | Action space |
 |---|---|---|---|
@@ -18,6 +21,12 @@ written for Gymnasium (Stable-Baselines3, CleanRL, ...) can train on them direct
   `action_type="continuous"`.
 * SetplaySelection: the left team's `left_selector` picking clusters of the set-play library
   at each decision point. [4] `Discrete(C*)`, the cluster id: 48 for the shipped library.
+
+``gymnasium.make_vec(id, num_envs=N)`` of the attacker and the player returns the batched
+simulator as a Gymnasium vector env (:mod:`soccerzoo.envs.gymnasium_vector`: all ``N``
+worlds in one call into the compiled kernels; ``vectorization_mode="sync"`` gives
+Gymnasium's ``SyncVectorEnv`` over ``N`` single environments instead); set-play selection has
+no batched simulator, so its ``make_vec`` is Gymnasium's ``SyncVectorEnv``.
 
 Every keyword given to ``gymnasium.make`` goes to the wrapped environment (see
 :mod:`soccerzoo.envs.vsss_v0` and :mod:`soccerzoo.envs.full_match_v0` for the arguments):
@@ -52,9 +61,8 @@ difficulty of the episodes that start from then on.
 Usage::
 
     import gymnasium
-    import soccerzoo.envs  # registers the ids (or: gymnasium.make("soccerzoo.envs:soccerzoo/VSSSAttacker-v0"))
 
-    env = gymnasium.make("soccerzoo/VSSSAttacker-v0", difficulty=0.25)
+    env = gymnasium.make("soccerzoo.envs:soccerzoo/VSSSAttacker-v0", difficulty=0.25)
     obs, info = env.reset(seed=0)
     for _ in range(1000):
         obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
@@ -64,7 +72,7 @@ Usage::
 
     # Stable-Baselines3:
     # from stable_baselines3 import SAC
-    # SAC("MlpPolicy", "soccerzoo/VSSSAttacker-v0").learn(100_000)
+    # SAC("MlpPolicy", "soccerzoo.envs:soccerzoo/VSSSAttacker-v0").learn(100_000)
 
 Any other single-agent SoccerZoo ParallelEnv can be wrapped with :class:`SingleAgentEnv`.
 """

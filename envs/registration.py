@@ -10,12 +10,26 @@ import warnings
 
 from .catalog import ENVIRONMENTS as _CATALOG
 
-__all__ = ["ENVIRONMENTS", "GYMNASIUM_ENTRY_POINTS", "register_all", "register_gymnasium"]
+__all__ = [
+    "ENVIRONMENTS",
+    "GYMNASIUM_ENTRY_POINTS",
+    "GYMNASIUM_VECTOR_ENTRY_POINTS",
+    "GYMNASIUM_MODULE_PREFIX",
+    "register_all",
+    "register_gymnasium",
+]
 
 # PettingZoo id -> module providing parallel_env and env
 ENVIRONMENTS = {e.pettingzoo_id: e.module for e in _CATALOG}
 # Gymnasium id -> "module:function"
 GYMNASIUM_ENTRY_POINTS = {g.id: g.entry_point for e in _CATALOG for g in e.gymnasium}
+# Gymnasium id -> "module:function" of its batched vector env (make_vec's vector_entry_point)
+GYMNASIUM_VECTOR_ENTRY_POINTS = {
+    g.id: g.vector_entry_point for e in _CATALOG for g in e.gymnasium if g.vector_entry_point
+}
+# What makes the ids known in a fresh process without an import of soccerzoo.envs first
+# (Gymnasium >= 1.0 loads no plugins): gymnasium.make(PREFIX + id) imports this module itself.
+GYMNASIUM_MODULE_PREFIX = "soccerzoo.envs:"
 
 
 def register_all() -> None:
@@ -42,4 +56,5 @@ def register_gymnasium() -> None:
 
     for env_id, entry_point in GYMNASIUM_ENTRY_POINTS.items():
         if env_id not in gymnasium.registry:
-            gymnasium.register(id=env_id, entry_point=entry_point)
+            gymnasium.register(id=env_id, entry_point=entry_point,
+                               vector_entry_point=GYMNASIUM_VECTOR_ENTRY_POINTS.get(env_id))  # fmt: skip
