@@ -15,8 +15,10 @@ from soccerzoo.envs.engine.skills import PlayerSpec
 GOOD = {"crosser": np.zeros(2, dtype=np.float32), "kicker": np.zeros(5, dtype=np.float32)}
 
 
-def summary(infos):
-    info = infos["kicker"]
+def summary(env, _step=None):
+    """The kicker's episode record after ``env.step(...)`` (passed as ``_step``, so that the step
+    runs first), from ``env.details``: the infos keep numbers only."""
+    info = env.details["kicker"]
     return json.dumps({k: info[k] for k in ("outcome", "time", "cross", "ball", "kicks", "events")}, sort_keys=True)
 
 
@@ -38,10 +40,10 @@ def test_bad_actions_raise_and_leave_the_episode_intact(actions, message):
     env.reset(seed=4)
     with pytest.raises(ValueError, match=message):
         env.step(actions)
-    after_error = summary(env.step(GOOD)[4])
+    after_error = summary(env, env.step(GOOD))
     fresh = corner_kick_v0.parallel_env()
     fresh.reset(seed=4)
-    assert after_error == summary(fresh.step(GOOD)[4])
+    assert after_error == summary(fresh, fresh.step(GOOD))
 
 
 def test_out_of_range_actions_are_clipped():
@@ -50,7 +52,7 @@ def test_out_of_range_actions_are_clipped():
     b.reset(seed=1)
     wild = {"crosser": np.array([7.0, -3.0]), "kicker": np.array([2.0, -9.0, 1.5, 4.0, -4.0])}
     clipped = {a_: np.clip(v, -1, 1) for a_, v in wild.items()}
-    assert summary(a.step(wild)[4]) == summary(b.step(clipped)[4])
+    assert summary(a, a.step(wild)) == summary(b, b.step(clipped))
 
 
 def test_step_after_the_end_or_before_reset_raises():
@@ -99,10 +101,10 @@ def test_a_failed_reset_changes_nothing():
     b.reset(seed=1)
     with pytest.raises(ValueError, match="side must be one of"):
         a.reset(seed=4, options={"side": 2})
-    assert summary(a.step(GOOD)[4]) == summary(b.step(GOOD)[4])  # the live episode is untouched
+    assert summary(a, a.step(GOOD)) == summary(b, b.step(GOOD))  # the live episode is untouched
     a.reset()
     b.reset()  # and the next unseeded episodes still come from seed 1's stream
-    assert summary(a.step(GOOD)[4]) == summary(b.step(GOOD)[4])
+    assert summary(a, a.step(GOOD)) == summary(b, b.step(GOOD))
 
 
 def test_state_before_reset_and_reset_after_close_raise_clearly():
@@ -120,7 +122,7 @@ def test_huge_finite_actions_are_clipped_not_rejected():
     b.reset(seed=2)
     huge = {"crosser": np.array([1e300, -1e300]), "kicker": np.array([1e39, 0, 0, -1e39, 0])}
     clipped = {"crosser": np.array([1.0, -1.0]), "kicker": np.array([1.0, 0, 0, -1.0, 0])}
-    assert summary(a.step(huge)[4]) == summary(b.step(clipped)[4])
+    assert summary(a, a.step(huge)) == summary(b, b.step(clipped))
 
 
 def test_bad_specs_and_unknown_arguments():
@@ -140,7 +142,7 @@ def episodes(env, seeds, policy_seed=0):
         obs, _ = env.reset(seed=seed)
         acts = corner_kick_v0.random_actions(env, rng)
         o, r, *_, infos = env.step(acts)
-        out.append((summary(infos), {a: v.tolist() for a, v in o.items()}, r))
+        out.append((summary(env), {a: v.tolist() for a, v in o.items()}, r))
     return out
 
 
@@ -200,8 +202,8 @@ def test_same_seed_same_episode_across_processes():
         "out = []\n"
         "for seed in range(8):\n"
         "    env.reset(seed=seed)\n"
-        "    *_, infos = env.step(corner_kick_v0.random_actions(env, rng))\n"
-        "    out.append(infos['kicker']['ball']['final'])\n"
+        "    env.step(corner_kick_v0.random_actions(env, rng))\n"
+        "    out.append(env.details['kicker']['ball']['final'])\n"
         "print(json.dumps(out))\n"
     )
     runs = [subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True).stdout
@@ -211,5 +213,6 @@ def test_same_seed_same_episode_across_processes():
     here = []
     for seed in range(8):
         env.reset(seed=seed)
-        here.append(list(env.step(corner_kick_v0.random_actions(env, rng))[4]["kicker"]["ball"]["final"]))
+        env.step(corner_kick_v0.random_actions(env, rng))
+        here.append(list(env.details["kicker"]["ball"]["final"]))
     assert json.loads(runs[0]) == json.loads(runs[1]) == here

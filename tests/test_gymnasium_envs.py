@@ -214,7 +214,8 @@ def test_render_rgb_array():
 
 
 def test_stable_baselines3_checker():
-    sb3_checker = pytest.importorskip("stable_baselines3.common.env_checker")
+    from stable_baselines3.common import env_checker as sb3_checker  # the test extra installs SB3
+
     for env_id in (VSSS, PLAYER):
         with warnings.catch_warnings():
             warnings.filterwarnings("error", category=UserWarning)
