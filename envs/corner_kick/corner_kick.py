@@ -185,13 +185,12 @@ crosser reward:
 The scripted set play does not try to beat a goalkeeper (who claims its cross); a defended
 corner is for learners. Falls end 5-7% of macro episodes.
 
-Speed (`python -m soccerzoo.benchmark.throughput corner_kick`, one core of a 2-core AMD EPYC
-VM, runs on a quiet host): 116-117 macro episodes/s with random actions and 104-105 with the
-scripted set play (no opponents), 63-67 with the tap-in (the walk through the ball runs in
-pybullet), 44-52 with a goalkeeper and four defenders; continuous mode 12,900-13,100 steps/s
-(8,700-8,800 with five opponents). An episode has 350-460 cycles of 20 ms; pybullet's
-`stepSimulation` takes about 2.5% of the time, the skill, rule and bookkeeping code in Python
-the rest. The host is shared: under contention the same runs gave 30% less.
+Speed: `python -m soccerzoo.benchmark.throughput corner_kick` measures macro episodes/s (random,
+scripted, tap-in, defended) and continuous steps/s; the committed measurements, with their
+machine, are the documentation's *Measured performance* page
+(`benchmark/results/throughput_corner_kick.json`). A macro episode has 350-460 cycles of 20
+ms; pybullet's `stepSimulation` is a small share of its time (the ball rolling on open ground
+is stepped by the same model without it), the skills and rules in Python the rest.
 
 ### Arguments
 

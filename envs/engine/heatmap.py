@@ -6,7 +6,7 @@ over the pitch, and :func:`save_heatmaps` draws one or more of them side by side
 and after comparison is two) as a PNG, with the pitch lines on top.
 
 Positions are in the attacking team's frame (x towards the goal it attacks), as the
-environments report them (``infos[agent]["match"]["ball_positions"]`` of ``full_match_v0``).
+environments report them (``env.details[agent]["match"]["ball_positions"]`` of ``full_match_v0``).
 Samples outside the pitch (a ball out for a throw-in) are clipped into the edge cells, so
 every sample is counted.
 """

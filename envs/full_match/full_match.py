@@ -48,7 +48,7 @@ take their side's (`team` for the left, `opponent` for the right).
 Every play mode the league uses, with rcssserver3d 0.7.3's rules and numbers: BeforeKickOff,
 KickOff (coin toss; the other team kicks off the second half and the conceding team after a
 goal), PlayOn, KickIn, CornerKick, GoalKick, FreeKick, Goal (3 s pause) and GameOver, for
-each side (`infos["play_mode"]` gives the league's name). A goal needs the whole ball over
+each side (`env.details[agent]["play_mode"]` gives the league's name). A goal needs the whole ball over
 the line between the posts and under the bar. Over a touch line: kick-in for the other team
 where the ball left. Over a goal line: corner kick (from the league's spot, 14.958 x 5.483)
 or goal kick (from 14 x 0, play on once the ball leaves the area). Kick-offs, kick-ins and
@@ -135,7 +135,7 @@ Each environment step is `cycles_per_step` cycles (default 1, 20 ms) with the sa
 
 Per agent, `goal_reward` (1) for each goal its team scores and minus that for each one it
 concedes, plus `shaping` (default 0) times the ball's progress toward the goal it attacks (in
-pitch lengths; jumps at restarts are not counted). `infos[agent]["reward_terms"]` has both
+pitch lengths; jumps at restarts are not counted). `env.details[agent]["reward_terms"]` has both
 terms.
 
 ### Episodes, infos and details
@@ -172,13 +172,13 @@ organised set-play library), documented in `soccerzoo.envs.full_match.selection`
 
 ### Speed
 
-`python -m soccerzoo.benchmark.throughput full_match` on a 2-core AMD EPYC VM, one thread
-(2026-12-14): the ParallelEnv runs 750-790 steps/s with 22 agents taking random skills
-(930-950 with continuous actions); the batched API about 60,000 env-steps/s at 1,024 worlds
-with 11 learning players (NumPy; 24,000 on torch on the CPU); a 10-minute match of two
-built-in teams takes 22-23 s on one world. These fall short of the targets SoccerZoo set itself (3,000
-steps/s, 300,000 env-steps/s, under 10 s): every step is about 1,300 small NumPy calls on one
-world; in large batches the per-agent k-nearest sort and skill translation dominate.
+`python -m soccerzoo.benchmark.throughput full_match` measures the ParallelEnv (22 agents,
+random skills or continuous actions), the batched API at several batch sizes and a 10-minute
+match of built-in teams; the committed measurements, with their machine, are the
+documentation's *Measured performance* page (`benchmark/results/throughput_full_match.json`).
+The match still runs on NumPy arrays (about 1,300 small NumPy calls a step on one world; in
+large batches the per-agent k-nearest sort and the skill translation dominate), not yet on the
+compiled engine under `vsss_v0`.
 
 ### Version History
 

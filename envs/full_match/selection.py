@@ -131,10 +131,10 @@ and the built-in team. 20 matches per row: the counts are rough (a goal a match 
 
 ### Speed
 
-`python -m soccerzoo.benchmark.throughput setplays` (same machine): a match with set-play
-selection takes 24.7 s (about 33 decisions, 1.4 decisions/s, 1,300-1,400 match cycles/s);
-organising the 382 set plays takes 9.0 s, generating them 0.14 s, loading the shipped library
-0.12 s.
+`python -m soccerzoo.benchmark.throughput setplays` measures a match with set-play selection
+(decisions/s), organising, generating and loading the library; the committed measurements,
+with their machine, are the documentation's *Measured performance* page
+(`benchmark/results/`).
 
 ### Arguments
 
