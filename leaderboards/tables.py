@@ -552,8 +552,30 @@ def _readme(
         "",
         "The seeds' experiments beside SoccerZoo's: [seeds.md](seeds.md).",
         "",
+        *VALIDATING_A_SUBMISSION,
     ]
     return "\n".join(lines)
+
+
+# How an outside submitter checks a result file without SoccerZoo's code (the schema ships with
+# the package, and lies in leaderboards/ of the source).
+VALIDATING_A_SUBMISSION = (
+    "## Validating a submission",
+    "",
+    "A result file's structure is published as a JSON Schema (Draft 2020-12), `leaderboards/result.schema.json` "
+    "in SoccerZoo's source and in the installed package, so a submission can be checked without SoccerZoo:",
+    "",
+    "```python",
+    "import json, jsonschema",
+    "schema = json.load(open(\"leaderboards/result.schema.json\"))",
+    "jsonschema.Draft202012Validator(schema).validate(json.load(open(\"my-method/seed0.json\")))",
+    "```",
+    "",
+    "SoccerZoo's reader (`soccerzoo.leaderboards.results.load_result`) checks the same schema and then, in code, "
+    "what a schema cannot say: means and counts that agree with the episode returns, the score, the suite's "
+    "evaluation protocol.",
+    "",
+)
 
 
 def _first_seeds(s: MethodSummary, k: int, normalised: bool) -> list[float]:
