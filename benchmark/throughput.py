@@ -184,18 +184,11 @@ def _machine() -> dict[str, Any]:
 
 
 def _commit() -> str:
-    """The commit of the checkout this file runs from (``+dirty`` if tracked files differ), or ``"unknown"``."""
-    import subprocess
+    """The commit of the installed SoccerZoo (``+dirty`` if tracked files differ), or ``"unknown"``:
+    provenance's one rule, never whatever repository surrounds the install."""
+    from ..baselines.common.provenance import commit
 
-    root = Path(__file__).resolve().parents[1]
-    try:
-        commit = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True,
-                                timeout=5, check=True).stdout.strip()  # fmt: skip
-        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
-                               capture_output=True, text=True, timeout=5, check=True).stdout.strip()  # fmt: skip
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
-    return commit + ("+dirty" if dirty else "") if commit else "unknown"
+    return commit()
 
 
 def run_vsss(seconds: float, batch_sizes: list[int], threads: list[int], starts: bool = True) -> list[dict]:
