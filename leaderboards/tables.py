@@ -567,8 +567,8 @@ VALIDATING_A_SUBMISSION = (
     "",
     "```python",
     "import json, jsonschema",
-    "schema = json.load(open(\"leaderboards/result.schema.json\"))",
-    "jsonschema.Draft202012Validator(schema).validate(json.load(open(\"my-method/seed0.json\")))",
+    'schema = json.load(open("leaderboards/result.schema.json"))',
+    'jsonschema.Draft202012Validator(schema).validate(json.load(open("my-method/seed0.json")))',
     "```",
     "",
     "SoccerZoo's reader (`soccerzoo.leaderboards.results.load_result`) checks the same schema and then, in code, "
