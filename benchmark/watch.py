@@ -80,7 +80,7 @@ def record_episodes(
     ``progress``: a progress bar over the episodes with this label (and each one's steps).
     """
     from soccerzoo.baselines.common.envs import make_parallel_env
-    from soccerzoo.baselines.common.progress import progress_bar, tick
+    from soccerzoo.progress import progress_bar, tick
 
     if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
         raise ValueError(f"episodes must be a positive integer, got {episodes!r}")

@@ -11,8 +11,8 @@ pytest.importorskip("tqdm")
 
 import tqdm  # noqa: E402
 
-from soccerzoo.baselines.common.progress import NoBar, progress_bar  # noqa: E402
 from soccerzoo.cli import main  # noqa: E402
+from soccerzoo.progress import NoBar, progress_bar  # noqa: E402
 
 TINY = ["--steps", "128", "--set", "train.num_envs=4", "--set", "train.frames_per_batch=64", "--set",
         "train.init_random_frames=64", "--set", "train.updates_per_batch=1", "--set", "train.eval_every=0", "--set",
@@ -113,3 +113,21 @@ def test_a_real_bar_stays_silent_off_a_terminal(capsys):
     bar.update(2)
     bar.close()
     assert bar.disable and capsys.readouterr().err == ""
+
+
+def test_setplays_cluster_has_a_bar_per_search_over_c(bars, tmp_path, capsys):
+    plays = tmp_path / "plays"
+    assert main(["setplays", "generate", "--n", "24", "--seed", "0", "--out", str(plays)]) == 0
+    out = tmp_path / "clustering.json"
+    assert main(["setplays", "cluster", str(plays), "--out", str(out), "--restarts", "2"]) == 0
+    assert out.is_file()
+    level1, *level2 = bars
+    assert level1.desc.startswith("level 1, C in ") and level1.total == level1.n > 0
+    assert level2 and all(b.desc.startswith("level 2, cluster ") and b.total == b.n for b in level2)
+    assert level1.total % 2 == 0  # restarts per C
+    assert all(bar.closed for bar in bars)
+    assert "level 1: C(1) =" in capsys.readouterr().out  # the report's lines still print
+    assert all(b.disable is None for b in bars)  # tqdm's own rule: shown on a terminal only
+    shown = len(bars)
+    assert main(["setplays", "cluster", str(plays), "--out", str(out), "--restarts", "2", "--no-progress"]) == 0
+    assert len(bars) == shown  # --no-progress: no bar at all

@@ -25,10 +25,10 @@ from typing import Any
 
 import numpy as np
 
+from ...progress import tick
 from ..metrics import EpisodeRecord, summarise_episodes
 from .config import ENVS
 from .envs import env_info, make_parallel_env
-from .progress import tick
 
 __all__ = [
     "Policy",
@@ -61,7 +61,7 @@ def run_episodes(
     need its spaces or configuration). ``progress``: a progress bar over the episodes with this
     label (``leave=False``: it disappears when done).
     """
-    from .progress import progress_bar
+    from ...progress import progress_bar
 
     info = env_info(env_name, env_args)
     env = make_parallel_env(env_name, env_args)

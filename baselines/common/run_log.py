@@ -107,7 +107,7 @@ class RunLog:
         self.loggers = {name: make_logger(name, self.out, resume_step) for name in self.logger_names}
         self._bar = None
         if progress:
-            from .progress import progress_bar
+            from ...progress import progress_bar
 
             self._bar = progress_bar(total_steps, label, unit="step", initial=resume_step)
         self._step = resume_step

@@ -40,6 +40,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
                     help="folder for the Figures 4 and 5 data and plots (default: next to --out)")  # fmt: skip
     cl.add_argument("--seed", type=int, default=0)
     cl.add_argument("--restarts", type=int, default=10, help="random starts per number of clusters (seed: 10)")
+    cl.add_argument("--no-progress", action="store_true", help="no progress bars (they show only on a terminal)")
     cl.add_argument("--m", type=float, default=2.0, help="fuzzifier")
     cl.add_argument("--alpha", type=float, default=1.0, help="Fuzzy Silhouette exponent")
     cl.add_argument("--no-mirror", action="store_true", help="compare plays as drawn, not up to their mirror image")
@@ -93,17 +94,44 @@ def _cluster(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     setplays = read_setplays(args.path, max_bytes=64 * 1024 * 1024)
     if len(setplays) < 3:
         parser.error(f"{args.path} holds {len(setplays)} set plays; organising needs at least 3")
+    bars = _SearchBars(enabled=not args.no_progress)
     try:
-        clustering = organise(setplays, config, progress=print)
+        clustering = organise(setplays, config, progress=bars.write, searches=bars.start)
     except ValueError as err:  # e.g. too few distinct plays
         print(f"error: {err}")
         return 1
+    finally:
+        bars.close()
     save_clustering(clustering, args.out)
     figures = args.figures or args.out.with_name(args.out.stem + "_figures")
     written = write_figures(clustering, figures)
     print(summary(clustering))
     print(f"wrote {args.out} and {len(written)} figure files to {figures}")
     return 0
+
+
+class _SearchBars:
+    """A labelled progress bar per search over C (``organise``'s ``searches``), one at a time."""
+
+    def __init__(self, enabled: bool):
+        self.enabled, self.bar = enabled, None
+
+    def start(self, label: str, runs: int):
+        from ....progress import progress_bar
+
+        self.close()
+        self.bar = progress_bar(runs, label, unit="run", enabled=self.enabled)
+        return self.bar.update
+
+    def write(self, line: str) -> None:
+        """A line of the clustering's report, printed above any bar."""
+        self.close()
+        print(line)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+            self.bar = None
 
 
 def _check(args: argparse.Namespace) -> int:

@@ -75,7 +75,7 @@ References
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -515,6 +515,7 @@ def search_clusters(
     *,
     tol: float = 1e-5,
     max_iter: int = 500,
+    on_run: Callable[[], None] | None = None,
 ) -> ClusterSearch:
     """NERFCM on ``R = d**2`` for each c of ``c_values``, ``restarts`` times each, scored by the
     Fuzzy Silhouette on ``d``: the seed's procedure for choosing :math:`C^{(1)}` and :math:`C^{(2)}`.
@@ -535,6 +536,7 @@ def search_clusters(
         seed: non-negative integer; the run for (c, restart) depends on (seed, c, restart) only.
         alpha: the Fuzzy Silhouette's exponent, >= 0.
         tol, max_iter: NERFCM's stopping rule (:func:`nerfcm`).
+        on_run: called after each of the ``len(c_values) * restarts`` runs (progress bars).
 
     Raises:
         ValueError: naming the first argument that is not as above.
@@ -575,6 +577,8 @@ def search_clusters(
                 fs_all[ci, k] = _weighted_silhouette(uk, s_k, float(alpha), distinct.counts)
             objectives[ci, k] = run.objective
             candidates.append(run)
+            if on_run is not None:
+                on_run()
         runs[c] = candidates[_kept(fs_all[ci], objectives[ci])]
     fs = np.array([fs_all[ci, _kept(fs_all[ci], objectives[ci])] for ci in range(len(cs))])
     if np.all(np.isnan(fs)):

@@ -135,12 +135,21 @@ def purity(labels: Sequence[int], truth: Sequence[Any]) -> float:
     return total / len(labels)
 
 
+SearchProgress = Callable[[str, int], Callable[[], None]]  # (label, runs) -> called after each run
+
+
 def organise(
     setplays: Sequence[Setplay],
     config: OrganiseConfig | None = None,
     progress: Callable[[str], None] | None = None,
+    searches: SearchProgress | None = None,
 ) -> SetplayClustering:
-    """The two-level clustering of ``setplays`` (see the module docs)."""
+    """The two-level clustering of ``setplays`` (see the module docs).
+
+    ``progress`` receives a line of text after each level. ``searches(label, runs)``, if given,
+    is called as each search over C starts (the level-1 search, then one per level-1 cluster)
+    with the number of NERFCM runs it makes, and returns what to call after each run: the
+    ``soccerzoo setplays cluster`` command draws a progress bar with it."""
     config = config or OrganiseConfig()
     setplays = list(setplays)
     n = len(setplays)
@@ -156,7 +165,9 @@ def organise(
             f"organising needs at least 3 distinct set plays at the level-1 features, got {distinct_count(d1)} "
             f"distinct among {n}"
         )
-    level1 = search_clusters(d1, search_range(d1), **search)
+    cs1 = search_range(d1)
+    level1 = search_clusters(d1, cs1, **search, on_run=_runs(searches, f"level 1, C in {cs1[0]}..{cs1[-1]}",
+                                                            len(cs1) * config.restarts))  # fmt: skip
     say(f"level 1: C(1) = {level1.best_c} (fuzzy silhouette {float(np.nanmax(level1.fs)):.3f}) of C in "
         f"{level1.c_values[0]}..{level1.c_values[-1]}")  # fmt: skip
     labels1 = level1.labels
@@ -174,7 +185,8 @@ def organise(
         if len(cs) == 0:
             labels2, c_best, curve, best_fs = np.zeros(members.size, dtype=int), 1, ([], []), None
         else:
-            found = search_clusters(d2, cs, **search)
+            label = f"level 2, cluster {c1 + 1} of {level1.best_c}"
+            found = search_clusters(d2, cs, **search, on_run=_runs(searches, label, len(cs) * config.restarts))
             labels2 = found.labels
             # argmax labels may skip an id: renumber the ones used, in order
             used = sorted(set(int(v) for v in labels2))
@@ -216,6 +228,11 @@ def organise(
     clustering = SetplayClustering(setplays, final.tolist(), int(offset), level1_doc, level2, agreement, parameters)
     clustering.elapsed_s = time.perf_counter() - started  # reported, not saved: the artefact is reproducible
     return clustering
+
+
+def _runs(searches: SearchProgress | None, label: str, runs: int) -> Callable[[], None] | None:
+    """The per-run callback of one search (``None`` without ``searches``)."""
+    return None if searches is None else searches(label, runs)
 
 
 def _listed(values: np.ndarray) -> list[float | None]:

@@ -1,4 +1,5 @@
-"""Progress bars of the long commands (training, evaluation, watch, heat maps), through tqdm.
+"""Progress bars of the long commands (training, evaluation, watch, heat maps, set-play
+clustering), through tqdm: one module every command imports (``soccerzoo.progress``).
 
 :func:`progress_bar` is a ``tqdm`` bar on stderr with a label, or a stand-in that does nothing
 where tqdm is not installed (it comes with the ``rl`` extra) or the caller turned it off. Like
