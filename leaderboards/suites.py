@@ -72,15 +72,15 @@ class Suite:
 
 
 def _tiny(steps: int, num_envs: int, frames: int) -> tuple[str, ...]:
-    """A run of seconds: a few batches, two updates each, a 16-16 network; evaluations along the
-    way (every quarter of the budget, at least every batch), so the learning curves have points."""
+    """A run of seconds: a few batches, two updates each, a 16-16 network; an evaluation half-way
+    (at least a batch in) besides the final one, so that each learning curve has two points."""
     return (
         f"train.steps={steps}",
         f"train.num_envs={num_envs}",
         f"train.frames_per_batch={frames}",
         f"train.init_random_frames={frames}",
         "train.updates_per_batch=2",
-        f"train.eval_every={max(frames, steps // 4)}",
+        f"train.eval_every={max(frames, steps // 2)}",
         "train.checkpoint_every=0",
         "network.hidden=[16, 16]",
     )
@@ -89,7 +89,7 @@ def _tiny(steps: int, num_envs: int, frames: int) -> tuple[str, ...]:
 def _ppo(steps: int, num_envs: int, frames: int, epochs: int = 1, minibatches: int = 1) -> tuple[str, ...]:
     return (
         f"train.steps={steps}",
-        f"train.eval_every={max(frames, steps // 4)}",  # learning curves with points, as _tiny
+        f"train.eval_every={max(frames, steps // 2)}",  # a learning curve of two points, as _tiny
         f"train.num_envs={num_envs}",
         f"train.frames_per_batch={frames}",
         f"ppo.num_steps_per_env={frames // num_envs}",
