@@ -151,7 +151,8 @@ def _run_locked(args: argparse.Namespace, suite: Any, out: Path, specs: list[Any
 
         atomic_write_text(out / "leaderboard.json", json.dumps(summary, indent=1) + "\n")
     # "5 run" as in "were run" (tests/test_leaderboard.py reads this line)
-    print(f"{counts['done']} run, {counts['skipped']} already finished, {counts['failed']} failed in {wall:.1f} s")
+    print(f"{plural(counts['done'], 'run')} done, {counts['skipped']} already finished, {counts['failed']} failed "
+          f"in {wall:.1f} s")  # fmt: skip
     if not _tables(out, suite.name):
         return 1
     return 1 if counts["failed"] else 0

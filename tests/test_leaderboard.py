@@ -286,7 +286,7 @@ def test_leaderboard_command_writes_tables_and_reruns_nothing(tmp_path, capsys):
     args = ["leaderboard", "--suite", "smoke", "--tracks", FAST_TRACK, "--out", str(out), "--no-progress"]
     assert main(args) == 0
     printed = capsys.readouterr().out
-    assert "5 run, 0 already finished, 0 failed" in printed
+    assert "5 runs done, 0 already finished, 0 failed" in printed
     readme = (out / "README.md").read_text()
     assert "smoke" in readme and "`corner_kick/macro`" in readme
     assert f"**Partial**: 5 of the suite's {len(plan(SMOKE, out))} runs" in readme
@@ -296,7 +296,7 @@ def test_leaderboard_command_writes_tables_and_reruns_nothing(tmp_path, capsys):
     summary = json.loads((out / "leaderboard.json").read_text())
     assert summary["runs"] == summary["done"] == 5 and summary["failed"] == 0
     assert main(args) == 0
-    assert "0 run, 5 already finished" in capsys.readouterr().out
+    assert "0 runs done, 5 already finished" in capsys.readouterr().out
     assert json.loads((out / "leaderboard.json").read_text()) == summary  # a run of nothing leaves the record
 
 
