@@ -428,11 +428,26 @@ def write_tables(
         written.append(path)
     readme = out / "README.md"
     completeness = _completeness(ranked, suite)
-    text = _readme(summaries, suite_name, suite.description, wall_time_s, hardware, completeness, apart)
+    text = _readme(summaries, suite_name, suite.description, wall_time_s, hardware, completeness, apart,
+                   code=code_line(ranked))  # fmt: skip
     atomic_write_text(readme, text)
     written.append(readme)
     written.append(write_seeds_table(ranked, out / "seeds.md", suite_name=suite_name))
     return sorted(written)
+
+
+def code_line(results: Sequence[dict[str, Any]]) -> str:
+    """Which commit of SoccerZoo the results come from: one commit, or each commit with its count
+    (a board that mixes commits says so, so that a reader does not take it for one experiment)."""
+    counts: dict[str, int] = {}
+    for data in results:
+        key = data.get("commit") or "unknown"
+        counts[key] = counts.get(key, 0) + 1
+    if len(counts) == 1:
+        (commit,) = counts
+        return f"Code: every result comes from SoccerZoo commit `{md_text(commit)}`."
+    listed = ", ".join(f"`{md_text(c)}` ({_plural(n, 'result')})" for c, n in sorted(counts.items()))
+    return f"Code: **the results come from {len(counts)} different commits** of SoccerZoo: {listed}."
 
 
 def _ranked(
@@ -507,8 +522,11 @@ def _readme(
     hardware: str | None,
     completeness: str,
     apart: Sequence[tuple[dict[str, Any], list[str]]] = (),
+    code: str = "",
 ) -> str:
     lines = ["# SoccerZoo leaderboard", "", *_suite_line(suite_name, description), "", completeness, ""]
+    if code:
+        lines += [code, ""]
     if hardware:
         lines.append(f"Hardware: {md_text(hardware)}.")
     if wall_time_s is not None:

@@ -413,3 +413,11 @@ def test_format_number() -> None:
              (-0.0, "0"), (-4.0, "-4.00"), (0.0001234, "1.23e-04"), (None, "–")]  # fmt: skip
     for value, text in cases:
         assert format_number(value) == text, value
+
+
+def test_the_readme_names_the_commit_of_its_results():
+    from soccerzoo.leaderboards.tables import code_line
+
+    assert code_line([{"commit": "abc"}, {"commit": "abc"}]) == "Code: every result comes from SoccerZoo commit `abc`."
+    mixed = code_line([{"commit": "abc"}, {"commit": "def"}, {"commit": None}])
+    assert "3 different commits" in mixed and "`abc` (1 result)" in mixed and "`unknown` (1 result)" in mixed
