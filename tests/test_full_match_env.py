@@ -205,6 +205,10 @@ def test_render_rgb_array():
     assert len(np.unique(frame.reshape(-1, 3), axis=0)) > 4  # pitch, lines, two teams, ball
 
 
+# A whole 10-minute match takes about a minute on one core: slow, to keep the default run under
+# its 10 minutes; test_infos_play_modes_masks_and_match_statistics checks the same statistics on
+# a short match in the default run.
+@pytest.mark.slow
 def test_a_whole_match_of_builtin_teams_has_consistent_statistics():
     """Goals in the statistics equal the score; every restart follows its rule event."""
     cfg = FullMatchConfig(controlled=(), half_time_s=300.0, team="medium", opponent="strong")

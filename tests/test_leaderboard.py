@@ -406,9 +406,12 @@ def test_smoke_suite_produces_well_formed_tables(smoke_local):
 RAY_TRACKS = ("vsss/attacker", "corner_kick/macro")  # the cheapest tracks: a few seconds of runs
 
 
+# Ray's start-up makes this a 50 s test: slow, to keep the default run under its 10 minutes (the
+# local backend runs the whole smoke suite in the default run; Ray is an optional extra)
+@pytest.mark.slow
 def test_smoke_tracks_on_ray_give_the_local_results(tmp_path):
-    # two tracks in the default run, local and on Ray (the Ray start-up and a task per run are
-    # what this checks); the whole suite on Ray is the slow test below
+    # two tracks, local and on Ray (the Ray start-up and a task per run are what this checks);
+    # the whole suite on Ray is the other slow test below
     pytest.importorskip("ray")
     outs = {backend: tmp_path / backend for backend in ("local", "ray")}
     for backend, out in outs.items():

@@ -24,6 +24,7 @@ ignored (its critic learns they do not matter). This is documented in the config
 from __future__ import annotations
 
 import importlib
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -132,9 +133,13 @@ def make_train_env(env: str, env_args: dict[str, Any], *, num_envs: int, device:
 
         def one() -> Any:
             view = TrainingView(make_parallel_env(env, env_args))
-            return PettingZooWrapper(
-                view, group_map={GROUP: list(view.possible_agents)}, categorical_actions=True, use_mask=False
-            )
+            with warnings.catch_warnings():
+                # TorchRL names the one PettingZoo version it was tested with; SoccerZoo tests the
+                # wrapper on its own environments (tests/test_clients.py), so the notice is noise
+                warnings.filterwarnings("ignore", message="PettingZoo in TorchRL is tested", category=UserWarning)
+                return PettingZooWrapper(
+                    view, group_map={GROUP: list(view.possible_agents)}, categorical_actions=True, use_mask=False
+                )
 
         base = one() if num_envs == 1 else SerialEnv(num_envs, one)
         train_env = TransformedEnv(base, RewardSum(in_keys=[(GROUP, "reward")], out_keys=[(GROUP, "episode_reward")]))
