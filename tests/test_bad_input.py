@@ -109,7 +109,7 @@ def test_step_after_the_episode_ended():
         ({"render_mode": "ascii"}, ValueError, "render_mode must be one of"),
         ({"robot": RobotSpec(radius=-1.0)}, ValueError, "RobotSpec.radius must not be negative"),
         ({"robot": {"radius": 1.0}}, ValueError, "robot must be a RobotSpec"),
-        ({"difficulty_level": 0.5}, TypeError, r"unknown argument\(s\) \['difficulty_level'\]"),
+        ({"difficulty_level": 0.5}, TypeError, r"unexpected keyword argument 'difficulty_level'"),
     ],
 )
 def test_bad_constructor_arguments(kwargs, error, message):
@@ -149,7 +149,7 @@ def test_batched_bad_input():
         env.set_difficulty(torch.zeros(3))
     with pytest.raises(ValueError, match="in \\[0, 1\\] for every world"):
         env.set_difficulty(torch.full((4,), 1.5))
-    with pytest.raises(TypeError, match="unknown argument"):
+    with pytest.raises(TypeError, match="unexpected keyword argument"):
         vsss_v0.batched_env(2, worlds=3)
     # out-of-range values are clipped, as in the PettingZoo environment
     a = vsss_v0.batched_env(4)

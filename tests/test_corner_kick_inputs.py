@@ -128,7 +128,7 @@ def test_huge_finite_actions_are_clipped_not_rejected():
 def test_bad_specs_and_unknown_arguments():
     with pytest.raises(ValueError, match=r"PlayerSpec.run_speed must be positive"):
         PlayerSpec(run_speed=-1.0)
-    with pytest.raises(TypeError, match=r"unknown argument\(s\) \['defenders'\]"):
+    with pytest.raises(TypeError, match=r"unexpected keyword argument 'defenders'"):
         corner_kick_v0.parallel_env(defenders=2)
     env = corner_kick_v0.parallel_env()
     with pytest.raises(ValueError, match=r"side must be one of"):

@@ -55,6 +55,7 @@ DOCUMENTED_ERRORS: tuple[type[BaseException], ...] = (ValueError, TypeError)
 # ... and for calls out of order (step() or state() before reset(), step() after close()).
 ORDER_ERRORS: tuple[type[BaseException], ...] = (RuntimeError,)
 MAX_MESSAGE_CHARS = 1000  # messages quote short excerpts of what they refuse, never all of it
+GYMNASIUM_SUFFIX = " was raised from the environment creator for "  # what Gymnasium's make adds
 
 ACCEPT, REFUSE, EITHER = "accept", "refuse", "either"  # EITHER: refused, or accepted and then sound
 
@@ -116,7 +117,9 @@ def attempt(failures: Failures, label: str, expect: str, fn: Callable[[], Any], 
             warnings.simplefilter("ignore")  # ignored reset options and the like warn, as documented
             result = fn()
     except DOCUMENTED_ERRORS as err:
-        message = str(err)
+        # Gymnasium appends " was raised from the environment creator for ID with kwargs (...)",
+        # every keyword repeated: the length limit is on SoccerZoo's own message before that
+        message = str(err).split(GYMNASIUM_SUFFIX)[0]
         if expect == ACCEPT:
             failures.add(f"refused valid input: {label}", f"{at}{type(err).__name__}: {excerpt(message, 300)}")
         elif not message.strip():

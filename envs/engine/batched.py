@@ -43,8 +43,8 @@ def check_keywords(env_name: str, kwargs: dict[str, Any], arguments: tuple[str, 
     if unknown:
         others = f" (and {', '.join(map(repr, unknown[1:]))})" if len(unknown) > 1 else ""
         raise TypeError(
-            f"{env_name}() got an unexpected keyword argument {unknown[0]!r}{others}: unknown argument(s) "
-            f"{unknown}; valid arguments are {[*extra, *arguments]}"
+            f"{env_name}() got an unexpected keyword argument {unknown[0]!r}{others}; valid arguments are "
+            f"{[*extra, *arguments]}"
         )
 
 
