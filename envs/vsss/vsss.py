@@ -250,6 +250,7 @@ class VSSSParallelEnv(SoccerParallelEnv):
         self.config = make_config(**kwargs)
         self._sim = VSSSSimulation(self.config, 1)
         self._seeded = False
+        self._infos: dict[str, dict[str, float]] = {}
         self._episode_difficulty = self.config.difficulty
         self.possible_agents = list(self.config.controlled)
         self.agents: list[str] = []
@@ -281,7 +282,7 @@ class VSSSParallelEnv(SoccerParallelEnv):
         self.agents = list(self.possible_agents)
         self._episode_difficulty = self.difficulty
         infos = {a: {"difficulty": self._episode_difficulty, **_NO_REWARD_TERMS} for a in self.agents}
-        self._details = {a: dict(info) for a, info in infos.items()}  # everything is a number here
+        self._infos = infos
         if self.render_mode == "human":
             self.render()
         return {a: obs[i] for i, a in enumerate(self.agents)}, infos
@@ -303,7 +304,7 @@ class VSSSParallelEnv(SoccerParallelEnv):
             rewards[a] = reward
             infos[a] = {"difficulty": difficulty, "ball_potential": ball, "move": move, "energy": energy,
                         "goal": goal, "scored": scored * self._team_sign[i]}  # fmt: skip
-        self._details = {a: dict(info) for a, info in infos.items()}
+        self._infos = infos
         terminations = dict.fromkeys(agents, terminated)
         truncations = dict.fromkeys(agents, truncated)
         if terminated or truncated:
@@ -311,6 +312,12 @@ class VSSSParallelEnv(SoccerParallelEnv):
         if self.render_mode == "human":
             self.render()
         return observations, rewards, terminations, truncations, infos
+
+    @property
+    def details(self) -> dict[str, dict[str, Any]]:
+        """The latest infos, copied when asked for (a step copies nothing): everything the VSSS
+        environment knows about a step is a number, so its details are its infos."""
+        return {a: dict(info) for a, info in self._infos.items()}
 
     def state(self) -> np.ndarray:
         """The global state ``(47,)`` (see the module docs); ``RuntimeError`` before :meth:`reset`."""
