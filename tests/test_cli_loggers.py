@@ -74,9 +74,12 @@ def test_ppo_writes_one_tensorboard_folder_with_rsl_rl_numbers(tmp_path, capsys)
 
 
 @pytest.mark.parametrize("logger", ["wandb", "mlflow"])
-def test_a_logger_whose_package_is_missing_is_refused_before_the_run(logger, tmp_path, capsys):
-    if importlib.util.find_spec(logger) is not None:
-        pytest.skip(f"{logger} is installed")
+def test_a_logger_whose_package_is_missing_is_refused_before_the_run(logger, tmp_path, capsys, monkeypatch):
+    # the package is made to look missing (installed or not), so the test runs everywhere
+    find_spec = importlib.util.find_spec
+    monkeypatch.setattr(
+        importlib.util, "find_spec", lambda name, *a, **k: None if name == logger else find_spec(name, *a, **k)
+    )
     out = tmp_path / "run"
     assert main(["train", "--env", "vsss", "--algo", "td3", *TINY, "--out", str(out), "--logger", logger]) == 2
     err = capsys.readouterr().err

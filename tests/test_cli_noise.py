@@ -18,6 +18,8 @@ def test_pybullet_banner_is_silenced_where_soccerzoo_imports_it(tmp_path):
     pytest.importorskip("pybullet")
     plain = subprocess.run([sys.executable, "-c", "import pybullet"], capture_output=True, text=True, cwd=tmp_path)
     if BANNER not in plain.stdout + plain.stderr:
+        # a pybullet build without the banner leaves nothing to silence; the pybullet the test
+        # extra installs (3.2.7) prints it, so in CI this test always runs
         pytest.skip("this pybullet build prints no banner")
     code = (
         "import sys\n"
