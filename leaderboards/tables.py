@@ -37,6 +37,7 @@ from typing import Any
 
 import numpy as np
 
+from soccerzoo.baselines.common.text import plural
 from soccerzoo.baselines.metrics import (
     Interval,
     aggregate,
@@ -377,10 +378,6 @@ def _sign(a: float, b: float) -> int:
     return 1 if a > b else -1
 
 
-def _plural(n: int, word: str) -> str:
-    return f"{n} {word}" if n == 1 else f"{n} {word}{'es' if word.endswith(('ch', 's')) else 's'}"
-
-
 def _count(x: float) -> str:
     """A count or step: whole numbers in full (``40``, ``200,000``), others with 3 significant digits."""
     return f"{int(x):,}" if float(x).is_integer() else _f(x)
@@ -446,7 +443,7 @@ def code_line(results: Sequence[dict[str, Any]]) -> str:
     if len(counts) == 1:
         (commit,) = counts
         return f"Code: every result comes from SoccerZoo commit `{md_text(commit)}`."
-    listed = ", ".join(f"`{md_text(c)}` ({_plural(n, 'result')})" for c, n in sorted(counts.items()))
+    listed = ", ".join(f"`{md_text(c)}` ({plural(n, 'result')})" for c, n in sorted(counts.items()))
     return f"Code: **the results come from {len(counts)} different commits** of SoccerZoo: {listed}."
 
 
@@ -562,7 +559,7 @@ def _readme(
     if missing:
         lines += ["", "No results for: " + ", ".join(f"`{m}`" for m in missing) + "."]
     if apart:
-        lines += ["", f"{_plural(len(apart), 'result')} not ranked: see [Not ranked](#not-ranked)."]
+        lines += ["", f"{plural(len(apart), 'result')} not ranked: see [Not ranked](#not-ranked)."]
     lines += [
         "",
         *_apart_section(apart),
@@ -694,7 +691,7 @@ def _protocol_lines(runs: Sequence[dict[str, Any]]) -> list[str]:
             methods.append(r["method"])
     lines = []
     for (env, args, episodes, seed), methods in sorted(groups.items()):
-        text = (f"environment `{env}` with arguments `{args}`; {_plural(episodes, 'evaluation episode')} per run on "
+        text = (f"environment `{env}` with arguments `{args}`; {plural(episodes, 'evaluation episode')} per run on "
                 f"the held-out seeds {seed} to {seed + episodes - 1}")  # fmt: skip
         if len(groups) > 1:
             text = f"{', '.join(sorted(methods))}: {text}"
@@ -837,7 +834,7 @@ def write_seeds_table(
     if smoke:
         lines += [
             "**Smoke suite**: its budgets (a few hundred training steps, shortened episodes, "
-            f"{_plural(SUITES['smoke'].seeds, 'seed')}) cannot test the seeds' claims. The rows below show that "
+            f"{plural(SUITES['smoke'].seeds, 'seed')}) cannot test the seeds' claims. The rows below show that "
             "the experiments run end to end, not what they find.",
             "",
         ]
@@ -888,7 +885,7 @@ def _setplay_section(summaries: dict[str, dict[str, MethodSummary]], smoke: bool
             if s is None:
                 rows.append([f"{level} (SoccerZoo)", team, "not run", *[MISSING] * 5])
             else:
-                rows.append([f"{level} (SoccerZoo)", f"{team}, {_plural(s.seeds, 'seed')}", _int(s.matches),
+                rows.append([f"{level} (SoccerZoo)", f"{team}, {plural(s.seeds, 'seed')}", _int(s.matches),
                              _int(s.wins), _int(s.draws), _int(s.losses), _f2(s.goals_for_mean),
                              _f2(s.goals_against_mean)])  # fmt: skip
     lines += [*_table(header, rows), "", *_agreement_header(smoke)]
@@ -909,7 +906,7 @@ def _setplay_section(summaries: dict[str, dict[str, MethodSummary]], smoke: bool
         gd_s, gd_q = s.goals_for_mean - s.goals_against_mean, q.goals_for_mean - q.goals_against_mean
         fq, fs = _pair(gd_q, gd_s)
         ours = _sign(gd_q, gd_s)
-        text += (f"SoccerZoo ({_plural(q.matches, 'match')} of `dqn`, {s.matches} of `scripted`): DQN's goal "
+        text += (f"SoccerZoo ({plural(q.matches, 'match')} of `dqn`, {s.matches} of `scripted`): DQN's goal "
                  f"difference is {fq} against the scripted reference's {fs}, ")  # fmt: skip
         if ours == 0:
             text += "the same, where the seed's improves"
@@ -1003,7 +1000,7 @@ def _corner_section(
                 vs = _sign(value, random.agent_returns[agent])
                 part += f"; {'above' if vs > 0 else 'below' if vs < 0 else 'equal to'} `random`'s {rand}"
             parts.append(part + ")")
-        lines.append(f"- `{s.method}` ({_plural(s.seeds, 'seed')}): " + "; ".join(parts) + ".")
+        lines.append(f"- `{s.method}` ({plural(s.seeds, 'seed')}): " + "; ".join(parts) + ".")
     lines.append("")
     if "corner_kick/macro-defended" in summaries:
         lines += ["`corner_kick/macro-defended` adds a goalkeeper and two defenders, which the seed did not have; its "

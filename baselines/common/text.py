@@ -6,5 +6,7 @@ __all__ = ["plural"]
 
 
 def plural(n: int, word: str, many: str | None = None) -> str:
-    """``"1 run"``, ``"42 runs"``, ``"0 runs"``; ``many`` for an irregular plural."""
-    return f"{n} {word if n == 1 else many or word + 's'}"
+    """``"1 run"``, ``"42 runs"``, ``"0 runs"``, ``"2 matches"``; ``many`` for an irregular plural."""
+    if n == 1:
+        return f"{n} {word}"
+    return f"{n} {many or word + ('es' if word.endswith(('ch', 'sh', 's', 'x')) else 's')}"
