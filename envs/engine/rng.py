@@ -17,10 +17,12 @@ held in ``uint64``, so no product overflows and the same functions run as plain 
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba.extending import register_jitable
 
-__all__ = ["RNG_WORDS", "new_rng_state", "seeded_state", "uniform", "random_seed"]
+__all__ = ["RNG_WORDS", "new_rng_state", "seeded_state", "uniform", "normal", "random_seed"]
 
 RNG_WORDS = 3  # key low half, key high half, counter
 
@@ -55,6 +57,14 @@ def uniform(rng, w):
         k1 = (k1 + _W1) & _LOW
     # NumPy's construction of a double from two 32-bit words
     return ((c0 >> _FIVE) * 67108864.0 + (c1 >> _SIX)) * (1.0 / 9007199254740992.0)
+
+
+@register_jitable
+def normal(rng, w):
+    """A standard normal number from world ``w``'s stream (Box-Muller on two uniforms; advances it by 2)."""
+    u1 = 1.0 - uniform(rng, w)  # in (0, 1]: the logarithm is finite
+    u2 = uniform(rng, w)
+    return math.sqrt(-2.0 * math.log(u1)) * math.cos(2.0 * math.pi * u2)
 
 
 def new_rng_state(num_worlds: int) -> np.ndarray:
