@@ -156,7 +156,8 @@ N_PP = len(PP_FIELDS)
 # kt[kind, field]: KickSpec fields by kind code
 KT_FIELDS = ("setup_time", "max_distance", "overshoot", "direction_sigma", "distance_sigma", "elevation",
              "elevation_sigma", "fall_probability")  # fmt: skip
-K_SETUP, K_MAX_DISTANCE, K_OVERSHOOT, K_DIRECTION_SIGMA, K_DISTANCE_SIGMA, K_ELEVATION, K_ELEVATION_SIGMA, K_FALL = range(8)
+(K_SETUP, K_MAX_DISTANCE, K_OVERSHOOT, K_DIRECTION_SIGMA, K_DISTANCE_SIGMA, K_ELEVATION, K_ELEVATION_SIGMA,
+ K_FALL) = range(8)  # fmt: skip
 N_KT = len(KT_FIELDS)
 # lv[side, field]: side 0 left, 1 right
 LV_FIELDS = ("reaction_cycles", "shoot_range", "passes", "supporters", "marks", "dive_reach")
@@ -287,7 +288,8 @@ def parameters(cfg: FullMatchConfig, obs_size: int = 0, autoreset: bool = False)
     pitch, ball = cfg.pitch, cfg.ball
     fp = np.zeros(N_FP)
     fp[F_HALF_LENGTH], fp[F_HALF_WIDTH], fp[F_HALF_GOAL] = pitch.half_length, pitch.half_width, pitch.half_goal
-    fp[F_GOAL_HEIGHT], fp[F_PENALTY_DEPTH], fp[F_PENALTY_WIDTH] = pitch.goal_height, pitch.penalty_depth, pitch.penalty_width
+    fp[F_GOAL_HEIGHT], fp[F_PENALTY_DEPTH] = pitch.goal_height, pitch.penalty_depth
+    fp[F_PENALTY_WIDTH] = pitch.penalty_width
     fp[F_POST_RADIUS], fp[F_LENGTH] = pitch.post_radius, pitch.length
     fp[F_BALL_RADIUS], fp[F_ROLL_LINEAR], fp[F_ROLL_QUADRATIC] = ball.radius, ball.roll_linear, ball.roll_quadratic
     fp[F_AIR_DRAG], fp[F_RESTITUTION], fp[F_REST_SPEED] = ball.air_drag, ball.restitution, ball.rest_speed
@@ -319,7 +321,8 @@ def parameters(cfg: FullMatchConfig, obs_size: int = 0, autoreset: bool = False)
         pp[p, PP_BACK], pp[p, PP_ACCELERATION], pp[p, PP_TURN_RATE] = spec.back_speed, spec.acceleration, spec.turn_rate
         pp[p, PP_RUN_FALL_RATE] = spec.run_fall_rate * level.fall
         pp[p, PP_GET_UP_TIME], pp[p, PP_KICK_ERROR] = spec.get_up_time, level.kick_error
-        pp[p, PP_KICK_SETUP], pp[p, PP_FALL], pp[p, PP_GET_UP_FAILURE] = level.kick_setup, level.fall, level.get_up_failure
+        pp[p, PP_KICK_SETUP], pp[p, PP_FALL] = level.kick_setup, level.fall
+        pp[p, PP_GET_UP_FAILURE] = level.get_up_failure
 
     kt = np.zeros((len(KICKS) + 1, N_KT))
     for code, kick in enumerate(KICKS, start=1):

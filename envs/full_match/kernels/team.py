@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from numba.extending import register_jitable
 
-from .layout import B_X, B_Y, FORMATION_X, FORMATION_Y, F_HALF_LENGTH, M_LAST_TEAM, clip
+from .layout import B_X, B_Y, F_HALF_LENGTH, FORMATION_X, FORMATION_Y, M_LAST_TEAM, clip
 
 
 @register_jitable
@@ -33,4 +33,3 @@ def home(ball, match, fp, side, i, w):
     if i >= 8 and match[w, M_LAST_TEAM] * sg > 0.0:  # forwards push up while the team has the ball
         hx = max(hx, min(bx + 3.0, 12.0))
     return hx, hy
-
