@@ -10,6 +10,12 @@ The model is solved exactly over a step, so a simulator that applies
 :meth:`BallModel.roll_factor` once per physics step (pybullet in ``corner_kick``, the 2.5-D
 ball of ``full_match``) rolls the ball the same way at any step length. All methods take
 Python floats or arrays.
+
+The module-level functions (:func:`ball_step`, :func:`land`, :func:`ground_impact`,
+:func:`grounded`, :func:`roll_factor`, :func:`air_factor`, :func:`launch_speed`) are the same
+arithmetic on plain floats, with the model's constants passed one by one: they are
+:func:`numba.extending.register_jitable` functions for the compiled simulators (CPU and
+CUDA), and run as plain Python too.
 """
 
 from __future__ import annotations
@@ -18,10 +24,22 @@ import math
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
+from numba.extending import register_jitable
+
 from .backend import scalar_ops
 from .validation import check_bounds, check_fields
 
-__all__ = ["BallModel", "ROBOCUP_BALL"]
+__all__ = [
+    "BallModel",
+    "ROBOCUP_BALL",
+    "roll_factor",
+    "air_factor",
+    "launch_speed",
+    "grounded",
+    "ground_impact",
+    "land",
+    "ball_step",
+]
 
 
 @dataclass(frozen=True)
@@ -208,3 +226,99 @@ class BallModel:
 
 
 ROBOCUP_BALL = BallModel()
+
+
+# -- the same model on plain floats, for compiled kernels ---------------------------------------------
+@register_jitable
+def roll_factor(speed, dt, roll_linear, roll_quadratic):
+    """:meth:`BallModel.roll_factor`: the factor rolling for ``dt`` seconds scales ``speed`` by."""
+    growth = math.exp(roll_linear * dt)
+    ratio = roll_quadratic / roll_linear
+    return 1.0 / (growth + (growth - 1.0) * ratio * speed)
+
+
+@register_jitable
+def air_factor(dt, air_drag):
+    """:meth:`BallModel.air_factor`: the factor air drag scales the velocity by over ``dt`` seconds."""
+    return math.exp(-air_drag * dt)
+
+
+@register_jitable
+def launch_speed(distance, roll_linear, roll_quadratic):
+    """:meth:`BallModel.launch_speed`: the ground speed that rolls the ball ``distance`` metres."""
+    distance = max(distance, 0.0)
+    if roll_quadratic == 0:
+        return distance * roll_linear
+    return math.expm1(roll_quadratic * distance) * (roll_linear / roll_quadratic)
+
+
+@register_jitable
+def grounded(z, vz, radius):
+    """:meth:`BallModel.grounded`: whether a ball at height ``z`` moving up at ``vz`` rolls on the ground."""
+    return z < radius + 2e-3 and abs(vz) < 0.5
+
+
+@register_jitable
+def ground_impact(vx, vy, vz, wx, wy, radius, restitution, bounce_speed, ground_friction):
+    """:meth:`BallModel.ground_impact`: velocity and spin ``(vx, vy, vz, wx, wy)`` just after the
+    ball hits the ground at ``vz < 0`` (a bounce, or none below ``bounce_speed``; friction
+    against the skid)."""
+    vz_after = -restitution * vz if -bounce_speed - vz > 0.0 else 0.0
+    slip_x = vx - radius * wy  # velocity of the contact point
+    slip_y = vy + radius * wx
+    slip = math.sqrt(slip_x * slip_x + slip_y * slip_y)
+    impulse = min(ground_friction * (vz_after - vz), 2.0 / 7.0 * slip)
+    per_slip = impulse / max(slip, 1e-12)
+    jx = -per_slip * slip_x
+    jy = -per_slip * slip_y
+    return vx + jx, vy + jy, vz_after, wx + 2.5 / radius * jy, wy - 2.5 / radius * jx
+
+
+@register_jitable
+def land(z, vz, vx, vy, wx, wy, dt, radius, gravity, restitution, bounce_speed, ground_friction):
+    """:meth:`BallModel.land`: a step of ``dt`` seconds in which a ball at height ``z`` falling at
+    ``vz`` reaches the ground; returns ``(z, vz, vx, vy, wx, wy)`` at the end of the step."""
+    g = gravity
+    drop = max(z - radius, 0.0)
+    t = 0.0  # a ball already on the ground lands at once
+    if drop > 0.0:
+        fall = (vz + math.sqrt(max(vz * vz + 2.0 * g * drop, 0.0))) * (1.0 / g)
+        t = min(max(fall, 0.0), dt)
+    vx, vy, up, wx, wy = ground_impact(vx, vy, vz - g * t, wx, wy, radius, restitution, bounce_speed,
+                                       ground_friction)  # fmt: skip
+    rest = dt - t
+    lift = up * rest - 0.5 * g * rest * rest
+    # a landing for good, or a bounce too small to last the step, leaves the ball on the ground
+    if up > 0.0 and lift > 0.0:
+        return radius + lift, up - g * rest, vx, vy, wx, wy
+    return radius, 0.0, vx, vy, wx, wy
+
+
+@register_jitable
+def ball_step(z, vx, vy, vz, wx, wy, dt, radius, roll_linear, roll_quadratic, air_drag, restitution, rest_speed,
+              gravity, ground_friction, bounce_speed):  # fmt: skip
+    """:meth:`BallModel.step` without the spin about z: the ball's own motion over ``dt`` seconds
+    (rolling law on the ground, drag in the air, gravity, a landing solved at its moment).
+    Returns ``(vx, vy, vz, wx, wy, z_end)``."""
+    on_ground = grounded(z, vz, radius)
+    speed = math.sqrt(vx * vx + vy * vy)
+    f = roll_factor(speed, dt, roll_linear, roll_quadratic)
+    if not speed * f - rest_speed + 1e-15 > 0.0:
+        f = 0.0  # stops below the rest speed
+    air = air_factor(dt, air_drag)
+    scale = f if on_ground else air
+    vx = vx * scale
+    vy = vy * scale
+    wx = wx * scale
+    wy = wy * scale
+    # a stopped ball on the ground stops hopping too; in the air drag slows the fall
+    if on_ground:
+        vz0 = vz * 0.0 if 1e-15 - f > 0.0 and 0.05 - abs(vz) > 0.0 else vz
+    else:
+        vz0 = vz * air
+    vz = vz0 - gravity * dt
+    z_end = z + vz * dt
+    if -vz > 0.0 and radius - z_end > 0.0:  # the ball lands within the step
+        z_end, vz, vx, vy, wx, wy = land(z, vz0, vx, vy, wx, wy, dt, radius, gravity, restitution, bounce_speed,
+                                         ground_friction)  # fmt: skip
+    return vx, vy, vz, wx, wy, z_end
