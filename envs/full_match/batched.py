@@ -18,29 +18,43 @@ left team scored this step, -1 the right), ``action_mask`` ``(num_envs, A, 16)``
 ``events_<name>``; each ``(num_envs,)``, zero for worlds still playing).
 
 The simulation is :class:`~.simulation.FullMatchSimulation`, the code the PettingZoo
-environment runs. On a CPU it runs on NumPy float32 arrays by default (measured faster
-than torch eager for this workload) and hands out tensors that share their memory; on CUDA
-it runs on torch. ``backend="torch"`` forces torch on a CPU too.
+environment runs: one call into the compiled kernels per step for every world, shared out
+over ``num_threads`` CPU threads (default: every core, 1 inside pytest-xdist workers). The
+tensors it returns share memory with the kernels' fresh output arrays (no copies). After
+``reset(seed=s)`` world ``i`` has the random stream of world ``i`` of a batch seeded ``s``
+(:mod:`soccerzoo.envs.engine.rng`).
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-from ..engine.batched import BatchedEnvBase
+import numpy as np
+
+from ..engine.batched import BatchedEnvBase, parse_device
+from ..engine.launch import check_num_threads
 from ..engine.validation import (
     batched_actions,
     batched_discrete_actions,
+    check_choice,
     check_reset_options,
     check_seed,
     check_started,
 )
-from .actions import CONTINUOUS_SIZE, NUM_SKILLS
+from .agents import STATE_SIZE
+from .cycle import FINAL_FIELDS
 from .full_match import action_space, check_arguments, make_config
-from .observations import STATE_SIZE
-from .simulation import FullMatchSimulation
+from .simulation import CONTINUOUS_SIZE, NUM_SKILLS, FullMatchSimulation
+from .state import EVENTS
 
 __all__ = ["FullMatchBatchedEnv", "batched_env"]
+
+
+class _InPlace(dict):
+    """The simulation's arrays by name; assigning a name copies into the array (views of it stay valid)."""
+
+    def __setitem__(self, key: str, value: Any) -> None:
+        dict.__getitem__(self, key)[...] = value
 
 
 class FullMatchBatchedEnv(BatchedEnvBase):
@@ -48,88 +62,90 @@ class FullMatchBatchedEnv(BatchedEnvBase):
 
     metadata = {"name": "full_match_v0", "render_modes": ["rgb_array"], "autoreset_mode": "same_step"}
 
-    def __init__(self, num_envs: int, device: Any = "cpu", *, backend: str = "auto", **kwargs: Any):
-        check_arguments(kwargs, extra=("backend",))
+    def __init__(self, num_envs: int, device: Any = "cpu", *, backend: str = "auto", num_threads: int | None = None,
+                 **kwargs: Any):  # fmt: skip
+        check_arguments(kwargs, extra=("backend", "num_threads"))
         self.config = make_config(**kwargs)
-        super().__init__(num_envs, device, backend)
-        self._sim = FullMatchSimulation(self._ops, self.config, self.num_envs)
+        check_choice("backend", backend, ("auto", "numba"))
+        device = parse_device(device)
+        if device.type != "cpu":
+            raise ValueError(f"full_match_v0 batched_env runs on the 'cpu' for now, not on {device}")
+        super().__init__(num_envs, device, "auto")
+        self.backend = "numba"
+        self.num_threads = check_num_threads(num_threads)
+        self._sim = FullMatchSimulation(self.config, self.num_envs, autoreset=True, num_threads=self.num_threads)
         self.agents = list(self.config.controlled)
         self.num_agents = len(self.agents)
-        self.observation_size = self._sim.observer.size
+        self.observation_size = self._sim.observation_size
         self.state_size = STATE_SIZE
         self.single_action_space = action_space(self.config)
         self._discrete = self.config.action_type == "discrete"
-        self._rng = None
-        self._episode_return = self._ops.zeros((self.num_agents, num_envs))
+        self._episode_return = np.zeros((num_envs, self.num_agents), dtype=np.float32)
+        self._started = 0  # 1 once reset: a counter of the saved state
 
     # -- Gymnasium-style vector API ---------------------------------------------------------
     def reset(self, seed: int | None = None, options: dict | None = None) -> tuple[Any, dict[str, Any]]:
         """Start new matches in every world; returns ``(obs, info)``.
 
-        ``seed``: see :func:`~soccerzoo.envs.engine.validation.check_seed`. ``options``: ``None``
-        or ``{}``; the full match has no reset options, so any key raises ``ValueError``.
+        ``seed``: see :func:`~soccerzoo.envs.engine.validation.check_seed`; without one every
+        world continues its stream. ``options``: ``None`` or ``{}``; the full match has no
+        reset options, so any key raises ``ValueError``.
         """
         seed = check_seed(seed)
         check_reset_options("full_match_v0 batched_env", options, ())
-        if seed is not None or self._rng is None:
-            self._rng = self._ops.make_rng(seed)
-        self._sim.reset(self._rng)
-        self._episode_return = self._ops.zeros((self.num_agents, self.num_envs))
-        return self._batch_first(self._sim.observe()), {}
+        if seed is not None or not self._started:
+            self._sim.seed(seed)
+        obs = self._sim.reset()
+        self._started = 1
+        self._episode_return = np.zeros((self.num_envs, self.num_agents), dtype=np.float32)
+        return self._tensor(obs), {}
 
     def step(self, actions: Any) -> tuple[Any, Any, Any, Any, dict[str, Any]]:
         """Step every world; finished matches start again (see module docs)."""
-        check_started(self._rng is not None, "step")
-        ops, sim = self._ops, self._sim
-        act = self._check_actions(actions)
-        res = sim.step(self._rng, act)
-        final_obs = sim.observe()  # (A, D, B)
-        done = res.done
+        check_started(self._started, "step")
+        res = self._sim.step(self._check_actions(actions))
         returns = self._episode_return + res.reward
-        final = final_statistics(ops, sim.state, done)  # before the finished worlds restart
-        obs = final_obs
-        if ops.any_positive(done):
-            worlds = done.nonzero()[0] if ops.name == "numpy" else done.nonzero().flatten()
-            if worlds.shape[0]:
-                sim.reset(self._rng, worlds)
-                obs = ops.copy(final_obs)
-                obs[..., worlds] = sim.observe(worlds)
-        self._episode_return = returns * (1.0 - done)
+        done = res.done > 0.0
+        self._episode_return = np.where(done[:, None], 0.0, returns).astype(np.float32)
+        tensor = self._tensor
+        final = {name: tensor(res.final[:, k]) for k, name in enumerate(FINAL_FIELDS)}
+        final.update({f"events_{e}": tensor(res.final[:, len(FINAL_FIELDS) + k]) for k, e in enumerate(EVENTS)})
         info = {
-            "final_obs": self._batch_first(final_obs),
-            "reward_terms": {k: self._tensor(v).T for k, v in res.terms.items()},
-            "scored": self._tensor(res.scored),
-            "episode_return": self._tensor(returns).T,
-            "events": {k: self._tensor(v) for k, v in res.events.items()},
-            "final": {k: self._tensor(v) for k, v in final.items()},
+            "final_obs": tensor(res.final_obs),
+            "reward_terms": {k: tensor(v) for k, v in res.terms.items()},
+            "scored": tensor(res.scored),
+            "episode_return": tensor(returns),
+            "events": {e: tensor(res.events[:, k]) for k, e in enumerate(EVENTS)},
+            "final": final,
         }
         if self._discrete:
-            info["action_mask"] = self._tensor(sim.masks()).permute(2, 0, 1)
-        terminated = self._tensor(done > 0)
-        return self._batch_first(obs), self._tensor(res.reward).T, terminated, self._torch.zeros_like(terminated), info
+            info["action_mask"] = tensor(res.masks)
+        terminated = tensor(done)
+        return tensor(res.obs), tensor(res.reward), terminated, self._torch.zeros_like(terminated), info
 
     def action_mask(self) -> Any:
         """The current action masks, ``(num_envs, A, 16)`` (discrete actions only; 1 = allowed)."""
         if not self._discrete:
             raise ValueError("action masks exist for action_type='discrete' only")
-        check_started(self._rng is not None, "action_mask")
-        return self._tensor(self._sim.masks()).permute(2, 0, 1)
+        check_started(self._started, "action_mask")
+        return self._tensor(self._sim.last_masks)
 
-    def _check_actions(self, actions: Any) -> Any:
-        """The actions in the simulation's layout (``(A, B)`` skills or ``(A, 6, B)``), checked
-        by :func:`~soccerzoo.envs.engine.validation.batched_discrete_actions` or
-        :func:`~soccerzoo.envs.engine.validation.batched_actions` (a ``ValueError`` naming the problem)."""
+    def _check_actions(self, actions: Any) -> np.ndarray:
+        """The actions as the kernels take them (``(B, A)`` int64 skills or ``(B, A, 6)``
+        float64), checked by :func:`~soccerzoo.envs.engine.validation.batched_discrete_actions`
+        or :func:`~soccerzoo.envs.engine.validation.batched_actions` (a ``ValueError`` naming the problem)."""
         if self._discrete:
             shape = (self.num_envs, self.num_agents)
-            return batched_discrete_actions(self._ops, actions, shape, self.agents, NUM_SKILLS).T
+            checked = batched_discrete_actions(self._ops, actions, shape, self.agents, NUM_SKILLS)
+            return np.ascontiguousarray(checked, dtype=np.int64)
         shape = (self.num_envs, self.num_agents, CONTINUOUS_SIZE)
         checked = batched_actions(self._ops, actions, shape, self.agents)
-        return checked.permute(1, 2, 0) if self.backend == "torch" else checked.transpose(1, 2, 0)  # a new array
+        return np.ascontiguousarray(checked, dtype=np.float64)
 
     def state(self) -> Any:
         """Global state of every world, ``(num_envs, 185)`` (see the full_match_v0 docs)."""
-        check_started(self._rng is not None, "state")
-        return self._tensor(self._sim.global_state()).T
+        check_started(self._started, "state")
+        return self._tensor(self._sim.global_state())
 
     def statistics(self, world: int) -> dict[str, Any]:
         """Match statistics of world ``world`` so far (goals, possession, shots, passes, events)."""
@@ -142,37 +158,13 @@ class FullMatchBatchedEnv(BatchedEnvBase):
         return MatchRenderer(self.config)
 
     def _state_fields(self) -> dict[str, tuple[Any, str]]:
-        """The matches' mutable state for :meth:`state_dict`: every array of the match state
-        (each rule event's counts too), the players' intents, the running returns and the
-        cycle counter that phases the built-in teams' decisions. Not saved: the ball position
-        before the referee (an output of each cycle, rewritten before it is read) and the
-        ball trace (which the batched env does not keep)."""
-        from dataclasses import fields
-
-        sim = self._sim
-        named = {f"state.{f.name}": (sim.state, f.name) for f in fields(sim.state) if f.name != "events"}
-        named.update({f"state.events.{e}": (sim.state.events, e) for e in sim.state.events})
-        named.update({f"intents.{f.name}": (sim.intents, f.name) for f in fields(sim.intents)})
-        return {**named, "episode_return": (self, "_episode_return"), "cycle": (sim, "cycle")}
-
-
-def final_statistics(ops: Any, s: Any, done: Any) -> dict[str, Any]:
-    """Match statistics ``(B,)`` of the worlds whose match ended (``done`` 1; 0 elsewhere)."""
-    possession = s.possession_left + s.possession_right
-    share = s.possession_left / ops.clamp_min(possession, 1e-9) + 0.5 * ops.to_float(possession <= 0.0)
-    stats = {
-        "goals_left": s.score_left,
-        "goals_right": s.score_right,
-        "shots_left": s.shots_left,
-        "shots_right": s.shots_right,
-        "passes_left": s.passes_left,
-        "passes_right": s.passes_right,
-        "possession_left": share,
-    }
-    stats.update({f"events_{e}": v for e, v in s.events.items()})
-    return {k: v * done for k, v in stats.items()}
+        """The matches' mutable state for :meth:`state_dict`: every world array of the
+        simulation (generators included), the running returns and whether the env was reset."""
+        arrays = _InPlace({name: getattr(self._sim, name) for name in FullMatchSimulation.ARRAYS})
+        named = {f"sim.{name}": (arrays, name) for name in FullMatchSimulation.ARRAYS}
+        return {**named, "episode_return": (self, "_episode_return"), "started": (self, "_started")}
 
 
 def batched_env(num_envs: int, device: Any = "cpu", **kwargs: Any) -> FullMatchBatchedEnv:
-    """``num_envs`` full matches on ``device`` (takes ``backend`` and the full_match_v0 arguments)."""
+    """``num_envs`` full matches on ``device`` (takes ``num_threads`` and the full_match_v0 arguments)."""
     return FullMatchBatchedEnv(num_envs, device, **kwargs)

@@ -193,7 +193,6 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from ..engine.backend import numpy_ops
 from ..engine.batched import check_keywords
 from ..engine.parallel import SoccerParallelEnv, aec_constructors
 from ..engine.validation import (
@@ -205,10 +204,9 @@ from ..engine.validation import (
     named_actions,
     plain_int,
 )
-from .actions import CONTINUOUS_SIZE, NUM_SKILLS
+from .agents import STATE_SIZE
 from .config import AGENTS, SKILLS, TEAM_SIZE, FullMatchConfig, PlayMode
-from .observations import STATE_SIZE
-from .simulation import REWARD_TERMS, FullMatchSimulation
+from .simulation import CONTINUOUS_SIZE, NUM_SKILLS, REWARD_TERMS, FullMatchSimulation
 from .state import EVENTS
 
 __all__ = [
@@ -249,6 +247,12 @@ _MODE_NAMES = {
     PlayMode.PASS_RIGHT: "pass_right",
 }
 MODE_NAMES = tuple(_MODE_NAMES[m] for m in sorted(PlayMode))  # the league's wire names by code
+
+
+def trace_capacity(cfg: FullMatchConfig) -> int:
+    """Ball samples a whole match holds: one every :data:`BALL_SAMPLE_CYCLES` cycles of the
+    clock, and slack for the cycles before each half's kick-off, which the clock does not count."""
+    return (2 * cfg.half_cycles) // BALL_SAMPLE_CYCLES + 16
 
 
 def resolve_controlled(controlled: Any) -> tuple[str, ...]:
@@ -327,23 +331,23 @@ def skill_index(agent: str, action: Any) -> int:
 
 
 def skill_indices(actions: dict[str, Any], agents: list[str]) -> np.ndarray:
-    """The agents' discrete actions as an ``(A, 1)`` int64 array (checked as :func:`skill_index`)."""
+    """The agents' discrete actions as a ``(1, A)`` int64 array (checked as :func:`skill_index`)."""
     values = [actions[a] for a in agents]
     common = all(type(v) is int or isinstance(v, np.integer) for v in values)  # checked at once
     if common and all(0 <= v < NUM_SKILLS for v in values):
-        return np.asarray(values, dtype=np.int64).reshape(-1, 1)
-    return np.array([[skill_index(a, v)] for a, v in zip(agents, values)], dtype=np.int64)
+        return np.asarray(values, dtype=np.int64).reshape(1, -1)
+    return np.array([[skill_index(a, v) for a, v in zip(agents, values)]], dtype=np.int64)
 
 
 class MatchViews:
     """The global state and the rendered frame of a one-world full match (``self._sim``,
-    ``self.config``, ``self._renderer``; ``self._rng`` is ``None`` until the first reset):
+    ``self.config``, ``self._renderer``; ``self._started`` is False until the first reset):
     shared by both full-match environments."""
 
     def state(self) -> np.ndarray:
         """The global state ``(185,)`` (see the module docs); ``RuntimeError`` before ``reset()``."""
-        check_started(self._rng is not None, "state")
-        return self._sim.global_state()[:, 0].astype(np.float32)
+        check_started(self._started, "state")
+        return self._sim.global_state()[0]
 
     def _frame(self) -> np.ndarray:
         if self._renderer is None:
@@ -364,14 +368,13 @@ class FullMatchParallelEnv(MatchViews, SoccerParallelEnv):
         check_arguments(kwargs, extra=("render_mode", "max_cycles"))
         self.max_cycles = check_max_cycles(max_cycles)
         self.config = make_config(**kwargs)
-        self._ops = numpy_ops()
         self._steps = 0
-        self._sim = FullMatchSimulation(self._ops, self.config, 1)
-        self._sim.trace_every = BALL_SAMPLE_CYCLES
-        self._rng = None
+        self._sim = FullMatchSimulation(self.config, 1, trace_every=BALL_SAMPLE_CYCLES,
+                                        trace_capacity=trace_capacity(self.config))  # fmt: skip
+        self._started = False
         self.possible_agents = list(self.config.controlled)
         self.agents: list[str] = []
-        obs_box = spaces.Box(-1.0, 1.0, (self._sim.observer.size,), np.float32)
+        obs_box = spaces.Box(-1.0, 1.0, (self._sim.observation_size,), np.float32)
         self.observation_spaces = {a: obs_box for a in self.possible_agents}
         self.action_spaces = {a: action_space(self.config) for a in self.possible_agents}
         self.state_space = spaces.Box(-1.0, 1.0, (STATE_SIZE,), np.float32)
@@ -383,12 +386,12 @@ class FullMatchParallelEnv(MatchViews, SoccerParallelEnv):
     def reset(self, seed: int | None = None, options: dict | None = None):
         seed = check_seed(seed)
         self._reset_options(options, ())
-        if seed is not None or self._rng is None:
-            self._rng = self._ops.make_rng(seed)
-        self._sim.reset(self._rng)
+        if seed is not None or not self._started:
+            self._sim.seed(seed)
+        obs = self._sim.reset()[0]
+        self._started = True
         self._steps = 0
         self.agents = list(self.possible_agents)
-        obs = self._sim.observe()[:, :, 0].astype(np.float32)
         observations = {a: obs[i] for i, a in enumerate(self.agents)}
         infos = self._infos(None, [], final=False)
         if self.render_mode == "human":
@@ -404,14 +407,14 @@ class FullMatchParallelEnv(MatchViews, SoccerParallelEnv):
             act = skill_indices(actions, agents)
         else:
             checked = named_actions(actions, agents, dict.fromkeys(agents, (CONTINUOUS_SIZE,)))
-            act = np.stack([checked[a] for a in agents]).astype(np.float64)[:, :, None]
-        res = self._sim.step(self._rng, act)
+            act = np.stack([checked[a] for a in agents]).astype(np.float64)[None]
+        res = self._sim.step(act)
         self._steps += 1
-        obs = self._sim.observe()[:, :, 0].astype(np.float32)
-        reward = res.reward[:, 0].tolist()
+        obs = res.obs[0]
+        reward = res.reward[0].tolist()
         done = bool(res.done[0])
         cut = not done and self.max_cycles is not None and self._steps >= self.max_cycles
-        events = [e for e in EVENTS if res.events[e][0] > 0]
+        events = [e for k, e in enumerate(EVENTS) if res.events[0, k] > 0]
         observations = {a: obs[i] for i, a in enumerate(agents)}
         rewards = {a: reward[i] for i, a in enumerate(agents)}
         infos = self._infos(res, events, final=done or cut)
@@ -428,13 +431,13 @@ class FullMatchParallelEnv(MatchViews, SoccerParallelEnv):
         s = self._sim.state
         code = int(s.mode[0])
         left, right = int(s.score_left[0]), int(s.score_right[0])
-        masks = self._sim.masks()[:, :, 0].astype(np.int8) if self._discrete else None
-        terms = {k: v[:, 0].tolist() for k, v in res.terms.items()} if res is not None else None
-        counts = np.array([res.events[e][0] for e in EVENTS] if res is not None else [0] * len(EVENTS), np.int64)
+        masks = self._sim.last_masks[0].astype(np.int8) if self._discrete else None
+        terms = {k: v[0].tolist() for k, v in res.terms.items()} if res is not None else None
+        counts = res.events[0].astype(np.int64) if res is not None else np.zeros(len(EVENTS), np.int64)
         match = None
         if final:
             match = self._sim.statistics(0)
-            match["ball_positions"] = np.asarray(self._sim.ball_trace, dtype=np.float32).reshape(-1, 2)
+            match["ball_positions"] = self._sim.ball_trace(0)
         infos, self._details = {}, {}
         for i, a in enumerate(self.possible_agents if res is None else self.agents):
             score = (left, right) if self._sides[i] > 0 else (right, left)

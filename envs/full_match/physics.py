@@ -1,448 +1,581 @@
-"""One 20 ms cycle of the full match's physics, over many worlds at once.
+"""One 20 ms cycle of the full match's physics as kernel code, for one world ``w`` at a time.
 
-Players move by the shared humanoid skills (:mod:`soccerzoo.envs.engine.skills`: the walk with
-its speed ellipse, acceleration and turn limits, run falls, kicks with setup times and
-errors); the ball is 2.5-D: it rolls on the ground by the league's rolling law and flies,
-lands and bounces by the shared :class:`~soccerzoo.envs.engine.ball.BallModel` (the same
-functions the pybullet corner kick calls), and bounces off players, posts and crossbars.
-Everything is branch-free array arithmetic over an :class:`~soccerzoo.envs.engine.backend.ArrayOps`;
-blocks that do nothing in every world (no airborne ball, no ball near a goal, no kick) are
-skipped where the backend can tell cheaply.
+The port of :mod:`soccerzoo.envs.full_match.physics` (its docs describe the model): players
+walk, set up and fire kicks, fall and get up by the humanoid rules of
+:mod:`soccerzoo.envs.engine.humanoid`, push each other apart, and the ball rolls, flies,
+lands and bounces by the scalar ball model of :mod:`soccerzoo.envs.engine.ball` and off
+players, posts and crossbars. A driver calls, per world and cycle, in this order (as
+``FullMatchSimulation._cycle`` does): :func:`move_players`, :func:`count_kick`,
+:func:`move_ball`, then the referee.
+
+Each world is worked on by itself: where the NumPy code skips a block when it does nothing in
+every world of the batch, the kernel decides per world, as the NumPy code does with one
+world (the ball's rolling-only step where it lies on the ground; the goal frames where it is
+near a goal line). Random numbers come in ``draws[w, :]`` (``0:22`` a uniform per player,
+``22:25`` the kick's three standard normals), as the NumPy ``CycleDraws``.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from types import SimpleNamespace
-from typing import Any
+import math
 
-from ..engine.backend import ArrayOps
-from ..engine.skills import advance_player, launch_velocity, run_fall_probability, walk_to_command
-from .config import KICKS, FullMatchConfig
-from .state import NUM_PLAYERS, Intents, MatchState
+from numba.extending import register_jitable
 
-__all__ = [
-    "PlayerParams",
-    "KickTable",
-    "player_params",
-    "kick_table",
-    "move_players",
-    "move_ball",
-    "CycleDraws",
-    "Indices",
-]
+from ..engine.ball import ball_step, roll_factor
+from ..engine.humanoid import advance_player, launch_velocity, run_fall_probability, walk_to_command
+from .state import (
+    B_VX,
+    B_VY,
+    B_VZ,
+    B_WX,
+    B_WY,
+    B_X,
+    B_Y,
+    B_Z,
+    F_AIR_DRAG,
+    F_BALL_RADIUS,
+    F_BODY_RADIUS,
+    F_BOUNCE_SPEED,
+    F_COLLISION_FALL,
+    F_DRIBBLE_SPEED,
+    F_GOAL_HEIGHT,
+    F_GRAVITY,
+    F_GROUND_FRICTION,
+    F_HALF_GOAL,
+    F_HALF_LENGTH,
+    F_HALF_WIDTH,
+    F_LYING_RADIUS,
+    F_PLAYER_HEIGHT,
+    F_POST_RADIUS,
+    F_REACH,
+    F_REST_SPEED,
+    F_RESTITUTION,
+    F_ROLL_LINEAR,
+    F_ROLL_QUADRATIC,
+    IT_DIRECT,
+    IT_DRIBBLE,
+    IT_FORWARD,
+    IT_KICK,
+    IT_KICK_DIR,
+    IT_KICK_DIST,
+    IT_SIDE,
+    IT_SPEED,
+    IT_TH,
+    IT_TURN,
+    IT_TX,
+    IT_TY,
+    K_DIRECTION_SIGMA,
+    K_DISTANCE_SIGMA,
+    K_ELEVATION,
+    K_ELEVATION_SIGMA,
+    K_FALL,
+    K_MAX_DISTANCE,
+    K_OVERSHOOT,
+    K_SETUP,
+    M_PASSES_LEFT,
+    M_PASSES_RIGHT,
+    M_SHOTS_LEFT,
+    M_SHOTS_RIGHT,
+    NUM_PLAYERS,
+    P_DOWN,
+    P_DOWN_TIME,
+    P_H,
+    P_KICK_DIR,
+    P_KICK_DIST,
+    P_KICK_KIND,
+    P_KICK_LEFT,
+    P_VX,
+    P_VY,
+    P_X,
+    P_Y,
+    PP_ACCELERATION,
+    PP_BACK,
+    PP_FALL,
+    PP_GET_UP_FAILURE,
+    PP_GET_UP_TIME,
+    PP_KICK_ERROR,
+    PP_KICK_SETUP,
+    PP_RUN,
+    PP_RUN_FALL_RATE,
+    PP_SIDE,
+    PP_TURN_RATE,
+    PP_WALK,
+    clip,
+    team_of,
+)
 
-Array = Any
+__all__ = ["move_players", "move_ball", "count_kick", "DT", "LOW_BALL_CLEARANCE", "PITCH_MARGIN", "KICK_DONE",
+           "BALL_SUBSTEPS", "SCRATCH_FIELDS"]  # fmt: skip
+
 DT = 0.02
 LOW_BALL_CLEARANCE = 0.15  # m: a kick meets a ball whose centre is at most this above rolling height
 PITCH_MARGIN = 1.0  # m players may stand beyond the touch and goal lines
-KICK_DONE = 1e-4  # s: a setup counted down to this is over (float32 steps of 20 ms do not reach 0 exactly)
+KICK_DONE = 1e-4  # s: a setup counted down to this is over
+BALL_SUBSTEPS = 2  # the ball moves in 10 ms steps, as in the pybullet corner kick
+FACE_DISTANCE = 0.5  # m: closer to its target a player turns to the target heading (walk_to_command's default)
+LYING_HEIGHT = 0.15  # m: a lying player's body stops only balls lower than this
+DRIBBLE_REACH = 0.4  # m: a dribbler carries a ball at most this far from its centre
+DRIBBLE_LOW = 0.05  # m: ... and at most this above rolling height
+DRIBBLE_FOOT = 0.22  # m: where it carries the ball, ahead of its centre
+GOAL_ZONE = 0.5  # m: the goal frames are tested when the ball ends within this of a goal line (or beyond)
+_MARGIN = 1e-6  # m: bounding-box rejections keep this much room for rounding
+# scratch[w, p, field]: the contacts' work space (see move_players)
+SCRATCH_NEW_X, SCRATCH_NEW_Y, SCRATCH_HARD = 0, 1, 2
+SCRATCH_FIELDS = 4
 
 
-@dataclass
-class PlayerParams:
-    """Per-player skill parameters, ``(22, 1)`` arrays (each side plays at its own level).
-
-    The fields named as :class:`~soccerzoo.envs.engine.skills.PlayerSpec`'s make this usable
-    as a spec by the shared walk functions.
-    """
-
-    walk_speed: Array
-    run_speed: Array
-    side_speed: Array
-    back_speed: Array
-    acceleration: Array
-    turn_rate: Array
-    run_fall_rate: Array
-    get_up_time: Array
-    kick_error: Array
-    kick_setup: Array
-    fall: Array
-    get_up_failure: Array
-    is_goalie: Array  # 1 for players 0 and 11
-
-
-@dataclass
-class KickTable:
-    """Kick parameters by kind code (index 0 unused, 1 short, 2 long, 3 shot), ``(4,)`` arrays."""
-
-    setup_time: Array
-    max_distance: Array
-    overshoot: Array
-    direction_sigma: Array
-    distance_sigma: Array
-    elevation: Array
-    elevation_sigma: Array
-    fall_probability: Array
-    reach: float
-
-
-@dataclass
-class Indices:
-    """Index arrays the cycle uses: ``cols`` ``(B,)`` the worlds, ``players`` ``(22, 1)``, and
-    the pairs of players that can touch."""
-
-    cols: Array
-    players: Array
-    pairs: tuple[Array, Array]  # (231,) each: the player pairs i < j
-
-    @classmethod
-    def build(cls, ops: ArrayOps, num_worlds: int) -> Indices:
-        xp = ops.xp
-        cols = xp.arange(num_worlds) if ops.name == "numpy" else xp.arange(num_worlds, device=ops.device)
-        players = xp.arange(NUM_PLAYERS) if ops.name == "numpy" else xp.arange(NUM_PLAYERS, device=ops.device)
-        pairs = [(i, j) for i in range(NUM_PLAYERS) for j in range(i + 1, NUM_PLAYERS)]
-        first = ops.asarray([i for i, _ in pairs], dtype=xp.int64)
-        second = ops.asarray([j for _, j in pairs], dtype=xp.int64)
-        return cls(cols, players.reshape(NUM_PLAYERS, 1), (first, second))
-
-
-@dataclass
-class CycleDraws:
-    """The random numbers of one cycle: a uniform per player, three normals per world (the kick)."""
-
-    uniform: Array  # (22, B)
-    normals: tuple[Array, Array, Array]  # (B,) each
-
-
-def player_params(ops: ArrayOps, cfg: FullMatchConfig) -> PlayerParams:
-    values: dict[str, list[float]] = {name: [] for name in PlayerParams.__dataclass_fields__}
-    for p in range(NUM_PLAYERS):
-        level = cfg.level_of(p)
-        spec = level.player_spec(cfg.player)
-        for name in ("walk_speed", "run_speed", "side_speed", "back_speed", "acceleration", "turn_rate"):
-            values[name].append(getattr(spec, name))
-        values["run_fall_rate"].append(spec.run_fall_rate * level.fall)
-        values["get_up_time"].append(spec.get_up_time)
-        values["kick_error"].append(level.kick_error)
-        values["kick_setup"].append(level.kick_setup)
-        values["fall"].append(level.fall)
-        values["get_up_failure"].append(level.get_up_failure)
-        values["is_goalie"].append(1.0 if p % 11 == 0 else 0.0)
-    return PlayerParams(**{k: ops.asarray(v).reshape(NUM_PLAYERS, 1) for k, v in values.items()})
-
-
-def kick_table(ops: ArrayOps) -> KickTable:
-    def column(name: str) -> Array:
-        return ops.asarray([0.0] + [float(getattr(k, name)) for k in KICKS])
-
-    names = [n for n in KickTable.__dataclass_fields__ if n != "reach"]
-    return KickTable(**{n: column(n) for n in names}, reach=max(k.reach for k in KICKS))
-
-
-def _kind_index(ops: ArrayOps, kind: Array) -> Array:
-    """Kick kind codes (stored as floats) as integer indices into a :class:`KickTable`."""
-    return kind.long() if ops.name == "torch" else kind.astype("int64")
-
-
-def _pick(ops: ArrayOps, score: Array, cols: Array) -> tuple[Array, Array]:
-    """Per world, the player with the smallest ``score`` ``(22, B)``, and that score."""
-    idx = score.argmin(0)
-    return idx, score[idx, cols]
-
-
-def move_players(
-    ops: ArrayOps,
-    s: MatchState,
-    it: Intents,
-    pp: PlayerParams,
-    kt: KickTable,
-    draws: CycleDraws,
-    ball_free: Array,
-    may_kick: Array,
-    k: Indices,
-    cfg: FullMatchConfig,
-) -> tuple[Array, tuple, Array, Array]:
-    """Walk, kick setup and falls of every player, then player-player contacts.
-
-    ``ball_free`` ``(B,)`` is 1 where the ball may be played (not pinned at a set play);
-    ``may_kick`` ``(22, B)`` is 1 where the referee lets a player start a kick.
-    Returns ``(kicker, kick_velocity, kick_fired, kick_kind)``: per world the player whose kick
-    meets the ball this cycle (``-1`` none), the ball's new velocity ``(vx, vy, vz)``, a 0/1
-    mask and the kick's kind code.
-    """
-    cols = k.cols
-    standing = ops.to_float(s.down <= 0.0)
-    kicking = ops.to_float(s.kick_left > 0.0)
-    dbx, dby = s.bx - s.x, s.by - s.y
-    dist = ops.sqrt(dbx * dbx + dby * dby)
-    reach = kt.reach
-    low_ball = ops.to_float(s.bz < cfg.ball.radius + LOW_BALL_CLEARANCE)
-    in_front = ops.to_float(dbx * ops.cos(s.h) + dby * ops.sin(s.h) > 0.0)  # KickSpec.reach: in front of the body
-
-    # a new kick starts where asked, allowed, the player is free and the ball within reach
-    ready = standing * (1.0 - kicking) * may_kick * low_ball * in_front
-    start = ops.positive(it.kick) * ready * ops.to_float(dist <= reach)
-    if ops.any_positive(start):
-        s.kick_left = s.kick_left + start * kt.setup_time[_kind_index(ops, it.kick)] * pp.kick_setup
-        s.kick_kind = s.kick_kind * (1.0 - start) + start * it.kick
-        s.kick_dir = s.kick_dir * (1.0 - start) + start * it.kick_dir
-        s.kick_dist = s.kick_dist * (1.0 - start) + start * it.kick_dist
-        kicking = ops.to_float(s.kick_left > 0.0)
-
-    # kicks whose setup ends this cycle meet the ball if it is still within reach (one per world)
-    kicker = cols * 0 - 1
-    vel = (None, None, None)
-    fired_world = ops.zeros(s.bx.shape)
-    fired_kind = fired_world
-    fell_kick = 0.0
-    if ops.any_positive(kicking):
-        left = s.kick_left - DT * kicking
-        fires = kicking * ops.to_float(left <= KICK_DONE)
-        s.kick_left = ops.clamp_min(left, 0.0) * (1.0 - fires)
-        hit = fires * ops.to_float(dist <= 1.5 * reach) * low_ball * ball_free
-        if ops.any_positive(hit):
-            idx, best = _pick(ops, dist + (1.0 - hit) * 1e6, cols)
-            fired_world = ops.to_float(best < 1e5)
-            kind = s.kick_kind[idx, cols]
-            fired_kind = kind * fired_world
-            kind_i = _kind_index(ops, kind)
-            err = pp.kick_error[idx, 0]
-            spec = SimpleNamespace(  # the KickSpec fields launch_velocity reads, per world
-                overshoot=kt.overshoot[kind_i],
-                max_distance=kt.max_distance[kind_i],
-                direction_sigma=kt.direction_sigma[kind_i] * err,
-                distance_sigma=kt.distance_sigma[kind_i] * err,
-                elevation=kt.elevation[kind_i],
-                elevation_sigma=kt.elevation_sigma[kind_i] * err,
-            )
-            vx, vy, vz, _, _ = launch_velocity(ops, s.kick_dir[idx, cols], s.kick_dist[idx, cols], draws.normals,
-                                               spec, cfg.ball)  # fmt: skip
-            vel = (vx, vy, vz)
-            kicker = ops.where(fired_world > 0, idx, kicker)
-            # the kick motion may make the kicker fall
-            onehot = ops.to_float(k.players == idx) * fired_world
-            fell_kick = onehot * kt.fall_probability[kind_i] * pp.fall
-            it.kick = it.kick * (1.0 - onehot)  # the kick is done: no new setup on the leaving ball
-        s.kick_kind = s.kick_kind * kicking * (1.0 - fires)
-
-    # walking: to the target (built-in players, discrete skills) or by a direct command
-    # a dribbler walks at most dribble_speed times its walk speed
-    speed = it.speed - it.dribble * ops.clamp_min(it.speed - cfg.dribble_speed * pp.walk_speed, 0.0)
-    fwd, side, turn = walk_to_command(ops, s.x, s.y, s.h, it.tx, it.ty, it.th, pp, speed)
-    direct = it.direct
-    if ops.any_positive(direct):
-        keep = 1.0 - direct
-        fwd = fwd * keep + it.forward * direct
-        side = side * keep + it.side * direct
-        turn = turn * keep + it.turn * direct
-    active = standing * (1.0 - kicking)
-    fwd, side, turn = fwd * active, side * active, turn * active
-    s.x, s.y, s.h, s.vx, s.vy = advance_player(ops, s.x, s.y, s.h, s.vx, s.vy, fwd, side, turn, pp, DT)
-    # players stay within a metre of the pitch (the league's field is bounded just beyond the lines)
-    s.x = ops.clip(s.x, -cfg.pitch.half_length - PITCH_MARGIN, cfg.pitch.half_length + PITCH_MARGIN)
-    s.y = ops.clip(s.y, -cfg.pitch.half_width - PITCH_MARGIN, cfg.pitch.half_width + PITCH_MARGIN)
-
-    fell_contact = _player_contacts(ops, s, standing, pp, k, cfg)
-
-    # falls: running too fast, the kick motion, hard contacts (one uniform draw per player)
-    speed = ops.sqrt(s.vx * s.vx + s.vy * s.vy)
-    p_fall = run_fall_probability(speed, pp, DT, ops) + fell_kick + fell_contact
-    falls = standing * ops.to_float(draws.uniform < p_fall)
-    # getting up: the timer runs down; a failed attempt (same draw, for the lying) starts it again
-    down = ops.clamp_min(s.down - DT, 0.0)
-    got_up = (1.0 - standing) * ops.to_float(down <= 0.0)
-    retry = got_up * ops.to_float(draws.uniform < pp.get_up_failure)
-    s.down = down + (falls + retry) * pp.get_up_time
-    lying = ops.to_float(s.down > 0.0)
-    s.down_time = (s.down_time + DT) * lying
-    still = 1.0 - lying
-    s.vx, s.vy = s.vx * still, s.vy * still
-    s.kick_left = s.kick_left * still  # a fall ends a kick setup
-    return kicker, vel, fired_world, fired_kind
-
-
-def _player_contacts(
-    ops: ArrayOps, s: MatchState, standing: Array, pp: PlayerParams, k: Indices, cfg: FullMatchConfig
-) -> Array:
-    """Overlapping players are pushed apart, half each; returns ``(22, B)`` fall chances from
-    hard contacts (closing at 0.5 m/s or more). Only the few pairs within reach of each other
-    are worked on (found from all pairwise distances, then gathered), so the cost is the
-    distance test over the 231 pairs plus a little per contact."""
-    first, second = k.pairs  # the 231 pairs i < j
-    ddx = s.x[first] - s.x[second]
-    ddy = s.y[first] - s.y[second]
-    near = ddx * ddx + ddy * ddy < (2.0 * max(cfg.body_radius, cfg.lying_radius)) ** 2
-    if not ops.any_positive(ops.to_float(near)):
-        return 0.0
-    p, w = ops.nonzero(near)
-    i, j = first[p], second[p]
-    radius = standing * cfg.body_radius + (1.0 - standing) * cfg.lying_radius
-    dx, dy = s.x[i, w] - s.x[j, w], s.y[i, w] - s.y[j, w]
-    d = ops.sqrt(ops.clamp_min(dx * dx + dy * dy, 1e-12))
-    reach = radius[i, w] + radius[j, w]
-    push = ops.clamp_min(reach - d, 0.0) * 0.5 / d
-    nx, ny = s.x * 1.0, s.y * 1.0  # new arrays: the state's are never written in place
-    ops.scatter_add(nx, (i, w), push * dx)
-    ops.scatter_add(nx, (j, w), -push * dx)
-    ops.scatter_add(ny, (i, w), push * dy)
-    ops.scatter_add(ny, (j, w), -push * dy)
-    dvx, dvy = s.vx[i, w] - s.vx[j, w], s.vy[i, w] - s.vy[j, w]
-    hard = ops.to_float(push > 0.0) * ops.to_float(dvx * dvx + dvy * dvy >= 0.25)
-    count = s.x * 0.0
-    ops.scatter_add(count, (i, w), hard)
-    ops.scatter_add(count, (j, w), hard)
-    s.x, s.y = nx, ny
-    return ops.clamp_max(count, 1.0) * (cfg.collision_fall * pp.fall) * standing
-
-
-def move_ball(
-    ops: ArrayOps,
-    s: MatchState,
-    it: Intents,
-    kicker: Array,
-    kick_vel: tuple,
-    fired: Array,
-    ball_free: Array,
-    k: Indices,
-    cfg: FullMatchConfig,
-) -> Array:
-    """The ball's cycle: a kick or a dribble sets its velocity, then it rolls or flies, then it
-    bounces off players, posts and crossbars. Returns the toucher per world (``-1`` none)."""
-    ball = cfg.ball
-    r = ball.radius
-    cols = k.cols
-    toucher = kicker
-    if kick_vel[0] is not None:
-        keep = 1.0 - fired
-        s.bvx = s.bvx * keep + kick_vel[0] * fired
-        s.bvy = s.bvy * keep + kick_vel[1] * fired
-        s.bvz = s.bvz * keep + kick_vel[2] * fired
-        s.bwx, s.bwy = s.bwx * keep, s.bwy * keep  # a kick leaves without spin: a lofted ball skids
-
-    standing = ops.to_float(s.down <= 0.0)
-    # dribbling: the nearest dribbler within reach carries a ball on the ground
-    dribblers = it.dribble * standing * ops.to_float(s.kick_left <= 0.0)
-    if ops.any_positive(dribblers):
-        dbx, dby = s.bx - s.x, s.by - s.y
-        dist = ops.sqrt(dbx * dbx + dby * dby)
-        idx, best = _pick(ops, dist + (1.0 - dribblers) * 1e6, cols)
-        carry = ops.to_float(best < 0.4) * ops.to_float(s.bz < r + 0.05) * ball_free * (1.0 - fired)
-        if ops.any_positive(carry):
-            h = s.h[idx, cols]
-            fx = s.x[idx, cols] + ops.cos(h) * 0.22
-            fy = s.y[idx, cols] + ops.sin(h) * 0.22
-            cvx = s.vx[idx, cols] + ops.clip((fx - s.bx) * 5.0, -1.5, 1.5)
-            cvy = s.vy[idx, cols] + ops.clip((fy - s.by) * 5.0, -1.5, 1.5)
-            keep = 1.0 - carry
-            s.bvx, s.bvy = s.bvx * keep + cvx * carry, s.bvy * keep + cvy * carry
-            toucher = ops.where(carry > 0, idx, toucher)
-
-    x0, y0, z0 = s.bx, s.by, s.bz
-    _fly_and_roll(ops, s, ball)
-
-    # the first player's body on the ball's path this cycle (standing: a cylinder to its height;
-    # lying: low), tested along the path so that a fast ball cannot pass through a player
-    radius = standing * cfg.body_radius + (1.0 - standing) * cfg.lying_radius
-    height = standing * cfg.player.height + (1.0 - standing) * 0.15
-    dx, dy = s.bx - x0, s.by - y0
-    hits, t_hit = _swept_contact(ops, x0, y0, dx, dy, s.x, s.y, radius + r)
-    t_hit = t_hit + (1.0 - hits * ops.to_float(s.bz < height)) * 1e6
-    idx, first = _pick(ops, t_hit, cols)
-    hit = ops.to_float(first < 2.0) * ball_free * ops.to_float(toucher < 0)
-    if ops.any_positive(hit):
-        # the ball stops at the contact point and bounces off the body's surface there
-        t = ops.clip(first, 0.0, 1.0)
-        cx, cy = x0 + t * dx, y0 + t * dy
-        nx, ny = cx - s.x[idx, cols], cy - s.y[idx, cols]
-        d = ops.clamp_min(ops.sqrt(nx * nx + ny * ny), 1e-9)
-        nx, ny = nx / d, ny / d
-        ux, uy = s.bvx - s.vx[idx, cols], s.bvy - s.vy[idx, cols]
-        un = ux * nx + uy * ny
-        hit = hit * ops.positive(-un)  # only a ball moving into the body bounces (not one leaving it)
-        j = (1.0 + ball.restitution) * un * hit
-        s.bvx, s.bvy = s.bvx - j * nx, s.bvy - j * ny
-        reach = radius[idx, cols] + r
-        keep = 1.0 - hit
-        s.bx = s.bx * keep + (s.x[idx, cols] + nx * ops.clamp_min(d, reach)) * hit
-        s.by = s.by * keep + (s.y[idx, cols] + ny * ops.clamp_min(d, reach)) * hit
-        toucher = ops.where(hit > 0, idx, toucher)
-
-    if ops.any_positive(ops.abs(s.bx) - (cfg.pitch.half_length - 0.5)):
-        _goal_frames(ops, s, x0, y0, z0, cfg)
-    return toucher
-
-
-def _swept_contact(
-    ops: ArrayOps, x0: Array, y0: Array, dx: Array, dy: Array, cx: Array, cy: Array, reach: Array | float
-) -> tuple[Array, Array]:
-    """Whether a point moving from ``(x0, y0)`` by ``(dx, dy)`` comes within ``reach`` of ``(cx, cy)``
-    during the move, and the fraction of the move at which it first does (0 if it starts within).
-
-    Returns ``(hit, t)`` (0/1 mask, fraction in [0, 1]); broadcasts over its arguments.
-    """
-    fx, fy = x0 - cx, y0 - cy
-    a = ops.clamp_min(dx * dx + dy * dy, 1e-12)
+@register_jitable
+def _swept_contact(x0, y0, dx, dy, cx, cy, reach):
+    """Whether a point moving from ``(x0, y0)`` by ``(dx, dy)`` comes within ``reach`` of
+    ``(cx, cy)`` during the move, and the fraction of the move in [0, 1] at which it first does
+    (0 if it starts within)."""
+    fx = x0 - cx
+    fy = y0 - cy
+    a = max(dx * dx + dy * dy, 1e-12)
     b = fx * dx + fy * dy
     c = fx * fx + fy * fy - reach * reach
-    t_near = ops.clip(-b / a, 0.0, 1.0)  # the closest approach along the move
-    nx, ny = fx + t_near * dx, fy + t_near * dy
-    hit = ops.to_float(nx * nx + ny * ny < reach * reach)
-    t_first = (-b - ops.sqrt(ops.clamp_min(b * b - a * c, 0.0))) / a
-    return hit, ops.clip(t_first, 0.0, 1.0)
+    t_near = clip(-b / a, 0.0, 1.0)  # the closest approach along the move
+    nx = fx + t_near * dx
+    ny = fy + t_near * dy
+    hit = nx * nx + ny * ny < reach * reach
+    t_first = (-b - math.sqrt(max(b * b - a * c, 0.0))) / a
+    return hit, clip(t_first, 0.0, 1.0)
 
 
-BALL_SUBSTEPS = 2  # the ball moves in 10 ms steps, as in the pybullet corner kick
+@register_jitable
+def _may_touch(x0, y0, x1, y1, cx, cy, reach):
+    """False where the circle ``(cx, cy, reach)`` lies clear of the box around the move from
+    ``(x0, y0)`` to ``(x1, y1)``: :func:`_swept_contact` cannot hit it (a cheap rejection)."""
+    r = reach + _MARGIN
+    return min(x0, x1) - r < cx < max(x0, x1) + r and min(y0, y1) - r < cy < max(y0, y1) + r
 
 
-def _fly_and_roll(ops: ArrayOps, s: MatchState, ball: Any) -> None:
-    """The ball's own motion over a cycle, in :data:`BALL_SUBSTEPS` steps of the shared
-    :meth:`~soccerzoo.envs.engine.ball.BallModel.step` (positions by the semi-implicit step a
-    rigid-body engine takes). Where no ball in any world is in the air, only the rolling law
-    runs (the same law :meth:`BallModel.step` applies on the ground)."""
-    dt = DT / BALL_SUBSTEPS
-    r = ball.radius
-    for _ in range(BALL_SUBSTEPS):
-        if ops.any_positive(1.0 - ball.grounded(s.bz, s.bvz, ops)):
-            vx, vy, vz, wx, wy, _, z_end, _ = ball.step(s.bz, s.bvx, s.bvy, s.bvz, s.bwx, s.bwy, 0.0, dt, ops)
-            s.bvx, s.bvy, s.bvz, s.bwx, s.bwy = vx, vy, vz, wx, wy
-            s.bz = ops.clamp_min(z_end, r)
-        else:
-            speed = ops.sqrt(s.bvx * s.bvx + s.bvy * s.bvy)
-            f = ball.roll_factor(speed, dt)
-            f = f * ops.positive(speed * f - ball.rest_speed + 1e-15)
-            s.bvx, s.bvy = s.bvx * f, s.bvy * f
-            s.bwx, s.bwy = -s.bvy * (1.0 / r), s.bvx * (1.0 / r)  # rolling without slip
-            s.bz, s.bvz = s.bz * 0.0 + r, s.bvz * 0.0  # on the ground (a last low hop settles)
-        s.bx = s.bx + s.bvx * dt
-        s.by = s.by + s.bvy * dt
-
-
-def _goal_frames(ops: ArrayOps, s: MatchState, x0: Array, y0: Array, z0: Array, cfg: FullMatchConfig) -> None:
-    """Bounces off the four posts (vertical cylinders) and two crossbars (along y), tested along
-    the ball's path from ``(x0, y0, z0)`` this cycle so that a fast ball cannot pass through."""
-    pitch, ball = cfg.pitch, cfg.ball
-    reach = pitch.post_radius + ball.radius
-    for gx in (pitch.half_length, -pitch.half_length):
-        for gy in (pitch.half_goal, -pitch.half_goal):  # a post: a circle in the (x, y) plane
-            hit, t = _swept_contact(ops, x0, y0, s.bx - x0, s.by - y0, gx, gy, reach)
-            hit = hit * ops.to_float(s.bz < pitch.goal_height)
-            if ops.any_positive(hit):
-                s.bx, s.by, s.bvx, s.bvy = _bounce(ops, hit, t, x0, y0, s.bx, s.by, s.bvx, s.bvy, gx, gy, reach,
-                                                   ball.restitution)  # fmt: skip
-        # the crossbar: a circle in the (x, z) plane
-        hit, t = _swept_contact(ops, x0, z0, s.bx - x0, s.bz - z0, gx, pitch.goal_height, reach)
-        hit = hit * ops.to_float(ops.abs(s.by) < pitch.half_goal)
-        if ops.any_positive(hit):
-            s.bx, s.bz, s.bvx, s.bvz = _bounce(ops, hit, t, x0, z0, s.bx, s.bz, s.bvx, s.bvz, gx, pitch.goal_height,
-                                               reach, ball.restitution)  # fmt: skip
-
-
-def _bounce(
-    ops: ArrayOps, hit: Array, t: Array, a0: Array, b0: Array, a1: Array, b1: Array, va: Array, vb: Array,
-    ca: float, cb: float, reach: float, restitution: float,
-) -> tuple[Array, Array, Array, Array]:  # fmt: skip
+@register_jitable
+def _bounce(t, a0, b0, a1, b1, va, vb, ca, cb, reach, restitution):
     """A ball moving from ``(a0, b0)`` to ``(a1, b1)`` in a plane that meets a fixed circle
-    (centre ``(ca, cb)``, radius ``reach``) at fraction ``t`` of the move, where ``hit`` is 1:
-    it is put at the contact point and its velocity reflected off the circle with
-    ``restitution`` (only if it moves into the circle). Returns the new ``(a, b, va, vb)``."""
-    pa, pb = a0 + t * (a1 - a0) - ca, b0 + t * (b1 - b0) - cb
-    d = ops.clamp_min(ops.sqrt(pa * pa + pb * pb), 1e-9)
-    na, nb = pa / d, pb / d
+    (centre ``(ca, cb)``, radius ``reach``) at fraction ``t`` of the move: put at the contact
+    point with its velocity reflected off the circle, if it moves into it. Returns the new
+    ``(a, b, va, vb)``."""
+    pa = a0 + t * (a1 - a0) - ca
+    pb = b0 + t * (b1 - b0) - cb
+    d = max(math.sqrt(pa * pa + pb * pb), 1e-9)
+    na = pa / d
+    nb = pb / d
     vn = va * na + vb * nb
-    hit = hit * ops.positive(-vn)
-    j = (1.0 + restitution) * vn * hit
-    keep = 1.0 - hit
-    a = a1 * keep + (ca + na * ops.clamp_min(d, reach)) * hit
-    b = b1 * keep + (cb + nb * ops.clamp_min(d, reach)) * hit
-    return a, b, va - j * na, vb - j * nb
+    if not -vn > 0.0:
+        return a1, b1, va, vb
+    j = (1.0 + restitution) * vn
+    return ca + na * max(d, reach), cb + nb * max(d, reach), va - j * na, vb - j * nb
+
+
+@register_jitable
+def _contact_push(players, w, i, j, thr2, body_radius, lying_radius):
+    """The push of the pair ``i < j`` (half the overlap over the distance, 0 if none) and
+    whether it is a hard contact, from the positions and velocities in ``players``."""
+    dx = players[w, i, P_X] - players[w, j, P_X]
+    dy = players[w, i, P_Y] - players[w, j, P_Y]
+    d2 = dx * dx + dy * dy
+    if not d2 < thr2:
+        return 0.0, dx, dy, False
+    ri = body_radius if players[w, i, P_DOWN] <= 0.0 else lying_radius
+    rj = body_radius if players[w, j, P_DOWN] <= 0.0 else lying_radius
+    d = math.sqrt(max(d2, 1e-12))
+    push = max(ri + rj - d, 0.0) * 0.5 / d
+    if not push > 0.0:
+        return 0.0, dx, dy, False
+    dvx = players[w, i, P_VX] - players[w, j, P_VX]
+    dvy = players[w, i, P_VY] - players[w, j, P_VY]
+    return push, dx, dy, dvx * dvx + dvy * dvy >= 0.25
+
+
+@register_jitable
+def _player_contacts(players, fp, w, scratch):
+    """Overlapping players pushed apart, half each, all pushes from the positions before any
+    (as the NumPy ``scatter_add``, summed in its order). Writes the hard contacts (closing at
+    0.5 m/s or more) per player into ``scratch[w, p, SCRATCH_HARD]`` (1.0 or 0.0) and returns
+    whether any pair was near enough to touch (else ``scratch`` is not written)."""
+    br = fp[F_BODY_RADIUS]
+    lr = fp[F_LYING_RADIUS]
+    reach = 2.0 * max(br, lr)
+    thr2 = reach * reach
+    near = False
+    for i in range(NUM_PLAYERS - 1):
+        xi = players[w, i, P_X]
+        yi = players[w, i, P_Y]
+        for j in range(i + 1, NUM_PLAYERS):
+            dx = xi - players[w, j, P_X]
+            dy = yi - players[w, j, P_Y]
+            if dx * dx + dy * dy < thr2:
+                near = True
+                break
+        if near:
+            break
+    if not near:
+        return False
+    for k in range(NUM_PLAYERS):
+        nx = players[w, k, P_X]
+        ny = players[w, k, P_Y]
+        hard = False
+        for j in range(k + 1, NUM_PLAYERS):  # k first in the pair
+            push, dx, dy, hd = _contact_push(players, w, k, j, thr2, br, lr)
+            if push > 0.0:
+                nx += push * dx
+                ny += push * dy
+                hard = hard or hd
+        for i in range(k):  # k second
+            push, dx, dy, hd = _contact_push(players, w, i, k, thr2, br, lr)
+            if push > 0.0:
+                nx += -push * dx
+                ny += -push * dy
+                hard = hard or hd
+        scratch[w, k, SCRATCH_NEW_X] = nx
+        scratch[w, k, SCRATCH_NEW_Y] = ny
+        scratch[w, k, SCRATCH_HARD] = 1.0 if hard else 0.0
+    for k in range(NUM_PLAYERS):
+        players[w, k, P_X] = scratch[w, k, SCRATCH_NEW_X]
+        players[w, k, P_Y] = scratch[w, k, SCRATCH_NEW_Y]
+    return True
+
+
+@register_jitable
+def move_players(players, intents, ball, fp, pp, kt, draws, scratch, w, free, may_kick_left, may_kick_right):
+    """Kick setups and kicks, walking and falls of every player of world ``w``, then the
+    player-player contacts (the NumPy ``move_players``).
+
+    ``free`` is 1.0 where the ball may be played (not pinned at a set play); ``may_kick_left``
+    and ``may_kick_right`` are 1.0 where the referee lets a player of that team start a kick.
+    ``draws[w, p]`` is player ``p``'s uniform (falls, failed get-ups), ``draws[w, 22:25]`` the
+    kick's normals. ``scratch`` is a ``(B, 22, SCRATCH_FIELDS)`` float64 work array (its
+    world ``w`` is overwritten: the players' positions after the contacts and their hard
+    contacts, held while every push is worked out from the positions before any).
+
+    Writes the players' fields and, for the kicker, ``intents[w, kicker, IT_KICK] = 0`` (the
+    kick is done). Returns ``(kicker, kvx, kvy, kvz, fired, kind)``: the player whose kick
+    meets the ball this cycle (``-1`` none; then the rest is 0), the ball's new velocity, 1.0
+    and the kick's kind code.
+    """
+    r = fp[F_BALL_RADIUS]
+    reach = fp[F_REACH]
+    bx = ball[w, B_X]
+    by = ball[w, B_Y]
+    low_ball = ball[w, B_Z] < r + LOW_BALL_CLEARANCE
+    hl = fp[F_HALF_LENGTH]
+    hw = fp[F_HALF_WIDTH]
+    dribble_speed = fp[F_DRIBBLE_SPEED]
+    kicker = -1
+    kicker_kind = 0.0
+    best = 1e6
+    for p in range(NUM_PLAYERS):
+        x = players[w, p, P_X]
+        y = players[w, p, P_Y]
+        h = players[w, p, P_H]
+        standing = players[w, p, P_DOWN] <= 0.0
+        kick_left = players[w, p, P_KICK_LEFT]
+        kicking = kick_left > 0.0
+        # a new kick starts where asked, allowed, the player free and the ball within reach in front
+        may_kick = may_kick_left if p < 11 else may_kick_right
+        kick = intents[w, p, IT_KICK]
+        if kick > 0.0 and standing and not kicking and may_kick > 0.0 and low_ball:
+            dbx = bx - x
+            dby = by - y
+            if dbx * math.cos(h) + dby * math.sin(h) > 0.0 and math.sqrt(dbx * dbx + dby * dby) <= reach:
+                kick_left = kick_left + kt[int(kick), K_SETUP] * pp[p, PP_KICK_SETUP]
+                players[w, p, P_KICK_LEFT] = kick_left
+                players[w, p, P_KICK_KIND] = kick
+                players[w, p, P_KICK_DIR] = intents[w, p, IT_KICK_DIR]
+                players[w, p, P_KICK_DIST] = intents[w, p, IT_KICK_DIST]
+                kicking = kick_left > 0.0
+        # a kick whose setup ends this cycle meets the ball if it is still within reach (the nearest)
+        if kicking:
+            left = kick_left - DT
+            fires = left <= KICK_DONE
+            if fires:
+                players[w, p, P_KICK_LEFT] = 0.0
+                if free > 0.0 and low_ball:
+                    dbx = bx - x
+                    dby = by - y
+                    dist = math.sqrt(dbx * dbx + dby * dby)
+                    if dist <= 1.5 * reach and dist < best:
+                        best = dist
+                        kicker = p
+                        kicker_kind = players[w, p, P_KICK_KIND]
+                players[w, p, P_KICK_KIND] = 0.0
+            else:
+                players[w, p, P_KICK_LEFT] = max(left, 0.0)
+        else:
+            players[w, p, P_KICK_KIND] = 0.0
+            if kick_left < 0.0:
+                players[w, p, P_KICK_LEFT] = 0.0
+
+        # walking: to the target, or by a direct command; none while down or setting up a kick
+        fwd = 0.0
+        side = 0.0
+        turn = 0.0
+        if standing and not kicking:
+            if intents[w, p, IT_DIRECT] > 0.0:
+                fwd = intents[w, p, IT_FORWARD]
+                side = intents[w, p, IT_SIDE]
+                turn = intents[w, p, IT_TURN]
+            else:
+                # a dribbler walks at most dribble_speed times its walk speed
+                speed = intents[w, p, IT_SPEED]
+                speed = speed - intents[w, p, IT_DRIBBLE] * max(speed - dribble_speed * pp[p, PP_WALK], 0.0)
+                fwd, side, turn = walk_to_command(x, y, h, intents[w, p, IT_TX], intents[w, p, IT_TY],
+                                                  intents[w, p, IT_TH], speed, pp[p, PP_ACCELERATION],
+                                                  pp[p, PP_TURN_RATE], FACE_DISTANCE)  # fmt: skip
+        x, y, h, vx, vy = advance_player(x, y, h, players[w, p, P_VX], players[w, p, P_VY], fwd, side, turn,
+                                         pp[p, PP_RUN], pp[p, PP_BACK], pp[p, PP_SIDE], pp[p, PP_ACCELERATION],
+                                         pp[p, PP_TURN_RATE], DT)  # fmt: skip
+        # players stay within a metre of the pitch (the league's field is bounded just beyond the lines)
+        players[w, p, P_X] = clip(x, -hl - PITCH_MARGIN, hl + PITCH_MARGIN)
+        players[w, p, P_Y] = clip(y, -hw - PITCH_MARGIN, hw + PITCH_MARGIN)
+        players[w, p, P_H] = h
+        players[w, p, P_VX] = vx
+        players[w, p, P_VY] = vy
+
+    kvx = 0.0
+    kvy = 0.0
+    kvz = 0.0
+    fell_kick = 0.0
+    if kicker >= 0:
+        kind = int(kicker_kind)
+        err = pp[kicker, PP_KICK_ERROR]
+        kvx, kvy, kvz, _, _ = launch_velocity(
+            players[w, kicker, P_KICK_DIR], players[w, kicker, P_KICK_DIST], draws[w, 22], draws[w, 23], draws[w, 24],
+            kt[kind, K_OVERSHOOT], kt[kind, K_MAX_DISTANCE], kt[kind, K_DIRECTION_SIGMA] * err,
+            kt[kind, K_DISTANCE_SIGMA] * err, kt[kind, K_ELEVATION], kt[kind, K_ELEVATION_SIGMA] * err,
+            fp[F_ROLL_LINEAR], fp[F_ROLL_QUADRATIC],
+        )  # fmt: skip
+        fell_kick = kt[kind, K_FALL] * pp[kicker, PP_FALL]  # the kick motion may make the kicker fall
+        intents[w, kicker, IT_KICK] = 0.0  # the kick is done: no new setup on the leaving ball
+
+    contacts = _player_contacts(players, fp, w, scratch)
+
+    # falls: running too fast, the kick motion, hard contacts (one uniform draw per player);
+    # getting up: the timer runs down, a failed attempt (same draw) starts it again
+    collision_fall = fp[F_COLLISION_FALL]
+    for p in range(NUM_PLAYERS):
+        u = draws[w, p]
+        down_old = players[w, p, P_DOWN]
+        down = max(down_old - DT, 0.0)
+        if down_old <= 0.0:  # standing
+            vx = players[w, p, P_VX]
+            vy = players[w, p, P_VY]
+            speed = math.sqrt(vx * vx + vy * vy)
+            p_fall = run_fall_probability(speed, pp[p, PP_WALK], pp[p, PP_RUN], pp[p, PP_RUN_FALL_RATE], DT)
+            if p == kicker:
+                p_fall = p_fall + fell_kick
+            if contacts and scratch[w, p, SCRATCH_HARD] > 0.0:
+                p_fall = p_fall + collision_fall * pp[p, PP_FALL]
+            if u < p_fall:
+                down = down + pp[p, PP_GET_UP_TIME]
+        elif down <= 0.0 and u < pp[p, PP_GET_UP_FAILURE]:
+            down = down + pp[p, PP_GET_UP_TIME]
+        players[w, p, P_DOWN] = down
+        if down > 0.0:
+            players[w, p, P_DOWN_TIME] = players[w, p, P_DOWN_TIME] + DT
+            players[w, p, P_VX] = 0.0
+            players[w, p, P_VY] = 0.0
+            players[w, p, P_KICK_LEFT] = 0.0  # a fall ends a kick setup
+        else:
+            players[w, p, P_DOWN_TIME] = 0.0
+
+    if kicker < 0:
+        return kicker, 0.0, 0.0, 0.0, 0.0, 0.0
+    return kicker, kvx, kvy, kvz, 1.0, kicker_kind
+
+
+@register_jitable
+def count_kick(ball, match, fp, w, kicker, kvx, kvy, fired, kind):
+    """Counts a fired kick in world ``w`` as a shot (kind shot, or aimed between the posts from
+    within 12 m of the goal line the kicker attacks) or a pass (``match[w, M_SHOTS_*]``,
+    ``M_PASSES_*``). Call it between :func:`move_players` and :func:`move_ball` (it reads the
+    ball where the kick meets it)."""
+    if not fired > 0.0:
+        return
+    team = team_of(kicker) * fired
+    vx = kvx * team
+    reach = max(fp[F_HALF_LENGTH] - ball[w, B_X] * team, 0.0)
+    t_line = reach / max(vx, 1e-6)
+    y_line = ball[w, B_Y] + kvy * t_line
+    aimed = vx > 1e-6 and abs(y_line) < fp[F_HALF_GOAL] and reach < 12.0
+    shot = kind == 3.0 or aimed
+    if team > 0.0:
+        if shot:
+            match[w, M_SHOTS_LEFT] += fired
+        else:
+            match[w, M_PASSES_LEFT] += fired
+    elif team < 0.0:
+        if shot:
+            match[w, M_SHOTS_RIGHT] += fired
+        else:
+            match[w, M_PASSES_RIGHT] += fired
+
+
+@register_jitable
+def _fly_and_roll(ball, fp, w):
+    """The ball's own motion over a cycle in :data:`BALL_SUBSTEPS` steps: on the ground the
+    rolling law (rolling without slip), in the air :func:`~soccerzoo.envs.engine.ball.ball_step`."""
+    dt = DT / BALL_SUBSTEPS
+    r = fp[F_BALL_RADIUS]
+    for _ in range(BALL_SUBSTEPS):
+        z = ball[w, B_Z]
+        vz = ball[w, B_VZ]
+        vx = ball[w, B_VX]
+        vy = ball[w, B_VY]
+        if z < r + 2e-3 and abs(vz) < 0.5:  # grounded
+            speed = math.sqrt(vx * vx + vy * vy)
+            f = roll_factor(speed, dt, fp[F_ROLL_LINEAR], fp[F_ROLL_QUADRATIC])
+            if not speed * f - fp[F_REST_SPEED] + 1e-15 > 0.0:
+                f = 0.0
+            vx = vx * f
+            vy = vy * f
+            ball[w, B_WX] = -vy * (1.0 / r)
+            ball[w, B_WY] = vx * (1.0 / r)
+            ball[w, B_Z] = r
+            ball[w, B_VZ] = 0.0  # on the ground (a last low hop settles)
+        else:
+            vx, vy, vz, wx, wy, z_end = ball_step(z, vx, vy, vz, ball[w, B_WX], ball[w, B_WY], dt, r,
+                                                  fp[F_ROLL_LINEAR], fp[F_ROLL_QUADRATIC], fp[F_AIR_DRAG],
+                                                  fp[F_RESTITUTION], fp[F_REST_SPEED], fp[F_GRAVITY],
+                                                  fp[F_GROUND_FRICTION], fp[F_BOUNCE_SPEED])  # fmt: skip
+            ball[w, B_VZ] = vz
+            ball[w, B_WX] = wx
+            ball[w, B_WY] = wy
+            ball[w, B_Z] = max(z_end, r)
+        ball[w, B_VX] = vx
+        ball[w, B_VY] = vy
+        ball[w, B_X] = ball[w, B_X] + vx * dt
+        ball[w, B_Y] = ball[w, B_Y] + vy * dt
+
+
+@register_jitable
+def _goal_frames(ball, fp, w, x0, y0, z0):
+    """Bounces off the four posts (vertical cylinders) and the two crossbars (along y), tested
+    along the ball's path from ``(x0, y0, z0)`` this cycle so that a fast ball cannot pass
+    through; frames clear of the path's bounding box are skipped."""
+    hl = fp[F_HALF_LENGTH]
+    hg = fp[F_HALF_GOAL]
+    gh = fp[F_GOAL_HEIGHT]
+    e = fp[F_RESTITUTION]
+    reach = fp[F_POST_RADIUS] + fp[F_BALL_RADIUS]
+    for side in range(2):
+        gx = hl if side == 0 else -hl
+        for post in range(2):  # a post: a circle in the (x, y) plane
+            gy = hg if post == 0 else -hg
+            bx = ball[w, B_X]
+            by = ball[w, B_Y]
+            if ball[w, B_Z] < gh and _may_touch(x0, y0, bx, by, gx, gy, reach):
+                hit, t = _swept_contact(x0, y0, bx - x0, by - y0, gx, gy, reach)
+                if hit:
+                    bx, by, bvx, bvy = _bounce(t, x0, y0, bx, by, ball[w, B_VX], ball[w, B_VY], gx, gy, reach, e)
+                    ball[w, B_X] = bx
+                    ball[w, B_Y] = by
+                    ball[w, B_VX] = bvx
+                    ball[w, B_VY] = bvy
+        # the crossbar: a circle in the (x, z) plane
+        bx = ball[w, B_X]
+        bz = ball[w, B_Z]
+        if abs(ball[w, B_Y]) < hg and _may_touch(x0, z0, bx, bz, gx, gh, reach):
+            hit, t = _swept_contact(x0, z0, bx - x0, bz - z0, gx, gh, reach)
+            if hit:
+                bx, bz, bvx, bvz = _bounce(t, x0, z0, bx, bz, ball[w, B_VX], ball[w, B_VZ], gx, gh, reach, e)
+                ball[w, B_X] = bx
+                ball[w, B_Z] = bz
+                ball[w, B_VX] = bvx
+                ball[w, B_VZ] = bvz
+
+
+@register_jitable
+def move_ball(players, intents, ball, fp, w, kicker, kvx, kvy, kvz, fired, free):
+    """The ball's cycle in world ``w`` (the NumPy ``move_ball``): a fired kick (``kicker``,
+    velocity ``kvx, kvy, kvz``, ``fired`` 1.0, from :func:`move_players`) or the nearest
+    dribbler sets its velocity, then it rolls or flies, then it bounces off the first player
+    on its path, posts and crossbars. ``free`` is 1.0 where the ball may be played. Writes
+    ``ball[w]``; returns the player who touched it (``-1`` none)."""
+    r = fp[F_BALL_RADIUS]
+    toucher = kicker
+    if fired > 0.0:
+        ball[w, B_VX] = kvx
+        ball[w, B_VY] = kvy
+        ball[w, B_VZ] = kvz
+        ball[w, B_WX] = 0.0  # a kick leaves without spin: a lofted ball skids
+        ball[w, B_WY] = 0.0
+
+    x0 = ball[w, B_X]
+    y0 = ball[w, B_Y]
+    z0 = ball[w, B_Z]
+    # dribbling: the nearest dribbler within reach carries a ball on the ground
+    if free > 0.0 and not fired > 0.0 and z0 < r + DRIBBLE_LOW:
+        idx = -1
+        best = 1e300
+        for p in range(NUM_PLAYERS):
+            dribble = intents[w, p, IT_DRIBBLE]
+            if dribble > 0.0 and players[w, p, P_DOWN] <= 0.0 and players[w, p, P_KICK_LEFT] <= 0.0:
+                dbx = x0 - players[w, p, P_X]
+                dby = y0 - players[w, p, P_Y]
+                score = math.sqrt(dbx * dbx + dby * dby) + (1.0 - dribble) * 1e6
+                if score < best:
+                    best = score
+                    idx = p
+        if idx >= 0 and best < DRIBBLE_REACH:
+            h = players[w, idx, P_H]
+            fx = players[w, idx, P_X] + math.cos(h) * DRIBBLE_FOOT
+            fy = players[w, idx, P_Y] + math.sin(h) * DRIBBLE_FOOT
+            ball[w, B_VX] = players[w, idx, P_VX] + clip((fx - x0) * 5.0, -1.5, 1.5)
+            ball[w, B_VY] = players[w, idx, P_VY] + clip((fy - y0) * 5.0, -1.5, 1.5)
+            toucher = idx
+
+    _fly_and_roll(ball, fp, w)
+
+    # the first player's body on the ball's path this cycle (standing: a cylinder to its
+    # height; lying: low), tested along the path so that a fast ball cannot pass through a player
+    if free > 0.0 and toucher < 0:
+        bx = ball[w, B_X]
+        by = ball[w, B_Y]
+        bz = ball[w, B_Z]
+        dx = bx - x0
+        dy = by - y0
+        body = fp[F_BODY_RADIUS] + r
+        lying = fp[F_LYING_RADIUS] + r
+        tall = fp[F_PLAYER_HEIGHT]
+        idx = -1
+        first = 2.0
+        for p in range(NUM_PLAYERS):
+            standing = players[w, p, P_DOWN] <= 0.0
+            if not bz < (tall if standing else LYING_HEIGHT):
+                continue
+            px = players[w, p, P_X]
+            py = players[w, p, P_Y]
+            rp = body if standing else lying
+            if not _may_touch(x0, y0, bx, by, px, py, rp):
+                continue
+            hit, t = _swept_contact(x0, y0, dx, dy, px, py, rp)
+            if hit and t < first:
+                first = t
+                idx = p
+        if idx >= 0:
+            # the ball stops at the contact point and bounces off the body's surface there
+            t = clip(first, 0.0, 1.0)
+            px = players[w, idx, P_X]
+            py = players[w, idx, P_Y]
+            nx = x0 + t * dx - px
+            ny = y0 + t * dy - py
+            d = max(math.sqrt(nx * nx + ny * ny), 1e-9)
+            nx = nx / d
+            ny = ny / d
+            bvx = ball[w, B_VX]
+            bvy = ball[w, B_VY]
+            un = (bvx - players[w, idx, P_VX]) * nx + (bvy - players[w, idx, P_VY]) * ny
+            if -un > 0.0:  # only a ball moving into the body bounces (not one leaving it)
+                j = (1.0 + fp[F_RESTITUTION]) * un
+                ball[w, B_VX] = bvx - j * nx
+                ball[w, B_VY] = bvy - j * ny
+                rp = (fp[F_BODY_RADIUS] if players[w, idx, P_DOWN] <= 0.0 else fp[F_LYING_RADIUS]) + r
+                ball[w, B_X] = px + nx * max(d, rp)
+                ball[w, B_Y] = py + ny * max(d, rp)
+                toucher = idx
+
+    if abs(ball[w, B_X]) - (fp[F_HALF_LENGTH] - GOAL_ZONE) > 0.0:
+        _goal_frames(ball, fp, w, x0, y0, z0)
+    return toucher

@@ -1,502 +1,732 @@
-"""The league's referee as functions of the match state, over many worlds at once.
+"""The league's referee as kernel code: the rules of :mod:`soccerzoo.envs.full_match.referee` for one world.
 
-Each rule is a function that reads a :class:`~.state.MatchState` and writes the changes it
-makes (play mode, ball spot, score, moved players) into it, returning a ``(B,)`` 0/1 mask
-(or count) of the worlds where it acted; :func:`referee_cycle` applies them in the order
-rcssserver3d's ``SoccerRuleAspect`` does and collects the events. Values are
-rcssserver3d 0.7.3's (``naosoccersim.rb``, ``soccerruleaspect.cpp``; SoccerZoo's reference
-notes, part A): goals only between the posts and under the bar, kick-ins, corners and goal
-kicks from the league's spots, indirect kick-offs, kick-ins and free kicks (no goal until
-another player touched), opponents kept 2 m from a set play's ball (moved to 2.5 m) and out
-of the area at a goal kick, the taker's second touch punished by a free kick, a drop ball
-after 15 s without a touch, at most 3 players in their own penalty area, and players that
-lie too long (15 s, goalkeepers 30 s) beamed off the pitch.
+Each function works on world ``w`` of the batch-first arrays (:mod:`.layout`), writes the
+changes its rule makes (play mode, ball spot, score, moved players) and returns, as scalars,
+what the NumPy function returns for that world; :func:`referee_cycle` applies them in the
+reference's order (rcssserver3d's ``SoccerRuleAspect``) and counts the events.
+:func:`reset_world` starts a match (``FullMatchSimulation.reset`` for one world).
+
+The arithmetic is the reference's, masks included where the reference runs a block in a
+world that it does not change (a set of ``start_mode`` calls of which one acts, a move of some
+players written for all): ``old * (1 - m) + new * m`` with ``m`` 0 or 1 leaves every value as it
+is except a zero's sign, and the signs of zeros matter to rules that take ``copysign`` of a
+position (the fallen-foul side, a keeper's ``y`` the shooters aim away from). So this kernel
+equals the NumPy referee run on one world (``B = 1``), bit for bit.
+
+No ``min``/``max`` builtins: Numba 0.68's built-in CUDA target (without ``numba-cuda``) fails to compile
+them for scalars.
 """
 
 from __future__ import annotations
 
 import math
-from typing import Any
 
-from ..engine.backend import ArrayOps
-from ..engine.league import (
-    FREE_KICK_DISTANCE,
-    FREE_KICK_MOVE_DISTANCE,
-    corner_spot,
-    crossed_goal_line,
+import numpy as np
+from numba.extending import register_jitable
+
+from ..engine.league import FREE_KICK_DISTANCE, FREE_KICK_MOVE_DISTANCE
+from .state import (
+    B_VX,
+    B_VY,
+    B_VZ,
+    B_WX,
+    B_WY,
+    B_X,
+    B_Y,
+    B_Z,
+    BEFORE_KICK_OFF,
+    CORNER_KICK_LEFT,
+    CORNER_KICK_RIGHT,
+    DT,
+    E_CORNER_KICK,
+    E_DROP_BALL,
+    E_FALLEN_FOUL,
+    E_FREE_KICK,
+    E_GAME_OVER,
+    E_GOAL,
+    E_GOAL_KICK,
+    E_HALF_TIME,
+    E_ILLEGAL_DEFENCE,
+    E_KICK_IN,
+    E_KICK_OFF,
+    E_NO_GOAL_INDIRECT,
+    E_NO_GOAL_OWN,
+    F_BALL_RADIUS,
+    F_DROP_BALL,
+    F_FALLEN_FOUL,
+    F_GOAL_HEIGHT,
+    F_GOAL_PAUSE,
+    F_GOALIE_FALLEN_FOUL,
+    F_HALF_GOAL,
+    F_HALF_LENGTH,
+    F_HALF_TIME,
+    F_HALF_WIDTH,
+    F_PENALTY_DEPTH,
+    F_PENALTY_WIDTH,
+    F_PIN,
+    FREE_KICK_LEFT,
+    FREE_KICK_RIGHT,
+    GAME_OVER,
+    GOAL_KICK_LEFT,
+    GOAL_KICK_RIGHT,
+    GOAL_LEFT,
+    GOAL_RIGHT,
+    IP_MAX_IN_AREA,
+    IT_TH,
+    IT_TX,
+    IT_TY,
+    KICK_IN_LEFT,
+    KICK_IN_RIGHT,
+    KICK_OFF_LEFT,
+    KICK_OFF_RIGHT,
+    KICK_OFF_X,
+    KICK_OFF_Y,
+    M_CYCLES,
+    M_EVENTS,
+    M_FIRST_KICK_OFF,
+    M_INDIRECT,
+    M_LAST_PLAYER,
+    M_LAST_TEAM,
+    M_MODE,
+    M_MODE_TIME,
+    M_PLAY_CYCLES,
+    M_POSSESSION_LEFT,
+    M_POSSESSION_RIGHT,
+    M_SCORE_LEFT,
+    M_SCORE_RIGHT,
+    M_SECOND_HALF,
+    M_SINCE_TOUCH,
+    M_SPOT_X,
+    M_SPOT_Y,
+    M_TAKER,
+    M_TIME,
+    N_BALL_FIELDS,
+    N_INTENT_FIELDS,
+    N_MATCH_FIELDS,
+    N_PLAYER_FIELDS,
+    NUM_PLAYERS,
+    P_DOWN,
+    P_DOWN_TIME,
+    P_H,
+    P_IN_AREA,
+    P_KICK_KIND,
+    P_KICK_LEFT,
+    P_VX,
+    P_VY,
+    P_X,
+    P_Y,
+    PLAY_ON,
     in_penalty_area,
-    is_goal,
-    over_touch_line,
+    in_play,
+    is_indirect,
+    is_pinned,
+    is_set_play,
+    mode_team,
+    team_of,
 )
-from .config import (
-    INDIRECT_MODES,
-    KICK_OFF_FORMATION,
-    MODE_TEAM,
-    NUM_MODES,
-    PINNED_MODES,
-    SET_PLAY_MODES,
-    TEAM_SIZE,
-    FullMatchConfig,
-    PlayMode,
-)
-from .state import EVENTS, NUM_PLAYERS, MatchState
 
 __all__ = [
-    "RuleTables",
-    "referee_cycle",
+    "GOAL_KICK_X",
+    "ILLEGAL_DEFENCE_MARGIN",
+    "TAKER_CONTACT_S",
     "ball_free",
+    "may_kick_team",
     "start_mode",
     "kick_off",
+    "register_touch",
+    "check_double_touch",
     "check_goal",
     "check_out",
-    "check_double_touch",
-    "register_touch",
     "clear_set_play",
     "check_illegal_defence",
     "check_fallen",
     "check_drop_ball",
     "check_time",
-    "GOAL_KICK_X",
-    "ILLEGAL_DEFENCE_MARGIN",
+    "referee_cycle",
+    "reset_world",
 ]
 
-Array = Any
-_BEFORE_KICK_OFF = int(PlayMode.BEFORE_KICK_OFF)
-_CORNER_KICK_LEFT = int(PlayMode.CORNER_KICK_LEFT)
-_CORNER_KICK_RIGHT = int(PlayMode.CORNER_KICK_RIGHT)
-_FREE_KICK_LEFT = int(PlayMode.FREE_KICK_LEFT)
-_FREE_KICK_RIGHT = int(PlayMode.FREE_KICK_RIGHT)
-_GAME_OVER = int(PlayMode.GAME_OVER)
-_GOAL_KICK_LEFT = int(PlayMode.GOAL_KICK_LEFT)
-_GOAL_KICK_RIGHT = int(PlayMode.GOAL_KICK_RIGHT)
-_GOAL_LEFT = int(PlayMode.GOAL_LEFT)
-_GOAL_RIGHT = int(PlayMode.GOAL_RIGHT)
-_KICK_IN_LEFT = int(PlayMode.KICK_IN_LEFT)
-_KICK_IN_RIGHT = int(PlayMode.KICK_IN_RIGHT)
-_KICK_OFF_LEFT = int(PlayMode.KICK_OFF_LEFT)
-_KICK_OFF_RIGHT = int(PlayMode.KICK_OFF_RIGHT)
-_PLAY_ON = int(PlayMode.PLAY_ON)
-DT = 0.02
 GOAL_KICK_X = 14.0  # the goal kick's spot is (+-14, 0) (AwardGoalKick)
 ILLEGAL_DEFENCE_MARGIN = 0.4  # a player moved out of its area stands this far outside it
 TAKER_CONTACT_S = 0.3  # one kick's contact may last a few cycles: the taker's touches within it are one
+TEAM_SIZE = NUM_PLAYERS // 2
+
+# kick-off places of all 22 players (simulation frame; the right team's mirrored, -0.0 where
+# the left's is 0): the kicking team's, and the other team's with its centre forward (9)
+# outside the centre circle (referee.RuleTables)
+_KICK_OFF_X = np.concatenate((KICK_OFF_X, -KICK_OFF_X))
+_KICK_OFF_Y = np.concatenate((KICK_OFF_Y, -KICK_OFF_Y))
+_defend_x, _defend_y = KICK_OFF_X.copy(), KICK_OFF_Y.copy()
+_defend_x[9], _defend_y[9] = -FREE_KICK_MOVE_DISTANCE - 0.1, 0.0
+_DEFEND_X = np.concatenate((_defend_x, -_defend_x))
+_DEFEND_Y = np.concatenate((_defend_y, -_defend_y))
+del _defend_x, _defend_y
 
 
-class RuleTables:
-    """Lookup arrays of the play modes and players, on the simulation's backend."""
-
-    def __init__(self, ops: ArrayOps):
-        modes = range(NUM_MODES)
-        self.mode_team = ops.asarray([float(MODE_TEAM[m]) for m in modes])
-        self.is_set_play = ops.asarray([1.0 if m in SET_PLAY_MODES else 0.0 for m in modes])
-        self.is_indirect = ops.asarray([1.0 if m in INDIRECT_MODES else 0.0 for m in modes])
-        self.is_pinned = ops.asarray([1.0 if m in PINNED_MODES else 0.0 for m in modes])
-        self.in_play = ops.asarray([1.0 if m == _PLAY_ON or m in SET_PLAY_MODES else 0.0 for m in modes])
-        self.team = ops.asarray([1.0] * TEAM_SIZE + [-1.0] * TEAM_SIZE)  # (22,) +1 left, -1 right
-        self.team_col = self.team.reshape(NUM_PLAYERS, 1)
-        self.unum = ops.asarray([float(p % TEAM_SIZE + 1) for p in range(NUM_PLAYERS)]).reshape(NUM_PLAYERS, 1)
-        self.goalie = ops.asarray([1.0 if p % TEAM_SIZE == 0 else 0.0 for p in range(NUM_PLAYERS)]).reshape(
-            NUM_PLAYERS, 1
-        )
-        left = [(x, y) for x, y in KICK_OFF_FORMATION]
-        # the team that does not kick off keeps its centre forward outside the centre circle
-        defending = list(left)
-        defending[9] = (-FREE_KICK_MOVE_DISTANCE - 0.1, 0.0)
-        self.kick_off_x = ops.asarray([x for x, _ in left] + [-x for x, _ in left]).reshape(NUM_PLAYERS, 1)
-        self.kick_off_y = ops.asarray([y for _, y in left] + [-y for _, y in left]).reshape(NUM_PLAYERS, 1)
-        self.defend_x = ops.asarray([x for x, _ in defending] + [-x for x, _ in defending]).reshape(NUM_PLAYERS, 1)
-        self.defend_y = ops.asarray([y for _, y in defending] + [-y for _, y in defending]).reshape(NUM_PLAYERS, 1)
+@register_jitable
+def _flag(condition):
+    """1.0 where ``condition`` holds, else 0.0 (the reference's ``to_float`` of a comparison)."""
+    return 1.0 if condition else 0.0
 
 
-def _team_of(t: RuleTables, player: Array, ops: ArrayOps) -> Array:
-    """+1 / -1 for the team of ``player`` (an index per world), 0 where it is -1 (nobody)."""
-    return t.team[player * (player >= 0)] * ops.to_float(player >= 0)
+@register_jitable
+def _is_goal_kick(mode):
+    """1.0 at a goal kick of either team."""
+    return _flag(mode == GOAL_KICK_LEFT) + _flag(mode == GOAL_KICK_RIGHT)
 
 
-def _mode_code(team: Array, left: int, right: int, ops: ArrayOps) -> Array:
-    """``left`` where ``team`` is +1, ``right`` elsewhere, as an int array."""
-    return ops.where(team > 0, left, right)
+@register_jitable
+def _side(p):
+    """+1.0 for players 0-10, -1.0 for 11-21 (``RuleTables.team``)."""
+    return 1.0 if p < TEAM_SIZE else -1.0
 
 
-def ball_free(ops: ArrayOps, s: MatchState, t: RuleTables, cfg: FullMatchConfig) -> Array:
-    """``(B,)`` 1 where the ball may be played: play on, or a set play whose ball is no longer pinned."""
-    pinned = t.is_pinned[s.mode] * ops.to_float(s.mode_time < cfg.set_play_pin_s)
-    return t.in_play[s.mode] * (1.0 - pinned)
+@register_jitable
+def _goalie(p):
+    """1.0 for the goalkeepers (players 0 and 11)."""
+    return 1.0 if p % TEAM_SIZE == 0 else 0.0
 
 
-def start_mode(
-    ops: ArrayOps, s: MatchState, mask: Array, mode: Array | int, spot_x: Array, spot_y: Array, radius: float
-) -> None:
-    """Where ``mask`` is 1: enter ``mode`` with the ball (of ``radius``) still on the ground at ``(spot_x, spot_y)``."""
-    on = mask > 0
-    keep = 1.0 - mask
-    s.mode = ops.where(on, mode, s.mode)
-    s.mode_time = s.mode_time * keep
-    s.spot_x = s.spot_x * keep + spot_x * mask
-    s.spot_y = s.spot_y * keep + spot_y * mask
-    s.bx, s.by = s.bx * keep + spot_x * mask, s.by * keep + spot_y * mask
-    s.bz = s.bz * keep + radius * mask
-    for name in ("bvx", "bvy", "bvz", "bwx", "bwy"):
-        setattr(s, name, getattr(s, name) * keep)
-    s.taker = ops.where(on, -1, s.taker)
-    s.indirect = s.indirect * keep
-    s.since_touch = s.since_touch * keep
+@register_jitable
+def _sign(x):
+    """+1.0 or -1.0 with the sign bit of ``x`` (``ops.unit_sign``: -1 at -0.0)."""
+    return math.copysign(1.0, x)
 
 
-def kick_off(ops: ArrayOps, s: MatchState, t: RuleTables, mask: Array, team: Array, radius: float) -> None:
-    """Where ``mask`` is 1: players beamed to their kick-off places, ball at the centre, KickOff for ``team``."""
-    on = mask > 0
-    kicking = ops.to_float(t.team_col * team > 0)  # (22, B): players of the kicking team
-    tx = t.kick_off_x * kicking + t.defend_x * (1.0 - kicking)
-    ty = t.kick_off_y * kicking + t.defend_y * (1.0 - kicking)
-    keep = 1.0 - mask
-    s.x, s.y = s.x * keep + tx * mask, s.y * keep + ty * mask
-    heading = (1.0 - t.team_col) * (math.pi / 2)  # 0 for left, pi for right
-    s.h = s.h * keep + heading * mask
-    for name in ("vx", "vy", "down", "down_time", "kick_left", "kick_kind"):
-        setattr(s, name, getattr(s, name) * keep)
-    start_mode(ops, s, mask, _mode_code(team, _KICK_OFF_LEFT, _KICK_OFF_RIGHT, ops), 0.0 * mask, 0.0 * mask, radius)
-    s.last_team = s.last_team * keep
-    s.last_player = ops.where(on, -1, s.last_player)
+@register_jitable
+def _corner_spot(fp):
+    """The corner kick's spot toward +x, on the +y side (:func:`~soccerzoo.envs.engine.league.corner_spot`)."""
+    r = fp[F_BALL_RADIUS]
+    return fp[F_HALF_LENGTH] - r, (2.0 * fp[F_HALF_WIDTH] + 2.0 * fp[F_HALF_GOAL]) / 4.0 - r
 
 
-def register_touch(ops: ArrayOps, s: MatchState, t: RuleTables, toucher: Array) -> tuple[Array, Array]:
-    """A touch by ``toucher`` (index per world, -1 none): starts play from a set play and
-    clears the taker and the indirect flag once someone else touches.
+@register_jitable
+def _crossed_goal_line(x, fp, attack_sign):
+    return attack_sign * x > fp[F_HALF_LENGTH] + fp[F_BALL_RADIUS]
 
-    Returns ``(touched, set_play_taken)`` masks.
-    """
-    touched = ops.to_float(toucher >= 0)
-    team = _team_of(t, toucher, ops)
-    mode_team = t.mode_team[s.mode]
-    set_play = t.is_set_play[s.mode] * touched
-    by_owner = set_play * ops.to_float(team * mode_team > 0)
-    by_other = set_play * (1.0 - ops.to_float(team * mode_team > 0))
-    # someone other than the taker touched: the indirect kick is over, and so is the taker's ban
-    other = touched * ops.to_float(toucher != s.taker) * (1.0 - by_owner)
-    s.taker = ops.where(other > 0, -1, s.taker)
-    s.indirect = s.indirect * (1.0 - other)
-    # the set-play team's touch takes the set play; a goal kick plays on once the ball leaves the area
-    goal_kick = ops.to_float(s.mode == _GOAL_KICK_LEFT) + ops.to_float(s.mode == _GOAL_KICK_RIGHT)
-    first = by_owner * ops.to_float(s.taker < 0)
-    s.indirect = s.indirect * (1.0 - first) + first * t.is_indirect[s.mode]
-    s.taker = ops.where(first > 0, toucher, s.taker)
+
+@register_jitable
+def _is_goal(ball, fp, w, attack_sign):
+    """The league's goal test at the goal ``x = attack_sign * L/2`` (:func:`~soccerzoo.envs.engine.league.is_goal`)."""
+    return (
+        _crossed_goal_line(ball[w, B_X], fp, attack_sign)
+        and abs(ball[w, B_Y]) < fp[F_HALF_GOAL]
+        and ball[w, B_Z] < fp[F_GOAL_HEIGHT]
+    )
+
+
+@register_jitable
+def _ball_in_an_area(ball, fp, w):
+    """1.0 where the ball lies in either penalty area."""
+    bx, by = ball[w, B_X], ball[w, B_Y]
+    return _flag(in_penalty_area(bx, by, fp, 1.0)) + _flag(in_penalty_area(bx, by, fp, -1.0))
+
+
+@register_jitable
+def ball_free(match, fp, w):
+    """1.0 where the ball may be played: play on, or a set play whose ball is no longer pinned."""
+    mode = match[w, M_MODE]
+    pinned = is_pinned(mode) * _flag(match[w, M_MODE_TIME] < fp[F_PIN])
+    return in_play(mode) * (1.0 - pinned)
+
+
+@register_jitable
+def may_kick_team(match, team, free, w):
+    """1.0 where a player of ``team`` (+1.0 left, -1.0 right) may start a kick (``_may_kick``): in
+    play on, or at its own team's set play, once the ball is ``free`` (:func:`ball_free`)."""
+    mode = match[w, M_MODE]
+    own_set_play = is_set_play(mode) * _flag(team * mode_team(mode) > 0.0)
+    return free * (_flag(mode == PLAY_ON) + own_set_play)
+
+
+@register_jitable
+def _start_mode_masked(ball, match, w, mode, spot_x, spot_y, radius, m):
+    """The reference's ``start_mode`` with the mask ``m`` (1.0 acts, 0.0 only normalises zeros' signs)."""
+    keep = 1.0 - m
+    if m > 0.0:
+        match[w, M_MODE] = mode
+        match[w, M_TAKER] = -1.0
+    match[w, M_MODE_TIME] = match[w, M_MODE_TIME] * keep
+    match[w, M_SPOT_X] = match[w, M_SPOT_X] * keep + spot_x * m
+    match[w, M_SPOT_Y] = match[w, M_SPOT_Y] * keep + spot_y * m
+    ball[w, B_X] = ball[w, B_X] * keep + spot_x * m
+    ball[w, B_Y] = ball[w, B_Y] * keep + spot_y * m
+    ball[w, B_Z] = ball[w, B_Z] * keep + radius * m
+    for f in (B_VX, B_VY, B_VZ, B_WX, B_WY):
+        ball[w, f] = ball[w, f] * keep
+    match[w, M_INDIRECT] = match[w, M_INDIRECT] * keep
+    match[w, M_SINCE_TOUCH] = match[w, M_SINCE_TOUCH] * keep
+
+
+@register_jitable
+def start_mode(ball, match, w, mode, spot_x, spot_y, radius):
+    """Enter play mode ``mode`` with the ball (of ``radius``) at rest on the ground at ``(spot_x, spot_y)``:
+    the mode's clock, the taker, the indirect flag and the time since the last touch start afresh."""
+    _start_mode_masked(ball, match, w, mode, spot_x, spot_y, radius, 1.0)
+
+
+@register_jitable
+def kick_off(players, ball, match, fp, w, team):
+    """Players beamed to their kick-off places, the ball at the centre, KickOff for ``team``
+    (+1.0 left; otherwise right). The team that does not kick off keeps its centre forward
+    outside the centre circle."""
+    for p in range(NUM_PLAYERS):
+        side = _side(p)
+        if side * team > 0.0:
+            tx, ty = _KICK_OFF_X[p], _KICK_OFF_Y[p]
+        else:
+            tx, ty = _DEFEND_X[p], _DEFEND_Y[p]
+        players[w, p, P_X] = players[w, p, P_X] * 0.0 + tx
+        players[w, p, P_Y] = players[w, p, P_Y] * 0.0 + ty
+        players[w, p, P_H] = players[w, p, P_H] * 0.0 + (1.0 - side) * (math.pi / 2)  # 0 left, pi right
+        for f in (P_VX, P_VY, P_DOWN, P_DOWN_TIME, P_KICK_LEFT, P_KICK_KIND):
+            players[w, p, f] = players[w, p, f] * 0.0
+    code = KICK_OFF_LEFT if team > 0.0 else KICK_OFF_RIGHT
+    _start_mode_masked(ball, match, w, code, 0.0, 0.0, fp[F_BALL_RADIUS], 1.0)
+    match[w, M_LAST_TEAM] = match[w, M_LAST_TEAM] * 0.0
+    match[w, M_LAST_PLAYER] = -1.0
+
+
+@register_jitable
+def register_touch(match, w, toucher):
+    """A touch by player ``toucher`` (-1 none): the set-play team's first touch takes the set play
+    (the toucher becomes the taker; play on, except at a goal kick, which plays on once the
+    ball leaves the area), an opponent's touch plays on, and anyone but the taker ends the
+    indirect kick and the taker's ban. Returns ``(touched, set_play_taken)``, 0.0 or 1.0 each."""
+    t = int(toucher)
+    touched = _flag(t >= 0)
+    team = team_of(t)
+    mode = match[w, M_MODE]
+    mt = mode_team(mode)
+    set_play = is_set_play(mode) * touched
+    owner = _flag(team * mt > 0.0)
+    by_owner = set_play * owner
+    by_other = set_play * (1.0 - owner)
+    other = touched * _flag(t != int(match[w, M_TAKER])) * (1.0 - by_owner)
+    if other > 0.0:
+        match[w, M_TAKER] = -1.0
+    match[w, M_INDIRECT] = match[w, M_INDIRECT] * (1.0 - other)
+    goal_kick = _is_goal_kick(mode)
+    first = by_owner * _flag(match[w, M_TAKER] < 0.0)
+    match[w, M_INDIRECT] = match[w, M_INDIRECT] * (1.0 - first) + first * is_indirect(mode)
+    if first > 0.0:
+        match[w, M_TAKER] = t
     to_play_on = first * (1.0 - goal_kick) + by_other
-    s.mode = ops.where(to_play_on > 0, _PLAY_ON, s.mode)
-    s.mode_time = s.mode_time * (1.0 - to_play_on)
-    s.last_team = s.last_team * (1.0 - touched) + team
-    s.last_player = ops.where(touched > 0, toucher, s.last_player)
-    s.since_touch = s.since_touch * (1.0 - touched)
+    if to_play_on > 0.0:
+        match[w, M_MODE] = PLAY_ON
+    match[w, M_MODE_TIME] = match[w, M_MODE_TIME] * (1.0 - to_play_on)
+    match[w, M_LAST_TEAM] = match[w, M_LAST_TEAM] * (1.0 - touched) + team
+    if touched > 0.0:
+        match[w, M_LAST_PLAYER] = t
+    match[w, M_SINCE_TOUCH] = match[w, M_SINCE_TOUCH] * (1.0 - touched)
     return touched, first
 
 
-def check_double_touch(ops: ArrayOps, s: MatchState, t: RuleTables, toucher: Array, cfg: FullMatchConfig) -> Array:
-    """The set-play taker touched the ball again before anyone else: free kick to the opponents.
-
-    Call before :func:`register_touch`. The free kick is taken where the ball is; inside a
-    penalty area, from the area's corner nearest the ball.
-    """
+@register_jitable
+def check_double_touch(ball, match, fp, w, toucher):
+    """The set-play taker touched the ball again (after the kick's contact) before anyone else:
+    a free kick to the opponents where the ball is; inside a penalty area, from the area's
+    corner nearest the ball. Call before :func:`register_touch`. Returns 1.0 on the foul."""
+    taker = match[w, M_TAKER]
     foul = (
-        ops.to_float(s.mode == _PLAY_ON)
-        * ops.to_float(s.taker >= 0)
-        * ops.to_float(toucher == s.taker)
-        * ops.to_float(s.mode_time > TAKER_CONTACT_S)
+        _flag(match[w, M_MODE] == PLAY_ON)
+        * _flag(taker >= 0.0)
+        * _flag(int(toucher) == int(taker))
+        * _flag(match[w, M_MODE_TIME] > TAKER_CONTACT_S)
     )
-    if not ops.any_positive(foul):
+    if foul <= 0.0:
         return foul
-    pitch = cfg.pitch
-    team = -_team_of(t, s.taker, ops)  # the free kick goes to the other team
-    in_area = ops.to_float(in_penalty_area(s.bx, s.by, pitch, 1.0)) + ops.to_float(
-        in_penalty_area(s.bx, s.by, pitch, -1.0)
-    )
-    corner_x = ops.unit_sign(s.bx) * (pitch.half_length - pitch.penalty_depth)
-    corner_y = ops.unit_sign(s.by) * pitch.penalty_width / 2
-    sx = s.bx * (1.0 - in_area) + corner_x * in_area
-    sy = s.by * (1.0 - in_area) + corner_y * in_area
-    start_mode(ops, s, foul, _mode_code(team, _FREE_KICK_LEFT, _FREE_KICK_RIGHT, ops), sx, sy, cfg.ball.radius)
+    team = -team_of(int(taker))  # the free kick goes to the other team
+    bx, by = ball[w, B_X], ball[w, B_Y]
+    in_area = _ball_in_an_area(ball, fp, w)
+    corner_x = _sign(bx) * (fp[F_HALF_LENGTH] - fp[F_PENALTY_DEPTH])
+    corner_y = _sign(by) * fp[F_PENALTY_WIDTH] / 2
+    sx = bx * (1.0 - in_area) + corner_x * in_area
+    sy = by * (1.0 - in_area) + corner_y * in_area
+    code = FREE_KICK_LEFT if team > 0.0 else FREE_KICK_RIGHT
+    start_mode(ball, match, w, code, sx, sy, fp[F_BALL_RADIUS])
     return foul
 
 
-def check_goal(
-    ops: ArrayOps, s: MatchState, t: RuleTables, cfg: FullMatchConfig, in_play: Array
-) -> tuple[Array, Array, Array]:
-    """Goals: ``(scored, no_goal, own_goal)``: ``scored`` is +1 where the left team scored, -1 the right.
-
-    Only worlds where ``in_play`` is 1 (play on or a set play) are judged. A ball that goes
-    in straight from an indirect set play (``indirect``) is no goal: the defending team gets a
-    goal kick (``no_goal`` 1). A ball that goes straight from a direct set play (a corner or
-    goal kick, nobody but the taker touched) into the taker's own goal is no goal either: the
-    other team gets a corner kick (``own_goal`` 1; CheckGoal: no own goals off direct kicks).
-    """
-    pitch, r = cfg.pitch, cfg.ball.radius
-    left = ops.to_float(is_goal(s.bx, s.by, s.bz, pitch, r, 1.0)) * in_play
-    right = ops.to_float(is_goal(s.bx, s.by, s.bz, pitch, r, -1.0)) * in_play
+@register_jitable
+def check_goal(ball, match, fp, w, play):
+    """Goals, judged where ``play`` is 1.0 (play on or a set play). Returns ``(scored, no_goal,
+    own_goal)``: ``scored`` +1.0 where the left team scored, -1.0 the right. Straight in from an
+    indirect set play: no goal, a goal kick for the defenders (``no_goal``); straight from a
+    direct set play into the taker's own goal: no goal, a corner for the other team (``own_goal``)."""
+    r = fp[F_BALL_RADIUS]
+    left = _flag(_is_goal(ball, fp, w, 1.0)) * play
+    right = _flag(_is_goal(ball, fp, w, -1.0)) * play
     into = left + right
-    if not ops.any_positive(into):
+    if into <= 0.0:
         return into, into, into
     attacker = left - right  # the team whose goal it would be
-    no_goal = into * s.indirect
-    own = into * (1.0 - s.indirect) * ops.to_float(_team_of(t, s.taker, ops) * attacker < 0)
-    scored = attacker * (1.0 - s.indirect) * (1.0 - own)
-    counted = ops.abs(scored)
-    s.score_left = s.score_left + ops.clamp_min(scored, 0.0)
-    s.score_right = s.score_right + ops.clamp_min(-scored, 0.0)
-    start_mode(ops, s, counted, _mode_code(scored, _GOAL_LEFT, _GOAL_RIGHT, ops), s.bx, s.by, r)
+    indirect = match[w, M_INDIRECT]
+    no_goal = into * indirect
+    own = into * (1.0 - indirect) * _flag(team_of(int(match[w, M_TAKER])) * attacker < 0.0)
+    scored = attacker * (1.0 - indirect) * (1.0 - own)
+    counted = abs(scored)
+    match[w, M_SCORE_LEFT] = match[w, M_SCORE_LEFT] + (scored if scored > 0.0 else 0.0)
+    match[w, M_SCORE_RIGHT] = match[w, M_SCORE_RIGHT] + (-scored if scored < 0.0 else 0.0)
+    code = GOAL_LEFT if scored > 0.0 else GOAL_RIGHT
+    _start_mode_masked(ball, match, w, code, ball[w, B_X], ball[w, B_Y], r, counted)
     # a goal kick for the defenders: the right team defends +x
     defender = -(left - right)
     gx = (left - right) * GOAL_KICK_X
-    start_mode(ops, s, no_goal, _mode_code(defender, _GOAL_KICK_LEFT, _GOAL_KICK_RIGHT, ops), gx, 0.0 * gx, r)
-    if ops.any_positive(own):
-        cx, cy = corner_spot(pitch, r, 1.0, 1.0)
-        side = ops.unit_sign(s.by)
-        start_mode(ops, s, own, _mode_code(attacker, _CORNER_KICK_LEFT, _CORNER_KICK_RIGHT, ops), attacker * cx,
-                   side * cy, r)  # fmt: skip
+    code = GOAL_KICK_LEFT if defender > 0.0 else GOAL_KICK_RIGHT
+    _start_mode_masked(ball, match, w, code, gx, 0.0 * gx, r, no_goal)
+    if own > 0.0:
+        cx, cy = _corner_spot(fp)
+        code = CORNER_KICK_LEFT if attacker > 0.0 else CORNER_KICK_RIGHT
+        start_mode(ball, match, w, code, attacker * cx, _sign(ball[w, B_Y]) * cy, r)
     return scored, no_goal, own
 
 
-def check_out(ops: ArrayOps, s: MatchState, cfg: FullMatchConfig, in_play: Array) -> tuple[Array, Array, Array]:
-    """The ball left the pitch: ``(kick_in, corner, goal_kick)`` masks.
-
-    Over a touch line: kick-in for the team that did not touch last, on the touch line where
-    the ball left. Over a goal line (not a goal): a corner for the attackers if a defender
-    touched last, else a goal kick for the defenders. Call after :func:`check_goal`.
-    """
-    pitch, r = cfg.pitch, cfg.ball.radius
-    side = ops.to_float(over_touch_line(s.by, pitch, r)) * in_play
-    beyond_pos = ops.to_float(crossed_goal_line(s.bx, pitch, r, 1.0)) * in_play
-    beyond_neg = ops.to_float(crossed_goal_line(s.bx, pitch, r, -1.0)) * in_play
-    end = ops.clamp_max(beyond_pos + beyond_neg, 1.0)
+@register_jitable
+def check_out(ball, match, fp, w, play):
+    """The ball left the pitch (judged where ``play`` is 1.0; call after :func:`check_goal`):
+    over a touch line, a kick-in for the team that did not touch last; over a goal line, a
+    corner for the attackers if a defender touched last, else a goal kick. Nobody touched yet:
+    a goal kick, or a kick-in for the team whose half it is. Returns ``(kick_in, corner, goal_kick)``."""
+    r = fp[F_BALL_RADIUS]
+    hl = fp[F_HALF_LENGTH]
+    bx = ball[w, B_X]
+    side = _flag(abs(ball[w, B_Y]) > fp[F_HALF_WIDTH] + r) * play
+    beyond_pos = _flag(_crossed_goal_line(bx, fp, 1.0)) * play
+    beyond_neg = _flag(_crossed_goal_line(bx, fp, -1.0)) * play
+    end = beyond_pos + beyond_neg  # 0 or 1: the ball is beyond one goal line at most
     side = side * (1.0 - end)
-    if not ops.any_positive(side + end):
+    if side + end <= 0.0:
         return side, side, side
-    last = s.last_team
-    # nobody touched yet (a drop ball rolled out): a goal kick, or a kick-in for the team whose half it is
     attack = beyond_pos - beyond_neg  # +1: the goal line at +x (the right team defends it)
-    last = last + (1.0 - ops.abs(last)) * (attack * end + ops.unit_sign(s.bx) * side)
-    # kick-in: for the other team, on the touch line
-    kx = ops.clip(s.bx, -(pitch.half_length - r), pitch.half_length - r)
-    ky = ops.unit_sign(s.by) * (pitch.half_width - r)
-    start_mode(ops, s, side, _mode_code(-last, _KICK_IN_LEFT, _KICK_IN_RIGHT, ops), kx, ky, r)
-    # goal line: the attacker of that end touched last -> goal kick, else corner
-    attacker_last = end * ops.to_float(last * attack > 0)
+    last = match[w, M_LAST_TEAM]
+    last = last + (1.0 - abs(last)) * (attack * end + _sign(bx) * side)
+    kx = -(hl - r) if bx < -(hl - r) else (hl - r if bx > hl - r else bx)
+    ky = _sign(ball[w, B_Y]) * (fp[F_HALF_WIDTH] - r)
+    code = KICK_IN_LEFT if -last > 0.0 else KICK_IN_RIGHT
+    _start_mode_masked(ball, match, w, code, kx, ky, r, side)
+    attacker_last = end * _flag(last * attack > 0.0)
     corner = end * (1.0 - attacker_last)
-    cx, cy = corner_spot(pitch, r, 1.0, 1.0)
-    csx = attack * cx
-    csy = ops.unit_sign(s.by) * cy
-    start_mode(ops, s, corner, _mode_code(attack, _CORNER_KICK_LEFT, _CORNER_KICK_RIGHT, ops), csx, csy, r)
-    start_mode(ops, s, attacker_last, _mode_code(-attack, _GOAL_KICK_LEFT, _GOAL_KICK_RIGHT, ops),
-               attack * GOAL_KICK_X, 0.0 * attack, r)  # fmt: skip
+    cx, cy = _corner_spot(fp)
+    code = CORNER_KICK_LEFT if attack > 0.0 else CORNER_KICK_RIGHT
+    _start_mode_masked(ball, match, w, code, attack * cx, _sign(ball[w, B_Y]) * cy, r, corner)
+    code = GOAL_KICK_LEFT if -attack > 0.0 else GOAL_KICK_RIGHT
+    _start_mode_masked(ball, match, w, code, attack * GOAL_KICK_X, 0.0 * attack, r, attacker_last)
     return side, corner, attacker_last
 
 
-def clear_set_play(ops: ArrayOps, s: MatchState, t: RuleTables, cfg: FullMatchConfig) -> None:
-    """Keep players where a set play puts them.
+@register_jitable
+def _close(players, ball, w, p, opponent):
+    """1.0 where player ``p`` is an ``opponent`` (1.0) of the set play closer than 2 m to the ball."""
+    dx = players[w, p, P_X] - ball[w, B_X]
+    dy = players[w, p, P_Y] - ball[w, B_Y]
+    return opponent * _flag(math.sqrt(dx * dx + dy * dy) < FREE_KICK_DISTANCE)
 
-    At a kick-in, corner, goal kick or free kick, opponents closer than 2 m to the ball are
-    moved to 2.5 m from it; at a goal kick they are also kept out of the kicking team's
-    penalty area. At a kick-off everybody stays in their own half and the other team
-    outside the centre circle.
-    """
-    set_play = t.is_set_play[s.mode]
-    if not ops.any_positive(set_play):
+
+@register_jitable
+def _in_circle(players, ball, w, p, opponent):
+    """1.0 where player ``p`` is an ``opponent`` (1.0) of the kick-off inside the centre circle."""
+    dx = players[w, p, P_X] - ball[w, B_X]
+    dy = players[w, p, P_Y] - ball[w, B_Y]
+    return opponent * _flag(dx * dx + dy * dy < FREE_KICK_DISTANCE**2)
+
+
+@register_jitable
+def clear_set_play(players, ball, match, fp, w):
+    """Keep players where a set play puts them: opponents closer than 2 m to the ball moved to
+    2.5 m from it (one exactly on it steps back toward its own goal); at a goal kick also out of
+    the kicking team's penalty area; at a kick-off everybody in their own half and the other
+    team outside the centre circle."""
+    mode = match[w, M_MODE]
+    set_play = is_set_play(mode)
+    if set_play <= 0.0:
         return
-    mode_team = t.mode_team[s.mode]
-    opponent = ops.to_float(t.team_col * mode_team < 0) * set_play  # (22, B)
-    kick_off = ops.to_float(s.mode == _KICK_OFF_LEFT) + ops.to_float(s.mode == _KICK_OFF_RIGHT)
-    dx, dy = s.x - s.bx, s.y - s.by
-    d = ops.sqrt(dx * dx + dy * dy)
-    close = opponent * ops.to_float(d < FREE_KICK_DISTANCE)
-    if ops.any_positive(close):
-        safe = ops.clamp_min(d, 1e-6)
-        # a player exactly on the ball steps back toward its own goal
-        ux = dx / safe * ops.to_float(d > 1e-6) - t.team_col * ops.to_float(d <= 1e-6)
-        uy = dy / safe * ops.to_float(d > 1e-6)
-        s.x = s.x + close * (s.bx + FREE_KICK_MOVE_DISTANCE * ux - s.x)
-        s.y = s.y + close * (s.by + FREE_KICK_MOVE_DISTANCE * uy - s.y)
-    goal_kick = ops.to_float(s.mode == _GOAL_KICK_LEFT) + ops.to_float(s.mode == _GOAL_KICK_RIGHT)
-    if ops.any_positive(goal_kick):
-        pitch = cfg.pitch
+    mt = mode_team(mode)
+    kicking_off = _flag(mode == KICK_OFF_LEFT) + _flag(mode == KICK_OFF_RIGHT)
+    bx, by = ball[w, B_X], ball[w, B_Y]
+    close = 0.0
+    for p in range(NUM_PLAYERS):
+        close += _close(players, ball, w, p, _flag(_side(p) * mt < 0.0) * set_play)
+    if close > 0.0:
+        for p in range(NUM_PLAYERS):
+            side = _side(p)
+            c = _close(players, ball, w, p, _flag(side * mt < 0.0) * set_play)
+            dx = players[w, p, P_X] - bx
+            dy = players[w, p, P_Y] - by
+            d = math.sqrt(dx * dx + dy * dy)
+            safe = d if d > 1e-6 else 1e-6
+            ux = dx / safe * _flag(d > 1e-6) - side * _flag(d <= 1e-6)
+            uy = dy / safe * _flag(d > 1e-6)
+            players[w, p, P_X] = players[w, p, P_X] + c * (bx + FREE_KICK_MOVE_DISTANCE * ux - players[w, p, P_X])
+            players[w, p, P_Y] = players[w, p, P_Y] + c * (by + FREE_KICK_MOVE_DISTANCE * uy - players[w, p, P_Y])
+    if _is_goal_kick(mode) > 0.0:
         # the kicking team's own area is at x = -mode_team * L/2
-        inside = opponent * goal_kick * ops.to_float(in_penalty_area(s.x, s.y, pitch, -mode_team))
-        edge = -mode_team * (pitch.half_length - pitch.penalty_depth - 0.5)
-        s.x = s.x + inside * (edge - s.x)
-    if ops.any_positive(kick_off):
-        wrong_half = ops.to_float(s.x * t.team_col > 0.0) * kick_off  # own half: x <= 0 for the left team
-        s.x = s.x * (1.0 - wrong_half)
-        dx, dy = s.x - s.bx, s.y - s.by  # after the move to the own half
-        circle = opponent * kick_off * ops.to_float(dx * dx + dy * dy < FREE_KICK_DISTANCE**2)
-        if ops.any_positive(circle):
-            s.x = s.x + circle * (-t.team_col * FREE_KICK_MOVE_DISTANCE - s.x)
-            s.y = s.y * (1.0 - circle)
+        edge = -mt * (fp[F_HALF_LENGTH] - fp[F_PENALTY_DEPTH] - 0.5)
+        for p in range(NUM_PLAYERS):
+            x = players[w, p, P_X]
+            inside = _flag(_side(p) * mt < 0.0) * set_play * _flag(in_penalty_area(x, players[w, p, P_Y], fp, -mt))
+            players[w, p, P_X] = x + inside * (edge - x)
+    if kicking_off > 0.0:
+        circle = 0.0
+        for p in range(NUM_PLAYERS):
+            side = _side(p)
+            wrong_half = _flag(players[w, p, P_X] * side > 0.0) * kicking_off  # own half: x <= 0 for the left
+            players[w, p, P_X] = players[w, p, P_X] * (1.0 - wrong_half)
+            circle += _in_circle(players, ball, w, p, _flag(side * mt < 0.0) * set_play * kicking_off)
+        if circle > 0.0:
+            for p in range(NUM_PLAYERS):
+                side = _side(p)
+                c = _in_circle(players, ball, w, p, _flag(side * mt < 0.0) * set_play * kicking_off)
+                players[w, p, P_X] = players[w, p, P_X] + c * (-side * FREE_KICK_MOVE_DISTANCE - players[w, p, P_X])
+                players[w, p, P_Y] = players[w, p, P_Y] * (1.0 - c)
 
 
-def check_illegal_defence(ops: ArrayOps, s: MatchState, t: RuleTables, cfg: FullMatchConfig) -> Array:
+@register_jitable
+def _inside_own_area(players, fp, w, p):
+    """1.0 where player ``p`` stands in its own penalty area."""
+    return _flag(in_penalty_area(players[w, p, P_X], players[w, p, P_Y], fp, -_side(p)))
+
+
+@register_jitable
+def _too_many(players, fp, ip, w, side):
+    """1.0 where more than ``max_in_own_area`` players of ``side`` (0 left, 1 right) are in their own area."""
+    count = 0.0
+    for p in range(side * TEAM_SIZE, (side + 1) * TEAM_SIZE):
+        count += _inside_own_area(players, fp, w, p)
+    return _flag(count > ip[IP_MAX_IN_AREA])
+
+
+@register_jitable
+def check_illegal_defence(players, fp, ip, w):
     """More than ``max_in_own_area`` players of a team in their own penalty area: the field
-    players who just entered are moved out, 0.4 m outside the area's front line. Returns the
-    number of players moved per world."""
-    pitch = cfg.pitch
-    inside = ops.to_float(in_penalty_area(s.x, s.y, pitch, -t.team_col))  # own area
-    over_left = ops.to_float(inside[:TEAM_SIZE].sum(0) > cfg.max_in_own_area)
-    over_right = ops.to_float(inside[TEAM_SIZE:].sum(0) > cfg.max_in_own_area)
-    left_rows = ops.to_float(t.team_col > 0)
-    over = left_rows * over_left + (1.0 - left_rows) * over_right  # (22, B)
-    entered = over * inside * (1.0 - s.in_area)
-    moved = entered * (1.0 - t.goalie)
-    keeper_entered = entered * t.goalie
-    if ops.any_positive(keeper_entered):
-        # the goalkeeper was the one too many: the field player farthest from the goal goes
-        far = inside * (1.0 - t.goalie) * ops.abs(s.x + t.team_col * pitch.half_length)
-        for rows in (slice(0, TEAM_SIZE), slice(TEAM_SIZE, 2 * TEAM_SIZE)):
-            need = keeper_entered[rows].sum(0) * ops.to_float(moved[rows].sum(0) == 0.0)
-            pick = ops.to_float(row_index(ops, far[rows]) == far[rows].argmax(0)) * need
-            moved[rows] = moved[rows] + pick * inside[rows]
-    if ops.any_positive(moved):
-        edge = -t.team_col * (pitch.half_length - pitch.penalty_depth - ILLEGAL_DEFENCE_MARGIN)
-        s.x = s.x + moved * (edge - s.x)
-        inside = inside * (1.0 - moved)
-    s.in_area = inside
-    return moved.sum(0)
+    players who just entered are moved out, 0.4 m outside the area's front line (the
+    goalkeeper the one too many: the field player farthest from the goal instead). Updates
+    ``P_IN_AREA``; returns the number of players moved."""
+    hl = fp[F_HALF_LENGTH]
+    over_left = _too_many(players, fp, ip, w, 0)
+    over_right = _too_many(players, fp, ip, w, 1)
+    # per team: field players who entered, whether the keeper did, and the one to move instead
+    picks_left = -1
+    picks_right = -1
+    for team in range(2):
+        over = over_left if team == 0 else over_right
+        field_moved = 0.0
+        keeper = team * TEAM_SIZE
+        keeper_entered = over * _inside_own_area(players, fp, w, keeper) * (1.0 - players[w, keeper, P_IN_AREA])
+        for p in range(keeper + 1, keeper + TEAM_SIZE):
+            field_moved += over * _inside_own_area(players, fp, w, p) * (1.0 - players[w, p, P_IN_AREA])
+        need = keeper_entered * _flag(field_moved == 0.0)
+        if need > 0.0:
+            # argmax of inside * (1 - goalie) * |x + side * L/2| over the team (first among equals)
+            best = keeper
+            best_far = 0.0
+            for p in range(keeper, keeper + TEAM_SIZE):
+                far = _inside_own_area(players, fp, w, p) * (1.0 - _goalie(p)) * abs(players[w, p, P_X] + _side(p) * hl)
+                if far > best_far:
+                    best, best_far = p, far
+            if team == 0:
+                picks_left = best
+            else:
+                picks_right = best
+    total = 0.0
+    for p in range(NUM_PLAYERS):
+        over = over_left if p < TEAM_SIZE else over_right
+        inside = _inside_own_area(players, fp, w, p)
+        moved = over * inside * (1.0 - players[w, p, P_IN_AREA]) * (1.0 - _goalie(p))
+        moved = moved + (_flag(p == picks_left) + _flag(p == picks_right)) * inside
+        total += moved
+    edge = fp[F_HALF_LENGTH] - fp[F_PENALTY_DEPTH] - ILLEGAL_DEFENCE_MARGIN
+    for p in range(NUM_PLAYERS):
+        over = over_left if p < TEAM_SIZE else over_right
+        inside = _inside_own_area(players, fp, w, p)
+        moved = over * inside * (1.0 - players[w, p, P_IN_AREA]) * (1.0 - _goalie(p))
+        moved = moved + (_flag(p == picks_left) + _flag(p == picks_right)) * inside
+        if total > 0.0:
+            x = players[w, p, P_X]
+            players[w, p, P_X] = x + moved * (-_side(p) * edge - x)
+            inside = inside * (1.0 - moved)
+        players[w, p, P_IN_AREA] = inside
+    return total
 
 
-def row_index(ops: ArrayOps, like: Array) -> Array:
-    """Row indices ``(n, 1)`` of an ``(n, B)`` array, on its backend."""
-    n = like.shape[0]
-    xp = ops.xp
-    return (xp.arange(n) if ops.name == "numpy" else xp.arange(n, device=like.device)).reshape(n, 1)
-
-
-def check_fallen(ops: ArrayOps, s: MatchState, t: RuleTables, cfg: FullMatchConfig) -> Array:
+@register_jitable
+def check_fallen(players, ball, fp, w):
     """Players lying longer than ``fallen_foul_s`` (goalkeepers ``goalie_fallen_foul_s``) are
     beamed off the pitch beside their own half, on the side away from the ball, and stand up
-    there (the league's enforceable-foul position ``(0.6 (7 - unum), W/2 + 0.5)``). Returns
-    the number of players moved per world."""
-    limit = cfg.fallen_foul_s + (cfg.goalie_fallen_foul_s - cfg.fallen_foul_s) * t.goalie
-    foul = ops.to_float(s.down_time > limit)
-    if not ops.any_positive(foul):
-        return foul.sum(0)
-    bx = -t.team_col * 0.6 * (7.0 - t.unum)
-    by = -ops.unit_sign(s.by) * (cfg.pitch.half_width + 0.5)
-    keep = 1.0 - foul
-    s.x = s.x * keep + bx * foul
-    s.y = s.y * keep + by * foul
-    s.down, s.down_time = s.down * keep, s.down_time * keep
-    s.vx, s.vy = s.vx * keep, s.vy * keep
-    return foul.sum(0)
+    there (the league's foul position ``(0.6 (7 - unum), W/2 + 0.5)``). Returns the number moved."""
+    limit = fp[F_FALLEN_FOUL]
+    keeper_limit = fp[F_FALLEN_FOUL] + (fp[F_GOALIE_FALLEN_FOUL] - fp[F_FALLEN_FOUL]) * 1.0
+    count = 0.0
+    for p in range(NUM_PLAYERS):
+        count += _flag(players[w, p, P_DOWN_TIME] > (keeper_limit if _goalie(p) > 0.0 else limit))
+    if count <= 0.0:
+        return count
+    by = -_sign(ball[w, B_Y]) * (fp[F_HALF_WIDTH] + 0.5)
+    for p in range(NUM_PLAYERS):
+        foul = _flag(players[w, p, P_DOWN_TIME] > (keeper_limit if _goalie(p) > 0.0 else limit))
+        keep = 1.0 - foul
+        bx = -_side(p) * 0.6 * (7.0 - (p % TEAM_SIZE + 1))
+        players[w, p, P_X] = players[w, p, P_X] * keep + bx * foul
+        players[w, p, P_Y] = players[w, p, P_Y] * keep + by * foul
+        for f in (P_DOWN, P_DOWN_TIME, P_VX, P_VY):
+            players[w, p, f] = players[w, p, f] * keep
+    return count
 
 
-def check_drop_ball(ops: ArrayOps, s: MatchState, t: RuleTables, cfg: FullMatchConfig) -> Array:
+@register_jitable
+def check_drop_ball(ball, match, fp, w):
     """A set play still on after ``drop_ball_s`` (nobody took it, or a goal kick whose ball never
-    left the area): the ball is dropped where it is (play on)."""
-    drop = t.is_set_play[s.mode] * ops.to_float(s.mode_time >= cfg.drop_ball_s)
-    if ops.any_positive(drop):
-        start_mode(ops, s, drop, _PLAY_ON, s.bx, s.by, cfg.ball.radius)
+    left the area): the ball is dropped where it is (play on). Returns 1.0 on a drop."""
+    drop = is_set_play(match[w, M_MODE]) * _flag(match[w, M_MODE_TIME] >= fp[F_DROP_BALL])
+    if drop > 0.0:
+        start_mode(ball, match, w, PLAY_ON, ball[w, B_X], ball[w, B_Y], fp[F_BALL_RADIUS])
     return drop
 
 
-def check_time(ops: ArrayOps, s: MatchState, t: RuleTables, cfg: FullMatchConfig) -> tuple[Array, Array, Array]:
-    """Goal pauses, half time and the end: ``(kick_off_after_goal, half_time, game_over)`` masks.
+@register_jitable
+def check_time(players, ball, match, fp, w):
+    """Goal pauses, half time and the end. Returns ``(kick_off_after_goal, half_time, game_over)``.
 
-    After a goal the game pauses ``goal_pause_s`` and the team that conceded kicks off. At
-    half time the teams change ends and the team that did not kick off the first half kicks
-    off; at the end of the second half the game is over.
-    """
-    goal_mode = ops.to_float(s.mode == _GOAL_LEFT) + ops.to_float(s.mode == _GOAL_RIGHT)
-    resume = goal_mode * ops.to_float(s.mode_time >= cfg.goal_pause_s)
-    over = ops.to_float(s.time >= 2.0 * cfg.half_time_s - 1e-6) * ops.to_float(s.mode != _GAME_OVER)
-    half = ops.to_float(s.time >= cfg.half_time_s - 1e-6) * (1.0 - s.second_half) * (1.0 - over)
+    ``goal_pause_s`` after a goal the team that conceded kicks off; at half time the teams change
+    ends (``M_SECOND_HALF``) and the team that did not kick off the first half kicks off; at the
+    end of the second half the game is over."""
+    mode = match[w, M_MODE]
+    ht = fp[F_HALF_TIME]
+    time = match[w, M_TIME]
+    goal_mode = _flag(mode == GOAL_LEFT) + _flag(mode == GOAL_RIGHT)
+    resume = goal_mode * _flag(match[w, M_MODE_TIME] >= fp[F_GOAL_PAUSE])
+    over = _flag(time >= 2.0 * ht - 1e-6) * _flag(mode != GAME_OVER)
+    half = _flag(time >= ht - 1e-6) * (1.0 - match[w, M_SECOND_HALF]) * (1.0 - over)
     resume = resume * (1.0 - half) * (1.0 - over)
-    if ops.any_positive(resume):
-        conceded = ops.where(s.mode == _GOAL_LEFT, -1.0, 1.0)
-        kick_off(ops, s, t, resume, conceded, cfg.ball.radius)
-    if ops.any_positive(half):
-        s.second_half = s.second_half + half
-        kick_off(ops, s, t, half, -s.first_kick_off, cfg.ball.radius)
-    if ops.any_positive(over):
-        start_mode(ops, s, over, _GAME_OVER, s.bx, s.by, cfg.ball.radius)
+    if resume > 0.0:
+        kick_off(players, ball, match, fp, w, -1.0 if mode == GOAL_LEFT else 1.0)
+    if half > 0.0:
+        match[w, M_SECOND_HALF] = match[w, M_SECOND_HALF] + half
+        kick_off(players, ball, match, fp, w, -match[w, M_FIRST_KICK_OFF])
+    if over > 0.0:
+        start_mode(ball, match, w, GAME_OVER, ball[w, B_X], ball[w, B_Y], fp[F_BALL_RADIUS])
     return resume, half, over
 
 
-def referee_cycle(
-    ops: ArrayOps, s: MatchState, t: RuleTables, toucher: Array, cfg: FullMatchConfig
-) -> tuple[Array, dict[str, Array]]:
-    """One cycle of the referee after the physics. Returns ``(scored, events)``: ``scored``
-    ``(B,)`` +1 where the left team scored, -1 the right; ``events`` the masks or counts of
-    this cycle's rule events (names in :data:`~.state.EVENTS`).
+@register_jitable
+def _count(events, match, w, e, value):
+    events[w, e] += value
+    match[w, M_EVENTS + e] += value
 
-    Rules that cannot act in any world this cycle are skipped (no touch, every world in play
-    on, the ball inside the pitch, nobody near a penalty area or lying long): on one world
-    most cycles need only a few checks.
-    """
-    pitch, r = cfg.pitch, cfg.ball.radius
-    zero = s.bx * 0.0
-    events = dict.fromkeys(EVENTS, zero)
-    special = ops.any_positive(ops.to_float(s.mode != _PLAY_ON))  # some world is not in play on
+
+@register_jitable
+def referee_cycle(players, ball, match, fp, ip, w, toucher, events):
+    """One cycle of the referee of world ``w`` after the physics, ``toucher`` the player who
+    touched the ball (-1 nobody). Adds this cycle's rule events to ``events[w]`` (the step's
+    counts) and to ``match[w, M_EVENTS:]`` (the match's). Returns +1.0 where the left team
+    scored, -1.0 the right, else 0.0.
+
+    The clocks advance, the before-kick-off world kicks off, a touch is judged (the taker's
+    second touch, the set play taken), possession counts, a pinned ball is held at its spot,
+    goals and balls out are restarted, a goal kick plays on once the ball leaves the area, set
+    plays are dropped or cleared, then the penalty areas, the fallen players and the clock.
+    Rules that cannot act (play on, the ball inside the pitch, nobody near a penalty area or
+    lying long) are skipped as in the reference's one-world run."""
+    r = fp[F_BALL_RADIUS]
+    hl = fp[F_HALF_LENGTH]
+    mode = match[w, M_MODE]
+    special = mode != PLAY_ON
+    kicked_off = 0.0
     if special:
-        before = ops.to_float(s.mode == _BEFORE_KICK_OFF)
-        s.play_cycles = s.play_cycles + ((s.mode != _BEFORE_KICK_OFF) & (s.mode != _GAME_OVER))
-        if ops.any_positive(before):
-            kick_off(ops, s, t, before, s.first_kick_off, r)
-            events["kick_off"] = before
+        if mode != BEFORE_KICK_OFF and mode != GAME_OVER:
+            match[w, M_PLAY_CYCLES] += 1.0
+        if mode == BEFORE_KICK_OFF:
+            kick_off(players, ball, match, fp, w, match[w, M_FIRST_KICK_OFF])
+            kicked_off = 1.0
     else:
-        s.play_cycles = s.play_cycles + 1
-    s.time = ops.to_float(s.play_cycles) * DT
-    s.mode_time = s.mode_time + DT
-    s.since_touch = s.since_touch + DT
-    s.cycles = s.cycles + 1
+        match[w, M_PLAY_CYCLES] += 1.0
+    match[w, M_TIME] = match[w, M_PLAY_CYCLES] * DT
+    match[w, M_MODE_TIME] += DT
+    match[w, M_SINCE_TOUCH] += DT
+    match[w, M_CYCLES] += 1.0
 
-    if ops.any_positive(ops.to_float(toucher >= 0)):
-        free_kick = check_double_touch(ops, s, t, toucher, cfg)
-        events["free_kick"] = free_kick
-        register_touch(ops, s, t, ops.where(free_kick > 0, -1, toucher))
-        special = special or ops.any_positive(free_kick)
+    free_kick = 0.0
+    if toucher >= 0:
+        free_kick = check_double_touch(ball, match, fp, w, toucher)
+        register_touch(match, w, -1 if free_kick > 0.0 else toucher)
+        special = special or free_kick > 0.0
     # possession: seconds of play with each team the last to touch the ball
-    on = ops.to_float(s.mode == _PLAY_ON) * DT if special else DT
-    s.possession_left = s.possession_left + on * ops.to_float(s.last_team > 0)
-    s.possession_right = s.possession_right + on * ops.to_float(s.last_team < 0)
+    on = _flag(match[w, M_MODE] == PLAY_ON) * DT if special else DT
+    match[w, M_POSSESSION_LEFT] += on * _flag(match[w, M_LAST_TEAM] > 0.0)
+    match[w, M_POSSESSION_RIGHT] += on * _flag(match[w, M_LAST_TEAM] < 0.0)
 
-    if special:
+    if special and is_pinned(match[w, M_MODE]) * _flag(match[w, M_MODE_TIME] < fp[F_PIN]) > 0.0:
         # the ball is held at a pinned set play's spot
-        pinned = t.is_pinned[s.mode] * ops.to_float(s.mode_time < cfg.set_play_pin_s)
-        if ops.any_positive(pinned):
-            keep = 1.0 - pinned
-            s.bx, s.by = s.bx * keep + s.spot_x * pinned, s.by * keep + s.spot_y * pinned
-            s.bz = s.bz * keep + r * pinned
-            for name in ("bvx", "bvy", "bvz", "bwx", "bwy"):
-                setattr(s, name, getattr(s, name) * keep)
-    outside = ops.any_positive(ops.abs(s.bx) - (pitch.half_length + r)) or ops.any_positive(
-        ops.abs(s.by) - (pitch.half_width + r)
-    )
-    scored = zero
-    if outside:
-        in_play = t.in_play[s.mode]
-        scored, no_goal, own = check_goal(ops, s, t, cfg, in_play)
-        in_play = t.in_play[s.mode]  # a goal ends play
-        kick_in, corner, goal_kick = check_out(ops, s, cfg, in_play)
-        events.update(goal=ops.abs(scored), no_goal_indirect=no_goal, no_goal_own=own, kick_in=kick_in,
-                      corner_kick=corner + own, goal_kick=goal_kick + no_goal)  # fmt: skip
+        ball[w, B_X] = ball[w, B_X] * 0.0 + match[w, M_SPOT_X]
+        ball[w, B_Y] = ball[w, B_Y] * 0.0 + match[w, M_SPOT_Y]
+        ball[w, B_Z] = ball[w, B_Z] * 0.0 + r
+        for f in (B_VX, B_VY, B_VZ, B_WX, B_WY):
+            ball[w, f] = ball[w, f] * 0.0
+    scored = 0.0
+    if abs(ball[w, B_X]) - (hl + r) > 0.0 or abs(ball[w, B_Y]) - (fp[F_HALF_WIDTH] + r) > 0.0:
+        scored, no_goal, own = check_goal(ball, match, fp, w, in_play(match[w, M_MODE]))
+        kick_in, corner, goal_kick = check_out(ball, match, fp, w, in_play(match[w, M_MODE]))  # a goal ends play
+        _count(events, match, w, E_GOAL, abs(scored))
+        _count(events, match, w, E_NO_GOAL_INDIRECT, no_goal)
+        _count(events, match, w, E_NO_GOAL_OWN, own)
+        _count(events, match, w, E_KICK_IN, kick_in)
+        _count(events, match, w, E_CORNER_KICK, corner + own)
+        _count(events, match, w, E_GOAL_KICK, goal_kick + no_goal)
         special = True
     if special:
-        goal_kick_done = (
-            (ops.to_float(s.mode == _GOAL_KICK_LEFT) + ops.to_float(s.mode == _GOAL_KICK_RIGHT))
-            * ops.to_float(s.taker >= 0)
-            * (1.0 - ops.to_float(in_penalty_area(s.bx, s.by, pitch, 1.0)))
-            * (1.0 - ops.to_float(in_penalty_area(s.bx, s.by, pitch, -1.0)))
-        )
-        if ops.any_positive(goal_kick_done):
-            s.mode = ops.where(goal_kick_done > 0, _PLAY_ON, s.mode)
-            s.mode_time = s.mode_time * (1.0 - goal_kick_done)
-        events["drop_ball"] = check_drop_ball(ops, s, t, cfg)
-        clear_set_play(ops, s, t, cfg)
-    if ops.any_positive(ops.abs(s.x) - (pitch.half_length - pitch.penalty_depth)):
-        events["illegal_defence"] = check_illegal_defence(ops, s, t, cfg)
+        mode = match[w, M_MODE]
+        if _is_goal_kick(mode) > 0.0 and match[w, M_TAKER] >= 0.0 and _ball_in_an_area(ball, fp, w) == 0.0:
+            match[w, M_MODE] = PLAY_ON
+            match[w, M_MODE_TIME] = match[w, M_MODE_TIME] * 0.0
+        _count(events, match, w, E_DROP_BALL, check_drop_ball(ball, match, fp, w))
+        clear_set_play(players, ball, match, fp, w)
+    near_area = False
+    for p in range(NUM_PLAYERS):
+        if abs(players[w, p, P_X]) - (hl - fp[F_PENALTY_DEPTH]) > 0.0:
+            near_area = True
+    if near_area:
+        _count(events, match, w, E_ILLEGAL_DEFENCE, check_illegal_defence(players, fp, ip, w))
     else:
-        s.in_area = s.x * 0.0  # nobody is near a penalty area
-    if ops.any_positive(s.down_time - cfg.fallen_foul_s):
-        events["fallen_foul"] = check_fallen(ops, s, t, cfg)
-    if special or ops.any_positive(s.time - (cfg.half_time_s - 1e-6)):
-        resume, half, over = check_time(ops, s, t, cfg)
-        events.update(kick_off=events["kick_off"] + resume + half, half_time=half, game_over=over)
-    for name, value in events.items():
-        if value is not zero:
-            s.events[name] = s.events[name] + value
-    return scored, events
+        for p in range(NUM_PLAYERS):
+            players[w, p, P_IN_AREA] = players[w, p, P_X] * 0.0  # nobody is near a penalty area
+    lying_long = False
+    for p in range(NUM_PLAYERS):
+        if players[w, p, P_DOWN_TIME] - fp[F_FALLEN_FOUL] > 0.0:
+            lying_long = True
+    if lying_long:
+        _count(events, match, w, E_FALLEN_FOUL, check_fallen(players, ball, fp, w))
+    if special or match[w, M_TIME] - (fp[F_HALF_TIME] - 1e-6) > 0.0:
+        resume, half, over = check_time(players, ball, match, fp, w)
+        kicked_off += resume + half
+        _count(events, match, w, E_HALF_TIME, half)
+        _count(events, match, w, E_GAME_OVER, over)
+    _count(events, match, w, E_KICK_OFF, kicked_off)
+    _count(events, match, w, E_FREE_KICK, free_kick)
+    return scored
+
+
+@register_jitable
+def reset_world(players, intents, ball, match, fp, w, toss):
+    """A new match in world ``w`` (``FullMatchSimulation.reset``): everything zeroed (statistics and
+    event counts too), nobody the last toucher or taker, the first kick-off by coin toss (``toss``
+    a uniform draw in [0, 1): left at most 0.5), the kick-off formation, BeforeKickOff, and every
+    player's intent to stand where it is."""
+    for p in range(NUM_PLAYERS):
+        for f in range(N_PLAYER_FIELDS):
+            players[w, p, f] = 0.0
+    for f in range(N_BALL_FIELDS):
+        ball[w, f] = 0.0
+    for f in range(N_MATCH_FIELDS):
+        match[w, f] = 0.0
+    ball[w, B_Z] = fp[F_BALL_RADIUS]
+    match[w, M_LAST_PLAYER] = -1.0
+    match[w, M_TAKER] = -1.0
+    match[w, M_FIRST_KICK_OFF] = (1.0 if toss <= 0.5 else -1.0) + 0.0
+    kick_off(players, ball, match, fp, w, match[w, M_FIRST_KICK_OFF])
+    match[w, M_MODE] = BEFORE_KICK_OFF
+    for p in range(NUM_PLAYERS):
+        for f in range(N_INTENT_FIELDS):
+            intents[w, p, f] = 0.0
+        intents[w, p, IT_TX] = players[w, p, P_X]
+        intents[w, p, IT_TY] = players[w, p, P_Y]
+        intents[w, p, IT_TH] = players[w, p, P_H]

@@ -9,12 +9,12 @@ players long and flat; the ball grows with its height; the score is written abov
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
 from ..engine.render import Canvas, draw_pitch, oriented_box
 from .config import TEAM_SIZE, FullMatchConfig
-from .state import MatchState
 
 __all__ = ["MatchRenderer"]
 
@@ -28,7 +28,7 @@ FRONT = (15, 15, 15)
 
 
 class MatchRenderer:
-    """Draws one world of a :class:`~.state.MatchState` as an RGB image."""
+    """Draws one world of a full match (:attr:`.simulation.FullMatchSimulation.state`) as an RGB image."""
 
     def __init__(self, cfg: FullMatchConfig, pixels_per_metre: int = 24):
         self.cfg = cfg
@@ -39,7 +39,7 @@ class MatchRenderer:
                                   (y0, y1))  # fmt: skip
         draw_pitch(self._background, p, 0.08, FIELD, LINES, OUTSIDE)
 
-    def frame(self, state: MatchState, world: int) -> np.ndarray:
+    def frame(self, state: Any, world: int) -> np.ndarray:
         """An ``(H, W, 3)`` uint8 image of world ``world``."""
         w = state.world(world)
         turn = -1.0 if w["second_half"] > 0 else 1.0

@@ -163,13 +163,12 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from ..engine.backend import numpy_ops
 from ..engine.batched import check_keywords
 from ..engine.parallel import SoccerParallelEnv
 from ..engine.validation import check_action_keys, check_choice, check_finite_number, check_max_cycles, check_seed
+from .agents import STATE_SIZE
 from .config import TEAM_SIZE, FullMatchConfig, PlayMode
-from .full_match import MODE_NAMES, MatchViews
-from .observations import STATE_SIZE
+from .full_match import BALL_SAMPLE_CYCLES, MODE_NAMES, MatchViews, trace_capacity
 from .setplays.artefact import SetplayClustering, load_clustering
 from .setplays.casebase import CaseBase, Decision
 from .setplays.executor import OWNER_RADIUS, Outcome, SetplayExecutor, mode_name, situation
@@ -192,7 +191,6 @@ DECISION_MODES = (*_RESTARTS, "play_on")  # infos' decision_mode
 OBSERVATION_SIZE = 4 * TEAM_SIZE + 2 + 2 * len(_RESTARTS) + 1 + len(HORIZONTAL_ZONES) + len(VERTICAL_ZONES) + 2
 _GAME_OVER = int(PlayMode.GAME_OVER)
 _PLAY_ON = int(PlayMode.PLAY_ON)
-BALL_SAMPLE_CYCLES = 5
 WIN_WAIT_S = 2.0  # s: how long a team that won the ball in play has to bring it under control
 
 
@@ -250,9 +248,8 @@ class SetplaySelectionEnv(MatchViews, SoccerParallelEnv):
         )
         self.num_clusters = self.clustering.num_clusters
         self.config = FullMatchConfig(controlled=(), opponent=opponent, team=team, half_time_s=half_time_s)
-        self._ops = numpy_ops()
-        self._sim = FullMatchSimulation(self._ops, self.config, 1)
-        self._sim.trace_every = BALL_SAMPLE_CYCLES
+        self._sim = FullMatchSimulation(self.config, 1, trace_every=BALL_SAMPLE_CYCLES,
+                                        trace_capacity=trace_capacity(self.config))  # fmt: skip
         self._members = self.clustering.all_members()  # one pass: members(c) for every c is C x n
         self._labels = np.asarray(self.clustering.clusters)
         self._selectors = [_Selector(1, "left_selector"), _Selector(-1, "right_selector" if self_play else None)]
@@ -264,7 +261,7 @@ class SetplaySelectionEnv(MatchViews, SoccerParallelEnv):
         self.observation_spaces = {a: box for a in self.possible_agents}
         self.action_spaces = {a: spaces.Discrete(self.num_clusters) for a in self.possible_agents}
         self.state_space = spaces.Box(-1.0, 1.0, (STATE_SIZE,), np.float32)  # MatchViews.state()
-        self._rng = None
+        self._started = False
         self._renderer = None
         self._stats: dict[str, dict] = {}
         self._prev_last_team = 0.0
@@ -275,9 +272,10 @@ class SetplaySelectionEnv(MatchViews, SoccerParallelEnv):
     def reset(self, seed: int | None = None, options: dict | None = None):
         seed = check_seed(seed)
         self._reset_options(options, ())
-        if seed is not None or self._rng is None:
-            self._rng = self._ops.make_rng(seed)
-        self._sim.reset(self._rng)
+        if seed is not None or not self._started:
+            self._sim.seed(seed)
+        self._sim.reset()
+        self._started = True
         for side, ex in self._executors.items():
             ex.clear()
             if not self.keep_case_history:
@@ -370,7 +368,7 @@ class SetplaySelectionEnv(MatchViews, SoccerParallelEnv):
         while True:
             if int(s.mode[0]) == _GAME_OVER:
                 return True
-            sim.step(self._rng)
+            sim.step()
             s = sim.state
             for sel in self._selectors:
                 if sel.agent is not None and sel.running is not None:
@@ -522,7 +520,7 @@ class SetplaySelectionEnv(MatchViews, SoccerParallelEnv):
             }
             if done if final is None else final:
                 match = self._sim.statistics(0)
-                match["ball_positions"] = np.asarray(self._sim.ball_trace, dtype=np.float32).reshape(-1, 2)
+                match["ball_positions"] = self._sim.ball_trace(0)
                 match["result"] = "win" if ours > theirs else ("loss" if ours < theirs else "draw")
                 match["setplay_stats"] = copy.deepcopy(self._stats[sel.agent])
                 detail["match"] = match

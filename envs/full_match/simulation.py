@@ -1,11 +1,19 @@
-"""The full match as one simulation of ``B`` worlds: the code both APIs run.
+"""The full match behind both APIs: B matches in flat arrays, stepped by one kernel call.
 
-:class:`FullMatchSimulation` owns a :class:`~.state.MatchState` and steps it one 20 ms
-cycle at a time: the built-in teams decide (every ``reaction_cycles`` of their level), the
-learning players' actions replace the intents of their rows, the physics moves players and
-ball (:mod:`.physics`), and the referee applies the rules (:mod:`.referee`). The
-PettingZoo environment runs it with ``B = 1`` on NumPy; the batched environment with many
-worlds on NumPy or torch.
+:class:`FullMatchSimulation` owns the world arrays (:mod:`.layout`) and calls the compiled
+kernels (:mod:`.cycle`): one call per step advances every world (the built-in teams, the
+learning players' actions, physics, referee, rewards, automatic restarts, observations and
+action masks). The PettingZoo environment runs it with one world, the batched environment
+with thousands, threaded over worlds; neither adds rules of its own.
+
+Set-play selection rewrites the intents of the players in a play between a cycle's decisions
+and its physics (``intent_hooks``, Python callables taking the simulation): while any hook is
+registered a step runs cycle by cycle through :func:`.cycle.decide_range` and
+:func:`.cycle.move_range` and calls the hooks in between.
+
+``state`` and ``intents`` are views in the reference layout (a player quantity ``(22, B)``,
+a ball or match quantity ``(B,)``, e.g. ``sim.state.x[p, w]``): reads and item assignments go
+straight to the world arrays.
 """
 
 from __future__ import annotations
@@ -14,211 +22,269 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from ..engine.backend import ArrayOps
-from .actions import AgentFrames, action_masks, continuous_intents, discrete_intents
-from .config import AGENTS, TEAM_SIZE, FullMatchConfig, PlayMode
-from .observations import Observer, global_state
-from .physics import LOW_BALL_CLEARANCE, CycleDraws, Indices, kick_table, move_ball, move_players, player_params
-from .referee import RuleTables, ball_free, kick_off, referee_cycle
-from .state import EVENTS, NUM_PLAYERS, Intents, MatchState
-from .team import BuiltinTeam
+import numpy as np
+
+from ..engine.launch import check_num_threads, run_over_worlds
+from ..engine.rng import new_rng_state, random_seed, seeded_state
+from . import cycle as C
+from . import state as L
+from .agents import STATE_SIZE, global_state, observation_size
+from .config import NUM_MODES, FullMatchConfig
 
 __all__ = ["FullMatchSimulation", "StepResult", "REWARD_TERMS"]
 
-Array = Any
-_BEFORE_KICK_OFF = int(PlayMode.BEFORE_KICK_OFF)
-_GAME_OVER = int(PlayMode.GAME_OVER)
-_PLAY_ON = int(PlayMode.PLAY_ON)
 REWARD_TERMS = ("goal", "ball_progress")
+NUM_SKILLS = 16
+CONTINUOUS_SIZE = 6
 
 
 @dataclass
 class StepResult:
-    """What a step did, ``(B,)`` per world unless noted."""
+    """What one step of B worlds produced, batch first (views of the kernel's fresh arrays)."""
 
-    reward: Array  # (A, B)
-    terms: dict[str, Array]  # term -> (A, B)
-    scored: Array  # goals this step: + left, - right
-    events: dict[str, Array]  # event name -> count this step
-    done: Array  # 1 where the match is over
+    obs: np.ndarray  # (B, A, D) float32, after any automatic restart
+    final_obs: np.ndarray | None  # (B, A, D) float32: the observation the step ended on (automatic restarts only)
+    reward: np.ndarray  # (B, A) float32
+    terms: dict[str, np.ndarray]  # REWARD_TERMS -> (B, A) float32; they sum to reward
+    scored: np.ndarray  # (B,) goals this step: + left, - right
+    done: np.ndarray  # (B,) 1.0 where the match ended this step
+    events: np.ndarray  # (B, 13) each rule event's count this step (layout.EVENTS order)
+    masks: np.ndarray | None  # (B, A, 16) action masks (discrete actions), after any restart
+    final: np.ndarray  # (B, N_FINAL) statistics of the matches that ended this step (cycle.FINAL_FIELDS, events)
+
+
+class StateView:
+    """The match state in the reference layout, as views of the world arrays (see the module docs)."""
+
+    def __init__(self, sim: FullMatchSimulation):
+        views: dict[str, Any] = {}
+        for f, name in enumerate(L.PLAYER_FIELDS):
+            views[name] = sim.players[:, :, f].T
+        for f, name in enumerate(L.BALL_FIELDS):
+            views[name] = sim.ball[:, f]
+        for f, name in enumerate(L.MATCH_FIELDS):
+            views[name] = sim.match[:, f]
+        views["events"] = {e: sim.match[:, L.M_EVENTS + k] for k, e in enumerate(L.EVENTS)}
+        self.__dict__.update(views)
+        self._fields = tuple(views)
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        if name in getattr(self, "_fields", ()):  # rebinding would detach the view: write into it
+            self.__dict__[name][...] = value
+            return
+        object.__setattr__(self, name, value)
+
+    def world(self, w: int) -> dict[str, Any]:
+        """World ``w`` as a dict of NumPy arrays and numbers (rendering, recording, tests)."""
+        out: dict[str, Any] = {}
+        for name in self._fields:
+            v = self.__dict__[name]
+            out[name] = {e: float(c[w]) for e, c in v.items()} if name == "events" else np.array(v[..., w])
+        return out
+
+
+class IntentsView:
+    """The players' intents in the reference layout, ``(22, B)`` views (``sim.intents.tx[p, w]``)."""
+
+    def __init__(self, intents: np.ndarray):
+        for f, name in enumerate(L.INTENT_FIELDS):
+            self.__dict__[name] = intents[:, :, f].T
+
+
+class TeamView:
+    """One side's set-play marks: ``reserved`` ``(11, B)`` (players a play owns) and ``hands_off``
+    ``(B,)`` (a play of this side handles the ball), views of the world arrays."""
+
+    def __init__(self, sim: FullMatchSimulation, side: int):
+        self.side = 1 if side == 0 else -1
+        self.rows = range(0, 11) if side == 0 else range(11, 22)
+        self.reserved = sim.intents[:, self.rows.start : self.rows.stop, L.IT_RESERVED].T
+        self.hands_off = sim.match[:, L.M_HANDS_OFF_LEFT if side == 0 else L.M_HANDS_OFF_RIGHT]
 
 
 class FullMatchSimulation:
-    """``num_worlds`` matches stepped together (see the module docs)."""
+    """``num_worlds`` full matches with the learning players of ``cfg.controlled``.
 
-    def __init__(self, ops: ArrayOps, cfg: FullMatchConfig, num_worlds: int):
-        self.ops, self.cfg, self.num_worlds = ops, cfg, num_worlds
-        self.pp = player_params(ops, cfg)
-        self.kicks = kick_table(ops)
-        self.tables = RuleTables(ops)
-        self.idx = Indices.build(ops, num_worlds)
-        learning = tuple(AGENTS.index(a) for a in cfg.controlled)
-        self.teams = (
-            BuiltinTeam(ops, 1, cfg.levels[cfg.team], self.pp, cfg, learning),
-            BuiltinTeam(ops, -1, cfg.levels[cfg.opponent], self.pp, cfg, learning),
-        )
-        self.rows = list(learning)
-        # whether a side has built-in players at all (else its team never decides)
-        self._builtin = {t.side: any(r not in learning for r in range(t.rows.start, t.rows.stop)) for t in self.teams}
-        self.frames = AgentFrames(ops, self.rows) if self.rows else None
-        self.observer = Observer(ops, self.rows, cfg, self.kicks.reach) if self.rows else None
-        eye = ops.zeros((len(PlayMode), len(PlayMode)))
-        for i in range(len(PlayMode)):
-            eye[i, i] = 1.0
-        self._mode_onehot = eye
-        self.state = MatchState.zeros(ops, num_worlds)
-        self.intents = Intents.idle(ops, self.state)
-        self.cycle = 0
-        # one world's ball positions every trace_every cycles (the PettingZoo env's heat-map data)
-        self.trace_every = 0
-        self.ball_trace: list[tuple[float, float]] = []
-        # called every cycle after the built-in teams decided, before the physics: set plays
-        # (setplays.executor) rewrite the intents of the players in a play here
+    ``autoreset``: a finished match restarts in the same step (the batched API). ``num_threads``:
+    CPU threads that share the worlds of a step. ``trace_every``: every this many cycles the
+    ball's position is kept per world (heat maps), up to ``trace_capacity`` samples.
+    """
+
+    ARRAYS = ("players", "intents", "ball", "match", "rng", "trace")
+
+    def __init__(self, cfg: FullMatchConfig, num_worlds: int, *, autoreset: bool = False, num_threads: int = 1,
+                 trace_every: int = 0, trace_capacity: int = 0):  # fmt: skip
+        if isinstance(num_worlds, bool) or not isinstance(num_worlds, int) or num_worlds < 1:
+            raise ValueError(f"num_worlds must be a positive integer, got {num_worlds!r}")
+        self.cfg, self.num_worlds, self.autoreset = cfg, num_worlds, autoreset
+        self.num_threads = check_num_threads(num_threads)
+        self.observation_size = observation_size(cfg.k_nearest)
+        self.params = L.parameters(cfg, self.observation_size, autoreset)
+        self.num_agents = int(self.params.ip[L.IP_NUM_AGENTS])
+        self.discrete = cfg.action_type == "discrete"
+        b = num_worlds
+        for name, values in L.empty_worlds(b).items():
+            setattr(self, name, values)
+        self.rng = new_rng_state(b)
+        self.draws = np.zeros((b, C.N_DRAWS))
+        self.scratch = np.zeros((b, L.NUM_PLAYERS, 4))
+        self.trace = np.zeros((b, trace_capacity + 1 if trace_every else 0, C.TRACE_FIELDS))
+        if trace_every:
+            self.trace[:, 0, 0] = trace_every
+        self._all_worlds = np.arange(b, dtype=np.int64)
+        self._no_actions = np.zeros((b, 0, 1))
+        self.state = StateView(self)
+        self.intents_view = IntentsView(self.intents)
+        self.teams = (TeamView(self, 0), TeamView(self, 1))
+        # called every cycle after the built-in teams decided, before the physics (set plays)
         self.intent_hooks: list[Callable[[FullMatchSimulation], None]] = []
-        self.ball_before_referee: tuple[Array, Array] | None = None  # (bx, by) of the last cycle, before the rules
-        self._team_sign_rows = ops.asarray([1.0 if r < TEAM_SIZE else -1.0 for r in self.rows]).reshape(-1, 1)
+        self._masks = self._mask_array()
 
     # -- episodes -------------------------------------------------------------------------------
-    def reset(self, rng: Any, worlds: Array | None = None) -> None:
-        """New matches in ``worlds`` (all if ``None``): kick-off formation, BeforeKickOff, the
-        kick-off team by coin toss."""
-        ops = self.ops
-        n = self.num_worlds if worlds is None else int(worlds.shape[0])
-        fresh = MatchState.zeros(ops, n)
-        fresh.bz = fresh.bz + self.cfg.ball.radius
-        fresh.last_player = fresh.last_player - 1
-        fresh.taker = fresh.taker - 1
-        toss = ops.uniform(rng, (n,), 0.0, 1.0)
-        fresh.first_kick_off = ops.where(toss <= 0.5, 1.0, -1.0) + fresh.bx
-        all_worlds = fresh.bx * 0.0 + 1.0
-        kick_off(ops, fresh, self.tables, all_worlds, fresh.first_kick_off, self.cfg.ball.radius)
-        fresh.mode = fresh.mode * 0 + _BEFORE_KICK_OFF
-        if worlds is None:
-            self.state = fresh
-            self.intents = Intents.idle(ops, self.state)
-            self.cycle = 0  # the built-in teams' decision phase: a reset match replays exactly
-            self.ball_trace = []
+    def seed(self, seed: int | None, first_world: int = 0) -> int:
+        """Seed world ``i``'s generator as world ``first_world + i`` of a batch seeded ``seed``
+        (``None``: from the operating system). Returns the seed used."""
+        seed = random_seed() if seed is None else seed
+        self.rng[...] = seeded_state(seed, self.num_worlds, first_world)
+        return seed
+
+    def reset(self, worlds: np.ndarray | None = None) -> np.ndarray:
+        """New matches in ``worlds`` (an index array; ``None``: all): kick-off formation,
+        BeforeKickOff, the kick-off team by coin toss. Returns every world's observations
+        ``(B, A, D)`` float32 (the masks are in :meth:`masks`)."""
+        worlds = self._all_worlds if worlds is None else np.ascontiguousarray(worlds, dtype=np.int64)
+        obs = self._obs_array()
+        masks = self._mask_array()
+        if worlds.shape[0] < self.num_worlds:
+            self._views_into(obs, masks)
+        fp, ip = self.params.fp, self.params.ip
+        args = (self.players, self.intents, self.ball, self.match, self.rng, fp, ip, self.trace, obs, masks, worlds)
+        run_over_worlds(C.start_range, C.start_parallel, self.num_threads, int(worlds.shape[0]), *args)
+        self._masks = masks
+        return obs
+
+    def step(self, actions: np.ndarray | None = None) -> StepResult:
+        """One step of every world. ``actions``: ``(B, A)`` int64 skills (discrete) or
+        ``(B, A, 6)`` float64 in [-1, 1] (continuous), checked by the caller; ``None`` when
+        nobody learns."""
+        if actions is None:
+            actions = self._no_actions
+        elif actions.ndim == 2:  # skills: the kernels take every action as floats (B, A, k)
+            actions = actions.astype(np.float64)[:, :, None]
+        b, a = self.num_worlds, self.num_agents
+        obs = self._obs_array()
+        final_obs = self._obs_array() if self.autoreset else obs
+        rewards = np.empty((b, a, 3), dtype=np.float32)
+        flags = np.empty((b, 2), dtype=np.float32)
+        events = np.zeros((b, L.N_EVENTS), dtype=np.float32)
+        masks = self._mask_array()
+        final = np.empty((b, C.N_FINAL), dtype=np.float32)
+        if self.intent_hooks:
+            self._step_with_hooks(actions, obs, rewards, flags, events, masks, final)
         else:
-            self.state.copy_from(fresh, worlds)
-            # the finished matches' players start without the intents of the old match
-            idle = Intents.idle(ops, fresh)
-            for name in Intents.__dataclass_fields__:
-                getattr(self.intents, name)[..., worlds] = getattr(idle, name)
+            fp, ip, pp, kt, lv = self.params.arrays()
+            args = (self.players, self.intents, self.ball, self.match, self.rng, self.draws, self.scratch, fp, ip, pp,
+                    kt, lv, actions, self.trace, obs, final_obs, rewards, flags, events, masks, final)  # fmt: skip
+            run_over_worlds(C.step_range, C.step_parallel, self.num_threads, b, *args)
+        self._masks = masks
+        terms = {"goal": rewards[..., C.R_GOAL], "ball_progress": rewards[..., C.R_PROGRESS]}
+        return StepResult(obs, final_obs if self.autoreset else None, rewards[..., C.R_REWARD], terms,
+                          flags[:, C.FLAG_SCORED], flags[:, C.FLAG_DONE], events, masks if self.discrete else None,
+                          final)  # fmt: skip
 
-    # -- one step -------------------------------------------------------------------------------
-    def step(self, rng: Any, actions: Array | None = None) -> StepResult:
-        """``cycles_per_step`` cycles with the learning players' ``actions``: ``(A, B)`` skill
-        indices (discrete) or ``(A, 6, B)`` (continuous); ``None`` when nobody learns."""
-        ops, s, cfg = self.ops, self.state, self.cfg
-        n_agents = len(self.rows)
-        scored_total = ops.zeros((self.num_worlds,))
-        events_total = {e: ops.zeros((self.num_worlds,)) for e in EVENTS}
-        progress = ops.zeros((max(n_agents, 1), self.num_worlds))
-        for _ in range(cfg.cycles_per_step):
-            ball_x = s.bx
-            scored, events = self._cycle(rng, actions)
-            s = self.state
-            scored_total = scored_total + scored
-            for e in EVENTS:
-                events_total[e] = events_total[e] + events[e]
-            if n_agents and cfg.shaping:
-                # ball progress toward the goal each agent attacks; none across a restart
-                moved = (s.bx - ball_x) * ops.to_float(ops.abs(s.bx - ball_x) < 1.0)
-                progress = progress + moved * self._team_sign_rows * (1.0 / cfg.pitch.length)
-        terms = {}
-        if n_agents:
-            terms["goal"] = scored_total * self._team_sign_rows * cfg.goal_reward
-            terms["ball_progress"] = progress * cfg.shaping
-            reward = terms["goal"] + terms["ball_progress"]
-        else:
-            reward = progress
-        done = ops.to_float(s.mode == _GAME_OVER)
-        return StepResult(reward, terms, scored_total, events_total, done)
-
-    def _cycle(self, rng: Any, actions: Array | None) -> tuple[Array, dict[str, Array]]:
-        ops, s, cfg, t, k = self.ops, self.state, self.cfg, self.tables, self.idx
-        it = self.intents
-        for team in self.teams:
-            if self.cycle % team.level.reaction_cycles == 0 and self._builtin[team.side]:
-                dive = team.decide(s, t, it)
-                keeper = team.rows.start
-                if keeper not in self.rows and ops.any_positive(ops.abs(dive)):  # a learning keeper dives itself
-                    diving = ops.to_float(ops.abs(dive) > 0.0)
-                    s.y[keeper] = s.y[keeper] + dive
-                    s.down[keeper] = s.down[keeper] + diving * (self.pp.get_up_time[keeper, 0] - s.down[keeper])
-                    s.vx[keeper] = s.vx[keeper] * (1.0 - diving)
-                    s.vy[keeper] = s.vy[keeper] * (1.0 - diving)
-                    s.kick_left[keeper] = s.kick_left[keeper] * (1.0 - diving)
-        for hook in self.intent_hooks:
-            hook(self)
-        self.cycle += 1
-        if self.trace_every and self.cycle % self.trace_every == 0:
-            self.ball_trace.append((float(s.bx[0]), float(s.by[0])))
-        free, may_kick = self._may_kick()
-        if self.rows and actions is not None:
-            if cfg.action_type == "discrete":
-                discrete_intents(ops, s, self.frames, actions, self.teams, self.pp, cfg, it)
-            else:
-                continuous_intents(ops, s, self.frames, actions, self.pp, self.kicks, it)
-        draws = CycleDraws(ops.uniform(rng, (NUM_PLAYERS, self.num_worlds), 0.0, 1.0),
-                           tuple(ops.normal(rng, (3, self.num_worlds))))  # fmt: skip
-        kicker, vel, fired, kind = move_players(ops, s, it, self.pp, self.kicks, draws, free, may_kick, k, cfg)
-        if ops.any_positive(fired):
-            self._count_kick(kicker, vel, fired, kind)
-        toucher = move_ball(ops, s, it, kicker, vel, fired, free, k, cfg)
-        # where the ball is before the referee may place it for a restart (set plays' rewards)
-        self.ball_before_referee = (ops.copy(s.bx), ops.copy(s.by))
-        return referee_cycle(ops, s, t, toucher, cfg)
-
-    def _count_kick(self, kicker: Array, vel: tuple, fired: Array, kind: Array) -> None:
-        """Shots (kicks of kind shot, or aimed between the posts from within 12 m) and passes."""
-        ops, s, pitch = self.ops, self.state, self.cfg.pitch
-        team = self.tables.team[kicker * (kicker >= 0)] * fired
-        # where the kick's line meets the goal line the kicker attacks
-        vx = vel[0] * team
-        ahead = ops.to_float(vx > 1e-6)
-        reach = ops.clamp_min(pitch.half_length - s.bx * team, 0.0)
-        t_line = reach / ops.clamp_min(vx, 1e-6)
-        y_line = s.by + vel[1] * t_line
-        aimed = ahead * ops.to_float(ops.abs(y_line) < pitch.half_goal) * ops.to_float(reach < 12.0)
-        shot = ops.clamp_max(ops.to_float(kind == 3.0) + aimed, 1.0) * fired
-        passed = fired * (1.0 - shot)
-        left, right = ops.to_float(team > 0), ops.to_float(team < 0)
-        s.shots_left, s.shots_right = s.shots_left + shot * left, s.shots_right + shot * right
-        s.passes_left, s.passes_right = s.passes_left + passed * left, s.passes_right + passed * right
+    def _step_with_hooks(self, actions, obs, rewards, flags, events, masks, final) -> None:
+        """A step cycle by cycle, the hooks between each cycle's decisions and physics (no
+        automatic restarts and no shaping: set-play selection has neither)."""
+        if self.autoreset or self.cfg.shaping:
+            raise NotImplementedError("intent hooks run without automatic restarts and without reward shaping")
+        fp, ip, pp, kt, lv = self.params.arrays()
+        b = self.num_worlds
+        scored = np.zeros(b)
+        total = np.zeros(b)
+        for _ in range(self.cfg.cycles_per_step):
+            C.decide_range(self.players, self.intents, self.ball, self.match, fp, ip, pp, lv, 0, b)
+            for hook in self.intent_hooks:
+                hook(self)
+            C.move_range(self.players, self.intents, self.ball, self.match, self.rng, self.draws, self.scratch,
+                         events, fp, ip, pp, kt, actions, actions.shape[1] > 0, self.trace, scored, 0, b)  # fmt: skip
+            total += scored
+        sign = np.array([L.team_of(int(p)) for p in self.params.ip[L.IP_AGENTS : L.IP_AGENTS + self.num_agents]])
+        rewards[..., C.R_GOAL] = total[:, None] * sign[None, :] * self.cfg.goal_reward
+        rewards[..., C.R_PROGRESS] = 0.0
+        rewards[..., C.R_REWARD] = rewards[..., C.R_GOAL]
+        flags[:, C.FLAG_SCORED] = total
+        flags[:, C.FLAG_DONE] = self.match[:, L.M_MODE] == L.GAME_OVER
+        final[...] = 0.0
+        for w in np.flatnonzero(flags[:, C.FLAG_DONE]):
+            C.write_final(self.match, int(w), final)
+        self._views_into(obs, masks)
 
     # -- views ----------------------------------------------------------------------------------
-    def observe(self, worlds: Array | None = None) -> Array:
-        """``(A, D, B)`` observations of the learning players."""
-        return self.observer.observe(self.state, worlds)
+    def observe(self) -> np.ndarray:
+        """The agents' observations now, ``(B, A, D)`` float32."""
+        obs = self._obs_array()
+        self._views_into(obs, self._mask_array())
+        return obs
 
-    def _may_kick(self) -> tuple[Array, Array]:
-        """``(ball_free (B,), may_kick (22, B))``: a player may start a kick in play, or at its
-        own team's set play once the ball is no longer pinned."""
-        ops, s, t = self.ops, self.state, self.tables
-        free = ball_free(ops, s, t, self.cfg)
-        mode_team = t.mode_team[s.mode]
-        own_set_play = t.is_set_play[s.mode] * ops.to_float(t.team_col * mode_team > 0)
-        return free, free * (ops.to_float(s.mode == _PLAY_ON) + own_set_play)
+    def masks(self) -> np.ndarray:
+        """The agents' action masks now, ``(B, A, 16)`` float32 (discrete actions)."""
+        masks = self._mask_array()
+        self._views_into(self._obs_array(), masks)
+        return masks
 
-    def masks(self) -> Array:
-        """``(A, NUM_SKILLS, B)`` action masks of the learning players."""
-        low = self.cfg.ball.radius + LOW_BALL_CLEARANCE
-        return action_masks(self.ops, self.state, self.rows, self._may_kick()[1], self.kicks.reach, low)
+    def global_state(self) -> np.ndarray:
+        """The global state of every world, ``(B, STATE_SIZE)`` float32."""
+        out = np.empty((self.num_worlds, STATE_SIZE), dtype=np.float32)
+        for w in range(self.num_worlds):
+            global_state(self.players, self.ball, self.match, self.params.fp, w, out)
+        return out
 
-    def global_state(self) -> Array:
-        return global_state(self.ops, self.state, self.cfg, self._mode_onehot)
+    @property
+    def last_masks(self) -> np.ndarray:
+        """The action masks the last reset or step wrote, ``(B, A, 16)`` float32 (discrete actions)."""
+        return self._masks
+
+    @property
+    def cycle(self) -> int:
+        """Cycles played in world 0 since its reset (the built-in teams decide on its multiples)."""
+        return int(self.match[0, L.M_CYCLES])
+
+    @property
+    def ball_before_referee(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(bx, by)`` ``(B,)`` at the end of the last cycle's physics, before the referee placed the ball."""
+        return self.match[:, L.M_BALL_X_BEFORE], self.match[:, L.M_BALL_Y_BEFORE]
+
+    def ball_trace(self, w: int = 0) -> np.ndarray:
+        """World ``w``'s ball positions sampled every ``trace_every`` cycles since its reset, ``(n, 2)`` float32."""
+        if not self.trace.shape[1]:
+            return np.zeros((0, 2), dtype=np.float32)
+        n = int(self.trace[w, 0, 1])
+        return self.trace[w, 1 : n + 1].astype(np.float32)
 
     def statistics(self, w: int) -> dict[str, Any]:
         """Match statistics of world ``w`` (goals, possession, shots, passes, rule events)."""
-        s = self.state
-        possession = float(s.possession_left[w] + s.possession_right[w])
-        share = float(s.possession_left[w]) / possession if possession > 0 else 0.5
+        m = self.match[w]
+        held = float(m[L.M_POSSESSION_LEFT] + m[L.M_POSSESSION_RIGHT])
+        share = float(m[L.M_POSSESSION_LEFT]) / held if held > 0 else 0.5
         return {
-            "goals": {"left": int(s.score_left[w]), "right": int(s.score_right[w])},
+            "goals": {"left": int(m[L.M_SCORE_LEFT]), "right": int(m[L.M_SCORE_RIGHT])},
             "possession": {"left": share, "right": 1.0 - share},
-            "shots": {"left": int(s.shots_left[w]), "right": int(s.shots_right[w])},
-            "passes": {"left": int(s.passes_left[w]), "right": int(s.passes_right[w])},
-            "events": {e: int(v[w]) for e, v in s.events.items()},
-            "time": float(s.time[w]),
+            "shots": {"left": int(m[L.M_SHOTS_LEFT]), "right": int(m[L.M_SHOTS_RIGHT])},
+            "passes": {"left": int(m[L.M_PASSES_LEFT]), "right": int(m[L.M_PASSES_RIGHT])},
+            "events": {e: int(m[L.M_EVENTS + k]) for k, e in enumerate(L.EVENTS)},
+            "time": float(m[L.M_TIME]),
         }
+
+    def _views_into(self, obs: np.ndarray, masks: np.ndarray) -> None:
+        fp, ip = self.params.fp, self.params.ip
+        C.views_range(self.players, self.ball, self.match, fp, ip, obs, masks, 0, self.num_worlds)
+
+    def _obs_array(self) -> np.ndarray:
+        return np.empty((self.num_worlds, self.num_agents, self.observation_size), dtype=np.float32)
+
+    def _mask_array(self) -> np.ndarray:
+        width = NUM_SKILLS if self.discrete else 0
+        return np.zeros((self.num_worlds, self.num_agents, width), dtype=np.float32)
+
+
+assert NUM_MODES == L.NUM_MODES

@@ -50,6 +50,7 @@ from typing import Any
 import numpy as np
 
 from ..config import TEAM_SIZE, PlayMode
+from ..state import PP_RUN, PP_WALK
 from ..team import PASS_MAX, SHORT_PASS_MAX
 from .language import Behaviour, Condition, Region, Setplay, Step
 
@@ -234,17 +235,11 @@ class SetplayExecutor:
         self.sg = float(side)
         self.dh = 0.0 if side > 0 else math.pi
         self.run: _Run | None = None
-        self._walk = _numpy(sim.pp.walk_speed[self.rows.start : self.rows.stop, 0]).astype(float)
-        self._speed = _numpy(sim.pp.run_speed[self.rows.start : self.rows.stop, 0]).astype(float)
-        self._ensure_masks()
+        speeds = sim.params.pp[self.rows.start : self.rows.stop]
+        self._walk = speeds[:, PP_WALK].astype(float)
+        self._speed = speeds[:, PP_RUN].astype(float)
 
     # -- wiring --------------------------------------------------------------------------------
-    def _ensure_masks(self) -> None:
-        ops, b = self.sim.ops, self.sim.num_worlds
-        if self.team.reserved is None or tuple(self.team.reserved.shape) != (TEAM_SIZE, b):
-            self.team.reserved = ops.zeros((TEAM_SIZE, b))
-            self.team.hands_off = ops.zeros((b,))
-
     def attach(self) -> SetplayExecutor:
         """Add the intent hook to the simulation (once)."""
         if self._hook not in self.sim.intent_hooks:
@@ -258,7 +253,6 @@ class SetplayExecutor:
     def clear(self) -> None:
         """Drop the running play (a new match)."""
         self.run = None
-        self._ensure_masks()
         self.team.reserved[:, self.world] = 0.0
         self.team.hands_off[self.world] = 0.0
 
@@ -280,7 +274,6 @@ class SetplayExecutor:
         ours, theirs = self._score()
         self.run = _Run(oriented, roles, opponents, sp.steps[0], self.sim.cycle, self.sim.cycle, (ours, theirs),
                         int(s.mode[self.world]), int(s.second_half[self.world]))  # fmt: skip
-        self._ensure_masks()
         self._reserve_step()
         self.team.hands_off[self.world] = 1.0 if sp.kind == "offensive" else 0.0
 
@@ -350,7 +343,7 @@ class SetplayExecutor:
         reserved = np.zeros(TEAM_SIZE)
         for p in run.step.ours:
             reserved[run.roles[p.role]] = 1.0
-        self.team.reserved[:, self.world] = self.sim.ops.asarray(reserved)
+        self.team.reserved[:, self.world] = reserved
 
     def _track_kicks(self) -> None:
         """A ball action (pass, shot) is over once the kick it set up has fired (or failed)."""
@@ -452,7 +445,7 @@ class SetplayExecutor:
         run = self.run
         if run is None:
             return
-        s, w, it = sim.state, self.world, sim.intents
+        s, w, it = sim.state, self.world, sim.intents_view
         sit = situation(s, self.side, w)
         step = run.step
         acting = (sim.cycle - run.step_began) * CYCLE_S >= step.wait_time

@@ -18,9 +18,9 @@ import math
 import numpy as np
 from numba.extending import register_jitable
 
-from ..config import ROLES, SKILLS, TEAM_SIZE, PlayMode
-from ..observations import RELATIVE_MODES, STATE_SIZE, observation_size
-from .layout import (
+from .config import ROLES, SKILLS, TEAM_SIZE
+from .observations import RELATIVE_MODES, STATE_SIZE, observation_size, relative_table
+from .state import (
     B_VX,
     B_VY,
     B_VZ,
@@ -108,23 +108,8 @@ SKILL_KICK = np.array([{"short_pass": 1.0, "long_pass": 2.0, "shoot": 3.0}.get(n
 SKILL_DRIBBLE = np.array([1.0 if n == "dribble" else 0.0 for n in SKILLS])
 
 
-def _relative_row(left_view: bool) -> list[int]:
-    """League mode code -> team-relative category (an index into RELATIVE_MODES) for one team's view."""
-    row = [RELATIVE_MODES.index("play_on")] * NUM_MODES
-    row[PlayMode.BEFORE_KICK_OFF] = RELATIVE_MODES.index("before_kick_off")
-    row[PlayMode.GAME_OVER] = RELATIVE_MODES.index("game_over")
-    for upper in ("KICK_OFF", "KICK_IN", "CORNER_KICK", "GOAL_KICK", "FREE_KICK"):
-        ours, theirs = ("LEFT", "RIGHT") if left_view else ("RIGHT", "LEFT")
-        row[PlayMode[f"{upper}_{ours}"]] = RELATIVE_MODES.index(f"our_{upper.lower()}")
-        row[PlayMode[f"{upper}_{theirs}"]] = RELATIVE_MODES.index(f"their_{upper.lower()}")
-    scored, conceded = ("GOAL_LEFT", "GOAL_RIGHT") if left_view else ("GOAL_RIGHT", "GOAL_LEFT")
-    row[PlayMode[scored]] = RELATIVE_MODES.index("goal_scored")
-    row[PlayMode[conceded]] = RELATIVE_MODES.index("goal_conceded")
-    return row
-
-
 # RELATIVE_TABLE[side, mode]: the play mode's team-relative category for side 0 (left) or 1 (right)
-RELATIVE_TABLE = np.array([_relative_row(True), _relative_row(False)], dtype=np.int64)
+RELATIVE_TABLE = np.array([relative_table(True), relative_table(False)], dtype=np.int64)
 # ROLE_INDEX[i]: player i's role (0 goalkeeper, 1 defender, 2 midfielder, 3 forward)
 ROLE_INDEX = np.array([("goalkeeper", "defender", "midfielder", "forward").index(r) for r in ROLES], dtype=np.int64)
 

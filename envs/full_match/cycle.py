@@ -28,9 +28,11 @@ from __future__ import annotations
 from numba import njit, prange
 from numba.extending import register_jitable
 
-from ...engine.rng import normal, uniform
+from ..engine.rng import normal, uniform
 from .agents import action_mask, continuous_intents, discrete_intents, observe
-from .layout import (
+from .physics import LOW_BALL_CLEARANCE, count_kick, move_ball, move_players
+from .referee import ball_free, may_kick_team, referee_cycle, reset_world
+from .state import (
     B_X,
     B_Y,
     F_BALL_RADIUS,
@@ -60,8 +62,6 @@ from .layout import (
     NUM_PLAYERS,
     team_of,
 )
-from .physics import LOW_BALL_CLEARANCE, count_kick, move_ball, move_players
-from .referee import ball_free, may_kick_team, referee_cycle, reset_world
 from .team import builtin_teams
 
 N_DRAWS = NUM_PLAYERS + 3  # a uniform per player, three normals
