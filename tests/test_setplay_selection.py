@@ -32,8 +32,8 @@ from gymnasium import spaces
 from pettingzoo.test import api_test, parallel_api_test
 
 from soccerzoo.envs import full_match_v0
-from soccerzoo.envs.engine.backend import numpy_ops
 from soccerzoo.envs.full_match import setplay_reward
+from soccerzoo.envs.full_match import state as L
 from soccerzoo.envs.full_match.config import TEAM_SIZE, FullMatchConfig, PlayMode
 from soccerzoo.envs.full_match.full_match import FullMatchParallelEnv
 from soccerzoo.envs.full_match.selection import OBSERVATION_SIZE, SetplaySelectionEnv
@@ -59,13 +59,13 @@ from soccerzoo.envs.full_match.setplays.language import (
     check_setplay,
 )
 from soccerzoo.envs.full_match.simulation import FullMatchSimulation
+from soccerzoo.envs.full_match.team import decide
 
 pytestmark = [
     pytest.mark.filterwarnings("ignore:.*ignores reset options"),
     pytest.mark.filterwarnings("ignore:We recommend agents to be named"),
 ]
 
-OPS = numpy_ops()
 PM = PlayMode
 R = 0.042  # ball radius
 SPOT = (14.958, 5.483)  # the corner spot on the left of the attacked goal (team frame)
@@ -146,9 +146,9 @@ def make_sim(mode=PM.PLAY_ON, ball=(0.0, 0.0), side=1, ours=None, theirs=None, s
     everything in ``side``'s team frame; the others stand far from the action (ours along
     x = -9, theirs along x = -6; our goalkeeper in its goal). ``last_team`` is in the team frame.
     """
-    sim = FullMatchSimulation(OPS, FullMatchConfig(controlled=()), 1)
-    rng = OPS.make_rng(seed)
-    sim.reset(rng)
+    sim = FullMatchSimulation(FullMatchConfig(controlled=()), 1)
+    sim.seed(seed)
+    sim.reset()
     s, sg = sim.state, float(side)
     s.mode[:] = int(mode)
     s.mode_time[:] = 0.0
@@ -166,7 +166,12 @@ def make_sim(mode=PM.PLAY_ON, ball=(0.0, 0.0), side=1, ours=None, theirs=None, s
     pos.update({them + k: p for k, p in (theirs or {}).items()})
     for p, (x, y) in pos.items():
         s.x[p, 0], s.y[p, 0] = x * sg, y * sg
-    return sim, rng
+    return sim
+
+
+def advance(sim, cycles):
+    """Move the simulation's cycle count (``sim.cycle``) on by ``cycles`` without playing them."""
+    sim.match[:, L.M_CYCLES] += cycles
 
 
 def start(sim, sp, side=1) -> SetplayExecutor:
@@ -175,11 +180,11 @@ def start(sim, sp, side=1) -> SetplayExecutor:
     return ex
 
 
-def run_until_end(sim, rng, ex, cycles=3000):
+def run_until_end(sim, ex, cycles=3000):
     """Step the simulation until the play ends; ``(outcome, step ids seen)``."""
     seen = []
     for _ in range(cycles):
-        sim.step(rng)
+        sim.step()
         out = ex.update()
         if out is not None:
             return out, seen
@@ -353,7 +358,7 @@ def test_bind_roles_nearest_and_goalkeeper_only_in_its_area():
 
 
 def test_start_binds_roles_to_the_nearest_players():
-    sim, _ = make_sim(ours={3: (2.0, 1.0), 6: (5.0, -2.0)}, theirs={4: (3.0, 3.0), 0: (14.0, 0.0)})
+    sim = make_sim(ours={3: (2.0, 1.0), 6: (5.0, -2.0)}, theirs={4: (3.0, 3.0), 0: (14.0, 0.0)})
     sp = one_step_play({"a": (2.2, 1.1), "b": (5.0, -2.5)}, {"x": (3.5, 3.0), "gk": (13.5, 0.2)})
     ex = start(sim, sp)
     assert ex.run.roles == {"a": 3, "b": 6}
@@ -362,7 +367,7 @@ def test_start_binds_roles_to_the_nearest_players():
     assert np.flatnonzero(np.asarray(ex.team.reserved[:, 0])).tolist() == [3, 6]
     assert float(ex.team.hands_off[0]) == 1.0
     # a defensive play reserves its players but leaves the ball to the team
-    sim2, _ = make_sim(ours={3: (2.0, 1.0), 6: (5.0, -2.0)})
+    sim2 = make_sim(ours={3: (2.0, 1.0), 6: (5.0, -2.0)})
     ex2 = start(sim2, one_step_play({"a": (2.2, 1.1)}, kind="defensive"))
     assert float(ex2.team.hands_off[0]) == 0.0 and float(ex2.team.reserved[3, 0]) == 1.0
 
@@ -402,7 +407,7 @@ def test_orient_never_mirrors_a_non_invertible_play():
 
 
 def test_start_orients_the_play_to_a_ball_on_the_other_side():
-    sim, _ = make_sim(PM.CORNER_KICK_LEFT, (SPOT[0], -SPOT[1]), ours={9: (14.5, -5.9), 8: (12.3, -3.6)})
+    sim = make_sim(PM.CORNER_KICK_LEFT, (SPOT[0], -SPOT[1]), ours={9: (14.5, -5.9), 8: (12.3, -3.6)})
     ex = start(sim, corner_play(invertible=True))
     assert ex.run.oriented.mirrored and ex.run.roles == {"taker": 9, "receiver": 8}
 
@@ -413,10 +418,10 @@ def test_corner_play_runs_through_its_steps(side):
     (the transition on ``ball_owner``), who holds it; the play finishes, a success."""
     results = []
     for seed in range(4):
-        sim, rng = corner_sim(seed, side)
+        sim = corner_sim(seed, side)
         ex = start(sim, corner_play(), side)
         assert ex.run.roles == {"taker": 9, "receiver": 8}
-        out, seen = run_until_end(sim, rng, ex)
+        out, seen = run_until_end(sim, ex)
         assert out is not None
         results.append(out)
         if out.succeeded:
@@ -436,13 +441,13 @@ def test_transition_moves_to_the_next_step_and_reserves_its_players():
         ],
         ["a", "b"],
     )
-    sim, _ = make_sim(ours={9: (0.0, 0.0), 8: (3.0, 3.0)})
+    sim = make_sim(ours={9: (0.0, 0.0), 8: (3.0, 3.0)})
     ex = start(sim, sp)
     assert np.flatnonzero(np.asarray(ex.team.reserved[:, 0])).tolist() == [8, 9]
     assert ex.update() is None and ex.run.step.id == 0  # no cycle has passed yet
-    sim.cycle += 4
+    advance(sim, 4)
     assert ex.update() is None and ex.run.step.id == 0  # 0.08 s: not yet
-    sim.cycle += 1
+    advance(sim, 1)
     assert ex.update() is None and ex.run.step.id == 5 and ex.run.steps_done == 1
     # only the new step's players stay reserved: a goes back to the team
     assert np.flatnonzero(np.asarray(ex.team.reserved[:, 0])).tolist() == [8]
@@ -451,11 +456,11 @@ def test_transition_moves_to_the_next_step_and_reserves_its_players():
 
 def test_wait_time_delays_the_transition():
     sp = play([step(0, {"a": (0.0, 0.0)}, condition=Condition("true"), wait=1.0)], ["a"])
-    sim, _ = make_sim(ours={9: (0.0, 0.0)})
+    sim = make_sim(ours={9: (0.0, 0.0)})
     ex = start(sim, sp)
-    sim.cycle += 49
+    advance(sim, 49)
     assert ex.update() is None
-    sim.cycle += 1
+    advance(sim, 1)
     out = ex.update()
     assert out.result == "succeeded" and out.reason == "finished" and out.steps_done == 1
     assert out.duration_s == pytest.approx(1.0)
@@ -463,73 +468,73 @@ def test_wait_time_delays_the_transition():
 
 def test_abort_condition_fails_the_play():
     sp = one_step_play({"a": (-3.0, 0.0)}, abort=owner("them"))
-    sim, rng = make_sim(ball=(2.0, 0.0), ours={9: (-3.0, 0.0)}, theirs={9: (2.2, 0.0)})
+    sim = make_sim(ball=(2.0, 0.0), ours={9: (-3.0, 0.0)}, theirs={9: (2.2, 0.0)})
     ex = start(sim, sp)
-    out, _ = run_until_end(sim, rng, ex, cycles=50)
+    out, _ = run_until_end(sim, ex, cycles=50)
     assert out.result == "failed" and out.reason == "abort_condition" and out.failed and not out.succeeded
     assert out.steps_done == 0 and out.duration_s < 0.5
     # the same play with nobody of theirs near the ball does not abort
-    sim, rng = make_sim(ball=(2.0, 0.0), ours={9: (-3.0, 0.0)})
+    sim = make_sim(ball=(2.0, 0.0), ours={9: (-3.0, 0.0)})
     ex = start(sim, sp)
-    sim.step(rng)
+    sim.step()
     assert ex.update() is None
 
 
 def test_abort_time_and_the_longest_play():
     sp = one_step_play({"a": (0.0, 0.0)}, abort_time=1.0)
-    sim, _ = make_sim(ours={9: (0.0, 0.0)})
+    sim = make_sim(ours={9: (0.0, 0.0)})
     ex = start(sim, sp)
-    sim.cycle += 50  # exactly 1.0 s: not yet longer than the abort time
+    advance(sim, 50)  # exactly 1.0 s: not yet longer than the abort time
     assert ex.update() is None
-    sim.cycle += 1
+    advance(sim, 1)
     out = ex.update()
     assert (out.result, out.reason) == ("failed", "abort_time")
     # no abort time: the play fails once it runs longer than MAX_SETPLAY_S
-    sim, _ = make_sim(ours={9: (0.0, 0.0)})
+    sim = make_sim(ours={9: (0.0, 0.0)})
     ex = start(sim, one_step_play({"a": (0.0, 0.0)}))
-    sim.cycle += round(MAX_SETPLAY_S / CYCLE)
+    advance(sim, round(MAX_SETPLAY_S / CYCLE))
     assert ex.update() is None
-    sim.cycle += 1
+    advance(sim, 1)
     out = ex.update()
     assert (out.result, out.reason) == ("failed", "too_long")
 
 
 def test_abort_time_in_a_real_run():
-    sim, rng = make_sim(ours={9: (0.0, 0.0)}, ball=(-5.0, 0.0))
+    sim = make_sim(ours={9: (0.0, 0.0)}, ball=(-5.0, 0.0))
     ex = start(sim, one_step_play({"a": (0.0, 0.0)}, abort_time=0.6))
-    out, _ = run_until_end(sim, rng, ex, cycles=100)
+    out, _ = run_until_end(sim, ex, cycles=100)
     assert (out.result, out.reason) == ("failed", "abort_time") and out.duration_s == pytest.approx(0.62)
 
 
 @pytest.mark.parametrize("side", [1, -1])
 def test_a_goal_by_the_team_ends_the_play_succeeded(side):
     """A ball rolling into the goal the side attacks (team frame +x), nobody near it."""
-    sim, rng = make_sim(ball=(14.3, 0.2), side=side, ours={9: (10.0, 3.0)}, theirs={0: (5.0, -9.0)}, last_team=1.0)
+    sim = make_sim(ball=(14.3, 0.2), side=side, ours={9: (10.0, 3.0)}, theirs={0: (5.0, -9.0)}, last_team=1.0)
     s = sim.state
     s.bvx[:] = 4.0 * side
     s.last_player[:] = 9 if side > 0 else 20
     ex = start(sim, one_step_play({"a": (10.0, 3.0)}), side)
-    out, _ = run_until_end(sim, rng, ex, cycles=100)
+    out, _ = run_until_end(sim, ex, cycles=100)
     assert out.result == "succeeded" and out.reason == "goal_scored"
     assert out.goal_scored and not out.goal_conceded
     assert (int(s.score_left[0]), int(s.score_right[0])) == ((1, 0) if side > 0 else (0, 1))
 
 
 def test_a_goal_against_ends_the_play_failed():
-    sim, rng = make_sim(ball=(-14.3, 0.2), ours={0: (-5.0, 9.0), 9: (0.0, 0.0)}, last_team=-1.0)
+    sim = make_sim(ball=(-14.3, 0.2), ours={0: (-5.0, 9.0), 9: (0.0, 0.0)}, last_team=-1.0)
     sim.state.bvx[:] = -4.0
     sim.state.last_player[:] = 20
     ex = start(sim, one_step_play({"a": (0.0, 0.0)}, kind="defensive"))
-    out, _ = run_until_end(sim, rng, ex, cycles=100)
+    out, _ = run_until_end(sim, ex, cycles=100)
     assert (out.result, out.reason, out.goal_scored, out.goal_conceded) == ("failed", "goal_conceded", False, True)
 
 
 def kick_in_outcome(kind, last_team, side=1):
     """The ball rolls over the touch line after a touch by ``last_team`` (team frame)."""
-    sim, rng = make_sim(ball=(0.0, 9.8), side=side, ours={9: (-3.0, 0.0)}, last_team=last_team)
+    sim = make_sim(ball=(0.0, 9.8), side=side, ours={9: (-3.0, 0.0)}, last_team=last_team)
     sim.state.bvy[:] = 3.0 * side
     ex = start(sim, one_step_play({"a": (-3.0, 0.0)}, kind=kind), side)
-    out, _ = run_until_end(sim, rng, ex, cycles=50)
+    out, _ = run_until_end(sim, ex, cycles=50)
     return out, situation(sim.state, side)
 
 
@@ -549,10 +554,10 @@ def test_restarts_end_plays(side):
 
 
 def test_end_of_the_match_interrupts_the_play():
-    sim, rng = make_sim(ours={9: (0.0, 0.0)}, time=2 * 300.0 - 0.1)
+    sim = make_sim(ours={9: (0.0, 0.0)}, time=2 * 300.0 - 0.1)
     sim.state.second_half[:] = 1.0
     ex = start(sim, one_step_play({"a": (0.0, 0.0)}))
-    out, _ = run_until_end(sim, rng, ex, cycles=20)
+    out, _ = run_until_end(sim, ex, cycles=20)
     assert (out.result, out.reason) == ("interrupted", "pause")
     assert int(sim.state.mode[0]) == int(PM.GAME_OVER)
 
@@ -560,10 +565,10 @@ def test_end_of_the_match_interrupts_the_play():
 def half_time_outcome(kind, side, second_half_kicker):
     """A play running when the first half ends; ``second_half_kicker`` +1: ``side`` kicks off the
     second half, -1: the other side does."""
-    sim, rng = make_sim(side=side, ours={9: (0.0, 0.0)}, time=300.0 - 0.1)
+    sim = make_sim(side=side, ours={9: (0.0, 0.0)}, time=300.0 - 0.1)
     sim.state.first_kick_off[:] = -second_half_kicker * side  # the second half's kick-off: -first_kick_off
     ex = start(sim, one_step_play({"a": (0.0, 0.0)}, kind=kind), side)
-    out, _ = run_until_end(sim, rng, ex, cycles=20)
+    out, _ = run_until_end(sim, ex, cycles=20)
     assert int(sim.state.second_half[0]) == 1 and situation(sim.state, side).mode == "kick_off"
     assert situation(sim.state, side).mode_team == second_half_kicker
     return out
@@ -585,7 +590,7 @@ def test_half_time_interrupts_the_play(kind, kicker, side):
 # -- conditions ------------------------------------------------------------------------------------
 def condition_executor(mode=PM.PLAY_ON, kind="offensive", ball=(0.0, 0.0), side=1, mode_kind=None):
     """An executor running a play with our roles a (player 9), b (player 8) and their x (their 4)."""
-    sim, _ = make_sim(mode, ball, side, ours={9: (0.0, 0.0), 8: (6.0, 0.0)}, theirs={4: (3.0, 5.0)})
+    sim = make_sim(mode, ball, side, ours={9: (0.0, 0.0), 8: (6.0, 0.0)}, theirs={4: (3.0, 5.0)})
     sp = one_step_play(
         {"a": (0.0, 0.0), "b": (6.0, 0.0)}, {"x": (3.0, 5.0)}, kind=kind, mode=mode_kind or "play_on", ball=ball
     )
@@ -622,7 +627,7 @@ def test_conditions_ball_in_and_player_in():
 
 def test_region_conditions_follow_the_shift_of_the_play():
     """A box is shifted with the play (the demonstrated ball onto the ball), a named zone is not."""
-    sim, _ = make_sim(ball=(5.0, 2.0), ours={9: (5.0, 2.0)})
+    sim = make_sim(ball=(5.0, 2.0), ours={9: (5.0, 2.0)})
     sp = one_step_play({"a": (0.0, 0.0)}, ball=(0.0, 0.0))  # demonstrated at the centre
     ex = start(sim, sp)
     assert ex.run.oriented.offset == pytest.approx((5.0, 2.0))
@@ -712,12 +717,12 @@ def test_condition_updates_drive_the_transition():
     """``update`` takes the transition exactly when the step's condition starts to hold."""
     arrived = leaf("player_in", role="b", region=Region(-1.0, 1.0, -1.0, 1.0))
     sp = play([step(0, {"a": (0.0, 0.0), "b": (6.0, 0.0)}, condition=arrived)], ["a", "b"])
-    sim, _ = make_sim(ours={9: (0.0, 0.0), 8: (6.0, 0.0)})
+    sim = make_sim(ours={9: (0.0, 0.0), 8: (6.0, 0.0)})
     ex = start(sim, sp)
-    sim.cycle += 1
+    advance(sim, 1)
     assert ex.update() is None
     place(sim, 8, 0.5, 0.5)
-    sim.cycle += 1
+    advance(sim, 1)
     out = ex.update()
     assert (out.result, out.reason) == ("succeeded", "finished")
 
@@ -725,9 +730,9 @@ def test_condition_updates_drive_the_transition():
 # -- intents ---------------------------------------------------------------------------------------
 def builtin_intents(sim):
     """Let both built-in teams decide; a copy of the intents."""
-    for team in sim.teams:
-        team.decide(sim.state, sim.tables, sim.intents)
-    return {k: np.array(v, copy=True) for k, v in vars(sim.intents).items()}
+    for side in range(2):
+        decide(sim.players, sim.intents, sim.ball, sim.match, *sim.params.arrays()[:3], sim.params.lv, side, 0)
+    return {k: np.array(v, copy=True) for k, v in vars(sim.intents_view).items()}
 
 
 @pytest.mark.parametrize("side", [1, -1])
@@ -741,12 +746,12 @@ def test_intents_only_for_the_current_steps_players(side):
         ["a", "b"],
         ball=(-3.0, 0.0),
     )
-    sim, _ = make_sim(side=side, ours={9: (0.0, 0.0), 8: (4.0, -2.0)}, ball=(-3.0, 0.0))
+    sim = make_sim(side=side, ours={9: (0.0, 0.0), 8: (4.0, -2.0)}, ball=(-3.0, 0.0))
     ex = start(sim, sp, side)
     assert ex.run.roles == {"a": 9, "b": 8}
     before = builtin_intents(sim)
     ex._hook(sim)
-    after = {k: np.asarray(v) for k, v in vars(sim.intents).items()}
+    after = {k: np.asarray(v) for k, v in vars(sim.intents_view).items()}
     row_a = 9 if side > 0 else 20
     changed = sorted({int(r) for k in before for r in np.flatnonzero(np.any(before[k] != after[k], axis=1))})
     assert changed == [row_a]
@@ -760,23 +765,23 @@ def test_intents_only_for_the_current_steps_players(side):
     ex.clear()
     before = builtin_intents(sim)
     ex._hook(sim)
-    assert all(np.array_equal(before[k], np.asarray(v)) for k, v in vars(sim.intents).items())
+    assert all(np.array_equal(before[k], np.asarray(v)) for k, v in vars(sim.intents_view).items())
 
 
 def test_behaviour_intents_after_the_wait():
     """Once ``wait_time`` has passed the behaviours run: a pass to a teammate asks for a kick toward it."""
     s0 = step(0, {"a": (0.0, 0.0), "b": (6.0, 0.0)}, [("a", "pass_to", {"target": "b"})], wait=0.4)
     sp = play([s0], ["a", "b"])
-    sim, _ = make_sim(ours={9: (-0.2, 0.0), 8: (6.0, 0.0)})
+    sim = make_sim(ours={9: (-0.2, 0.0), 8: (6.0, 0.0)})
     ex = start(sim, sp)
     builtin_intents(sim)
     ex._hook(sim)
-    assert float(sim.intents.kick[9, 0]) == 0.0  # still waiting
-    sim.cycle += 20
+    assert float(sim.intents_view.kick[9, 0]) == 0.0  # still waiting
+    advance(sim, 20)
     ex._hook(sim)
-    assert float(sim.intents.kick[9, 0]) == 1.0  # a short pass (6 m, along the ground)
-    assert float(sim.intents.kick_dir[9, 0]) == pytest.approx(0.0, abs=1e-9)
-    assert float(sim.intents.kick_dist[9, 0]) == pytest.approx(6.0)
+    assert float(sim.intents_view.kick[9, 0]) == 1.0  # a short pass (6 m, along the ground)
+    assert float(sim.intents_view.kick_dir[9, 0]) == pytest.approx(0.0, abs=1e-9)
+    assert float(sim.intents_view.kick_dist[9, 0]) == pytest.approx(6.0)
 
 
 def chasers(sim, ball, team_rows=range(TEAM_SIZE)):
@@ -788,13 +793,13 @@ def chasers(sim, ball, team_rows=range(TEAM_SIZE)):
 def test_builtin_team_keeps_off_the_ball_during_an_offensive_play():
     ball = (3.0, 8.0)
     ours = {5: (2.4, 7.6), 9: (-3.0, 0.0), 8: (-2.0, -5.0)}
-    sim, _ = make_sim(ball=ball, ours=ours, last_team=1.0)
+    sim = make_sim(ball=ball, ours=ours, last_team=1.0)
     assert 5 in chasers(sim, ball)  # without a play, the nearest player goes for the ball
     ex = start(sim, one_step_play({"a": (-3.0, 0.0), "b": (-2.0, -5.0)}, ball=ball))
     assert sorted(ex.run.roles.values()) == [8, 9]
     assert chasers(sim, ball) == []  # an offensive play: nobody else goes for the ball
     # a defensive play: its players are never picked, the others still chase
-    sim, _ = make_sim(ball=ball, ours={5: (2.0, 7.3), 9: (2.6, 7.7), 8: (-2.0, -5.0)}, last_team=1.0)
+    sim = make_sim(ball=ball, ours={5: (2.0, 7.3), 9: (2.6, 7.7), 8: (-2.0, -5.0)}, last_team=1.0)
     assert chasers(sim, ball) == [9]
     ex = start(sim, one_step_play({"a": (2.6, 7.7)}, kind="defensive", ball=ball))
     assert ex.run.roles == {"a": 9}
@@ -816,7 +821,7 @@ def test_pass_to_a_role_that_is_never_placed():
 def test_a_back_pass_from_the_kick_off_spot_reaches_the_teammate():
     """The taker stands at the kick-off spot behind the ball (facing +x), the pivot 6 m behind it: the
     taker walks round the ball before it kicks, so the ball goes back to the pivot."""
-    sim, rng = make_sim(PM.PLAY_ON, (0.0, 0.0), ours={9: (-0.3, 0.0), 6: (-6.0, 0.0)}, last_team=1.0)
+    sim = make_sim(PM.PLAY_ON, (0.0, 0.0), ours={9: (-0.3, 0.0), 6: (-6.0, 0.0)}, last_team=1.0)
     sim.state.h[9, 0] = 0.0
     s0 = step(
         0, {"taker": (-0.3, 0.0), "pivot": (-6.0, 0.0)}, [("taker", "pass_to", {"target": "pivot"})], owner("pivot")
@@ -824,7 +829,7 @@ def test_a_back_pass_from_the_kick_off_spot_reaches_the_teammate():
     ex = start(sim, play([s0], ["taker", "pivot"]))
     lowest = 0.0
     for _ in range(500):
-        sim.step(rng)
+        sim.step()
         lowest = min(lowest, float(sim.state.bx[0]))
         if ex.update() is not None:
             break
@@ -1389,13 +1394,16 @@ def test_the_goalkeeper_stays_in_its_area_during_a_play():
     """A goalkeeper bound to a role that goes for the ball at a corner stays in its penalty area."""
     s0 = step(0, {"near_post": (-14.6, 2.0)}, [("near_post", "intercept", {})], FALSE)
     sp = play([s0], ["near_post"], kind="defensive", mode="corner", ball=(-14.958, 5.483))
-    sim, rng = make_sim(PM.CORNER_KICK_RIGHT, (-14.958, 5.483), ours={0: (-14.5, 0.5)}, last_team=1.0)
+    sim = make_sim(PM.CORNER_KICK_RIGHT, (-14.958, 5.483), ours={0: (-14.5, 0.5)}, last_team=1.0)
     ex = start(sim, sp)
     assert ex.run.roles == {"near_post": 0}
     for _ in range(200):
-        sim.step(rng)
+        sim.step()
         assert ex.update() is None
-        assert float(sim.intents.tx[0, 0]) <= -15.0 + 1.8 + 1e-9 and abs(float(sim.intents.ty[0, 0])) <= 3.0 + 1e-9
+        assert (
+            float(sim.intents_view.tx[0, 0]) <= -15.0 + 1.8 + 1e-9
+            and abs(float(sim.intents_view.ty[0, 0])) <= 3.0 + 1e-9
+        )
     assert abs(float(sim.state.y[0, 0])) < 3.2
 
 
@@ -1405,13 +1413,13 @@ def test_at_its_own_kick_off_the_team_keeps_to_its_half():
     s0 = step(0, {"taker": (-0.35, 0.0), "pivot": (-0.5, 2.5)}, [("taker", "pass_to", {"target": "pivot"})],
               owner("pivot"), wait=0.3)  # fmt: skip
     sp = play([s0], ["taker", "pivot"], mode="kick_off")
-    sim, rng = make_sim(PM.KICK_OFF_LEFT, (0.0, 0.0), ours={9: (-0.35, 0.0), 7: (-0.5, 2.5)})
+    sim = make_sim(PM.KICK_OFF_LEFT, (0.0, 0.0), ours={9: (-0.35, 0.0), 7: (-0.5, 2.5)})
     ex = start(sim, sp)
     out = None
     for _ in range(600):
-        sim.step(rng)
+        sim.step()
         if int(sim.state.mode[0]) == int(PM.KICK_OFF_LEFT):
-            assert float(sim.intents.tx[9, 0]) <= 0.0 and float(sim.intents.tx[7, 0]) <= 0.0
+            assert float(sim.intents_view.tx[9, 0]) <= 0.0 and float(sim.intents_view.tx[7, 0]) <= 0.0
         out = ex.update()
         if out is not None:
             break
@@ -1423,13 +1431,13 @@ def test_a_pass_into_space_has_a_receiver():
     """A pass to a point: the teammate placed nearest the point goes to meet the ball."""
     s0 = step(0, {"a": (0.0, 0.0), "b": (5.0, 3.0), "c": (-3.0, -4.0)}, [("a", "pass_to", {"point": (6.0, 2.0)})],
               owner("b"))  # fmt: skip
-    sim, rng = make_sim(PM.PLAY_ON, (0.2, 0.0), ours={9: (0.0, 0.0), 8: (5.0, 3.0), 7: (-3.0, -4.0)}, last_team=1.0)
+    sim = make_sim(PM.PLAY_ON, (0.2, 0.0), ours={9: (0.0, 0.0), 8: (5.0, 3.0), 7: (-3.0, -4.0)}, last_team=1.0)
     sim.state.h[9, 0] = 0.0
     ex = start(sim, play([s0], ["a", "b", "c"]))
     assert ex._receiver("a", (6.0, 2.0)) == "b"
     received = False
     for _ in range(400):
-        sim.step(rng)
+        sim.step()
         if ex.run is not None and "b" in ex.run.receiving:
             received = True
         if ex.update() is not None:
@@ -1446,7 +1454,7 @@ def test_the_reward_takes_the_ball_where_play_left_it():
     sel = env._selectors[0]
     sel.running = {"decision_step": 0, "index": 0, "cluster": 0, "name": "x", "idea": "x", "ball_x0": 14.5,
                    "similarity": 1.0}  # fmt: skip
-    sim.ball_before_referee = (np.array([15.03]), np.array([0.5]))  # crossed the goal line
+    sim.match[0, L.M_BALL_X_BEFORE], sim.match[0, L.M_BALL_Y_BEFORE] = 15.03, 0.5  # crossed the goal line
     sim.state.bx[:] = 14.0  # ... and placed on the goal-kick spot
     from soccerzoo.envs.full_match.setplays.executor import Outcome
 
