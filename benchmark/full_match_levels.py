@@ -1,11 +1,12 @@
 """The built-in teams' strength: the medium team against each level, as the seed's Table 1.
 
-    python -m soccerzoo.benchmark.full_match_levels [--matches 100] [--half-time-s 300]
+    python -m soccerzoo.benchmark.full_match_levels [--matches 200] [--half-time-s 300]
                                                     [--opponents weak medium strong] [--seed 1]
-                                                    [--json FILE]
+                                                    [--threads N] [--json FILE]
 
 Plays ``--matches`` full matches of the built-in medium team (left) against each opponent
-level, all matches of a pairing at once in one batched simulation (NumPy, one thread), and
+level, all matches of a pairing at once in one batched simulation (the compiled kernels,
+``--threads`` CPU threads; match ``i`` has world ``i``'s random stream of the seed), and
 prints wins, draws and losses of the medium team, its average goals scored and conceded, and
 the matches' average shots, passes, possession and rule events. The seed's Table 1 (BahiaRT
 before learning, 100 matches each): against a weaker team W59 D41 L0, 0.87 - 0.00; a similar
@@ -20,12 +21,16 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
 import argparse  # noqa: E402
+import datetime  # noqa: E402
 import json  # noqa: E402
+import sys  # noqa: E402
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 from typing import Any  # noqa: E402
 
 import numpy as np  # noqa: E402
+
+from ..baselines.common.provenance import commit  # noqa: E402
 
 __all__ = ["SEED_TABLE_1", "play_pairing", "main"]
 
@@ -37,19 +42,17 @@ SEED_TABLE_1 = {
 }
 
 
-def play_pairing(opponent: str, matches: int, half_time_s: float, seed: int) -> dict[str, Any]:
+def play_pairing(opponent: str, matches: int, half_time_s: float, seed: int, threads: int = 1) -> dict[str, Any]:
     """``matches`` matches of the medium team against ``opponent``: results and averages."""
-    from soccerzoo.envs.engine.backend import numpy_ops
     from soccerzoo.envs.full_match.config import FullMatchConfig
     from soccerzoo.envs.full_match.simulation import FullMatchSimulation
 
-    ops = numpy_ops(np.float32)
     cfg = FullMatchConfig(controlled=(), half_time_s=half_time_s, team="medium", opponent=opponent)
-    sim = FullMatchSimulation(ops, cfg, matches)
-    rng = ops.make_rng(seed)
-    sim.reset(rng)
+    sim = FullMatchSimulation(cfg, matches, num_threads=threads)
+    sim.seed(seed)
+    sim.reset()
     start = time.perf_counter()
-    while not sim.step(rng).done.min() > 0:
+    while not sim.step().done.min() > 0:  # a finished match stays over (no automatic restarts)
         pass
     took = time.perf_counter() - start
     s = sim.state
@@ -75,16 +78,17 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="python -m soccerzoo.benchmark.full_match_levels", description=__doc__.splitlines()[0]
     )
-    parser.add_argument("--matches", type=int, default=100, help="matches per pairing (default 100)")
+    parser.add_argument("--matches", type=int, default=200, help="matches per pairing (default 200)")
     parser.add_argument("--half-time-s", type=float, default=300.0, help="length of each half (default 300)")
     parser.add_argument("--opponents", nargs="+", default=["weak", "medium", "strong"],
                         choices=["weak", "medium", "strong"])  # fmt: skip
     parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--threads", type=int, default=1, help="CPU threads sharing a pairing's matches (default 1)")
     parser.add_argument("--json", type=Path, help="also write the results to this JSON file")
     args = parser.parse_args(argv)
-    if args.matches < 1 or not args.half_time_s > 0:
-        parser.error("--matches and --half-time-s must be positive")
-    rows = [play_pairing(o, args.matches, args.half_time_s, args.seed) for o in args.opponents]
+    if args.matches < 1 or not args.half_time_s > 0 or args.threads < 1:
+        parser.error("--matches, --half-time-s and --threads must be positive")
+    rows = [play_pairing(o, args.matches, args.half_time_s, args.seed, args.threads) for o in args.opponents]
     print(f"medium team against each level, {args.matches} matches of 2 x {args.half_time_s:g} s (seed {args.seed})")
     print("| opponent | W | D | L | goals scored | goals conceded | shots | passes | possession | seed's Table 1 |")
     print("|---|---|---|---|---|---|---|---|---|---|")
@@ -99,8 +103,12 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{r['opponent']}: {r['seconds']:.1f} s; events per match: {events}")
     if args.json:
         tmp = args.json.with_suffix(args.json.suffix + ".tmp")
-        tmp.write_text(json.dumps({"matches": args.matches, "half_time_s": args.half_time_s, "results": rows},
-                                  indent=2))  # fmt: skip
+        report = {"benchmark": "soccerzoo.benchmark.full_match_levels", "commit": commit(),
+                  "date": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
+                  "command": " ".join(["python -m soccerzoo.benchmark.full_match_levels", *(argv or sys.argv[1:])]),
+                  "matches": args.matches, "half_time_s": args.half_time_s, "seed": args.seed,
+                  "results": rows}  # fmt: skip
+        tmp.write_text(json.dumps(report, indent=2) + "\n")
         tmp.replace(args.json)  # atomic: a crash never leaves half a file
     return 0
 

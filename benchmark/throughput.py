@@ -3,8 +3,8 @@
     python -m soccerzoo.benchmark.throughput vsss [--seconds 3] [--batch-sizes 64 1024 4096 16384]
                                                   [--threads 1 2] [--output FILE]
     python -m soccerzoo.benchmark.throughput corner_kick [--seconds 3] [--output FILE]
-    python -m soccerzoo.benchmark.throughput full_match [--seconds 3] [--batch-sizes 64 1024]
-                                                        [--backends numpy torch] [--output FILE]
+    python -m soccerzoo.benchmark.throughput full_match [--seconds 3] [--batch-sizes 64 1024 4096]
+                                                        [--threads 1 2] [--output FILE]
     python -m soccerzoo.benchmark.throughput setplays [--seconds 3] [--half-time-s 300] [--output FILE]
 
 ``--output FILE`` (also ``--json``) writes the report as JSON as well: the machine (CPU, cores,
@@ -18,10 +18,10 @@ shipped artefact take; decisions per second of the set-play selection environmen
 uniformly random valid clusters; and how long one match with set-play selection takes.
 
 For ``full_match``: steps per second of the ParallelEnv with 22 and with 11 learning players
-(random skills, and random continuous actions), environment steps per second of the batched
-API (11 learning players against the medium team) at each batch size and backend, how long
-one 10-minute match of two built-in medium teams takes, and where a ParallelEnv step's time
-goes (built-in team, players, ball, referee, agents' actions, observations, the rest).
+(random skills, and random continuous actions) and as a fraction of the API floor, the share
+of a step spent in the simulation (the kernel call), how long one 10-minute match of two
+built-in medium teams takes, and environment steps per second of the batched API (11 learning
+players against the medium team) at each batch size and number of threads (``--threads``).
 
 For ``corner_kick``: macro episodes per second (random and scripted actions, with and without
 opponents, both finishes), continuous-mode steps per second, and where the time goes (cycles
@@ -72,7 +72,7 @@ __all__ = [
     "bench_batched",
     "bench_macro",
     "pybullet_share",
-    "full_match_simulation_rate",
+    "full_match_kernel_share",
     "full_match_time",
     "main",
 ]
@@ -429,123 +429,89 @@ def run_corner_kick(seconds: float) -> list[dict[str, Any]]:
     return rows
 
 
-def full_match_simulation_rate(num_worlds: int, seconds: float, seed: int = 0) -> float:
-    """World-steps per second of the bare full-match simulation with two built-in teams (NumPy)."""
-    from soccerzoo.envs.engine.backend import numpy_ops
-    from soccerzoo.envs.full_match.config import FullMatchConfig
-    from soccerzoo.envs.full_match.simulation import FullMatchSimulation
-
-    ops = numpy_ops(np.float32)
-    sim = FullMatchSimulation(ops, FullMatchConfig(controlled=()), num_worlds)
-    rng = ops.make_rng(seed)
-    sim.reset(rng)
-    for _ in range(20):  # past the kick-off
-        sim.step(rng)
-    steps, start = 0, time.perf_counter()
-    while time.perf_counter() - start < seconds or steps < 5:
-        sim.step(rng)
-        steps += 1
-    return steps * num_worlds / (time.perf_counter() - start)
-
-
 def full_match_time(half_time_s: float = 300.0, seed: int = 0) -> tuple[float, dict[str, Any]]:
-    """Seconds one match of two built-in medium teams takes (one world, NumPy), and its statistics."""
-    from soccerzoo.envs.engine.backend import numpy_ops
+    """Seconds one match of two built-in medium teams takes (one world, a kernel call per cycle), and its statistics."""
     from soccerzoo.envs.full_match.config import FullMatchConfig
     from soccerzoo.envs.full_match.simulation import FullMatchSimulation
 
-    ops = numpy_ops()
-    sim = FullMatchSimulation(ops, FullMatchConfig(controlled=(), half_time_s=half_time_s), 1)
-    rng = ops.make_rng(seed)
-    sim.reset(rng)
+    sim = FullMatchSimulation(FullMatchConfig(controlled=(), half_time_s=half_time_s), 1)
+    sim.seed(seed)
+    sim.reset()
+    sim.step()  # compiled (or loaded from the cache) before the clock starts
+    sim.seed(seed)
+    sim.reset()
     start = time.perf_counter()
-    while not sim.step(rng).done[0]:
+    while not sim.step().done[0]:
         pass
     return time.perf_counter() - start, sim.statistics(0)
 
 
-def full_match_time_shares(steps: int = 3000, **kwargs: Any) -> dict[str, float]:
-    """Fractions of a ParallelEnv step's time in each part of the full match (random skills)."""
+def full_match_kernel_share(seconds: float, **kwargs: Any) -> float:
+    """Fraction of a ParallelEnv step's time spent in the simulation's step (the kernel call and
+    its arrays); the rest is the PettingZoo API: action checks, dicts, infos."""
     from soccerzoo.envs import full_match_v0
-    from soccerzoo.envs.full_match import observations, simulation, team
 
-    spent: dict[str, float] = {}
-
-    def timed(name: str, f: Any) -> Any:
-        def wrapper(*args: Any, **kw: Any) -> Any:
-            t = time.perf_counter()
-            try:
-                return f(*args, **kw)
-            finally:
-                spent[name] = spent.get(name, 0.0) + time.perf_counter() - t
-
-        return wrapper
-
-    patches = [
-        (team.BuiltinTeam, "decide", "built-in team decisions"),
-        (simulation, "move_players", "players (walk, kicks, falls, contacts)"),
-        (simulation, "move_ball", "ball (2.5-D flight, roll, bounces)"),
-        (simulation, "referee_cycle", "referee"),
-        (simulation, "discrete_intents", "agents' actions to intents"),
-        (observations.Observer, "observe", "observations"),
-        (simulation.FullMatchSimulation, "masks", "action masks"),
-    ]
-    originals = [(owner, attr, getattr(owner, attr)) for owner, attr, _ in patches]
     env = full_match_v0.parallel_env(**kwargs)
+    sim = env._sim
+    step, spent = sim.step, [0.0]
+
+    def timed(*args: Any) -> Any:
+        t = time.perf_counter()
+        try:
+            return step(*args)
+        finally:
+            spent[0] += time.perf_counter() - t
+
+    sim.step = timed
     rng = np.random.default_rng(0)
-    try:
-        for owner, attr, name in patches:
-            setattr(owner, attr, timed(name, getattr(owner, attr)))
-        env.reset(seed=0)
-        start = time.perf_counter()
-        for _ in range(steps):
-            if not env.agents:
-                env.reset()
-            env.step({a: int(rng.integers(16)) for a in env.agents})
-        total = time.perf_counter() - start
-    finally:
-        for owner, attr, f in originals:
-            setattr(owner, attr, f)
-    shares = {name: t / total for name, t in spent.items()}
-    shares["the rest (PettingZoo dicts, infos, checks, random numbers)"] = 1.0 - sum(shares.values())
-    return shares
+    actions = [{a: int(rng.integers(16)) for a in env.possible_agents} for _ in range(64)]
+    env.reset(seed=0)
+    steps, start = 0, time.perf_counter()
+    while time.perf_counter() - start < seconds or steps < 5:
+        if not env.agents:
+            env.reset()
+        env.step(actions[steps % 64])
+        steps += 1
+    return spent[0] / (time.perf_counter() - start)
 
 
 def run_full_match(
-    seconds: float, batch_sizes: list[int], backends: list[str], half_time_s: float = 300.0
+    seconds: float, batch_sizes: list[int], threads: list[int], half_time_s: float = 300.0
 ) -> list[dict[str, Any]]:
     from soccerzoo.envs import full_match_v0
 
     rows = []
+    floor = bench_parallel(FloorEnv(full_match_v0.parallel_env(controlled="all").possible_agents, 66), seconds)
+    rows.append({"name": "api-floor, 22 agents (dicts only)", "batch": 1, "rate": floor, "unit": "steps/s"})
     for name, kwargs in (
         ("parallel_env, 22 agents, random skills", {"controlled": "all"}),
         ("parallel_env, 22 agents, continuous", {"controlled": "all", "action_type": "continuous"}),
         ("parallel_env, 11 agents v medium, random skills", {}),
     ):
         env = full_match_v0.parallel_env(**kwargs)
-        rows.append({"name": name, "batch": 1, "rate": bench_parallel(env, seconds), "unit": "steps/s"})
-    floor = FloorEnv(full_match_v0.parallel_env(controlled="all").possible_agents, 66)
-    rows.append({"name": "api-floor, 22 agents (dicts only)", "batch": 1, "rate": bench_parallel(floor, seconds),
-                 "unit": "steps/s"})  # fmt: skip
-    try:
-        import torch  # noqa: F401
-    except ImportError:
-        print("torch is not installed: skipping the batched API")
-        backends = []
-    for backend in backends:
-        for n in batch_sizes:
-            rate = bench_batched(lambda k, b=backend: full_match_v0.batched_env(k, backend=b), n, seconds, skills=16)
-            rows.append({"name": f"batched_env 11 agents, backend={backend}", "batch": n, "rate": rate,
-                         "unit": "env-steps/s"})  # fmt: skip
-    for n in batch_sizes:
-        rows.append({"name": "simulation only, built-in teams, NumPy", "batch": n,
-                     "rate": full_match_simulation_rate(n, seconds), "unit": "env-steps/s"})  # fmt: skip
+        rate = bench_parallel(env, seconds)
+        rows.append({"name": name, "batch": 1, "rate": rate, "unit": "steps/s"})
+        if kwargs.get("controlled") == "all":
+            rows.append({"name": f"{name}: fraction of the api-floor", "batch": 1, "rate": rate / floor,
+                         "unit": "fraction"})  # fmt: skip
+    share = full_match_kernel_share(seconds, controlled="all")
+    rows.append({"name": "22 agents, time in the simulation step", "batch": 1, "rate": share, "unit": "fraction"})
     took, stats = full_match_time(half_time_s)
     score = f"{stats['goals']['left']}-{stats['goals']['right']}"
     name = f"one match of two {half_time_s:g} s halves, built-in medium v medium ({score})"
     rows.append({"name": name, "batch": 1, "rate": took, "unit": "s"})
-    for part, share in full_match_time_shares(steps=max(int(seconds * 700), 50), controlled="all").items():
-        rows.append({"name": f"22 agents, time in {part}", "batch": 1, "rate": share, "unit": "fraction"})
+    try:
+        import torch
+    except ImportError:
+        print("torch is not installed: skipping the batched API")
+        return rows
+    for n_threads in threads:
+        for n in batch_sizes:
+            rate = bench_batched(lambda k, t=n_threads: full_match_v0.batched_env(k, num_threads=t), n, seconds,
+                                 skills=16)  # fmt: skip
+            rows.append({"name": f"batched_env 11 agents v medium, num_threads={n_threads}", "batch": n,
+                         "rate": rate, "unit": "env-steps/s"})  # fmt: skip
+    del torch
     return rows
 
 
@@ -617,10 +583,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seconds", type=float, default=3.0, help="time per measurement (default 3)")
     parser.add_argument("--batch-sizes", type=int, nargs="+", help="batch sizes (default: vsss 1 64 1024 4096 "
                         "16384, full_match 64 1024 4096)")  # fmt: skip
-    parser.add_argument("--backends", nargs="+", default=["numpy", "torch"], choices=["numpy", "torch"],
-                        help="full_match: the array backends (vsss runs on its compiled kernels)")  # fmt: skip
     parser.add_argument("--no-starts", action="store_true", help="vsss: skip the cold and warm start times")
-    parser.add_argument("--threads", type=int, nargs="+", help="vsss: CPU threads of the batched API "
+    parser.add_argument("--threads", type=int, nargs="+", help="vsss, full_match: CPU threads of the batched API "
                         "(default: 1 and every core)")  # fmt: skip
     parser.add_argument("--half-time-s", type=float, default=300.0,
                         help="full_match, setplays: length of each half of the timed match (default 300)")  # fmt: skip
@@ -636,15 +600,15 @@ def main(argv: list[str] | None = None) -> int:
     machine = _machine()
     started = datetime.datetime.now(datetime.UTC)
     print(f"machine: {machine}")
+    threads = args.threads or sorted({1, os.cpu_count() or 1})
+    if any(n < 1 for n in threads):
+        parser.error("--threads must be positive")
     if args.env == "vsss":
-        threads = args.threads or sorted({1, os.cpu_count() or 1})
-        if any(n < 1 for n in threads):
-            parser.error("--threads must be positive")
         rows = run_vsss(args.seconds, args.batch_sizes, threads, starts=not args.no_starts)
     elif args.env == "full_match":
         if not args.half_time_s > 0:
             parser.error("--half-time-s must be positive")
-        rows = run_full_match(args.seconds, args.batch_sizes, args.backends, args.half_time_s)
+        rows = run_full_match(args.seconds, args.batch_sizes, threads, args.half_time_s)
     elif args.env == "setplays":
         if not args.half_time_s > 0:
             parser.error("--half-time-s must be positive")
@@ -665,10 +629,10 @@ def main(argv: list[str] | None = None) -> int:
         settings = {"seconds": args.seconds}
         if args.env in ("vsss", "full_match"):
             settings["batch_sizes"] = args.batch_sizes
+        if args.env in ("vsss", "full_match"):
+            settings["threads"] = threads
         if args.env == "vsss":
-            settings.update(threads=threads, starts=not args.no_starts)
-        if args.env == "full_match":
-            settings["backends"] = args.backends
+            settings["starts"] = not args.no_starts
         if args.env in ("full_match", "setplays"):
             settings["half_time_s"] = args.half_time_s
         report = {

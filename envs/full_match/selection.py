@@ -368,7 +368,7 @@ class SetplaySelectionEnv(MatchViews, SoccerParallelEnv):
         while True:
             if int(s.mode[0]) == _GAME_OVER:
                 return True
-            sim.step()
+            sim.advance_cycle()
             s = sim.state
             for sel in self._selectors:
                 if sel.agent is not None and sel.running is not None:

@@ -67,6 +67,7 @@ class StateView:
         views["events"] = {e: sim.match[:, L.M_EVENTS + k] for k, e in enumerate(L.EVENTS)}
         self.__dict__.update(views)
         self._fields = tuple(views)
+        self.arrays = (sim.players, sim.ball, sim.match)  # the world arrays themselves, for fast readers
 
     def __setattr__(self, name: str, value: Any) -> None:
         if name in getattr(self, "_fields", ()):  # rebinding would detach the view: write into it
@@ -133,6 +134,10 @@ class FullMatchSimulation:
             self.trace[:, 0, 0] = trace_every
         self._all_worlds = np.arange(b, dtype=np.int64)
         self._no_actions = np.zeros((b, 0, 1))
+        self._events = np.zeros((b, L.N_EVENTS), dtype=np.float32)  # advance_cycle's, when the caller keeps none
+        self._scored = np.zeros(b)
+        rows = self.params.ip[L.IP_AGENTS : L.IP_AGENTS + self.num_agents]
+        self._agent_sign = np.array([L.team_of(int(p)) for p in rows])  # +1 left, -1 right
         self.state = StateView(self)
         self.intents_view = IntentsView(self.intents)
         self.teams = (TeamView(self, 0), TeamView(self, 1))
@@ -192,26 +197,39 @@ class FullMatchSimulation:
                           flags[:, C.FLAG_SCORED], flags[:, C.FLAG_DONE], events, masks if self.discrete else None,
                           final)  # fmt: skip
 
-    def _step_with_hooks(self, actions, obs, rewards, flags, events, masks, final) -> None:
-        """A step cycle by cycle, the hooks between each cycle's decisions and physics (no
-        automatic restarts and no shaping: set-play selection has neither)."""
-        if self.autoreset or self.cfg.shaping:
-            raise NotImplementedError("intent hooks run without automatic restarts and without reward shaping")
+    def advance_cycle(self, events: np.ndarray | None = None, scored: np.ndarray | None = None,
+                      actions: np.ndarray | None = None) -> None:  # fmt: skip
+        """One cycle of every world with the intent hooks between its decisions and its physics,
+        nothing else (no rewards or views): set-play selection's inner loop. ``actions`` as the
+        kernels take them (``(B, A, k)`` floats; ``None``: nobody acts). The cycle's rule events
+        are added to ``events`` ``(B, 13)`` and its goals written to ``scored`` ``(B,)`` where given."""
         fp, ip, pp, kt, lv = self.params.arrays()
         b = self.num_worlds
-        scored = np.zeros(b)
-        total = np.zeros(b)
+        actions = self._no_actions if actions is None else actions
+        C.decide_range(self.players, self.intents, self.ball, self.match, fp, ip, pp, lv, 0, b)
+        for hook in self.intent_hooks:
+            hook(self)
+        C.move_range(self.players, self.intents, self.ball, self.match, self.rng, self.draws, self.scratch,
+                     self._events if events is None else events, fp, ip, pp, kt, actions, actions.shape[1] > 0,
+                     self.trace, self._scored if scored is None else scored, 0, b)  # fmt: skip
+
+    def _step_with_hooks(self, actions, obs, rewards, flags, events, masks, final) -> None:
+        """A step cycle by cycle through :meth:`advance_cycle`, with the rewards of
+        :func:`.cycle.step_world` (no automatic restarts: the batched API registers no hooks)."""
+        if self.autoreset:
+            raise NotImplementedError("intent hooks run without automatic restarts")
+        total = np.zeros(self.num_worlds)
+        progress = np.zeros(self.num_worlds)
         for _ in range(self.cfg.cycles_per_step):
-            C.decide_range(self.players, self.intents, self.ball, self.match, fp, ip, pp, lv, 0, b)
-            for hook in self.intent_hooks:
-                hook(self)
-            C.move_range(self.players, self.intents, self.ball, self.match, self.rng, self.draws, self.scratch,
-                         events, fp, ip, pp, kt, actions, actions.shape[1] > 0, self.trace, scored, 0, b)  # fmt: skip
-            total += scored
-        sign = np.array([L.team_of(int(p)) for p in self.params.ip[L.IP_AGENTS : L.IP_AGENTS + self.num_agents]])
-        rewards[..., C.R_GOAL] = total[:, None] * sign[None, :] * self.cfg.goal_reward
-        rewards[..., C.R_PROGRESS] = 0.0
-        rewards[..., C.R_REWARD] = rewards[..., C.R_GOAL]
+            ball_x = self.ball[:, L.B_X].copy()
+            self.advance_cycle(events, self._scored, actions)
+            total += self._scored
+            moved = self.ball[:, L.B_X] - ball_x
+            progress += np.where(np.abs(moved) < 1.0, moved, 0.0) / self.cfg.pitch.length
+        sign = self._agent_sign[None, :]
+        rewards[..., C.R_GOAL] = total[:, None] * sign * self.cfg.goal_reward
+        rewards[..., C.R_PROGRESS] = progress[:, None] * sign * self.cfg.shaping
+        rewards[..., C.R_REWARD] = rewards[..., C.R_GOAL] + rewards[..., C.R_PROGRESS]
         flags[:, C.FLAG_SCORED] = total
         flags[:, C.FLAG_DONE] = self.match[:, L.M_MODE] == L.GAME_OVER
         final[...] = 0.0

@@ -50,7 +50,7 @@ from typing import Any
 import numpy as np
 
 from ..config import TEAM_SIZE, PlayMode
-from ..state import PP_RUN, PP_WALK
+from ..state import B_VX, B_VY, B_X, B_Y, B_Z, M_MODE, P_DOWN, P_X, P_Y, PP_RUN, PP_WALK
 from ..team import PASS_MAX, SHORT_PASS_MAX
 from .language import Behaviour, Condition, Region, Setplay, Step
 
@@ -123,28 +123,27 @@ class Situation:
         return "defensive" if self.mode_team < 0 else "offensive"
 
 
-def _numpy(v: Any) -> np.ndarray:
-    return v.cpu().numpy() if hasattr(v, "cpu") else np.asarray(v)
-
-
 def situation(state: Any, side: int, w: int = 0) -> Situation:
-    """The :class:`Situation` of world ``w`` of a :class:`~..state.MatchState` for ``side``."""
-    x, y, down = _numpy(state.x[:, w]), _numpy(state.y[:, w]), _numpy(state.down[:, w])
+    """The :class:`Situation` of world ``w`` of a simulation's ``state`` for ``side``."""
+    players, ball, match = state.arrays
     sg = float(side)
     us = slice(0, TEAM_SIZE) if side > 0 else slice(TEAM_SIZE, 2 * TEAM_SIZE)
     them = slice(TEAM_SIZE, 2 * TEAM_SIZE) if side > 0 else slice(0, TEAM_SIZE)
-    name, team = mode_name(int(state.mode[w]))
+    position = players[w, :, P_X : P_Y + 1] * sg  # (22, 2): x and y are adjacent fields
+    standing = players[w, :, P_DOWN] <= 0.0
+    bx, by, bz, bvx, bvy = ball[w, B_X], ball[w, B_Y], ball[w, B_Z], ball[w, B_VX], ball[w, B_VY]
+    name, team = mode_name(int(match[w, M_MODE]))
     return Situation(
         side=side,
         mode=name,
         mode_team=team * side,
-        ball=(float(state.bx[w]) * sg, float(state.by[w]) * sg),
-        ball_z=float(state.bz[w]),
-        ball_velocity=(float(state.bvx[w]) * sg, float(state.bvy[w]) * sg),
-        ours=np.stack([x[us], y[us]], 1) * sg,
-        theirs=np.stack([x[them], y[them]], 1) * sg,
-        ours_standing=down[us] <= 0.0,
-        theirs_standing=down[them] <= 0.0,
+        ball=(float(bx) * sg, float(by) * sg),
+        ball_z=float(bz),
+        ball_velocity=(float(bvx) * sg, float(bvy) * sg),
+        ours=position[us],
+        theirs=position[them],
+        ours_standing=standing[us],
+        theirs_standing=standing[them],
     )
 
 
@@ -235,16 +234,28 @@ class SetplayExecutor:
         self.sg = float(side)
         self.dh = 0.0 if side > 0 else math.pi
         self.run: _Run | None = None
+        self._attached = False
         speeds = sim.params.pp[self.rows.start : self.rows.stop]
         self._walk = speeds[:, PP_WALK].astype(float)
         self._speed = speeds[:, PP_RUN].astype(float)
 
     # -- wiring --------------------------------------------------------------------------------
     def attach(self) -> SetplayExecutor:
-        """Add the intent hook to the simulation (once)."""
-        if self._hook not in self.sim.intent_hooks:
-            self.sim.intent_hooks.append(self._hook)
+        """Let the executor drive the players of its plays: from now on each play's intent hook is
+        in the simulation's ``intent_hooks`` while the play runs (and only then, so that the
+        simulation takes its compiled fast path between plays)."""
+        self._attached = True
+        if self.run is not None:
+            self._hook_on()
         return self
+
+    def _hook_on(self) -> None:
+        if self._attached and self._hook not in self.sim.intent_hooks:
+            self.sim.intent_hooks.append(self._hook)
+
+    def _hook_off(self) -> None:
+        if self._hook in self.sim.intent_hooks:
+            self.sim.intent_hooks.remove(self._hook)
 
     @property
     def active(self) -> bool:
@@ -253,6 +264,7 @@ class SetplayExecutor:
     def clear(self) -> None:
         """Drop the running play (a new match)."""
         self.run = None
+        self._hook_off()
         self.team.reserved[:, self.world] = 0.0
         self.team.hands_off[self.world] = 0.0
 
@@ -276,6 +288,7 @@ class SetplayExecutor:
                         int(s.mode[self.world]), int(s.second_half[self.world]))  # fmt: skip
         self._reserve_step()
         self.team.hands_off[self.world] = 1.0 if sp.kind == "offensive" else 0.0
+        self._hook_on()
 
     def _score(self) -> tuple[int, int]:
         s, w = self.sim.state, self.world
