@@ -206,7 +206,7 @@ from ..engine.validation import (
 )
 from .agents import STATE_SIZE
 from .config import AGENTS, SKILLS, TEAM_SIZE, FullMatchConfig, PlayMode
-from .simulation import CONTINUOUS_SIZE, NUM_SKILLS, REWARD_TERMS, FullMatchSimulation
+from .simulation import CONTINUOUS_SIZE, NUM_SKILLS, FullMatchSimulation
 from .state import EVENTS
 
 __all__ = [
@@ -379,6 +379,7 @@ class FullMatchParallelEnv(MatchViews, SoccerParallelEnv):
         self.action_spaces = {a: action_space(self.config) for a in self.possible_agents}
         self.state_space = spaces.Box(-1.0, 1.0, (STATE_SIZE,), np.float32)
         self._discrete = self.config.action_type == "discrete"
+        self._latest: tuple | None = None  # what the latest reset or step knows, for details
         self._sides = [1.0 if AGENTS.index(a) < TEAM_SIZE else -1.0 for a in self.possible_agents]
         self._renderer = None
 
@@ -427,35 +428,56 @@ class FullMatchParallelEnv(MatchViews, SoccerParallelEnv):
         return observations, rewards, terminations, truncations, infos
 
     def _infos(self, res: Any, events: list[str], final: bool) -> dict[str, dict]:
-        """The step's numeric ``infos``; the full information goes to :attr:`details`."""
+        """The step's numeric ``infos``; what :attr:`details` holds is kept to be built when asked for."""
         s = self._sim.state
         code = int(s.mode[0])
-        left, right = int(s.score_left[0]), int(s.score_right[0])
+        score = np.array((int(s.score_left[0]), int(s.score_right[0])), np.int64)
+        scores = {1.0: score, -1.0: score[::-1].copy()}
         masks = self._sim.last_masks[0].astype(np.int8) if self._discrete else None
-        terms = {k: v[0].tolist() for k, v in res.terms.items()} if res is not None else None
-        counts = res.events[0].astype(np.int64) if res is not None else np.zeros(len(EVENTS), np.int64)
+        if res is not None:
+            goal, progress = res.terms["goal"][0].tolist(), res.terms["ball_progress"][0].tolist()
+            counts = res.events[0].astype(np.int64)
+        else:
+            goal = progress = [0.0] * len(self.possible_agents)
+            counts = np.zeros(len(EVENTS), np.int64)
+        agents = self.possible_agents if res is None else self.agents
+        infos = {}
+        for i, a in enumerate(agents):
+            info: dict[str, Any] = {"play_mode_id": code, "score": scores[self._sides[i]].copy(),
+                                    "rule_events": counts.copy(), "reward_goal": goal[i],
+                                    "reward_ball_progress": progress[i]}  # fmt: skip
+            if masks is not None:
+                info["action_mask"] = masks[i]
+            infos[a] = info
         match = None
         if final:
             match = self._sim.statistics(0)
             match["ball_positions"] = self._sim.ball_trace(0)
-        infos, self._details = {}, {}
-        for i, a in enumerate(self.possible_agents if res is None else self.agents):
-            score = (left, right) if self._sides[i] > 0 else (right, left)
-            reward_terms = {k: (terms[k][i] if terms else 0.0) for k in REWARD_TERMS}
-            info: dict[str, Any] = {
-                "play_mode_id": code,
-                "score": np.array(score, np.int64),
-                "rule_events": counts.copy(),
-                **{f"reward_{k}": v for k, v in reward_terms.items()},
-            }
-            detail: dict[str, Any] = {"reward_terms": reward_terms, "play_mode": MODE_NAMES[code], "score": score,
-                                      "events": list(events)}  # fmt: skip
+        self._latest = (agents, code, events, goal, progress, masks, match)
+        return infos
+
+    @property
+    def details(self) -> dict[str, dict[str, Any]]:
+        """Per agent: ``reward_terms``, ``play_mode`` (the league's name), ``score`` (ours,
+        theirs), ``events`` (this step's rule events by name), ``action_mask`` (discrete actions)
+        and, on the last step, ``match`` (the match statistics and ball positions). Built when
+        asked for, so a step that nobody reads the details of costs nothing more."""
+        if self._latest is None:
+            return {}
+        agents, code, events, goal, progress, masks, match = self._latest
+        s = self._sim.state
+        left, right = int(s.score_left[0]), int(s.score_right[0])
+        out = {}
+        for i, a in enumerate(agents):
+            detail: dict[str, Any] = {"reward_terms": {"goal": goal[i], "ball_progress": progress[i]},
+                                      "play_mode": MODE_NAMES[code], "events": list(events),
+                                      "score": (left, right) if self._sides[i] > 0 else (right, left)}  # fmt: skip
             if masks is not None:
-                info["action_mask"] = detail["action_mask"] = masks[i]
+                detail["action_mask"] = masks[i]
             if match is not None:
                 detail["match"] = match
-            infos[a], self._details[a] = info, detail
-        return infos
+            out[a] = detail
+        return out
 
     @property
     def play_mode(self) -> str:
