@@ -42,19 +42,20 @@ def test_throughput_benchmark_writes_its_results(tmp_path, capsys):
     assert "steps/s" in capsys.readouterr().out
 
 
-def test_full_match_throughput_reports_rates_the_match_and_time_shares(tmp_path, capsys):
+def test_full_match_throughput_reports_rates_the_match_and_the_kernel_share(tmp_path, capsys):
     out = tmp_path / "full.json"
-    argv = ["full_match", "--seconds", "0.05", "--batch-sizes", "4", "--backends", "numpy", "--half-time-s", "2",
+    argv = ["full_match", "--seconds", "0.05", "--batch-sizes", "4", "--threads", "1", "--half-time-s", "2",
             "--json", str(out)]  # fmt: skip
     assert throughput.main(argv) == 0
-    rows = {row["name"]: row for row in json.loads(out.read_text())["results"]}
+    report = json.loads(out.read_text())
+    assert report["settings"]["threads"] == [1] and report["settings"]["batch_sizes"] == [4]
+    rows = {row["name"]: row for row in report["results"]}
     assert rows["parallel_env, 22 agents, random skills"]["rate"] > 0
-    assert rows["batched_env 11 agents, backend=numpy"]["unit"] == "env-steps/s"
-    assert rows["simulation only, built-in teams, NumPy"]["rate"] > 0
+    assert 0 < rows["parallel_env, 22 agents, random skills: fraction of the api-floor"]["rate"] < 1
+    assert rows["batched_env 11 agents v medium, num_threads=1"]["unit"] == "env-steps/s"
     match = [r for n, r in rows.items() if n.startswith("one match of two 2 s halves")]
     assert len(match) == 1 and match[0]["unit"] == "s" and match[0]["rate"] > 0
-    shares = [r["rate"] for n, r in rows.items() if n.startswith("22 agents, time in")]
-    assert len(shares) >= 7 and sum(shares) == pytest.approx(1.0) and min(shares) >= 0.0
+    assert 0 < rows["22 agents, time in the simulation step"]["rate"] < 1
 
 
 def test_corner_kick_throughput_reports_episodes_and_where_the_time_goes(tmp_path, capsys):
