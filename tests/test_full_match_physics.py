@@ -1,24 +1,44 @@
-"""The full match's physics (one 20 ms cycle over B worlds): the ball against the pybullet corner kick
-and closed forms, goal frames, players, kicks, dribbling, and batch independence."""
+"""The full match's physics (one 20 ms cycle of a world): the ball against the pybullet corner kick
+and closed forms, goal frames, players, kicks, dribbling, and batch independence.
+
+The kernels of ``envs/full_match/physics.py`` are called on one world at a time, as plain Python,
+on states built by resetting a :class:`FullMatchSimulation` and editing ``sim.state`` (views of its
+arrays) and ``sim.intents_view``; the batch test steps worlds together through the compiled loop of
+``envs/full_match/cycle.py``."""
 
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
-from soccerzoo.envs.engine.backend import numpy_ops
+from soccerzoo.envs.corner_kick.scene import BulletScene
 from soccerzoo.envs.engine.ball import ROBOCUP_BALL, BallModel
 from soccerzoo.envs.engine.geometry import ROBOCUP_3D
 from soccerzoo.envs.engine.skills import CONTROLLED_KICK, NAO, SHORT_KICK, kick_velocity
-from soccerzoo.envs.corner_kick.scene import BulletScene
+from soccerzoo.envs.full_match import cycle as C
 from soccerzoo.envs.full_match.config import LEVELS, LONG_KICK, FullMatchConfig
-from soccerzoo.envs.full_match.physics import DT, CycleDraws, _fly_and_roll, move_ball, move_players
+from soccerzoo.envs.full_match.physics import DT, _fly_and_roll, move_ball, move_players
 from soccerzoo.envs.full_match.simulation import FullMatchSimulation
-from soccerzoo.envs.full_match.state import NUM_PLAYERS, Intents
+from soccerzoo.envs.full_match.state import (
+    F_REACH,
+    IT_TH,
+    IT_TX,
+    IT_TY,
+    M_LAST_PLAYER,
+    M_PASSES_LEFT,
+    N_EVENTS,
+    NUM_PLAYERS,
+    P_H,
+    P_X,
+    P_Y,
+    PLAY_ON,
+    PP_WALK,
+    parameters,
+)
 
-OPS = numpy_ops()
 BALL = ROBOCUP_BALL
 R = BALL.radius
 G = BALL.gravity
@@ -26,15 +46,19 @@ E = BALL.restitution
 CFG = FullMatchConfig(controlled=(), team="medium", opponent="strong")
 BULLET_DT = 0.01  # the corner kick's physics step (two per 20 ms cycle)
 KICKER = 9  # a left forward (medium); right players (11-21) are strong
+N_DRAWS = NUM_PLAYERS + 3  # draws[w]: a uniform per player, then the kick's three normals
 
 
 # -- building worlds ---------------------------------------------------------------------------------
 def make_sim(num_worlds: int = 1, cfg: FullMatchConfig = CFG) -> FullMatchSimulation:
-    """Worlds with every player parked at rest on the y = +-9 lines, the ball at rest at the centre."""
-    sim = FullMatchSimulation(OPS, cfg, num_worlds)
-    sim.reset(OPS.make_rng(0))
+    """Worlds with every player parked at rest on the y = +-9 lines, the ball at rest at the centre,
+    and idle intents (everybody stands where it is)."""
+    sim = FullMatchSimulation(cfg, num_worlds)
+    sim.seed(0)
+    sim.reset()
     for w in range(num_worlds):
         park(sim, w)
+    idle(sim)
     return sim
 
 
@@ -49,8 +73,13 @@ def park(sim: FullMatchSimulation, w: int) -> None:
     s.bwx[w] = s.bwy[w] = 0.0
 
 
-def idle(sim: FullMatchSimulation) -> Intents:
-    return Intents.idle(OPS, sim.state)
+def idle(sim: FullMatchSimulation):
+    """Every player's intent to stand still where it is (all worlds); returns ``sim.intents_view``."""
+    sim.intents[...] = 0.0
+    sim.intents[:, :, IT_TX] = sim.players[:, :, P_X]
+    sim.intents[:, :, IT_TY] = sim.players[:, :, P_Y]
+    sim.intents[:, :, IT_TH] = sim.players[:, :, P_H]
+    return sim.intents_view
 
 
 def one_player(x: float, y: float, h: float = 0.0, p: int = KICKER, cfg: FullMatchConfig = CFG):
@@ -61,29 +90,45 @@ def one_player(x: float, y: float, h: float = 0.0, p: int = KICKER, cfg: FullMat
     return sim, s, idle(sim), p
 
 
-def planned_draws(num_worlds: int) -> CycleDraws:
-    """No random falls, failed get-ups or kick errors."""
-    return CycleDraws(np.ones((NUM_PLAYERS, num_worlds)), tuple(np.zeros(num_worlds) for _ in range(3)))
+def planned_draws(num_worlds: int) -> np.ndarray:
+    """No random falls, failed get-ups or kick errors: uniforms of 1, normals of 0."""
+    draws = np.ones((num_worlds, N_DRAWS))
+    draws[:, NUM_PLAYERS:] = 0.0
+    return draws
 
 
-def cycle(sim: FullMatchSimulation, it: Intents, draws: CycleDraws | None = None):
-    """One physics cycle as FullMatchSimulation._cycle runs it (ball in play, everybody may kick)."""
-    s, b = sim.state, sim.num_worlds
-    draws = draws or planned_draws(b)
-    free, may_kick = np.ones(b), np.ones((NUM_PLAYERS, b))
-    kicker, vel, fired, _ = move_players(OPS, s, it, sim.pp, sim.kicks, draws, free, may_kick, sim.idx, sim.cfg)
-    toucher = move_ball(OPS, s, it, kicker, vel, fired, free, sim.idx, sim.cfg)
-    return kicker, vel, toucher
+def cycle(sim: FullMatchSimulation, draws: np.ndarray | None = None):
+    """One physics cycle of every world as the simulation's cycle runs it (ball in play, everybody
+    may kick), from ``sim.intents``. Returns ``(kicker, (kvx, kvy, kvz), toucher)``, ``(B,)`` each."""
+    b = sim.num_worlds
+    draws = planned_draws(b) if draws is None else draws
+    fp, pp, kt = sim.params.fp, sim.params.pp, sim.params.kt
+    kicker, toucher, vel = np.full(b, -1), np.full(b, -1), np.zeros((3, b))
+    for w in range(b):
+        k, kvx, kvy, kvz, fired, _ = move_players(sim.players, sim.intents, sim.ball, fp, pp, kt, draws, sim.scratch,
+                                                  w, 1.0, 1.0, 1.0)  # fmt: skip
+        toucher[w] = move_ball(sim.players, sim.intents, sim.ball, fp, w, k, kvx, kvy, kvz, fired, 1.0)
+        kicker[w], vel[:, w] = k, (kvx, kvy, kvz)
+    return kicker, tuple(vel), toucher
 
 
-def no_kick(num_worlds: int):
-    return np.full(num_worlds, -1), (None, None, None), np.zeros(num_worlds)
+def ball_cycle(sim: FullMatchSimulation) -> np.ndarray:
+    """The ball's part of a cycle with no kick (players do not move). Returns the toucher per world."""
+    fp = sim.params.fp
+    return np.array([move_ball(sim.players, sim.intents, sim.ball, fp, w, -1, 0.0, 0.0, 0.0, 0.0, 1.0)
+                     for w in range(sim.num_worlds)])  # fmt: skip
 
 
-def ball_cycle(sim: FullMatchSimulation, it: Intents) -> np.ndarray:
-    """The ball's part of a cycle with no kick (players do not move)."""
-    kicker, vel, fired = no_kick(sim.num_worlds)
-    return move_ball(OPS, sim.state, it, kicker, vel, fired, np.ones(sim.num_worlds), sim.idx, sim.cfg)
+def ball_params(ball: BallModel) -> np.ndarray:
+    """The ``fp`` parameter vector of the test configuration with ``ball`` as its ball model."""
+    return parameters(replace(CFG, ball=ball)).fp
+
+
+def fly_and_roll(sim: FullMatchSimulation, fp: np.ndarray | None = None) -> None:
+    """The ball's own motion over a cycle in every world (no players)."""
+    fp = sim.params.fp if fp is None else fp
+    for w in range(sim.num_worlds):
+        _fly_and_roll(sim.ball, fp, w)
 
 
 def set_ball(sim, x, y, z=R, v=(0.0, 0.0, 0.0), w=0):
@@ -143,11 +188,11 @@ def full_match_kick(velocity):
     """The kick as the full match's ball: rest point, first touchdown, hops."""
     sim = make_sim()
     set_ball(sim, *START, v=velocity)
-    s, it = sim.state, idle(sim)
+    s = sim.state
     first, hops = None, 0
     for _ in range(1500):
         before = [float(v[0]) for v in (s.bx, s.by, s.bz, s.bvx, s.bvy, s.bvz)]
-        ball_cycle(sim, it)
+        ball_cycle(sim)
         if before[5] < 0.0 <= s.bvz[0]:
             hops += 1
             first = first or touchdown(*before)
@@ -205,10 +250,9 @@ def test_lofted_kick_rests_at_the_same_spot_in_both_engines(scene, name):
 def test_ball_rolls_the_models_distance(speed):
     sim = make_sim()
     set_ball(sim, -5.0, 1.0, v=(speed * 0.8, speed * 0.6, 0.0))
-    it = idle(sim)
     cycles = 0
     while not ball_at_rest(sim.state) and cycles < 1000:
-        ball_cycle(sim, it)
+        ball_cycle(sim)
         cycles += 1
     s = sim.state
     d = math.hypot(s.bx[0] + 5.0, s.by[0] - 1.0)
@@ -223,7 +267,7 @@ def test_slow_ball_stops_and_a_faster_one_rolls_on():
     sim = make_sim(2)
     set_ball(sim, 0.0, 0.0, v=(0.5 * BALL.rest_speed, 0.0, 0.0), w=0)
     set_ball(sim, 0.0, 0.0, v=(2.0 * BALL.rest_speed, 0.0, 0.0), w=1)
-    _fly_and_roll(OPS, sim.state, BALL)
+    fly_and_roll(sim)
     s = sim.state
     assert s.bvx[0] == 0.0 and s.bx[0] < 1e-3
     assert s.bvx[1] > BALL.rest_speed
@@ -233,10 +277,10 @@ def test_slow_ball_stops_and_a_faster_one_rolls_on():
 def drop_apexes(height: float, cycles: int = 200, ball: BallModel = BALL) -> list[float]:
     sim = make_sim()
     set_ball(sim, 0.0, 0.0, z=R + height)
-    s, apexes, top, rising = sim.state, [], 0.0, False
+    s, apexes, top, rising, fp = sim.state, [], 0.0, False, ball_params(ball)
     for _ in range(cycles):
         z0 = float(s.bz[0])
-        _fly_and_roll(OPS, s, ball)
+        fly_and_roll(sim, fp)
         if s.bz[0] > z0:
             rising, top = True, float(s.bz[0])
         elif rising:
@@ -277,7 +321,7 @@ def test_slow_landing_does_not_bounce():
     set_ball(sim, 0.0, 0.0, z=R + 0.01, v=(0.0, 0.0, -1.2 * BALL.bounce_speed), w=1)  # a faster one does
     heights = []
     for _ in range(10):
-        _fly_and_roll(OPS, sim.state, BALL)
+        fly_and_roll(sim)
         heights.append(sim.state.bz.copy())
     heights = np.array(heights)
     assert heights[-1, 0] == R and sim.state.bvz[0] == 0.0
@@ -290,13 +334,12 @@ GOAL_X = ROBOCUP_3D.half_length
 FRAME_REACH = ROBOCUP_3D.post_radius + R
 
 
-def roll_at_the_goal(sim, cycles, it=None):
+def roll_at_the_goal(sim, cycles):
     """Cycles of the ball; returns (vx before, vx after) of the first cycle whose x velocity turned."""
-    it = it or idle(sim)
     s, turn = sim.state, None
     for _ in range(cycles):
         vx, speed = float(s.bvx[0]), math.hypot(s.bvx[0], s.bvy[0])
-        ball_cycle(sim, it)
+        ball_cycle(sim)
         if turn is None and vx > 0 and s.bvx[0] < 0:
             turn = (vx, speed, float(s.bvx[0]))
     return turn
@@ -354,7 +397,7 @@ def test_walk_reaches_the_run_speed_within_the_acceleration(player, level):
     it.tx[player, 0], it.ty[player, 0], it.speed[player, 0] = 10.0, 3.0, spec.run_speed
     speeds = []
     for _ in range(150):
-        cycle(sim, it)
+        cycle(sim)
         speeds.append(math.hypot(s.vx[player, 0], s.vy[player, 0]))
     speeds = np.array(speeds)
     assert speeds.max() <= spec.run_speed + 1e-9
@@ -372,20 +415,20 @@ def test_fallen_player_lies_still_then_gets_up(level, failure_draw, stays_down):
     s.down[p, 0] = get_up
     it.tx[p, 0], it.ty[p, 0], it.speed[p, 0] = 5.0, 3.0, 1.0
     draws = planned_draws(1)
-    draws.uniform[p, 0] = failure_draw  # get_up_failure 0 (strong): an attempt never fails
+    draws[0, p] = failure_draw  # get_up_failure 0 (strong): an attempt never fails
     n_down = round(get_up / DT)
     for _ in range(n_down - 1):
-        cycle(sim, it, draws)
+        cycle(sim, draws)
         assert s.down[p, 0] > 0 and (s.x[p, 0], s.y[p, 0], s.vx[p, 0], s.vy[p, 0]) == (0.0, 3.0, 0.0, 0.0)
-    cycle(sim, it, draws)
-    cycle(sim, it, draws)
+    cycle(sim, draws)
+    cycle(sim, draws)
     if stays_down:  # a failed attempt (draw below get_up_failure) lies another get-up time
         assert s.down[p, 0] == pytest.approx(get_up - DT, abs=DT)
         assert s.x[p, 0] == 0.0
     else:
         assert s.down[p, 0] == 0.0
         for _ in range(10):
-            cycle(sim, it, draws)
+            cycle(sim, draws)
         assert s.x[p, 0] > 0.01
 
 
@@ -393,8 +436,8 @@ def test_overlapping_players_are_pushed_apart():
     sim = make_sim()
     s = sim.state
     s.x[5, 0], s.y[5, 0], s.x[16, 0], s.y[16, 0] = 1.0, 2.0, 1.06, 2.08  # 10 cm apart
-    it = idle(sim)
-    cycle(sim, it)
+    idle(sim)
+    cycle(sim)
     d = math.hypot(s.x[5, 0] - s.x[16, 0], s.y[5, 0] - s.y[16, 0])
     assert d == pytest.approx(2 * CFG.body_radius, abs=1e-6)
     assert ((s.x[5, 0] + s.x[16, 0]) / 2, (s.y[5, 0] + s.y[16, 0]) / 2) == pytest.approx((1.03, 2.04))  # symmetric
@@ -404,11 +447,11 @@ def test_overlapping_players_are_pushed_apart():
 
 def test_player_walking_into_the_ball_pushes_it():
     sim, s, it, p = one_player(-0.5, 0.0)
-    v = float(sim.pp.walk_speed[p, 0])
+    v = float(sim.params.pp[p, PP_WALK])
     s.vx[p, 0] = v
     it.direct[p, 0], it.forward[p, 0] = 1.0, v  # walk straight on at the walk speed
     for _ in range(50):
-        _, _, toucher = cycle(sim, it)
+        _, _, toucher = cycle(sim)
         if toucher[0] >= 0:
             break
     else:
@@ -418,7 +461,7 @@ def test_player_walking_into_the_ball_pushes_it():
     assert s.bvx[0] == pytest.approx((1 + E) * v, rel=1e-9) and s.bvy[0] == 0.0
     assert s.bx[0] - s.x[p, 0] == pytest.approx(CFG.body_radius + R, abs=1e-9)  # on the body's surface
     for _ in range(10):
-        cycle(sim, it)
+        cycle(sim)
     assert s.bx[0] - s.x[p, 0] > CFG.body_radius + R + 0.05  # and it rolls on ahead
 
 
@@ -428,13 +471,13 @@ def test_kick_sets_up_then_launches_the_planned_ball(kind, spec):
     sim, s, it, p = one_player(-0.3, 0.0)  # the ball (at the centre) within reach
     it.kick[p, 0], it.kick_dir[p, 0], it.kick_dist[p, 0] = float(kind), 0.4, 7.0
     setup = spec.setup_time * LEVELS["medium"].kick_setup
-    kicker, _, toucher = cycle(sim, it)
+    kicker, _, toucher = cycle(sim)
     assert s.kick_left[p, 0] == pytest.approx(setup - DT)  # the setup started, and ran one cycle
     assert s.kick_kind[p, 0] == kind and kicker[0] == -1 and toucher[0] == -1
     it.kick[p, 0] = 0.0  # the setup goes on without the intent
     cycles = 1
     while True:
-        kicker, vel, toucher = cycle(sim, it)
+        kicker, vel, toucher = cycle(sim)
         cycles += 1
         if kicker[0] >= 0:
             break
@@ -455,10 +498,10 @@ def test_kick_sets_up_then_launches_the_planned_ball(kind, spec):
 
 def test_no_kick_starts_with_the_ball_out_of_reach():
     sim, s, it, p = one_player(-0.4, 0.0)
-    assert sim.kicks.reach < 0.4
+    assert sim.params.fp[F_REACH] < 0.4
     it.kick[p, 0], it.kick_dist[p, 0] = 1.0, 5.0
     for _ in range(60):
-        kicker, _, _ = cycle(sim, it)
+        kicker, _, _ = cycle(sim)
         assert kicker[0] == -1 and s.kick_left[p, 0] == 0.0
     assert s.bvx[0] == 0.0
 
@@ -466,11 +509,11 @@ def test_no_kick_starts_with_the_ball_out_of_reach():
 def test_kick_misses_a_ball_that_left_during_the_setup():
     sim, s, it, p = one_player(-0.3, 0.0)
     it.kick[p, 0], it.kick_dist[p, 0] = 1.0, 5.0
-    cycle(sim, it)
+    cycle(sim)
     it.kick[p, 0] = 0.0
     s.bvy[0] = 2.0  # someone else plays the ball away
     for _ in range(40):
-        kicker, _, _ = cycle(sim, it)
+        kicker, _, _ = cycle(sim)
         assert kicker[0] == -1
     assert s.kick_left[p, 0] == 0.0 and s.bvx[0] == 0.0
 
@@ -478,18 +521,18 @@ def test_kick_misses_a_ball_that_left_during_the_setup():
 def test_no_kick_with_the_ball_behind_the_player():
     sim, s, it, p = one_player(-0.3, 0.0, math.pi)  # facing away from the ball
     it.kick[p, 0], it.kick_dist[p, 0] = 1.0, 5.0
-    cycle(sim, it)
+    cycle(sim)
     assert s.kick_left[p, 0] == 0.0
 
 
 # -- dribbling --------------------------------------------------------------------------------------
 def test_dribbler_keeps_the_ball_at_its_feet():
     sim, s, it, p = one_player(-0.22, 0.0)
-    walk = float(sim.pp.walk_speed[p, 0])
+    walk = float(sim.params.pp[p, PP_WALK])
     it.tx[p, 0], it.ty[p, 0], it.th[p, 0], it.speed[p, 0], it.dribble[p, 0] = 20.0, 0.0, 0.0, walk, 1.0
     gaps, speeds, touchers = [], [], []
     for _ in range(150):  # 3 s
-        _, _, toucher = cycle(sim, it)
+        _, _, toucher = cycle(sim)
         gaps.append(math.hypot(s.bx[0] - s.x[p, 0], s.by[0] - s.y[p, 0]))
         speeds.append(math.hypot(s.vx[p, 0], s.vy[p, 0]))
         touchers.append(int(toucher[0]))
@@ -504,7 +547,7 @@ def test_dribbler_keeps_the_ball_at_its_feet():
 def test_ball_out_of_the_dribblers_reach_is_not_carried():
     sim, s, it, p = one_player(-0.6, 0.0)
     it.dribble[p, 0] = 1.0
-    _, _, toucher = cycle(sim, it)
+    _, _, toucher = cycle(sim)
     assert toucher[0] == -1 and s.bvx[0] == 0.0
 
 
@@ -519,19 +562,38 @@ def scenario(sim, w):
     s.down[18, w] = 0.7
 
 
-def scenario_intents(sim, it, w):
+def scenario_intents(it, w):
     it.kick[KICKER, w], it.kick_dir[KICKER, w], it.kick_dist[KICKER, w] = 2.0, 0.2, 9.0
     it.tx[7, w], it.ty[7, w], it.speed[7, w] = 6.0, -3.0, 1.0
     it.tx[3, w], it.ty[3, w] = 3.0, 3.0
     it.tx[14, w], it.ty[14, w], it.speed[14, w] = 1.0, 1.0, 1.5
 
 
-def run_worlds(num_worlds, target, cycles=120):
-    rng = np.random.default_rng(7)
+WORLD_ARRAYS = ("players", "intents", "ball", "match", "rng")
+SEED = 7
+
+
+def compiled_cycle(sim: FullMatchSimulation) -> None:
+    """One cycle of every world after the decisions (physics and referee, draws from each world's
+    stream) through the compiled loop ``cycle.move_range``, with the argument types the simulation's
+    set-play path passes (its compiled code is shared)."""
+    b = sim.num_worlds
+    fp, ip, pp, kt, _ = sim.params.arrays()
+    events = np.zeros((b, N_EVENTS), dtype=np.float32)
+    C.move_range(sim.players, sim.intents, sim.ball, sim.match, sim.rng, sim.draws, sim.scratch, events, fp, ip, pp,
+                 kt, np.zeros((b, 0, 1)), False, sim.trace, np.zeros(b), 0, b)  # fmt: skip
+
+
+def batch(num_worlds, target):
+    """``num_worlds`` worlds in play (mid-half, the ball free), world ``target`` the busy scenario, the
+    others players scattered at random and the ball on its way, each world's stream seeded afresh."""
+    rng = np.random.default_rng(SEED)
     sim = make_sim(num_worlds)
+    s = sim.state
+    s.mode[:], s.mode_time[:], s.first_kick_off[:] = PLAY_ON, 5.0, 1.0
+    s.time[:], s.play_cycles[:] = 100.0, 5000
     for w in range(num_worlds):
         if w != target:  # other worlds: players scattered at random, the ball on its way
-            s = sim.state
             s.x[:, w], s.y[:, w] = rng.uniform(-14, 14, NUM_PLAYERS), rng.uniform(-9, 9, NUM_PLAYERS)
             set_ball(sim, *rng.uniform(-5, 5, 2), z=0.3, v=tuple(rng.uniform(-4, 4, 3)), w=w)
     scenario(sim, target)
@@ -543,25 +605,38 @@ def run_worlds(num_worlds, target, cycles=120):
             it.speed[:, w] = 1.0
             it.kick[:, w] = 1.0
             it.kick_dist[:, w] = 6.0
-    scenario_intents(sim, it, target)
-    draw_rng = np.random.default_rng(11)
-    touchers = []
-    for _ in range(cycles):
-        uniform = np.ones((NUM_PLAYERS, num_worlds)) * 0.5
-        normals = [np.zeros(num_worlds) for _ in range(3)]
-        u, n = draw_rng.uniform(0.0, 1.0, NUM_PLAYERS), draw_rng.standard_normal(3)
-        uniform[:, target] = u
-        for i in range(3):
-            normals[i][target] = n[i]
-        _, _, toucher = cycle(sim, it, CycleDraws(uniform, tuple(normals)))
-        touchers.append(int(toucher[target]))
-    return sim.state.world(target), touchers
+    scenario_intents(it, target)
+    sim.seed(SEED)
+    return sim
+
+
+def alone(sim: FullMatchSimulation, w: int) -> FullMatchSimulation:
+    """World ``w`` of ``sim`` (its state and random stream) as a simulation of one world."""
+    one = FullMatchSimulation(sim.cfg, 1)
+    for name in WORLD_ARRAYS:
+        getattr(one, name)[0] = getattr(sim, name)[w]
+    return one
 
 
 def test_a_world_moves_the_same_in_any_batch():
-    alone, touch_alone = run_worlds(1, 0)
-    batched, touch_batched = run_worlds(4, 2)
+    """Four worlds stepped together by the compiled loop: each ends exactly as when stepped alone
+    (from the same state and random stream), cycle by cycle, the busy one's touches included."""
+    num_worlds, target, cycles = 4, 2, 120
+    sim = batch(num_worlds, target)
+    singles = [alone(sim, w) for w in range(num_worlds)]
+    touch_batched, touch_alone = [], []
+    for _ in range(cycles):
+        compiled_cycle(sim)
+        for one in singles:
+            compiled_cycle(one)
+        touch_batched.append(int(sim.match[target, M_LAST_PLAYER]))
+        touch_alone.append(int(singles[target].match[0, M_LAST_PLAYER]))
+        for w, one in enumerate(singles):
+            for name in WORLD_ARRAYS:
+                np.testing.assert_array_equal(getattr(sim, name)[w], getattr(one, name)[0], err_msg=f"{name} {w}")
     assert KICKER in touch_alone  # the scenario does something: the kick fired
+    assert sim.match[target, M_PASSES_LEFT] >= 1.0
     assert touch_alone == touch_batched
+    batched, single = sim.state.world(target), singles[target].state.world(0)
     for name in ("x", "y", "h", "vx", "vy", "down", "kick_left", "bx", "by", "bz", "bvx", "bvy", "bvz", "bwx", "bwy"):
-        np.testing.assert_array_equal(batched[name], alone[name], err_msg=name)
+        np.testing.assert_array_equal(batched[name], single[name], err_msg=name)

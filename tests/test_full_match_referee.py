@@ -1,26 +1,26 @@
 """The full match's referee: each rule of ``envs/full_match/referee.py`` from a constructed state.
 
-States are built by resetting a :class:`FullMatchSimulation` and editing ``sim.state``; the rules
-are then applied through :func:`referee_cycle` (or one rule function). Coordinates are in the
-simulation frame: the left team (players 0-10) attacks ``+x``, the right team (11-21) ``-x``;
-players 0 and 11 are the goalkeepers. Values are the league's (FACTS.md part A).
+States are built by resetting a :class:`FullMatchSimulation` and editing ``sim.state`` (views of its
+arrays); the rules are then applied through :func:`referee_cycle` (or one rule function), called on
+each world as plain Python. Coordinates are in the simulation frame: the left team (players 0-10)
+attacks ``+x``, the right team (11-21) ``-x``; players 0 and 11 are the goalkeepers. Values are the
+league's (FACTS.md part A). The batch tests also step worlds together through the compiled loop of
+``envs/full_match/cycle.py``.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import fields
 
 import numpy as np
 import pytest
 
-from soccerzoo.envs.engine.backend import numpy_ops
+from soccerzoo.envs.full_match import cycle as C
 from soccerzoo.envs.full_match import referee
 from soccerzoo.envs.full_match.config import KICK_OFF_FORMATION, FullMatchConfig, PlayMode
 from soccerzoo.envs.full_match.simulation import FullMatchSimulation
-from soccerzoo.envs.full_match.state import EVENTS
+from soccerzoo.envs.full_match.state import EVENTS, IT_DRIBBLE, IT_TH, IT_TX, IT_TY, N_EVENTS, P_H, P_X, P_Y
 
-OPS = numpy_ops()
 CFG = FullMatchConfig(controlled=())
 R = 0.042  # ball radius
 PM = PlayMode
@@ -29,8 +29,9 @@ LEFT_SET_PLAYS = (PM.KICK_IN_LEFT, PM.CORNER_KICK_LEFT, PM.FREE_KICK_LEFT)
 
 def make(b=1, mode=PM.PLAY_ON, ball=(0.0, 0.0), z=R, mode_time=5.0, time=100.0, last_team=0.0):
     """A simulation of ``b`` worlds, all in ``mode`` with the ball at ``ball`` (also the set-play spot)."""
-    sim = FullMatchSimulation(OPS, CFG, b)
-    sim.reset(OPS.make_rng(0))
+    sim = FullMatchSimulation(CFG, b)
+    sim.seed(0)
+    sim.reset()
     s = sim.state
     s.mode[:] = int(mode)
     s.mode_time[:] = mode_time
@@ -49,9 +50,15 @@ def set_clock(s, seconds, w=slice(None)):
 
 
 def cycle(sim, *touchers):
-    """One referee cycle; ``touchers`` per world (default: nobody touched)."""
-    toucher = np.array(touchers if touchers else [-1] * sim.num_worlds, dtype=np.int64)
-    return referee.referee_cycle(OPS, sim.state, sim.tables, toucher, CFG)
+    """One referee cycle of every world; ``touchers`` per world (default: nobody touched). Returns
+    ``(scored, events)``: ``(B,)`` goals (+1 left, -1 right) and each event's ``(B,)`` counts this cycle."""
+    b = sim.num_worlds
+    toucher = touchers if touchers else [-1] * b
+    fp, ip = sim.params.fp, sim.params.ip
+    events = np.zeros((b, N_EVENTS))
+    scored = np.array([referee.referee_cycle(sim.players, sim.ball, sim.match, fp, ip, w, int(toucher[w]), events)
+                       for w in range(b)])  # fmt: skip
+    return scored, {name: events[:, e] for e, name in enumerate(EVENTS)}
 
 
 def check_events(sim, events, w=0, **expected):
@@ -402,7 +409,7 @@ def test_ball_free_only_after_pin():
     s = sim.state
     s.mode[:] = [PM.PLAY_ON, PM.KICK_IN_LEFT, PM.KICK_IN_LEFT, PM.KICK_OFF_RIGHT, PM.GOAL_LEFT, PM.BEFORE_KICK_OFF]
     s.mode_time[:] = [0.1, 0.5, 1.5, 0.1, 5.0, 5.0]
-    free = referee.ball_free(OPS, s, sim.tables, CFG)
+    free = [referee.ball_free(sim.match, sim.params.fp, w) for w in range(sim.num_worlds)]
     assert list(free) == [1.0, 0.0, 1.0, 1.0, 0.0, 0.0]
 
 
@@ -715,40 +722,121 @@ def _pinned(s, w):
 TOUCH_SCENARIOS = (_double_touch, _kick_off_touch)
 
 
-@pytest.mark.parametrize(
-    "scenario",
-    [_goal, _kick_in, _corner, _indirect, _double_touch, _kick_off_touch, _clearance, _illegal_defence, _fallen,
-     _drop_ball, _half_time, _goal_pause_over, _pinned],
-    ids=lambda f: f.__name__.strip("_"),
-)  # fmt: skip
+SCENARIOS = (_goal, _kick_in, _corner, _indirect, _double_touch, _kick_off_touch, _clearance, _illegal_defence, _fallen,
+             _drop_ball, _half_time, _goal_pause_over, _pinned)  # fmt: skip
+# the rule calls of a cycle, which the ball's and players' motion before the referee cannot change
+DECISIONS = ("mode", "taker", "indirect", "last_team", "last_player", "score_left", "score_right", "second_half")
+SEED = 3
+
+
+def batch(scenario, meets):
+    """B=3 worlds where world 1 meets ``scenario``'s rule if ``meets`` (for a touch rule its state is set up
+    either way and only the touch depends on ``meets``). Returns the simulation, the touchers per world
+    and the toucher the scenario names (None for the other rules)."""
+    sim = make(b=3, mode_time=0.5, last_team=-1.0)
+    s = sim.state
+    s.bx[:], s.by[:] = [-4.0, 3.0, 6.0], [2.0, -1.5, 0.5]
+    s.bvx[:] = [0.5, -0.2, 1.0]
+    s.down[4], s.down_time[4] = [1.0, 0.5, 2.0], [3.0, 5.0, 14.0]  # lying, not for long
+    s.taker[[0, 2]] = [7, 16]  # takers that do not touch: no double touch there
+    s.indirect[[0, 2]] = 1.0
+    s.x[5, [0, 2]], s.y[5, [0, 2]] = -13.6, 2.8  # just entered its own area, with only the keeper: legal
+    toucher, got = [-1, -1, -1], None
+    if meets or scenario in TOUCH_SCENARIOS:
+        got = scenario(s, 1)
+        toucher[1] = got if meets and got is not None else -1
+    return sim, toucher, got
+
+
+def world_fields(sim, w):
+    """World ``w``'s state by field name (the events as one array), and its intents."""
+    out = sim.state.world(w)
+    out["events"] = np.array([out["events"][e] for e in EVENTS])
+    out["intents"] = sim.intents[w].copy()
+    return out
+
+
+def assert_only_world_1_differs(ref, sim):
+    """Worlds 0 and 2 of ``sim`` equal ``ref``'s exactly, field by field; world 1 does not."""
+    for w in (0, 2):
+        mine, theirs = world_fields(sim, w), world_fields(ref, w)
+        for name in mine:
+            assert np.array_equal(mine[name], theirs[name]), (name, w)
+    mine, theirs = world_fields(sim, 1), world_fields(ref, 1)
+    assert any(not np.array_equal(mine[name], theirs[name]) for name in mine)
+
+
+@pytest.mark.parametrize("scenario", SCENARIOS, ids=lambda f: f.__name__.strip("_"))
 def test_batched_rule_acts_only_in_its_world(scenario):
     """B=3 worlds where only world 1 meets a rule's condition: worlds 0 and 2 end exactly as in a run where no
     world meets it (for a touch rule: the same state without the touch), and world 1 does not."""
     runs = []
     for meets in (False, True):
-        sim = make(b=3, mode_time=0.5, last_team=-1.0)
-        s = sim.state
-        s.bx[:], s.by[:] = [-4.0, 3.0, 6.0], [2.0, -1.5, 0.5]
-        s.bvx[:] = [0.5, -0.2, 1.0]
-        s.down[4], s.down_time[4] = [1.0, 0.5, 2.0], [3.0, 5.0, 14.0]  # lying, not for long
-        s.taker[[0, 2]] = [7, 16]  # takers that do not touch: no double touch there
-        s.indirect[[0, 2]] = 1.0
-        s.x[5, [0, 2]], s.y[5, [0, 2]] = -13.6, 2.8  # just entered its own area, with only the keeper: legal
-        toucher = [-1, -1, -1]
-        if meets or scenario in TOUCH_SCENARIOS:
-            got = scenario(s, 1)
-            toucher[1] = got if meets and got is not None else -1
+        sim, toucher, _ = batch(scenario, meets)
         cycle(sim, *toucher)
-        runs.append(sim.state)
-    ref, st = runs
-    differs = False
-    for f in fields(st):
-        if f.name == "events":
-            mine = np.stack([st.events[e] for e in EVENTS])
-            theirs = np.stack([ref.events[e] for e in EVENTS])
-        else:
-            mine, theirs = getattr(st, f.name), getattr(ref, f.name)
-        for w in (0, 2):
-            assert np.array_equal(mine[..., w], theirs[..., w]), (f.name, w)
-        differs = differs or not np.array_equal(mine[..., 1], theirs[..., 1])
-    assert differs
+        runs.append(sim)
+    assert_only_world_1_differs(*runs)
+
+
+def stand_still(sim):
+    """Every player's intent to stand where it is, in every world."""
+    sim.intents[...] = 0.0
+    sim.intents[:, :, IT_TX] = sim.players[:, :, P_X]
+    sim.intents[:, :, IT_TY] = sim.players[:, :, P_Y]
+    sim.intents[:, :, IT_TH] = sim.players[:, :, P_H]
+
+
+def compiled_cycle(sim):
+    """One cycle of every world after the decisions (physics, then the referee) through the compiled loop
+    ``cycle.move_range``, with the argument types the simulation's set-play path passes. Returns the
+    cycle's events ``(B, 13)``."""
+    b = sim.num_worlds
+    fp, ip, pp, kt, _ = sim.params.arrays()
+    events = np.zeros((b, N_EVENTS), dtype=np.float32)
+    C.move_range(sim.players, sim.intents, sim.ball, sim.match, sim.rng, sim.draws, sim.scratch, events, fp, ip, pp,
+                 kt, np.zeros((b, 0, 1)), False, sim.trace, np.zeros(b), 0, b)  # fmt: skip
+    return events
+
+
+def alone(sim, w):
+    """World ``w`` of ``sim`` (its state and random stream) as a simulation of one world."""
+    one = FullMatchSimulation(sim.cfg, 1)
+    for name in ("players", "intents", "ball", "match", "rng"):
+        getattr(one, name)[0] = getattr(sim, name)[w]
+    return one
+
+
+@pytest.mark.parametrize("scenario", SCENARIOS, ids=lambda f: f.__name__.strip("_"))
+def test_batched_rule_in_the_compiled_loop_acts_only_in_its_world(scenario):
+    """The same three worlds through one compiled cycle (the players standing still; a touch rule's touch made
+    by the toucher dribbling a ball rolling away from it): each world ends exactly as when stepped alone from
+    the same state and random stream; worlds 0 and 2 exactly as in the run where no world meets the rule, world
+    1 not; and the compiled referee makes the same calls and counts the same events as the referee run as
+    plain Python on the same state (the physics before it moves the ball a few millimetres)."""
+    runs = []
+    for meets in (False, True):
+        sim, toucher, got = batch(scenario, meets)
+        stand_still(sim)
+        if got is not None:  # beside the ball, on the side it rolls away from, facing it
+            s = sim.state
+            s.x[got, 1], s.y[got, 1], s.h[got, 1] = s.bx[1] + 0.2, s.by[1], math.pi
+            stand_still(sim)
+            sim.intents[1, got, IT_DRIBBLE] = 1.0 if meets else 0.0
+        sim.seed(SEED)
+        python = make(b=3)
+        for name in ("players", "intents", "ball", "match"):
+            getattr(python, name)[...] = getattr(sim, name)
+        singles = [alone(sim, w) for w in range(3)]
+        events = compiled_cycle(sim)
+        for w, one in enumerate(singles):
+            one_events = compiled_cycle(one)
+            assert np.array_equal(events[w], one_events[0]), w
+            for name in ("players", "intents", "ball", "match", "rng"):
+                assert np.array_equal(getattr(sim, name)[w], getattr(one, name)[0]), (name, w)
+        _, python_events = cycle(python, *toucher)
+        for e, name in enumerate(EVENTS):
+            assert np.array_equal(events[:, e], python_events[name]), name
+        for name in DECISIONS:
+            assert np.array_equal(getattr(sim.state, name), getattr(python.state, name)), name
+        runs.append(sim)
+    assert_only_world_1_differs(*runs)
