@@ -128,10 +128,10 @@ def discrete_intents(players, intents, ball, match, fp, ip, pp, w, a, skill):
     """Write the intents of skill ``skill`` (0-15) of agent ``a`` in world ``w``
     (:func:`soccerzoo.envs.full_match.actions.discrete_intents`).
 
-    Targets are computed in the team frame and turned back into the world frame. The kick
-    target (nearest teammate beyond 2.5 m, the most advanced within 14 m, the goal's far
-    side from the keeper) is written for every skill, as the reference does whenever some
-    agent kicks (its ``kick_dir`` and ``kick_dist`` matter only where ``kick > 0``).
+    Targets are computed in the team frame and turned back into the world frame. A kick skill
+    also writes its target (nearest teammate beyond 2.5 m, the most advanced within 14 m, the
+    goal's far side from the keeper); the others leave ``kick_dir`` and ``kick_dist`` as they
+    were (they matter only where ``kick > 0``).
     """
     p, side, sg, dh = _agent(ip, a)
     x = players[w, p, P_X] * sg
@@ -192,6 +192,8 @@ def discrete_intents(players, intents, ball, match, fp, ip, pp, w, a, skill):
     intents[w, p, IT_DRIBBLE] = SKILL_DRIBBLE[skill]
     kick = SKILL_KICK[skill]
     intents[w, p, IT_KICK] = kick
+    if kick == 0.0:  # the kick's direction and distance matter only to a kick
+        return
 
     # kick targets among the own team (the agent included), measured from the ball
     t0 = side * TEAM_SIZE

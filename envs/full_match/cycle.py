@@ -203,13 +203,19 @@ def step_world(players, intents, ball, match, rng, draws, scratch, fp, ip, pp, k
     else:
         for k in range(final.shape[1]):
             final[w, k] = 0.0
-    if ip[IP_AUTORESET] != 0:
-        write_views(players, ball, match, fp, ip, w, final_obs, masks)
-        if done > 0.0:
-            reset_world(players, intents, ball, match, fp, w, uniform(rng, w))
-            if trace.shape[1]:
-                trace[w, 0, 1] = 0.0
-    write_views(players, ball, match, fp, ip, w, obs, masks)
+    if ip[IP_AUTORESET] == 0:
+        write_views(players, ball, match, fp, ip, w, obs, masks)
+        return
+    write_views(players, ball, match, fp, ip, w, final_obs, masks)
+    if done > 0.0:  # the next match starts: its first observations
+        reset_world(players, intents, ball, match, fp, w, uniform(rng, w))
+        if trace.shape[1]:
+            trace[w, 0, 1] = 0.0
+        write_views(players, ball, match, fp, ip, w, obs, masks)
+    else:  # the same observations: a copy is cheaper than observing again
+        for a in range(n):
+            for k in range(obs.shape[2]):
+                obs[w, a, k] = final_obs[w, a, k]
 
 
 @register_jitable
