@@ -15,7 +15,7 @@
 | Observation Values | [-1, 1] |
 | State Shape | (185,) |
 | State Values | [-1, 1] |
-| Batched API | `full_match_v0.batched_env(num_envs, device)`: torch tensors, CPU or CUDA |
+| Batched API | `full_match_v0.batched_env(num_envs, num_threads=...)`: torch tensors, CPU threads |
 
 A full match in the style of the RoboCup 3D Soccer Simulation league: the environment in
 which the BahiaRT team of *Learning by Demonstration of Coordinated Plans in Multiagent
@@ -176,9 +176,9 @@ organised set-play library), documented in `soccerzoo.envs.full_match.selection`
 random skills or continuous actions), the batched API at several batch sizes and a 10-minute
 match of built-in teams; the committed measurements, with their machine, are the
 documentation's *Measured performance* page (`benchmark/results/throughput_full_match.json`).
-The match still runs on NumPy arrays (about 1,300 small NumPy calls a step on one world; in
-large batches the per-agent k-nearest sort and the skill translation dominate), not yet on the
-compiled engine under `vsss_v0`.
+The match runs on the compiled engine under `vsss_v0`: every cycle of every world (the built-in
+teams, the agents' actions, physics, referee, rewards, observations and masks) is Numba kernel
+code (`cycle.py`), one call per step for one world or a batch shared out over CPU threads.
 
 ### Version History
 

@@ -1,20 +1,22 @@
-"""The league's referee as kernel code: the rules of :mod:`soccerzoo.envs.full_match.referee` for one world.
+"""The league's referee as functions of the match state, over many worlds at once.
 
-Each function works on world ``w`` of the batch-first arrays (:mod:`.layout`), writes the
-changes its rule makes (play mode, ball spot, score, moved players) and returns, as scalars,
-what the NumPy function returns for that world; :func:`referee_cycle` applies them in the
-reference's order (rcssserver3d's ``SoccerRuleAspect``) and counts the events.
-:func:`reset_world` starts a match (``FullMatchSimulation.reset`` for one world).
+Each rule is a function of world ``w`` of the world arrays (:mod:`.state`) that writes the
+changes it makes (play mode, ball spot, score, moved players) and returns whether it acted
+(or how many players it moved); :func:`referee_cycle` applies them in the order rcssserver3d's
+``SoccerRuleAspect`` does and counts the events; :func:`reset_world` starts a match. Values are
+rcssserver3d 0.7.3's (``naosoccersim.rb``, ``soccerruleaspect.cpp``; SoccerZoo's reference
+notes, part A): goals only between the posts and under the bar, kick-ins, corners and goal
+kicks from the league's spots, indirect kick-offs, kick-ins and free kicks (no goal until
+another player touched), opponents kept 2 m from a set play's ball (moved to 2.5 m) and out
+of the area at a goal kick, the taker's second touch punished by a free kick, a drop ball
+after 15 s without a touch, at most 3 players in their own penalty area, and players that
+lie too long (15 s, goalkeepers 30 s) beamed off the pitch.
 
-The arithmetic is the reference's, masks included where the reference runs a block in a
-world that it does not change (a set of ``start_mode`` calls of which one acts, a move of some
-players written for all): ``old * (1 - m) + new * m`` with ``m`` 0 or 1 leaves every value as it
-is except a zero's sign, and the signs of zeros matter to rules that take ``copysign`` of a
-position (the fallen-foul side, a keeper's ``y`` the shooters aim away from). So this kernel
-equals the NumPy referee run on one world (``B = 1``), bit for bit.
-
-No ``min``/``max`` builtins: Numba 0.68's built-in CUDA target (without ``numba-cuda``) fails to compile
-them for scalars.
+Some rules take the sign of a position (``copysign``: the side a fallen player is beamed to, the
+keeper's side a shooter aims away from), so the sign of a zero matters; the rules write their
+changes as ``old * (1 - m) + new * m``, which keeps zeros' signs consistent from rule to rule.
+No ``min``/``max`` builtins: Numba 0.68's built-in CUDA target (without ``numba-cuda``) fails to
+compile them for scalars.
 """
 
 from __future__ import annotations
@@ -165,7 +167,7 @@ del _defend_x, _defend_y
 
 @register_jitable
 def _flag(condition):
-    """1.0 where ``condition`` holds, else 0.0 (the reference's ``to_float`` of a comparison)."""
+    """1.0 where ``condition`` holds, else 0.0."""
     return 1.0 if condition else 0.0
 
 
@@ -241,7 +243,7 @@ def may_kick_team(match, team, free, w):
 
 @register_jitable
 def _start_mode_masked(ball, match, w, mode, spot_x, spot_y, radius, m):
-    """The reference's ``start_mode`` with the mask ``m`` (1.0 acts, 0.0 only normalises zeros' signs)."""
+    """:func:`start_mode` with the mask ``m`` (1.0 acts, 0.0 only normalises zeros' signs)."""
     keep = 1.0 - m
     if m > 0.0:
         match[w, M_MODE] = mode
@@ -626,7 +628,7 @@ def referee_cycle(players, ball, match, fp, ip, w, toucher, events):
     goals and balls out are restarted, a goal kick plays on once the ball leaves the area, set
     plays are dropped or cleared, then the penalty areas, the fallen players and the clock.
     Rules that cannot act (play on, the ball inside the pitch, nobody near a penalty area or
-    lying long) are skipped as in the reference's one-world run."""
+    lying long) are skipped."""
     r = fp[F_BALL_RADIUS]
     hl = fp[F_HALF_LENGTH]
     mode = match[w, M_MODE]

@@ -11,7 +11,7 @@ and its physics (``intent_hooks``, Python callables taking the simulation): whil
 registered a step runs cycle by cycle through :func:`.cycle.decide_range` and
 :func:`.cycle.move_range` and calls the hooks in between.
 
-``state`` and ``intents`` are views in the reference layout (a player quantity ``(22, B)``,
+``state`` and ``intents_view`` are views player-major (a player quantity ``(22, B)``,
 a ball or match quantity ``(B,)``, e.g. ``sim.state.x[p, w]``): reads and item assignments go
 straight to the world arrays.
 """
@@ -54,7 +54,7 @@ class StepResult:
 
 
 class StateView:
-    """The match state in the reference layout, as views of the world arrays (see the module docs)."""
+    """The match state player-major, as views of the world arrays (see the module docs)."""
 
     def __init__(self, sim: FullMatchSimulation):
         views: dict[str, Any] = {}
@@ -85,7 +85,7 @@ class StateView:
 
 
 class IntentsView:
-    """The players' intents in the reference layout, ``(22, B)`` views (``sim.intents.tx[p, w]``)."""
+    """The players' intents player-major, ``(22, B)`` views (``sim.intents_view.tx[p, w]``)."""
 
     def __init__(self, intents: np.ndarray):
         for f, name in enumerate(L.INTENT_FIELDS):

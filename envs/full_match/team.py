@@ -1,12 +1,38 @@
-"""The built-in team's decisions as kernel code (see :mod:`soccerzoo.envs.full_match.team`).
+"""The built-in team, after BahiaRT's Tactical Intelligence Center (the seed's team description).
 
-Everything is computed in the team's frame (attacking ``+x``): ``side`` is 0 for the left
-team (rows 0-10, frame sign +1) and 1 for the right (rows 11-21, sign -1, the world turned by pi).
+Every player has a static role by its number (goalkeeper 0, defenders 1-4, midfielders
+5-7, forwards 8-10) and the team decides, every ``reaction_cycles`` cycles of its level:
 
-:func:`decide` is ``BuiltinTeam.decide`` for one world and :func:`builtin_teams` the team loop
-at the start of a cycle (both sides decide on their level's ``reaction_cycles``, a built-in
-goalkeeper's dive is applied at once). Where the reference blends with a 0/1 mask,
-``a + m * (b - a)``, the kernel branches (``b`` instead of ``a + (b - a)``: equal up to rounding).
+* *generic reasoning*: a fallen player gets up (the physics does that); before a kick-off
+  and after a goal everybody walks to the kick-off formation;
+* *ball chasing*: the two players nearest the ball (the goalkeeper only when the ball is in
+  its own penalty area) go for it: the nearest places itself behind the ball on the line to
+  the goal (``PositionBallGoal``), the second covers 2 m behind it (levels with a supporter);
+* *the ball carrier*: shoots when the goal is within ``shoot_range``, else passes to the
+  most advanced teammate who is ahead of the ball and free of opponents (levels that pass;
+  along the ground up to 8 m, lofted beyond), else dribbles toward the goal, or clears long
+  when an opponent is close;
+* *defenders* guard a sector around their home position: the ball in the sector is
+  attacked from the goal side (``DefendingPositioning``), otherwise the nearest opponent in
+  the sector is marked (levels that mark);
+* *forwards* run toward the end line while their team has the ball;
+* *the goalkeeper* stands on its goal line across from the ball and dives (levels with a
+  ``dive_reach``) at a shot it would otherwise miss;
+* *set plays*: the nearest player takes the team's own set plays (a pass, a cross from a
+  corner, a long clearance from a goal kick); at the other team's the players hold their
+  places (the referee keeps them away from the ball).
+
+Everything is computed in the team's frame (attacking ``+x``), for one world at a time:
+``side`` is 0 for the left team (rows 0-10, frame sign +1) and 1 for the right (rows 11-21,
+sign -1, the world turned by pi). The decisions are intents (``intents[w, p, IT_*]``, see
+:mod:`.state`), the same interface the learning agents' actions are translated into, so any
+player can be handed to a policy at any moment; set plays (:mod:`.setplays.executor`) replace
+the intents of the players in a play, and the team leaves players a play reserves alone.
+
+:func:`decide` is one side's decision in one world; :func:`builtin_teams` is the start of a
+cycle (both sides decide on their level's ``reaction_cycles``, a built-in goalkeeper's dive
+is applied at once). All are ``register_jitable`` functions: compiled into the cycle kernels
+(:mod:`.cycle`), plain Python when called from Python.
 """
 
 from __future__ import annotations
@@ -110,7 +136,7 @@ def _cost(players, intents, ball, match, ip, sg, own_area, p, i, w):
     """How unfit player ``p`` (index ``i`` within its team) is to go for the ball: its distance
     to it plus 1000 for each of fallen, the keeper with the ball outside its own penalty area,
     the set-play taker in play on (a second touch would be a foul), learning, and 1000 times
-    its set-play reservation; added in the reference's order (the same rounding)."""
+    its set-play reservation."""
     ux = players[w, p, P_X] * sg
     uy = players[w, p, P_Y] * sg
     dbx = ball[w, B_X] * sg - ux
@@ -270,7 +296,7 @@ def decide(players, intents, ball, match, fp, ip, pp, lv, side, w):
         if chase and math.sqrt(dbx * dbx + dby * dby) <= 0.3:
             # the ball carrier's decision: shoot, pass, dribble or clear
             their_keeper_y = players[w, o0, P_Y] * sg
-            aim_y = -math.copysign(1.0, their_keeper_y) * (hg - 0.45)  # copysign: -1 at -0.0, as the reference
+            aim_y = -math.copysign(1.0, their_keeper_y) * (hg - 0.45)  # copysign: -1 at -0.0
             sx = gx - bx
             sy = aim_y - by
             shoot = math.sqrt(sx * sx + sy * sy) < lv[side, L_SHOOT_RANGE] and not indirect
@@ -319,7 +345,7 @@ def decide(players, intents, ball, match, fp, ip, pp, lv, side, w):
                 kick = 2.0 if pdist > SHORT_PASS_MAX else 1.0
             elif do_clear or do_cross:
                 kick = 2.0
-            # the reference's sum of masked terms, kept as arithmetic: a dribbler's direction is
+            # a sum of masked terms, kept as arithmetic: a dribbler's direction is
             # atan2 of its signed zeros
             fs = 1.0 if do_shoot else 0.0
             fpass = 1.0 if do_pass else 0.0
