@@ -1,4 +1,5 @@
-"""The batched API: shapes, automatic resets, and one simulation shared with the ParallelEnv."""
+"""The batched API: shapes, automatic resets, and one simulation shared with the ParallelEnv
+(vsss_v0 and full_match_v0)."""
 
 from __future__ import annotations
 
@@ -6,7 +7,9 @@ import numpy as np
 import pytest
 import torch
 
-from soccerzoo.envs import vsss_v0
+from soccerzoo.envs import full_match_v0, vsss_v0
+from soccerzoo.envs.full_match.simulation import FullMatchSimulation
+from soccerzoo.envs.full_match.state import EVENTS
 
 AGENTS = ("blue_0", "blue_2", "yellow_1")
 
@@ -74,6 +77,73 @@ def test_world_i_of_a_batch_is_the_parallel_env_reset_as_that_world(world):
             np.testing.assert_array_equal(np.stack([o[a] for a in AGENTS]), obs_b[world].numpy())
         np.testing.assert_array_equal(single.state(), batch.state()[world].numpy())
     assert episodes >= 3
+
+
+FM_AGENTS = ("left_9", "left_0", "right_4")
+FM_ARGS = {"controlled": FM_AGENTS, "half_time_s": 1.0, "shaping": 0.5}  # 101 steps a match
+
+
+def test_full_match_world_0_of_a_batch_is_the_parallel_env_with_the_same_seed():
+    """World 0 of a batch seeded ``s`` has the stream of a one-world match seeded ``s``: the
+    full match's ParallelEnv reset with ``seed=s`` (and without a seed after each match, as
+    the batch restarts its worlds) gives bit-identical outputs."""
+    num, seed = 4, 40
+    batch = full_match_v0.batched_env(num, **FM_ARGS)
+    single = full_match_v0.parallel_env(**FM_ARGS)
+    obs_b, _ = batch.reset(seed=seed)
+    obs_s, _ = single.reset(seed=seed)
+    np.testing.assert_array_equal(np.stack([obs_s[a] for a in FM_AGENTS]), obs_b[0].numpy())
+    gen = np.random.default_rng(3)
+    matches = 0
+    for _ in range(260):
+        act = gen.integers(0, 16, (num, len(FM_AGENTS)))
+        obs_b, rew_b, term_b, trunc_b, info = batch.step(torch.as_tensor(act))
+        o, r, term, trunc, infos = single.step(dict(zip(FM_AGENTS, act[0].tolist())))
+        assert [r[a] for a in FM_AGENTS] == rew_b[0].tolist()
+        assert term["left_9"] == bool(term_b[0]) and trunc["left_9"] == bool(trunc_b[0])
+        np.testing.assert_array_equal(np.stack([o[a] for a in FM_AGENTS]), info["final_obs"][0].numpy())
+        np.testing.assert_array_equal(np.stack([infos[a]["action_mask"] for a in FM_AGENTS]),
+                                      info["action_mask"][0].numpy())  # fmt: skip
+        if not single.agents:
+            matches += 1
+            assert single.details["left_9"]["match"]["goals"]["left"] == info["final"]["goals_left"][0]
+            o, _ = single.reset()
+            np.testing.assert_array_equal(np.stack([o[a] for a in FM_AGENTS]), obs_b[0].numpy())
+        np.testing.assert_array_equal(single.state(), batch.state()[0].numpy())
+    assert matches >= 2
+
+
+@pytest.mark.parametrize("world", [1, 3])
+def test_full_match_world_i_of_a_batch_is_a_one_world_simulation_seeded_as_world_i(world):
+    """World ``i`` of a batch seeded ``s`` plays exactly what a one-world simulation seeded as
+    world ``i`` of a batch seeded ``s`` plays alone (``FullMatchSimulation.seed(s, first_world=i)``;
+    the full match's ParallelEnv has no reset option to pick a world's stream), restarts included."""
+    num, seed = 5, 40
+    batch = full_match_v0.batched_env(num, **FM_ARGS)
+    single = FullMatchSimulation(batch.config, 1)
+    obs_b, _ = batch.reset(seed=seed)
+    single.seed(seed, first_world=world)
+    np.testing.assert_array_equal(single.reset()[0], obs_b[world].numpy())
+    gen = np.random.default_rng(4)
+    matches = 0
+    apart = False  # with the same actions everywhere, world i still plays its own match, not world 0's
+    for _ in range(260):
+        act = np.repeat(gen.integers(0, 16, (1, len(FM_AGENTS))), num, axis=0)
+        obs_b, rew_b, term_b, _, info = batch.step(torch.as_tensor(act))
+        res = single.step(np.ascontiguousarray(act[world : world + 1], dtype=np.int64))
+        np.testing.assert_array_equal(res.reward[0], rew_b[world].numpy())
+        np.testing.assert_array_equal(res.obs[0], info["final_obs"][world].numpy())
+        np.testing.assert_array_equal(res.events[0], np.array([info["events"][e][world] for e in EVENTS]))
+        assert bool(res.done[0]) == bool(term_b[world])
+        if res.done[0]:
+            matches += 1
+            obs = single.reset()
+            np.testing.assert_array_equal(obs[0], obs_b[world].numpy())
+        np.testing.assert_array_equal(single.global_state()[0], batch.state()[world].numpy())
+        np.testing.assert_array_equal(single.masks()[0], batch.action_mask()[world].numpy())
+        apart = apart or not torch.equal(obs_b[world], obs_b[0])
+    assert matches >= 2 and apart
+    assert single.statistics(0) == batch.statistics(world)
 
 
 def test_batches_of_neighbouring_seeds_share_no_world():

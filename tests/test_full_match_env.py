@@ -11,7 +11,6 @@ from pettingzoo.test import api_test, parallel_api_test, parallel_seed_test
 
 import soccerzoo.envs  # noqa: F401  (registers the environments)
 from soccerzoo.envs import full_match_v0
-from soccerzoo.envs.engine.backend import numpy_ops
 from soccerzoo.envs.full_match.config import AGENTS, SKILLS, FullMatchConfig, PlayMode
 from soccerzoo.envs.full_match.full_match import MODE_NAMES
 from soccerzoo.envs.full_match.observations import STATE_SIZE, observation_size
@@ -205,17 +204,15 @@ def test_render_rgb_array():
     assert len(np.unique(frame.reshape(-1, 3), axis=0)) > 4  # pitch, lines, two teams, ball
 
 
-# A whole 10-minute match takes about a minute on one core: slow, to keep the default run under
-# its 10 minutes; test_infos_play_modes_masks_and_match_statistics checks the same statistics on
-# a short match in the default run.
-@pytest.mark.slow
+# A whole 10-minute match (30,000 cycles) takes a few seconds on the compiled kernels, so it runs
+# by default; test_infos_play_modes_masks_and_match_statistics checks the same statistics on a
+# short match through the ParallelEnv.
 def test_a_whole_match_of_builtin_teams_has_consistent_statistics():
     """Goals in the statistics equal the score; every restart follows its rule event."""
     cfg = FullMatchConfig(controlled=(), half_time_s=300.0, team="medium", opponent="strong")
-    ops = numpy_ops()
-    sim = FullMatchSimulation(ops, cfg, 1)
-    rng = ops.make_rng(11)
-    sim.reset(rng)
+    sim = FullMatchSimulation(cfg, 1)
+    sim.seed(11)
+    sim.reset()
     restarts = {PlayMode.KICK_IN_LEFT: "kick_in", PlayMode.KICK_IN_RIGHT: "kick_in",
                 PlayMode.CORNER_KICK_LEFT: "corner_kick", PlayMode.CORNER_KICK_RIGHT: "corner_kick",
                 PlayMode.GOAL_KICK_LEFT: "goal_kick", PlayMode.GOAL_KICK_RIGHT: "goal_kick",
@@ -227,13 +224,13 @@ def test_a_whole_match_of_builtin_teams_has_consistent_statistics():
     goals = 0.0
     cycles = 0
     while True:
-        res = sim.step(rng)
+        res = sim.step()
         cycles += 1
         new = int(sim.state.mode[0])
         goals += abs(float(res.scored[0]))
         if new != mode and new in restarts:
             name = restarts[PlayMode(new)]
-            assert res.events[name][0] > 0, f"{PlayMode(new).name} entered without a {name} event"
+            assert res.events[0, EVENTS.index(name)] > 0, f"{PlayMode(new).name} entered without a {name} event"
             entered[name] += 1
         mode = new
         if res.done[0]:
@@ -256,10 +253,9 @@ def test_a_whole_match_of_builtin_teams_has_consistent_statistics():
 # -- the batched API ------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("backend", ["numpy", "torch"])
 @pytest.mark.parametrize("action_type", ["discrete", "continuous"])
-def test_batched_shapes_autoreset_and_final_obs(backend, action_type):
-    env = full_match_v0.batched_env(6, backend=backend, action_type=action_type, controlled="all", half_time_s=1.0)
+def test_batched_shapes_autoreset_and_final_obs(action_type):
+    env = full_match_v0.batched_env(6, action_type=action_type, controlled="all", half_time_s=1.0)
     obs, _ = env.reset(seed=0)
     assert obs.shape == (6, 22, 66) and isinstance(obs, torch.Tensor)
     gen = torch.Generator().manual_seed(0)
@@ -303,7 +299,8 @@ def test_batched_bad_input():
     bad[1, 3, 2] = float("nan")
     with pytest.raises(ValueError, match="left_3"):
         cont.step(bad)
-    for kwargs in ({"num_envs": 0}, {"num_envs": 2, "backend": "jax"}, {"num_envs": 2, "opponent": "x"}):
+    for kwargs in ({"num_envs": 0}, {"num_envs": 2, "backend": "jax"}, {"num_envs": 2, "backend": "torch"},
+                   {"num_envs": 2, "opponent": "x"}):  # fmt: skip
         with pytest.raises(ValueError):
             full_match_v0.batched_env(**kwargs)
     with pytest.raises(ValueError, match="world"):
@@ -327,8 +324,8 @@ def test_batched_same_seed_same_trajectories():
     assert not torch.equal(a[:, 0], a[:, 1])
 
 
-def test_batched_torch_backend_plays_the_same_rules():
-    env = full_match_v0.batched_env(16, backend="torch", controlled=["left_0"], half_time_s=5.0)
+def test_batched_env_plays_the_rules_in_every_world():
+    env = full_match_v0.batched_env(16, controlled=["left_0"], half_time_s=5.0)
     env.reset(seed=0)
     for _ in range(375):  # into the second half
         env.step(torch.zeros((16, 1), dtype=torch.long))
@@ -407,7 +404,7 @@ def test_batched_clips_huge_finite_actions_and_refuses_odd_ones():
     for bad in (np.full((2, 11, 6), "1"), np.zeros((2, 11, 6), complex), torch.zeros((2, 11, 6), dtype=torch.bool)):
         with pytest.raises(ValueError, match="real numbers"):
             env.step(bad)
-    disc = full_match_v0.batched_env(np.int64(2), backend="torch", half_time_s=20.0)
+    disc = full_match_v0.batched_env(np.int64(2), half_time_s=20.0)
     disc.reset(seed=np.int64(3))
     for bad in (torch.zeros((2, 11), dtype=torch.bool), np.full((2, 11), 2**63 + 3, dtype=np.uint64),
                 np.array([[None] * 11] * 2)):  # fmt: skip

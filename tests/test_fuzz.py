@@ -947,7 +947,7 @@ TARGETS = [
     Target("full_match-parallel", full_match_args,
            lambda a: ParallelDriver(full_match_v0.parallel_env(**a), reset_options=generic_options,
                                     mask_some_allowed=players_mask), invalid=("full_match", "render_mode")),
-    Target("full_match-batched", _batched_args(full_match_args, ("auto", "numpy", "torch")), _batched_full_match,
+    Target("full_match-batched", _batched_args(full_match_args, ("auto", "numba")), _batched_full_match,
            steps=lambda b: b.steps // 2, invalid=("full_match", "batched")),
     Target("full_match-gymnasium", _player_gym_args,
            lambda a: GymDriver(_gym("soccerzoo/FullMatchPlayer-v0", a), mask_some_allowed=players_mask),

@@ -13,7 +13,6 @@ import pytest
 
 from soccerzoo.envs import corner_kick_v0, full_match_v0, vsss_v0
 from soccerzoo.envs.corner_kick.config import Regions
-from soccerzoo.envs.engine.backend import numpy_ops
 from soccerzoo.envs.engine.ball import BallModel
 from soccerzoo.envs.engine.geometry import ROBOCUP_3D, VSSS_3V3
 from soccerzoo.envs.engine.skills import MAX_LAUNCH_SPEED, NAO, SHORT_KICK, KickSpec, PlayerSpec
@@ -408,18 +407,17 @@ def full_match_corners():
 @pytest.mark.parametrize("name", list(full_match_corners()))
 def test_full_match_runs_at_the_corners_of_its_ranges(name):
     cfg = full_match_corners()[name]
-    ops = numpy_ops()
-    sim = FullMatchSimulation(ops, cfg, 3)
-    rng = ops.make_rng(0)
-    sim.reset(rng)
+    sim = FullMatchSimulation(cfg, 3)
+    sim.seed(0)
+    sim.reset()
     draws = np.random.default_rng(1)
     n = len(cfg.controlled)
     for k in range(STEPS):
-        if cfg.action_type == "continuous":
-            actions = draws.uniform(-1, 1, (n, 6, 3)) if k % 3 else np.sign(draws.uniform(-1, 1, (n, 6, 3)))
-        else:
-            actions = draws.integers(0, 16, (n, 3))
-        res = sim.step(rng, actions)
+        if cfg.action_type == "continuous":  # (worlds, agents, 6) float64
+            actions = draws.uniform(-1, 1, (3, n, 6)) if k % 3 else np.sign(draws.uniform(-1, 1, (3, n, 6)))
+        else:  # (worlds, agents) int64 skills
+            actions = draws.integers(0, 16, (3, n), dtype=np.int64)
+        res = sim.step(actions)
         assert np.isfinite(res.reward).all()
         assert (np.abs(res.reward) <= cfg.goal_reward + cfg.shaping).all()  # a goal, a metre of progress
         obs, state = sim.observe(), sim.global_state()
@@ -428,4 +426,4 @@ def test_full_match_runs_at_the_corners_of_its_ranges(name):
         for arr in (sim.state.x, sim.state.y, sim.state.bx, sim.state.by):
             assert np.isfinite(arr).all()
         if bool(res.done.any()):
-            sim.reset(rng)
+            sim.reset()

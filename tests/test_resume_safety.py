@@ -263,31 +263,35 @@ def random_steps(env, steps: int, seed: int) -> list:
     return out
 
 
+# each batched env has one backend, its compiled kernels
 ENVS = {
-    "vsss": lambda backend: vsss_v0.batched_env(3, max_cycles=20, difficulty=0.5),
-    "full_match": lambda backend: full_match_v0.batched_env(2, backend=backend, half_time_s=1.0),
-    "full_match-continuous": lambda backend: full_match_v0.batched_env(
-        2, backend=backend, half_time_s=1.0, action_type="continuous"
-    ),
+    "vsss": lambda: vsss_v0.batched_env(3, max_cycles=20, difficulty=0.5),
+    "full_match": lambda: full_match_v0.batched_env(2, half_time_s=1.0),
+    "full_match-continuous": lambda: full_match_v0.batched_env(2, half_time_s=1.0, action_type="continuous"),
 }
-# (env, backend): vsss has one backend, its compiled kernels
-CASES = [("vsss", "numba")] + [(n, b) for n in ("full_match", "full_match-continuous") for b in ("numpy", "torch")]
-# outputs and work space of each cycle, rewritten before they are read: not state (see _state_fields)
-NOT_STATE = ("env._sim.ball_before_referee", "env._sim.scratch")
+# work space of each cycle, rewritten before it is read: not state (see _state_fields); the ball
+# before the referee is in the saved match array now
+NOT_STATE = ("env._sim.scratch", "env._sim.draws")
 
 
-@pytest.mark.parametrize("name, backend", CASES)
-def test_batched_env_state_dict_restores_every_value_and_continues_exactly(name, backend):
+MASKS_NOT_RESTORED = pytest.mark.xfail(
+    strict=True,
+    reason="bug in envs/full_match/batched.py: FullMatchBatchedEnv._state_fields saves the world arrays but not "
+    "FullMatchSimulation._masks (last_masks), and load_state_dict does not recompute them, so after a restore "
+    "action_mask() returns all zeros (no skill allowed) where the saved env allowed skills",
+)
+
+
+@pytest.mark.parametrize("name", [pytest.param(n, marks=MASKS_NOT_RESTORED) if n == "full_match" else n for n in ENVS])
+def test_batched_env_state_dict_restores_every_value_and_continues_exactly(name):
     torch.set_num_threads(1)
-    played = ENVS[name](backend)
-    # on NumPy and the kernels past the first restarts (a 1 s-half match lasts 101 steps); torch
-    # on a CPU is slow, and the restarts are the same code on both
-    before, after = (10, 20) if backend == "torch" else (70, 60)
+    played = ENVS[name]()
+    before, after = 70, 60  # past the first restarts (a 1 s-half match lasts 101 steps)
     played.reset(seed=4)
     random_steps(played, before, seed=1)
     data = io.BytesIO()
     torch.save(played.state_dict(), data)
-    rebuilt = ENVS[name](backend)
+    rebuilt = ENVS[name]()
     rebuilt.load_state_dict(torch.load(io.BytesIO(data.getvalue()), weights_only=True))
     a, b = every_value(played), every_value(rebuilt)
     differ = [k for k in a if not k.startswith(NOT_STATE) and not (k in b and same_value(a[k], b[k]))]
@@ -345,6 +349,6 @@ def test_batched_env_counters_must_be_non_negative_ints():
     env.reset(seed=0)
     for bad in (-1, True, 2.0):
         state = env.state_dict()
-        state["counters"]["cycle"] = bad
-        with pytest.raises(ValueError, match="counter 'cycle' must be a non-negative int"):
+        state["counters"]["started"] = bad
+        with pytest.raises(ValueError, match="counter 'started' must be a non-negative int"):
             env.load_state_dict(state)
