@@ -501,12 +501,6 @@ def test_batched_outputs_do_not_alias_the_worlds(kind):
     assert torch.equal(a.state(), b.state())
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="bug in envs/full_match/batched.py: FullMatchBatchedEnv.action_mask() returns a view of "
-    "FullMatchSimulation.last_masks, the array step()'s info['action_mask'] also shares, so a write into "
-    "either changes what action_mask() returns next; action_mask() should hand out a copy",
-)
 def test_full_match_batched_action_masks_are_copies():
     env = full_match_v0.batched_env(2)
     env.reset(seed=0)

@@ -274,15 +274,7 @@ ENVS = {
 NOT_STATE = ("env._sim.scratch", "env._sim.draws")
 
 
-MASKS_NOT_RESTORED = pytest.mark.xfail(
-    strict=True,
-    reason="bug in envs/full_match/batched.py: FullMatchBatchedEnv._state_fields saves the world arrays but not "
-    "FullMatchSimulation._masks (last_masks), and load_state_dict does not recompute them, so after a restore "
-    "action_mask() returns all zeros (no skill allowed) where the saved env allowed skills",
-)
-
-
-@pytest.mark.parametrize("name", [pytest.param(n, marks=MASKS_NOT_RESTORED) if n == "full_match" else n for n in ENVS])
+@pytest.mark.parametrize("name", list(ENVS))
 def test_batched_env_state_dict_restores_every_value_and_continues_exactly(name):
     torch.set_num_threads(1)
     played = ENVS[name]()

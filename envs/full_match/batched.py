@@ -119,7 +119,7 @@ class FullMatchBatchedEnv(BatchedEnvBase):
             "final": final,
         }
         if self._discrete:
-            info["action_mask"] = tensor(res.masks)
+            info["action_mask"] = tensor(res.masks.copy())  # the env keeps its own: action_mask() reads it
         terminated = tensor(done)
         return tensor(res.obs), tensor(res.reward), terminated, self._torch.zeros_like(terminated), info
 
@@ -128,7 +128,7 @@ class FullMatchBatchedEnv(BatchedEnvBase):
         if not self._discrete:
             raise ValueError("action masks exist for action_type='discrete' only")
         check_started(self._started, "action_mask")
-        return self._tensor(self._sim.last_masks)
+        return self._tensor(self._sim.last_masks.copy())  # a copy: writing into it changes nothing
 
     def _check_actions(self, actions: Any) -> np.ndarray:
         """The actions as the kernels take them (``(B, A)`` int64 skills or ``(B, A, 6)``
@@ -156,6 +156,12 @@ class FullMatchBatchedEnv(BatchedEnvBase):
         from .rendering import MatchRenderer
 
         return MatchRenderer(self.config)
+
+    def load_state_dict(self, state: Any) -> None:
+        """Put back a :meth:`state_dict` (see :class:`~soccerzoo.envs.engine.batched.BatchedEnvBase`);
+        the action masks are recomputed from the restored worlds."""
+        super().load_state_dict(state)
+        self._sim.refresh_masks()
 
     def _state_fields(self) -> dict[str, tuple[Any, str]]:
         """The matches' mutable state for :meth:`state_dict`: every world array of the

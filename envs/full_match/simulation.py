@@ -257,6 +257,10 @@ class FullMatchSimulation:
             global_state(self.players, self.ball, self.match, self.params.fp, w, out)
         return out
 
+    def refresh_masks(self) -> None:
+        """Recompute :attr:`last_masks` from the worlds as they are (after restoring saved arrays)."""
+        self._masks = self.masks()
+
     @property
     def last_masks(self) -> np.ndarray:
         """The action masks the last reset or step wrote, ``(B, A, 16)`` float32 (discrete actions)."""
