@@ -25,7 +25,6 @@ are shared by every kernel module; they run as plain Python too.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -249,12 +248,6 @@ def unit_sign(x):
 @register_jitable
 def clip(x, lo, hi):
     return min(max(x, lo), hi)
-
-
-@register_jitable
-def wrap_angle(a):
-    """Angle ``a`` wrapped into (-pi, pi]."""
-    return math.pi - (math.pi - a) % (2.0 * math.pi)
 
 
 @register_jitable
