@@ -107,7 +107,7 @@ def main(argv: list[str] | None = None) -> int:
                   "date": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
                   "command": " ".join(["python -m soccerzoo.benchmark.full_match_levels", *(argv or sys.argv[1:])]),
                   "matches": args.matches, "half_time_s": args.half_time_s, "seed": args.seed,
-                  "results": rows}  # fmt: skip
+                  "seed_table_1": SEED_TABLE_1, "results": rows}  # fmt: skip
         tmp.write_text(json.dumps(report, indent=2) + "\n")
         tmp.replace(args.json)  # atomic: a crash never leaves half a file
     return 0

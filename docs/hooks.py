@@ -10,8 +10,11 @@ A page asks for generated text with a directive alone on its line:
   inside the site (a link to a file the site does not carry becomes its path in code);
 * ``{{ cli_help() }}``: ``--help`` of the ``soccerzoo`` command and of every subcommand, from
   ``soccerzoo.cli.build_parser()``;
-* ``{{ benchmark_results("benchmark/results") }}``: every committed benchmark JSON file of the
-  folder as tables, with the machine, date, commit and command that produced it.
+* ``{{ benchmark_results("benchmark/results") }}``: every committed throughput JSON file of the
+  folder (``throughput_*.json``) as tables, with the machine, date, commit and command that
+  produced it;
+* ``{{ levels_table("benchmark/results/full_match_levels.json") }}``: the built-in teams'
+  measured strength (``benchmark.full_match_levels``) next to the seed's Table 1.
 
 The leaderboard's committed tables (``leaderboards/**/*.md`` and their plots) are added to the
 site under ``leaderboard/`` as they are, so that their links between pages work; their links to
@@ -206,7 +209,8 @@ def benchmark_results(folder: str, shift_headings: int = 0) -> str:
     directory = ROOT / folder
     order = ["vsss", "corner_kick", "full_match", "setplays"]  # the environments' order in the nav
     files = sorted(
-        directory.glob("*.json"), key=lambda f: (next((i for i, e in enumerate(order) if e in f.stem), 9), f.name)
+        directory.glob("throughput_*.json"),
+        key=lambda f: (next((i for i, e in enumerate(order) if e in f.stem), 9), f.name),
     )
     if not files:
         raise FileNotFoundError(f"benchmark_results: no JSON file in {folder}")
@@ -244,8 +248,29 @@ def benchmark_results(folder: str, shift_headings: int = 0) -> str:
     return "\n".join(parts)
 
 
+def levels_table(path: str) -> str:
+    """The committed ``full_match_levels`` report as the seed's Table 1 comparison, with its provenance."""
+    file = ROOT / path
+    data = json.loads(file.read_text(encoding="utf-8"))
+    facts = [("file", f"`{path}`"), ("command", f"`{data['command']}`"), ("date", data["date"]),
+             ("commit", f"`{data['commit']}`"), ("matches per pairing", f"{data['matches']}"),
+             ("halves", f"2 x {data['half_time_s']:g} s"), ("seed", f"{data['seed']}")]  # fmt: skip
+    lines = [f"* {k}: {v}" for k, v in facts]
+    lines += ["", "| medium against | W | D | L | goals for | goals against | shots | passes | seed's Table 1 |",
+              "|---|---:|---:|---:|---:|---:|---|---|---|"]  # fmt: skip
+    for r in data["results"]:
+        name, w, d, lo, gs, gc = data["seed_table_1"][r["opponent"]]
+        lines.append(
+            f"| {r['opponent']} | {r['wins']} | {r['draws']} | {r['losses']} | {r['goals_scored']:.2f} | "
+            f"{r['goals_conceded']:.2f} | {r['shots'][0]:.1f} - {r['shots'][1]:.1f} | "
+            f"{r['passes'][0]:.1f} - {r['passes'][1]:.1f} | {name}: W{w} D{d} L{lo}, {gs:.2f} - {gc:.2f} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
 # -- the hooks -----------------------------------------------------------------------------------
-DIRECTIVES = {"docstring": docstring, "include": include, "cli_help": cli_help, "benchmark_results": benchmark_results}
+DIRECTIVES = {"docstring": docstring, "include": include, "cli_help": cli_help, "benchmark_results": benchmark_results,
+              "levels_table": levels_table}  # fmt: skip
 
 
 def _call(source: str, page: Any, files: Any) -> str:
