@@ -70,25 +70,25 @@ SKILL = {
 }
 
 
+_SHOOT, _LONG_PASS, _DRIBBLE = SKILL["shoot"], SKILL["long_pass"], SKILL["dribble"]
+_FORMATION, _CHASE = SKILL["formation"], SKILL["chase_ball"]
+
+
 def skill_policy(obs: np.ndarray, mask: np.ndarray, k_nearest: int = 4) -> int:
     """A hand-written player: the nearest of its teammates to the ball chases it, the others
     keep their formation places; with the ball it shoots within 10 m of goal, else passes long
-    when its own half, else dribbles forward."""
-    from soccerzoo.envs.full_match.config import SKILLS
-
-    assert tuple(SKILLS) == tuple(SKILL), "the skill table changed: update skill_policy"
-    ball = obs[_BALL_REL] * np.array([30.0, 20.0])
-    kickable = mask[SKILL["shoot"]] > 0
-    if kickable:
-        ball_x = obs[_BALL_X] * 15.0
+    when its own half, else dribbles forward. (Plain floats: it runs for every player every step.)"""
+    if mask[_SHOOT] > 0:  # the ball is kickable
+        ball_x = float(obs[_BALL_X]) * 15.0
         if ball_x > 5.0:
-            return SKILL["shoot"]
-        return SKILL["long_pass"] if ball_x < 0.0 else SKILL["dribble"]
-    mates = obs[_TEAMMATES : _TEAMMATES + 3 * k_nearest].reshape(k_nearest, 3)
-    mate_pos = mates[:, :2] * np.array([30.0, 20.0])
-    my_distance = float(np.hypot(*ball))
-    mate_distances = np.hypot(*(ball - mate_pos).T)
-    standing = mates[:, 2] > 0.5
-    if not np.any(standing & (mate_distances < my_distance)):
-        return SKILL["chase_ball"]
-    return SKILL["formation"]
+            return _SHOOT
+        return _LONG_PASS if ball_x < 0.0 else _DRIBBLE
+    values = obs[_BALL_REL.start : _TEAMMATES + 3 * k_nearest].tolist()
+    bx, by = values[0] * 30.0, values[1] * 20.0
+    mine = bx * bx + by * by  # squared distances: the same order as the distances
+    for n in range(k_nearest):
+        rx, ry, standing = values[_TEAMMATES - 8 + 3 * n : _TEAMMATES - 5 + 3 * n]
+        dx, dy = bx - rx * 30.0, by - ry * 20.0
+        if standing > 0.5 and dx * dx + dy * dy < mine:
+            return _FORMATION
+    return _CHASE
