@@ -23,6 +23,10 @@ over ``num_threads`` CPU threads (default: every core, 1 inside pytest-xdist wor
 tensors it returns share memory with the kernels' fresh output arrays (no copies). After
 ``reset(seed=s)`` world ``i`` has the random stream of world ``i`` of a batch seeded ``s``
 (:mod:`soccerzoo.envs.engine.rng`).
+
+On ``device="cuda"`` (a GPU that torch finds) the worlds live in torch CUDA tensors and a step
+is one launch of the CUDA kernels of :mod:`.cuda`, one thread per world; actions are checked
+by torch on the device and everything returned is a tensor on it.
 """
 
 from __future__ import annotations
@@ -32,6 +36,7 @@ from typing import Any
 import numpy as np
 
 from ..engine.batched import BatchedEnvBase, parse_device
+from ..engine.gpu import check_kernel_device
 from ..engine.launch import check_num_threads
 from ..engine.validation import (
     batched_actions,
@@ -50,11 +55,20 @@ from .state import EVENTS
 __all__ = ["FullMatchBatchedEnv", "batched_env"]
 
 
+def _copy(x: Any) -> Any:
+    """A copy of an array or a tensor."""
+    return x.copy() if isinstance(x, np.ndarray) else x.clone()
+
+
 class _InPlace(dict):
     """The simulation's arrays by name; assigning a name copies into the array (views of it stay valid)."""
 
     def __setitem__(self, key: str, value: Any) -> None:
-        dict.__getitem__(self, key)[...] = value
+        target = dict.__getitem__(self, key)
+        if isinstance(target, np.ndarray):
+            target[...] = value
+        else:  # a tensor of a GPU simulation
+            target.copy_(value)
 
 
 class FullMatchBatchedEnv(BatchedEnvBase):
@@ -67,20 +81,20 @@ class FullMatchBatchedEnv(BatchedEnvBase):
         check_arguments(kwargs, extra=("backend", "num_threads"))
         self.config = make_config(**kwargs)
         check_choice("backend", backend, ("auto", "numba"))
-        device = parse_device(device)
-        if device.type != "cpu":
-            raise ValueError(f"full_match_v0 batched_env runs on the 'cpu' for now, not on {device}")
-        super().__init__(num_envs, device, "auto")
+        check_kernel_device(parse_device(device), "full_match_v0")
+        super().__init__(num_envs, device, "auto")  # actions are checked on NumPy on a CPU, on torch on a GPU
         self.backend = "numba"
         self.num_threads = check_num_threads(num_threads)
-        self._sim = FullMatchSimulation(self.config, self.num_envs, autoreset=True, num_threads=self.num_threads)
+        self._gpu = self.device.type != "cpu"
+        self._sim = FullMatchSimulation(self.config, self.num_envs, autoreset=True, num_threads=self.num_threads,
+                                        device=self.device if self._gpu else "cpu")  # fmt: skip
         self.agents = list(self.config.controlled)
         self.num_agents = len(self.agents)
         self.observation_size = self._sim.observation_size
         self.state_size = STATE_SIZE
         self.single_action_space = action_space(self.config)
         self._discrete = self.config.action_type == "discrete"
-        self._episode_return = np.zeros((num_envs, self.num_agents), dtype=np.float32)
+        self._episode_return = self._zero_returns()
         self._started = 0  # 1 once reset: a counter of the saved state
 
     # -- Gymnasium-style vector API ---------------------------------------------------------
@@ -97,7 +111,7 @@ class FullMatchBatchedEnv(BatchedEnvBase):
             self._sim.seed(seed)
         obs = self._sim.reset()
         self._started = 1
-        self._episode_return = np.zeros((self.num_envs, self.num_agents), dtype=np.float32)
+        self._episode_return = self._zero_returns()
         return self._tensor(obs), {}
 
     def step(self, actions: Any) -> tuple[Any, Any, Any, Any, dict[str, Any]]:
@@ -106,7 +120,10 @@ class FullMatchBatchedEnv(BatchedEnvBase):
         res = self._sim.step(self._check_actions(actions))
         returns = self._episode_return + res.reward
         done = res.done > 0.0
-        self._episode_return = np.where(done[:, None], 0.0, returns).astype(np.float32)
+        if self._gpu:
+            self._episode_return = self._torch.where(done[:, None], 0.0, returns)
+        else:
+            self._episode_return = np.where(done[:, None], 0.0, returns).astype(np.float32)
         tensor = self._tensor
         final = {name: tensor(res.final[:, k]) for k, name in enumerate(FINAL_FIELDS)}
         final.update({f"events_{e}": tensor(res.final[:, len(FINAL_FIELDS) + k]) for k, e in enumerate(EVENTS)})
@@ -119,7 +136,7 @@ class FullMatchBatchedEnv(BatchedEnvBase):
             "final": final,
         }
         if self._discrete:
-            info["action_mask"] = tensor(res.masks.copy())  # the env keeps its own: action_mask() reads it
+            info["action_mask"] = tensor(_copy(res.masks))  # the env keeps its own: action_mask() reads it
         terminated = tensor(done)
         return tensor(res.obs), tensor(res.reward), terminated, self._torch.zeros_like(terminated), info
 
@@ -128,19 +145,30 @@ class FullMatchBatchedEnv(BatchedEnvBase):
         if not self._discrete:
             raise ValueError("action masks exist for action_type='discrete' only")
         check_started(self._started, "action_mask")
-        return self._tensor(self._sim.last_masks.copy())  # a copy: writing into it changes nothing
+        return self._tensor(_copy(self._sim.last_masks))  # a copy: writing into it changes nothing
 
-    def _check_actions(self, actions: Any) -> np.ndarray:
+    def _check_actions(self, actions: Any) -> Any:
         """The actions as the kernels take them (``(B, A)`` int64 skills or ``(B, A, 6)``
-        float64), checked by :func:`~soccerzoo.envs.engine.validation.batched_discrete_actions`
-        or :func:`~soccerzoo.envs.engine.validation.batched_actions` (a ``ValueError`` naming the problem)."""
+        float64; on a GPU ``(B, A, k)`` float64 tensors on the device, skills as ``(B, A, 1)``),
+        checked by :func:`~soccerzoo.envs.engine.validation.batched_discrete_actions` or
+        :func:`~soccerzoo.envs.engine.validation.batched_actions` (a ``ValueError`` naming the problem)."""
         if self._discrete:
             shape = (self.num_envs, self.num_agents)
             checked = batched_discrete_actions(self._ops, actions, shape, self.agents, NUM_SKILLS)
+            if self._gpu:
+                return checked.to(self._torch.float64)[:, :, None].contiguous()
             return np.ascontiguousarray(checked, dtype=np.int64)
         shape = (self.num_envs, self.num_agents, CONTINUOUS_SIZE)
         checked = batched_actions(self._ops, actions, shape, self.agents)
+        if self._gpu:
+            return checked.to(self._torch.float64).contiguous()
         return np.ascontiguousarray(checked, dtype=np.float64)
+
+    def _zero_returns(self) -> Any:
+        """Zero running returns ``(num_envs, A)`` float32 (a tensor on the device on a GPU)."""
+        if self._gpu:
+            return self._torch.zeros((self.num_envs, self.num_agents), dtype=self._torch.float32, device=self.device)
+        return np.zeros((self.num_envs, self.num_agents), dtype=np.float32)
 
     def state(self) -> Any:
         """Global state of every world, ``(num_envs, 185)`` (see the full_match_v0 docs)."""

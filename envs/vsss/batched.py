@@ -36,6 +36,7 @@ from typing import Any
 import numpy as np
 
 from ..engine.batched import BatchedEnvBase, parse_device
+from ..engine.gpu import check_kernel_device
 from ..engine.launch import check_num_threads
 from ..engine.validation import (
     batched_actions,
@@ -156,17 +157,6 @@ class VSSSBatchedEnv(BatchedEnvBase):
         if not np.isfinite(values).all() or values.min() < 0 or values.max() > 1:
             raise ValueError(f"difficulty must be finite and in [0, 1] for every world, got {excerpt(values)}")
         self._sim.set_next_difficulty(values)
-
-
-def check_kernel_device(device: Any) -> None:
-    """``ValueError`` naming ``device`` unless the kernels can run there: the CPU, or a CUDA GPU
-    that torch finds."""
-    import torch
-
-    if device.type not in ("cpu", "cuda"):
-        raise ValueError(f"vsss_v0 batched_env runs on a 'cpu' or 'cuda' device, not {device}")
-    if device.type == "cuda" and not torch.cuda.is_available():
-        raise ValueError(f"device {str(device)!r} needs a CUDA GPU and its driver; torch finds none")
 
 
 def batched_env(num_envs: int, device: Any = "cpu", **kwargs: Any) -> VSSSBatchedEnv:
