@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 from corner_kick_helpers import crosser_at_the_ball
 
-from soccerzoo.envs.engine.backend import scalar_ops
+from soccerzoo.envs.corner_kick.scene import BulletScene
 from soccerzoo.envs.engine.ball import ROBOCUP_BALL, BallModel
 from soccerzoo.envs.engine.geometry import ROBOCUP_3D
+from soccerzoo.envs.engine.humanoid import FACE_DISTANCE, advance_player, walk_to_command
 from soccerzoo.envs.engine.league import corner_spot, in_penalty_area, is_goal
-from soccerzoo.envs.engine.skills import NAO, SHORT_KICK, advance_player, kick_velocity, walk_to_command
-from soccerzoo.envs.corner_kick.scene import BulletScene
+from soccerzoo.envs.engine.skills import NAO, SHORT_KICK, kick_velocity
 
 R = ROBOCUP_BALL.radius
 
@@ -206,21 +206,24 @@ def test_player_walking_into_the_ball_pushes_it(scene):
     scene.park_player(0)
 
 
+GAIT = (NAO.run_speed, NAO.back_speed, NAO.side_speed, NAO.acceleration, NAO.turn_rate)
+
+
 def test_walk_respects_speed_acceleration_and_reaches_the_spot():
-    ops = scalar_ops()
     x = y = h = vx = vy = 0.0
     top, dv_max = 0.0, 0.0
     for _ in range(400):
-        f, s, w = walk_to_command(ops, x, y, h, 4.0, 2.0, 1.0, NAO, NAO.run_speed)
+        f, s, w = walk_to_command(x, y, h, 4.0, 2.0, 1.0, NAO.run_speed, NAO.acceleration, NAO.turn_rate,
+                                  FACE_DISTANCE)  # fmt: skip
         pvx, pvy = vx, vy
-        x, y, h, vx, vy = advance_player(ops, x, y, h, vx, vy, f, s, w, NAO, 0.02)
+        x, y, h, vx, vy = advance_player(x, y, h, vx, vy, f, s, w, *GAIT, 0.02)
         top = max(top, math.hypot(vx, vy))
         dv_max = max(dv_max, math.hypot(vx - pvx, vy - pvy))
     assert top <= NAO.run_speed + 1e-9
     assert dv_max <= NAO.acceleration * 0.02 + 1e-9
     assert math.hypot(x - 4.0, y - 2.0) < 0.02 and abs(h - 1.0) < 0.02
     # sideways and backward steps are slower than forward ones
-    *_, vx, vy = advance_player(ops, 0, 0, 0, 0, 0, 0.0, 5.0, 0.0, NAO, 10.0)
+    *_, vx, vy = advance_player(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 5.0, 0.0, *GAIT, 10.0)
     assert math.hypot(vx, vy) == pytest.approx(NAO.side_speed)
 
 

@@ -472,7 +472,7 @@ def test_kick_sets_up_then_launches_the_planned_ball(kind, spec):
     it.kick[p, 0], it.kick_dir[p, 0], it.kick_dist[p, 0] = float(kind), 0.4, 7.0
     setup = spec.setup_time * LEVELS["medium"].kick_setup
     kicker, _, toucher = cycle(sim)
-    assert s.kick_left[p, 0] == pytest.approx(setup - DT)  # the setup started, and ran one cycle
+    assert s.kick_left[p, 0] == pytest.approx(setup)  # the setup started; it runs down from the next cycle
     assert s.kick_kind[p, 0] == kind and kicker[0] == -1 and toucher[0] == -1
     it.kick[p, 0] = 0.0  # the setup goes on without the intent
     cycles = 1
@@ -483,7 +483,9 @@ def test_kick_sets_up_then_launches_the_planned_ball(kind, spec):
             break
         assert s.bvx[0] == 0.0 and s.bx[0] == 0.0, "the ball left before the setup ended"
         assert cycles < 200
-    assert cycles == pytest.approx(setup / DT, abs=1)
+    # the rule book's setup: the kick meets the ball in the first cycle that begins setup s after
+    # the one it started in (the corner kick's timing)
+    assert cycles == round(setup / DT) + 1
     assert kicker[0] == p and toucher[0] == p  # the kick is the kicker's touch
     planned, _ = kick_velocity(0.4, 7.0, spec, BALL, None)
     assert [float(c[0]) for c in vel] == pytest.approx(planned, rel=1e-12)

@@ -123,6 +123,10 @@ class Regions:
 # Largest weight of a reward term (2000 times the seed's K = 0.5): a term's unweighted value
 # stays within a few units (distances / 10, 0 or 1), so every return stays far from overflow.
 MAX_REWARD_WEIGHT = 1e3
+# Largest chance that a get-up attempt fails: a fallen player then lies get_up_time / (1 - 0.9), ten
+# get-up times on average (15 s with the NAO's 1.5 s), the league's GroundMaxTime after which a player
+# lying on the ground is moved off (FACTS A.6); at 1 it would never get up.
+MAX_GET_UP_FAILURE = 0.9
 # Longest episode, simulated seconds: 10 minutes, two of the league's halves.
 MAX_TIME = 600.0
 MAX_CYCLES = round(MAX_TIME / CYCLE)  # the same in continuous steps of one cycle
@@ -137,13 +141,21 @@ class CornerKickConfig:
     (:data:`MAX_REWARD_WEIGHT`); ``max_time`` ``None`` or 0.02-600 s (one 20 ms cycle to two
     of the league's 300 s halves); ``max_cycles`` ``None`` or 1-30,000 steps; ``kicker_reach``
     0.1-30 m (the seed's 1.5; 30 m is the pitch); ``physics_substeps`` 2-16; ``n_defenders``
-    0-4. ``ball``, ``player`` and the two kicks keep their own ranges (:class:`~soccerzoo.envs.engine.ball.BallModel`,
+    0-4; ``get_up_failure`` 0-0.9 (:data:`MAX_GET_UP_FAILURE`). ``ball``, ``player`` and the
+    two kicks keep their own ranges (:class:`~soccerzoo.envs.engine.ball.BallModel`,
     :class:`~soccerzoo.envs.engine.skills.PlayerSpec`, :class:`~soccerzoo.envs.engine.skills.KickSpec`,
     from the league's figures), and together: the pitch is an open one with 3-D goals that
     the ball fits (diameter below the goal's width and height); both kicks launch the ball at
     most 30 m/s (:func:`~soccerzoo.envs.engine.skills.check_kick_speed`); the regions lie on the
     pitch (the kick target up to the back of the goal), and the crosser's start keeps it
     clear of the ball (its body's half diagonal plus the ball's radius).
+
+    ``get_up_failure`` is the chance that a fallen player's attempt to get up fails, so that it
+    lies another ``player.get_up_time`` (the humanoid rule book's get-up rule, which the full
+    match applies with its team levels' chances: weak 0.3, medium 0.15, strong 0). The default 0
+    is FC Portugal's, whose robots the corner kick models: their get-up "achieved good results"
+    (the seed, §2.1.4), and the league's 1-2 s get-up times already include the cycles it takes
+    to stand stably (FACTS A.8).
     """
 
     mode: str = "macro"
@@ -159,6 +171,7 @@ class CornerKickConfig:
     end_on_fall: bool | None = None
     kicker_reach: float = 1.5
     physics_substeps: int = 2
+    get_up_failure: float = 0.0
     pitch: Pitch = ROBOCUP_3D
     ball: BallModel = ROBOCUP_BALL
     player: PlayerSpec = NAO
@@ -199,6 +212,7 @@ class CornerKickConfig:
         check_in_range("kicker_reach", self.kicker_reach, 0.1, 30.0)
         # one 20 ms step lets fast shots tunnel through the posts: at least two
         check_int("physics_substeps", self.physics_substeps, 2, 16)
+        check_in_range("get_up_failure", self.get_up_failure, 0.0, MAX_GET_UP_FAILURE)
         if self.pitch.goal_height <= 0 or self.pitch.post_radius <= 0 or self.pitch.walled:
             raise ValueError("corner_kick needs an open pitch with 3-D goals (goal_height and post_radius > 0)")
         self._check_bodies()

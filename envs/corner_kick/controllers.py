@@ -11,12 +11,12 @@ from __future__ import annotations
 
 import math
 
-from ..engine.skills import walk_to_command
+from ..engine.humanoid import FACE_DISTANCE, FOOT_OFFSET, walk_to_command_compiled
 from .simulation import STAND_STILL, Command, CornerKickSimulation, Player
 
 __all__ = ["KICK_OFFSET", "approach_target", "walk", "CrosserSkill", "KickerSkill"]
 
-KICK_OFFSET = 0.22  # m from the body's centre to the ball's centre when a kick is placed
+KICK_OFFSET = FOOT_OFFSET  # m from the body's centre to the ball's centre when a kick is placed (0.22)
 ARRIVED = 0.05  # m and rad: close enough to the kick position to start the kick
 TAP_BEHIND = 0.4  # m behind the ball from where a tap-in walk starts
 
@@ -55,7 +55,9 @@ def walk(sim: CornerKickSimulation, p: Player, x: float, y: float, heading: floa
         off = heading - p.h
         if abs(math.atan2(math.sin(off), math.cos(off))) < hold:
             return STAND_STILL
-    return Command(*walk_to_command(sim.ops, p.x, p.y, p.h, x, y, heading, sim.cfg.player, speed))
+    gait = sim.gait
+    return Command(*walk_to_command_compiled(p.x, p.y, p.h, float(x), float(y), float(heading), float(speed), gait[3],
+                                             gait[4], FACE_DISTANCE))  # fmt: skip
 
 
 class CrosserSkill:
@@ -104,7 +106,8 @@ class KickerSkill:
         if self.tapping:  # walk on through the ball toward the target, following it as it rolls
             c, si = math.cos(direction), math.sin(direction)
             gx = min(s[0] + 0.3 * c, sim.cfg.pitch.half_length - spec.depth)  # players stay on the pitch
-            cmd = walk_to_command(sim.ops, p.x, p.y, p.h, gx, s[1] + 0.3 * si, direction, spec, spec.walk_speed, 0.0)
+            cmd = walk_to_command_compiled(p.x, p.y, p.h, float(gx), s[1] + 0.3 * si, direction, float(spec.walk_speed),
+                                           sim.gait[3], sim.gait[4], 0.0)  # fmt: skip
             return Command(*cmd)
         if self.finish == "kick":
             x, y, final = approach_target(p, s[0], s[1], direction, KICK_OFFSET)

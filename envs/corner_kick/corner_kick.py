@@ -55,18 +55,23 @@ frame, pybullet is not called: the same rolling model and the same integrator st
 Python (the result matches pybullet's to within 5 mm over a 12 m roll; tested). Flight,
 bounces and every contact go through pybullet. A ball at rest with nobody near costs nothing.
 
-Skills (:mod:`soccerzoo.envs.engine.skills`, shared with the full-match environment): an
+Skills (the parameters of :mod:`soccerzoo.envs.engine.skills`, the rules of the humanoid rule
+book :mod:`soccerzoo.envs.engine.humanoid`, both shared with the full-match environment): an
 omnidirectional walk (forward up to 0.7 m/s without risk, run up to 1.2 m/s; 0.4 m/s
 sideways or backward; acceleration 1.5 m/s^2; turns up to 2 rad/s). Running faster than the
 walk makes a player fall at up to 0.02 falls per second (quadratic in the excess speed); a
-fallen player needs 1.5 s to get up. Kicks take a setup time, standing behind the ball, and
-then send it toward a target with errors that grow with the distance (direction sigma 3-4
-degrees, distance sigma 8-10%): the *short kick* (crosses, clearances) rolls the ball to a
-point up to 14 m away after 0.4 s, falling in 5% of kicks; the *controlled kick* (shots) aims
-4 m past its target so that the ball arrives with pace, lifted 8 +- 6 degrees (it can go over
-the bar), after a 1.0 s setup, falling in 10% of kicks. A *tap-in* is a walk (0.7 m/s)
-through the ball toward the target: the ball is pushed, not kicked. Kick falls come after the
-contact.
+fallen player needs 1.5 s to get up, and an attempt fails with chance `get_up_failure`
+(default 0), which costs another 1.5 s. A kick may start on a ball within the kick's reach
+(0.35 m) of the player's centre, in front of it (within 90 degrees of its heading), low (its
+centre at most 0.15 m above rolling height) and slower than 2 m/s; the player then stands
+still for the setup time, and the kick meets the ball if it still lies within 0.45 m, in front
+and low (else it misses). It sends the ball toward a target with errors that grow with the
+distance (direction sigma 3-4 degrees, distance sigma 8-10%): the *short kick* (crosses,
+clearances) rolls the ball to a point up to 14 m away after 0.4 s, falling in 5% of kicks; the
+*controlled kick* (shots) aims 4 m past its target so that the ball arrives with pace, lifted
+8 +- 6 degrees (it can go over the bar), after a 1.0 s setup, falling in 10% of kicks. A
+*tap-in* is a walk (0.7 m/s) through the ball toward the target: the ball is pushed, not
+kicked. Kick falls come after the contact.
 
 ### Agents and actions (`mode="macro"`, the seed's)
 
@@ -90,7 +95,8 @@ The same scene controlled every 20 ms cycle, up to 10 s. Each agent's `Box(5)`: 
 speed (a fraction of the run speed forward, of the backward speed backward), sideways speed,
 turn rate, kick direction (within 45 degrees of the heading) and kick power; a positive power
 starts a kick (the crosser's short kick, the kicker's controlled kick) meant to roll the ball
-`power x 14 m`, if the ball is within 0.35 m in front of the player and slower than 2 m/s.
+`power x 14 m`, if the rule book lets it start (the ball within 0.35 m, in front of the player,
+low and slower than 2 m/s; see *World*).
 While a kick is set up the player stands still. The crosser's first touch is its cross; a
 second one before anyone else touches the ball is a foul (the league's double-touch rule).
 
@@ -141,7 +147,8 @@ numbers or not: `mode` and `side`, and on the last step `outcome` (one of `goal`
 (where the cross ended and its distance to the kicker), `ball` (final position, greatest
 height, path length, where it crossed the goal line after the kicker's action, last touch),
 `kicks` (every kick: player, planned and executed direction, distance, elevation, speed),
-`events` (kicks, touches, falls, get-ups, the end), `falls` and `touches` (per player),
+`events` (kicks, missed kicks, touches, falls, get-ups and failed get-up attempts, the end),
+`falls` and `touches` (per player),
 `reward_terms` and, in macro mode, `action` (where the agent's action sent it: cross target;
 run point, orientation, kick or tap target). Positions are canonical. Before the last step
 `details[agent]["outcome"]` is `None`.
@@ -177,10 +184,10 @@ crosser reward:
 |---|---|---|
 | no opponents | 93.2% [90.6, 95.1], 1.37, -1.01 | 14.0% [11.2, 17.3], -0.09, -2.29 |
 | no opponents, tap-in | 90.6% [87.7, 92.9], 1.31, -1.01 | 11.0% [8.5, 14.0], -0.14, -2.29 |
-| goalkeeper, d = 0.5 | 18.4% [15.2, 22.0], -0.13, -1.00 | 5.0% [3.4, 7.3], -0.32, -2.27 |
-| goalkeeper + 2 defenders, d = 0.5 | 3.0% [1.8, 4.9], -0.44, -1.50 | 1.6% [0.8, 3.1], -0.45, -2.39 |
-| goalkeeper + 4 defenders, d = 1 | 1.6% [0.8, 3.1], -0.47, -1.52 | 1.6% [0.8, 3.1], -0.45, -2.41 |
-| continuous mode, no opponents | 94.4% [92.0, 96.1], 1.39, -0.75 | 0.0% [0.0, 0.8], -0.50, -5.73 |
+| goalkeeper, d = 0.5 | 18.2% [15.1, 21.8], -0.13, -1.00 | 5.0% [3.4, 7.3], -0.32, -2.27 |
+| goalkeeper + 2 defenders, d = 0.5 | 1.0% [0.4, 2.3], -0.48, -1.51 | 1.2% [0.6, 2.6], -0.46, -2.40 |
+| goalkeeper + 4 defenders, d = 1 | 0.8% [0.3, 2.0], -0.48, -1.54 | 1.6% [0.8, 3.1], -0.45, -2.41 |
+| continuous mode, no opponents | 94.6% [92.3, 96.3], 1.39, -0.75 | 0.0% [0.0, 0.8], -0.50, -5.75 |
 
 The scripted set play does not try to beat a goalkeeper (who claims its cross); a defended
 corner is for learners. Falls end 5-7% of macro episodes.
@@ -190,7 +197,9 @@ scripted, tap-in, defended) and continuous steps/s; the committed measurements, 
 machine, are the documentation's *Measured performance* page
 (`benchmark/results/throughput_corner_kick.json`). A macro episode has 350-460 cycles of 20
 ms; pybullet's `stepSimulation` is a small share of its time (the ball rolling on open ground
-is stepped by the same model without it), the skills and rules in Python the rest.
+is stepped by the same model without it), the skills and rules in Python the rest (the walk
+through the rule book's compiled twin, the same numbers at a third of the cost; the first
+environment of a process loads it, about a second).
 
 ### Arguments
 
@@ -198,7 +207,7 @@ is stepped by the same model without it), the skills and rules in Python the res
 corner_kick_v0.parallel_env(mode="macro", finish="kick", side=None, n_defenders=0,
                             goalkeeper=False, difficulty=0.5, post_reward=0.5,
                             max_time=None, max_cycles=None, shaping=0.0, end_on_fall=None,
-                            kicker_reach=1.5, physics_substeps=2, render_mode=None,
+                            kicker_reach=1.5, physics_substeps=2, get_up_failure=0.0, render_mode=None,
                             pitch=ROBOCUP_3D, ball=ROBOCUP_BALL, player=NAO,
                             cross_kick=SHORT_KICK, shot=CONTROLLED_KICK, regions=Regions())
 ```
@@ -228,6 +237,9 @@ first); a macro episode is one step, which any `max_cycles` lets finish.
 
 `physics_substeps`: pybullet steps per 20 ms cycle, 2 to 16 (2: 10 ms steps; one 20 ms step
 would let fast shots tunnel through the posts).
+
+`get_up_failure`: chance that a fallen player's attempt to get up fails (it lies another get-up
+time), 0 to 0.9; 0, FC Portugal's, by default (the full match sets it per team level).
 
 `render_mode`: `None`, `"rgb_array"` (a top-down image of the attacking third) or `"human"`.
 

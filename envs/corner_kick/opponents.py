@@ -13,13 +13,15 @@ league's set-play clearance).
   zones at the near post, the penalty spot and the far post. A defender that has reacted to
   the cross, and is the player nearest the ball, runs to where the ball will stop if that is
   within 3 m of its zone, and clears the ball (a short kick toward the nearer touch line) once
-  the ball is slower than 2 m/s and in its reach.
+  the ball is slower than 2 m/s and the kick may start (the humanoid rule book's test, which
+  the simulation applies: within the kick's reach, in front of it, low).
 """
 
 from __future__ import annotations
 
 import math
 
+from ..engine.humanoid import MAX_KICKABLE_SPEED
 from .controllers import walk
 from .simulation import STAND_STILL, Command, CornerKickSimulation, Player
 
@@ -32,7 +34,6 @@ DIVE_REACH = 0.6
 CLEAR_DISTANCE = 10.0
 DEFENDER_RANGE = 3.0
 KEEPER_RANGE = 2.5
-CLEAR_REACH = 0.3
 HOLD = 0.1  # m and rad
 
 
@@ -51,12 +52,17 @@ class OpponentTeam:
         self.sim = sim
         self.speed = opponent_speed(difficulty, sim.cfg.player.run_speed)
         self.reaction = reaction_time(difficulty)
+        # worked out once per cycle, when first needed: every player's distance to the ball, and
+        # where the ball will come to rest (nothing moves while the commands are decided)
+        self._distances: list[tuple[Player, float]] | None = None
+        self._rest: tuple[float, float] | None = None
 
     def _reacted(self) -> bool:
         ref = self.sim.referee
         return ref.last_kick_time >= 0 and self.sim.t >= ref.last_kick_time + self.reaction
 
     def commands(self) -> list[Command]:
+        self._distances = self._rest = None
         out = []
         defender = 0
         for p in self.sim.opponents:
@@ -82,16 +88,19 @@ class OpponentTeam:
         """Walk to the ball and kick it toward the nearer touch line, away from the goal."""
         sim, s = self.sim, self.sim.ball
         away = math.atan2(math.copysign(1.0, s[1] if s[1] != 0 else 1.0), -1.0)
-        if sim.ball_in_reach(p, CLEAR_REACH):
+        if sim.may_kick(p, sim.cfg.cross_kick):
             return Command(kick=(away, CLEAR_DISTANCE, sim.cfg.cross_kick))
         return self._walk(p, s[0] - 0.2 * math.cos(away), s[1] - 0.2 * math.sin(away), away)
 
     def _nearest_to_ball(self, p: Player, limit: float) -> bool:
-        s = self.sim.ball
-        mine = math.hypot(p.x - s[0], p.y - s[1])
+        distances = self._distances
+        if distances is None:
+            s = self.sim.ball
+            distances = self._distances = [(q, math.hypot(q.x - s[0], q.y - s[1])) for q in self.sim.players]
+        mine = next(d for q, d in distances if q is p)
         if mine > limit:
             return False
-        return all(q is p or q.fallen or math.hypot(q.x - s[0], q.y - s[1]) >= mine for q in self.sim.players)
+        return all(q is p or q.fallen or d >= mine for q, d in distances)
 
     def _goalkeeper(self, p: Player) -> Command:
         sim, s = self.sim, self.sim.ball
@@ -123,9 +132,11 @@ class OpponentTeam:
         else:
             zone = ZONES[index - 1]
         if self._reacted() and sim.referee.crossed:
-            rx, ry = sim.cfg.ball.rest_point(s[0], s[1], s[3], s[4])
+            if self._rest is None:
+                self._rest = sim.cfg.ball.rest_point(s[0], s[1], s[3], s[4])
+            rx, ry = self._rest
             if math.hypot(rx - zone[0], ry - zone[1]) < DEFENDER_RANGE and self._nearest_to_ball(p, 2 * DEFENDER_RANGE):
-                if sim.ball_speed() < 2.0:
+                if sim.ball_speed() < MAX_KICKABLE_SPEED:
                     return self._clear(p)
                 return self._walk(p, rx, ry, self._face_ball(p))
         return self._walk(p, zone[0], zone[1], self._face_ball(p))

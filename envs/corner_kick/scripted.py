@@ -14,8 +14,7 @@ import math
 
 import numpy as np
 
-from ..engine.backend import scalar_ops
-from ..engine.skills import walk_to_command
+from ..engine.humanoid import FACE_DISTANCE, walk_to_command_compiled
 from .config import CornerKickConfig, Regions
 from .controllers import ARRIVED, KICK_OFFSET, approach_target
 from .observations import BALL_SPEED_SCALE, PLAYER_SIZE
@@ -67,7 +66,10 @@ def _to_action(cfg: CornerKickConfig, forward: float, side: float, turn: float, 
 
 
 def _walk(cfg: CornerKickConfig, p: Player, x: float, y: float, heading: float, speed: float) -> np.ndarray:
-    return _to_action(cfg, *walk_to_command(scalar_ops(), p.x, p.y, p.h, x, y, heading, cfg.player, speed))
+    spec = cfg.player
+    return _to_action(cfg, *walk_to_command_compiled(p.x, p.y, p.h, float(x), float(y), float(heading), float(speed),
+                                                     float(spec.acceleration), float(spec.turn_rate),
+                                                     FACE_DISTANCE))  # fmt: skip
 
 
 def _kick_or_approach(cfg: CornerKickConfig, p: Player, bx: float, by: float, target: tuple[float, float],

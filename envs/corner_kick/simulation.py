@@ -1,8 +1,9 @@
 """The corner kick's simulation: players at skill level, the ball in pybullet, the referee.
 
 One 20 ms cycle (:meth:`CornerKickSimulation.cycle`) takes a :class:`Command` for every
-player, moves the players with the shared walk model, starts and executes kicks, steps the
-physics and applies the rules. Macro mode drives the crosser and the kicker with the skill
+player, moves the players, starts and executes kicks, makes them fall and get up (every one of
+these by the humanoid rule book, :mod:`soccerzoo.envs.engine.humanoid`, which the full match
+calls too), steps the physics and applies the rules. Macro mode drives the crosser and the kicker with the skill
 controllers of :mod:`.controllers` until the set play is over; continuous mode turns the
 agents' actions into commands, one cycle per environment step. Both run this class.
 
@@ -21,17 +22,23 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
-from ..engine.backend import scalar_ops
+from ..engine.humanoid import (
+    advance_player_compiled,
+    fall_probability,
+    get_up_fails,
+    kick_may_start,
+    kick_meets_ball,
+    load_compiled,
+    timer_over,
+)
 from ..engine.league import CYCLE, crossed_goal_line, is_goal, over_touch_line
-from ..engine.skills import KickSpec, advance_player, kick_velocity, run_fall_probability
+from ..engine.skills import KickSpec, kick_velocity
 from .config import CornerKickConfig
 from .scene import BulletScene
 
 __all__ = ["Command", "Player", "CornerKickSimulation", "SETTLE_SPEED", "STAND_STILL"]
 
 SETTLE_SPEED = 0.2  # m/s: a ball on the ground slower than this rolls at most 0.2 m more
-KICK_CONE = math.radians(60.0)  # the ball must lie within this angle of the kicker's heading
-MAX_KICKABLE_SPEED = 2.0  # m/s: a faster ball cannot be kicked, only deflected
 
 
 class Command(NamedTuple):
@@ -114,7 +121,12 @@ class CornerKickSimulation:
 
     def __init__(self, cfg: CornerKickConfig):
         self.cfg = cfg
-        self.ops = scalar_ops()
+        spec = cfg.player
+        # the gait's limits as floats, as the rule book's compiled walk takes them
+        self.gait = tuple(float(v) for v in (spec.run_speed, spec.back_speed, spec.side_speed, spec.acceleration,
+                                             spec.turn_rate))  # fmt: skip
+        load_compiled()  # the compiled walk loads with the environment, not in its first episode
+        self._time_limit = cfg.time_limit - 1e-9  # a property of the (frozen) config: read once
         names = [("crosser", "crosser"), ("kicker", "kicker")]
         names += [(n, "goalkeeper" if n == "goalkeeper" else "defender") for n in cfg.opponent_names]
         self._roles = names
@@ -195,41 +207,45 @@ class CornerKickSimulation:
         """Advance 20 ms: players, kicks, physics, rules."""
         if self.done:
             raise RuntimeError("the episode is over")
-        cfg, ops, t = self.cfg, self.ops, self.t
+        cfg, t = self.cfg, self.t
         spec = cfg.player
         ref = self.referee
         walk2 = spec.walk_speed * spec.walk_speed
+        run, back, side, acc, turn_rate = self.gait
         starts = []
         moved = False
         for p, cmd in zip(self.players, commands):
             starts.append((p.x, p.y))
             if p.fallen_until >= 0.0:
-                if t >= p.fallen_until:
-                    p.fallen_until = -1.0
-                    self._event("get_up", p)
-                    moved = True
+                if timer_over(p.fallen_until - t):  # the rule book's get-up time is over
+                    self._get_up(p)
+                    moved = moved or p.fallen_until < 0.0
                 continue
             if p.kick_at >= 0.0:
-                if t >= p.kick_at:
+                if timer_over(p.kick_at - t):  # the setup is over
                     self._strike(p)
                     moved = True
                 continue
-            if cmd.kick is not None and self._can_kick(p):
+            if cmd.kick is not None and self.may_kick(p, cmd.kick[2]):
                 p.kick_dir, p.kick_dist, p.kick_spec = cmd.kick
                 p.kick_at = t + p.kick_spec.setup_time
-                p.vx = p.vy = p.w = 0.0  # a kick is taken standing
+                p.vx = p.vy = p.w = 0.0  # the rule book: the player stands still while it sets the kick up
                 moved = True
                 continue
             if cmd.forward == 0.0 and cmd.side == 0.0 and cmd.turn == 0.0 and p.vx == 0.0 and p.vy == 0.0:
                 p.w = 0.0
                 continue
             moved = True
-            p.x, p.y, p.h, p.vx, p.vy = advance_player(
-                ops, p.x, p.y, p.h, p.vx, p.vy, cmd.forward, cmd.side, cmd.turn, spec, CYCLE
-            )
-            p.w = max(-spec.turn_rate, min(spec.turn_rate, cmd.turn))
+            # the rule book's walk (its compiled twin: the same numbers, a third of the cost)
+            p.x, p.y, p.h, p.vx, p.vy = advance_player_compiled(p.x, p.y, p.h, p.vx, p.vy, float(cmd.forward),
+                                                                float(cmd.side), float(cmd.turn), run, back, side,
+                                                                acc, turn_rate, CYCLE)  # fmt: skip
+            p.w = max(-turn_rate, min(turn_rate, cmd.turn))
             speed2 = p.vx * p.vx + p.vy * p.vy
-            if speed2 > walk2 and self.rng.random() < run_fall_probability(math.sqrt(speed2), spec, CYCLE, ops):
+            # the rule book's fall chance of a run (none at walking speed, so no draw is needed there)
+            if speed2 > walk2 and self.rng.random() < fall_probability(
+                math.sqrt(speed2), spec.walk_speed, run, spec.run_fall_rate, CYCLE, 0.0, 0.0
+            ):
                 self._fall(p, p.h, "run")
         if not moved and self._quiet:
             # nothing moved and nothing could: the cycle only passes time (its rules, bar the
@@ -237,7 +253,7 @@ class CornerKickSimulation:
             self.counters["cycles"] += 1
             self.counters["idle_cycles"] += 1
             self.t = t + CYCLE
-            if self.t >= cfg.time_limit - 1e-9:
+            if self.t >= self._time_limit:
                 self._end("timeout")
         else:
             self._physics(starts)
@@ -248,27 +264,25 @@ class CornerKickSimulation:
             hook(self)
 
     # -- skills ---------------------------------------------------------------------------------
-    def ball_in_reach(self, p: Player, reach: float, cone: float = KICK_CONE) -> bool:
-        s = self.scene.ball_state
-        dx, dy = s[0] - p.x, s[1] - p.y
-        if dx * dx + dy * dy > reach * reach or s[2] > 2 * self.cfg.ball.radius:
+    def may_kick(self, p: Player, kick: KickSpec) -> bool:
+        """Whether player ``p`` may start ``kick`` now: standing and setting up no other kick,
+        the taker's single touch (the crosser kicks once: the seed's, and the league's
+        double-touch rule) and the rule book's :func:`~soccerzoo.envs.engine.humanoid.kick_may_start`
+        on the ball (within the kick's reach, in front, low, slower than 2 m/s). The scripted
+        players ask this too."""
+        if p.fallen_until >= 0.0 or p.kick_at >= 0.0 or (p.role == "crosser" and p.kicks > 0):
             return False
-        off = math.atan2(dy, dx) - p.h
-        return abs(math.atan2(math.sin(off), math.cos(off))) <= cone
-
-    def _can_kick(self, p: Player) -> bool:
-        if p.role == "crosser" and p.kicks > 0:
-            return False  # the taker touches the ball once (the seed; the league's double-touch rule)
-        return self.ball_speed() < MAX_KICKABLE_SPEED and self.ball_in_reach(p, self.cfg.cross_kick.reach)
+        s = self.scene.ball_state
+        return kick_may_start(s[0] - p.x, s[1] - p.y, s[2], s[3], s[4], s[5], p.h, kick.reach, self.cfg.ball.radius)
 
     def _strike(self, p: Player) -> None:
         spec = p.kick_spec
         p.kick_at = -1.0
-        if not self.ball_in_reach(p, spec.reach + 0.1, KICK_CONE + 0.3):
-            self._event("kick_missed", p)
+        s = self.scene.ball_state
+        if not kick_meets_ball(s[0] - p.x, s[1] - p.y, s[2], p.h, spec.reach, self.cfg.ball.radius):
+            self._event("kick_missed", p)  # the rule book: the ball left the kick's reach during the setup
             return
         velocity, summary = kick_velocity(p.kick_dir, p.kick_dist, spec, self.cfg.ball, self.rng)
-        s = self.scene.ball_state
         self.scene.kick_ball(velocity)
         p.kicks += 1
         ref = self.referee
@@ -278,8 +292,24 @@ class CornerKickSimulation:
         self._touch(p, kick=True)
         if not p.attacker:
             ref.opponent_cleared = True
-        if self.rng.random() < spec.fall_probability:
+        ps = self.cfg.player
+        speed = math.sqrt(p.vx * p.vx + p.vy * p.vy)  # 0: it stood still for the setup
+        if self.rng.random() < fall_probability(speed, ps.walk_speed, ps.run_speed, ps.run_fall_rate, CYCLE,
+                                                spec.fall_probability, 0.0):  # fmt: skip
             self._fall(p, p.h + math.pi, "kick")  # backward, away from the ball it just kicked
+
+    def _get_up(self, p: Player) -> None:
+        """A fallen player's get-up attempt (its get-up time is over): the rule book's
+        :func:`~soccerzoo.envs.engine.humanoid.get_up_fails` with the configured
+        ``get_up_failure``; a failed attempt lies another get-up time. With no chance of failure
+        no number is drawn (the outcome is certain)."""
+        failure = self.cfg.get_up_failure
+        if failure > 0.0 and get_up_fails(self.rng.random(), failure):
+            p.fallen_until = self.t + self.cfg.player.get_up_time
+            self._event("get_up_failed", p)
+            return
+        p.fallen_until = -1.0
+        self._event("get_up", p)
 
     def _fall(self, p: Player, direction: float, cause: str) -> None:
         self._quiet = False
@@ -459,7 +489,7 @@ class CornerKickSimulation:
             and math.hypot(x - self.kicker.x, y - self.kicker.y) > cfg.kicker_reach
         ):
             self._end("saved" if ref.opponent_touched else "short")  # the cross did not reach the kicker
-        elif self.t >= cfg.time_limit - 1e-9:
+        elif self.t >= self._time_limit:
             self._end("timeout")
 
     def _ball_left(self) -> bool:

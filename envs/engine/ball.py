@@ -8,25 +8,24 @@ In the air only a light linear drag acts (SimSpark's 0.01 N s/m on the 0.026 kg 
 
 The model is solved exactly over a step, so a simulator that applies
 :meth:`BallModel.roll_factor` once per physics step (pybullet in ``corner_kick``, the 2.5-D
-ball of ``full_match``) rolls the ball the same way at any step length. All methods take
-Python floats or arrays.
+ball of ``full_match``) rolls the ball the same way at any step length.
 
-The module-level functions (:func:`ball_step`, :func:`land`, :func:`ground_impact`,
-:func:`grounded`, :func:`roll_factor`, :func:`air_factor`, :func:`launch_speed`) are the same
-arithmetic on plain floats, with the model's constants passed one by one: they are
-:func:`numba.extending.register_jitable` functions for the compiled simulators (CPU and
-CUDA), and run as plain Python too.
+The model is implemented once, in the module-level functions (:func:`step_ball`,
+:func:`ball_step`, :func:`land`, :func:`ground_impact`, :func:`grounded`, :func:`roll_factor`,
+:func:`air_factor`, :func:`launch_speed`) on plain floats, with the model's constants passed
+one by one: they are :func:`numba.extending.register_jitable` functions for the compiled
+simulators (CPU and CUDA), and run as plain Python too. :class:`BallModel`'s methods of the
+same names are thin wrappers that pass its constants (Python floats only).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import ClassVar
 
 from numba.extending import register_jitable
 
-from .backend import scalar_ops
 from .validation import check_bounds, check_fields
 
 __all__ = [
@@ -38,6 +37,7 @@ __all__ = [
     "grounded",
     "ground_impact",
     "land",
+    "step_ball",
     "ball_step",
 ]
 
@@ -99,18 +99,16 @@ class BallModel:
                                    "bounce_speed"))  # fmt: skip
         check_bounds(self)
 
-    def roll_factor(self, speed: Any, dt: float) -> Any:
-        """Factor by which rolling for ``dt`` seconds scales a ground speed ``speed``.
-
-        Exact solution of ``dv/dt = -(a v + b v^2)``: ``v(dt) = v / ((1 + b v / a) e^(a dt) - b v / a)``.
-        """
-        growth = math.exp(self.roll_linear * dt)
-        ratio = self.roll_quadratic / self.roll_linear
-        return 1.0 / (growth + (growth - 1.0) * ratio * speed)
+    # The methods are the module-level functions below with this model's constants: one
+    # implementation, for the pybullet scene and the compiled full match alike (floats only).
+    def roll_factor(self, speed: float, dt: float) -> float:
+        """Factor by which rolling for ``dt`` seconds scales a ground speed ``speed``
+        (:func:`roll_factor`: the exact solution of ``dv/dt = -(a v + b v^2)``)."""
+        return roll_factor(speed, dt, self.roll_linear, self.roll_quadratic)
 
     def air_factor(self, dt: float) -> float:
-        """Factor by which air drag scales the velocity over ``dt`` seconds."""
-        return math.exp(-self.air_drag * dt)
+        """Factor by which air drag scales the velocity over ``dt`` seconds (:func:`air_factor`)."""
+        return air_factor(dt, self.air_drag)
 
     def roll_distance(self, speed: float) -> float:
         """Distance a ball rolling at ``speed`` covers before it stops (continuous model)."""
@@ -118,67 +116,39 @@ class BallModel:
             return speed / self.roll_linear
         return math.log1p(self.roll_quadratic * speed / self.roll_linear) / self.roll_quadratic
 
-    def launch_speed(self, distance: Any, ops: Any = None) -> Any:
-        """Ground speed that makes the ball roll ``distance`` metres (inverse of :meth:`roll_distance`).
+    def launch_speed(self, distance: float) -> float:
+        """Ground speed that makes the ball roll ``distance`` metres (:func:`launch_speed`, the
+        inverse of :meth:`roll_distance`)."""
+        return launch_speed(distance, self.roll_linear, self.roll_quadratic)
 
-        Takes a Python float, or an array with its :class:`~.backend.ArrayOps` as ``ops``.
-        """
-        ops = ops or scalar_ops()
-        distance = ops.clamp_min(distance, 0.0)
-        if self.roll_quadratic == 0:
-            return distance * self.roll_linear
-        return ops.expm1(self.roll_quadratic * distance) * (self.roll_linear / self.roll_quadratic)
+    def ground_impact(self, vx: float, vy: float, vz: float, wx: float, wy: float) -> tuple[float, ...]:
+        """Velocity and spin ``(vx, vy, vz, wx, wy)`` just after the ball hits the ground at ``vz < 0``
+        (:func:`ground_impact`): the vertical speed reflected with :attr:`restitution` (or cancelled
+        below :attr:`bounce_speed`); friction against the skid of the contact point, with an
+        impulse of at most :attr:`ground_friction` times the vertical one and no more than brings
+        the ball to rolling (2/7 of the skid for a solid sphere)."""
+        return ground_impact(vx, vy, vz, wx, wy, self.radius, self.restitution, self.bounce_speed,
+                             self.ground_friction)  # fmt: skip
 
-    def ground_impact(self, vx: Any, vy: Any, vz: Any, wx: Any, wy: Any, ops: Any = None) -> tuple[Any, ...]:
-        """Velocity and spin ``(vx, vy, vz, wx, wy)`` just after the ball hits the ground at ``vz < 0``.
+    def land(self, z: float, vz: float, vx: float, vy: float, wx: float, wy: float, dt: float) -> tuple[float, ...]:
+        """A step of ``dt`` seconds in which a ball at height ``z`` falling at ``vz`` reaches the
+        ground (:func:`land`): the moment of contact is solved from ``z + vz t - g t^2 / 2 =
+        radius``, the impact is :meth:`ground_impact`, the rest of the step is flown (or the ball
+        lies still, after a landing for good). Returns ``(z, vz, vx, vy, wx, wy)`` at the end of
+        the step."""
+        return land(z, vz, vx, vy, wx, wy, dt, self.radius, self.gravity, self.restitution, self.bounce_speed,
+                    self.ground_friction)  # fmt: skip
 
-        The vertical speed is reflected with :attr:`restitution` (or cancelled below
-        :attr:`bounce_speed`); friction acts against the skid of the contact point, with an
-        impulse of at most :attr:`ground_friction` times the vertical one and no more than
-        brings the ball to rolling (2/7 of the skid for a solid sphere). Branch-free over
-        ``ops`` (Python floats by default), so one ball or a batch take the same path.
-        """
-        ops = ops or scalar_ops()
-        r = self.radius
-        vz_after = -self.restitution * vz * ops.positive(-self.bounce_speed - vz)
-        slip_x, slip_y = vx - r * wy, vy + r * wx  # velocity of the contact point
-        slip = ops.sqrt(slip_x * slip_x + slip_y * slip_y)
-        impulse = ops.minimum(self.ground_friction * (vz_after - vz), 2.0 / 7.0 * slip)
-        per_slip = impulse / ops.clamp_min(slip, 1e-12)
-        jx, jy = -per_slip * slip_x, -per_slip * slip_y
-        return vx + jx, vy + jy, vz_after, wx + 2.5 / r * jy, wy - 2.5 / r * jx
-
-    def land(self, z: Any, vz: Any, vx: Any, vy: Any, wx: Any, wy: Any, dt: float, ops: Any = None) -> tuple[Any, ...]:
-        """A step of ``dt`` seconds in which a ball at height ``z`` falling at ``vz`` reaches the ground.
-
-        The moment of contact is solved from ``z + vz t - g t^2 / 2 = radius``; the impact is
-        :meth:`ground_impact`; the rest of the step is flown (or the ball lies still, after a
-        landing for good). Returns ``(z, vz, vx, vy, wx, wy)`` at the end of the step.
-        Branch-free over ``ops`` like :meth:`ground_impact`.
-        """
-        ops = ops or scalar_ops()
-        g, r = self.gravity, self.radius
-        drop = ops.clamp_min(z - r, 0.0)
-        fall = (vz + ops.sqrt(ops.clamp_min(vz * vz + 2.0 * g * drop, 0.0))) * (1.0 / g)
-        t = ops.clip(fall * ops.positive(drop), 0.0, dt)  # a ball already on the ground lands at once
-        vx, vy, up, wx, wy = self.ground_impact(vx, vy, vz - g * t, wx, wy, ops)
-        rest = dt - t
-        lift = up * rest - 0.5 * g * rest * rest
-        # a landing for good, or a bounce too small to last the step, leaves the ball on the ground
-        flying = ops.positive(up) * ops.positive(lift)
-        return r + lift * flying, (up - g * rest) * flying, vx, vy, wx, wy
-
-    def grounded(self, z: Any, vz: Any, ops: Any = None) -> Any:
-        """1 where a ball rolls on the ground (its centre within 2 mm of rolling height, not
-        hopping faster than 0.5 m/s), as a float mask (a bool for Python floats)."""
-        if ops is None:
-            return z < self.radius + 2e-3 and abs(vz) < 0.5
-        return ops.to_float(z < self.radius + 2e-3) * ops.to_float(ops.abs(vz) < 0.5)
+    def grounded(self, z: float, vz: float) -> bool:
+        """Whether a ball rolls on the ground: its centre within 2 mm of rolling height, not
+        hopping faster than 0.5 m/s (:func:`grounded`)."""
+        return grounded(z, vz, self.radius)
 
     def step(
-        self, z: Any, vx: Any, vy: Any, vz: Any, wx: Any, wy: Any, wz: Any, dt: float, ops: Any = None
-    ) -> tuple[Any, ...]:
-        """The ball's own dynamics over a step of ``dt`` seconds, before any contact.
+        self, z: float, vx: float, vy: float, vz: float, wx: float, wy: float, wz: float, dt: float
+    ) -> tuple[float, ...]:
+        """The ball's own dynamics over a step of ``dt`` seconds, before any contact
+        (:func:`step_ball`).
 
         On the ground (:meth:`grounded`) the rolling law scales velocity and spin (a ball
         slower than :attr:`rest_speed` stops); in the air drag scales them; gravity acts; a
@@ -187,34 +157,11 @@ class BallModel:
         spin at the end of the step, the height at its end (``z + vz dt`` in flight, the
         semi-implicit step a rigid-body engine takes), and the vertical speed that moves the
         ball from ``z`` to ``z_end`` in ``dt`` (what to hand such an engine). The pybullet
-        corner kick and the full match's 2.5-D ball both step their ball with this; branch-free
-        over ``ops`` (Python floats by default).
+        corner kick and the full match's 2.5-D ball both step their ball with this.
         """
-        ops = ops or scalar_ops()
-        g = self.grounded(z, vz, ops)
-        g = float(g) if isinstance(g, bool) else g
-        speed = ops.sqrt(vx * vx + vy * vy)
-        f = self.roll_factor(speed, dt)
-        f = f * ops.positive(speed * f - self.rest_speed + 1e-15)  # stops below the rest speed
-        scale = g * f + (1.0 - g) * self.air_factor(dt)
-        vx, vy, wx, wy, wz = vx * scale, vy * scale, wx * scale, wy * scale, wz * scale
-        # a stopped ball on the ground stops hopping too; in the air drag slows the fall
-        settle = g * ops.positive(1e-15 - f) * ops.positive(0.05 - ops.abs(vz))
-        vz0 = vz * (g * (1.0 - settle) + (1.0 - g) * self.air_factor(dt))
-        vz = vz0 - self.gravity * dt
-        z_free = z + vz * dt
-        lands = ops.positive(-vz) * ops.positive(self.radius - z_free)
-        if ops.any_positive(lands):  # some ball lands within the step
-            z_l, vz_l, vx_l, vy_l, wx_l, wy_l = self.land(z, vz0, vx, vy, wx, wy, dt, ops)
-            keep = 1.0 - lands
-            z_end = z_free * keep + z_l * lands
-            vx, vy = vx * keep + vx_l * lands, vy * keep + vy_l * lands
-            wx, wy = wx * keep + wx_l * lands, wy * keep + wy_l * lands
-            vz_move = vz * keep + (z_end - z) * (1.0 / dt) * lands
-            vz = vz * keep + vz_l * lands
-        else:
-            z_end, vz_move = z_free, vz
-        return vx, vy, vz, wx, wy, wz, z_end, vz_move
+        return step_ball(z, vx, vy, vz, wx, wy, wz, dt, self.radius, self.roll_linear, self.roll_quadratic,
+                         self.air_drag, self.restitution, self.rest_speed, self.gravity, self.ground_friction,
+                         self.bounce_speed)  # fmt: skip
 
     def rest_point(self, x: float, y: float, vx: float, vy: float) -> tuple[float, float]:
         """Where a ball rolling from ``(x, y)`` at ``(vx, vy)`` comes to rest (no obstacles)."""
@@ -295,11 +242,12 @@ def land(z, vz, vx, vy, wx, wy, dt, radius, gravity, restitution, bounce_speed, 
 
 
 @register_jitable
-def ball_step(z, vx, vy, vz, wx, wy, dt, radius, roll_linear, roll_quadratic, air_drag, restitution, rest_speed,
+def step_ball(z, vx, vy, vz, wx, wy, wz, dt, radius, roll_linear, roll_quadratic, air_drag, restitution, rest_speed,
               gravity, ground_friction, bounce_speed):  # fmt: skip
-    """:meth:`BallModel.step` without the spin about z: the ball's own motion over ``dt`` seconds
-    (rolling law on the ground, drag in the air, gravity, a landing solved at its moment).
-    Returns ``(vx, vy, vz, wx, wy, z_end)``."""
+    """:meth:`BallModel.step`: the ball's own motion over ``dt`` seconds (rolling law on the
+    ground, drag in the air, gravity, a landing solved at its moment). Returns ``(vx, vy, vz,
+    wx, wy, wz, z_end, vz_move)``: ``vz_move`` moves the ball from ``z`` to ``z_end`` in ``dt``
+    (``vz`` unless it lands within the step)."""
     on_ground = grounded(z, vz, radius)
     speed = math.sqrt(vx * vx + vy * vy)
     f = roll_factor(speed, dt, roll_linear, roll_quadratic)
@@ -311,6 +259,7 @@ def ball_step(z, vx, vy, vz, wx, wy, dt, radius, roll_linear, roll_quadratic, ai
     vy = vy * scale
     wx = wx * scale
     wy = wy * scale
+    wz = wz * scale
     # a stopped ball on the ground stops hopping too; in the air drag slows the fall
     if on_ground:
         vz0 = vz * 0.0 if 1e-15 - f > 0.0 and 0.05 - abs(vz) > 0.0 else vz
@@ -321,4 +270,16 @@ def ball_step(z, vx, vy, vz, wx, wy, dt, radius, roll_linear, roll_quadratic, ai
     if -vz > 0.0 and radius - z_end > 0.0:  # the ball lands within the step
         z_end, vz, vx, vy, wx, wy = land(z, vz0, vx, vy, wx, wy, dt, radius, gravity, restitution, bounce_speed,
                                          ground_friction)  # fmt: skip
+        return vx, vy, vz, wx, wy, wz, z_end, (z_end - z) * (1.0 / dt)
+    return vx, vy, vz, wx, wy, wz, z_end, vz
+
+
+@register_jitable
+def ball_step(z, vx, vy, vz, wx, wy, dt, radius, roll_linear, roll_quadratic, air_drag, restitution, rest_speed,
+              gravity, ground_friction, bounce_speed):  # fmt: skip
+    """:func:`step_ball` without the spin about z: the ball's own motion over ``dt`` seconds.
+    Returns ``(vx, vy, vz, wx, wy, z_end)``."""
+    vx, vy, vz, wx, wy, _, z_end, _ = step_ball(z, vx, vy, vz, wx, wy, 0.0, dt, radius, roll_linear, roll_quadratic,
+                                                air_drag, restitution, rest_speed, gravity, ground_friction,
+                                                bounce_speed)  # fmt: skip
     return vx, vy, vz, wx, wy, z_end

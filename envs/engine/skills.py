@@ -4,11 +4,10 @@ A NAO-class player is modelled by what its skills achieve, not by its joints: an
 omnidirectional walk with speed, acceleration and turn limits, kicks that send the ball
 toward a point after a setup time with an error that grows with distance, and falls (from
 running fast or kicking) after which it lies on the ground for a while. ``corner_kick``
-(pybullet) and ``full_match`` (batched torch) use these parameters and functions, so a kick
-or a run is the same in both.
+(pybullet) and ``full_match`` (compiled kernels) use these parameters, and the rules that use
+them live in one place, :mod:`.humanoid` (scalar functions both call), so that a kick or a run
+is the same in both; :func:`kick_velocity` is the rule book's kick launch with a summary.
 
-Kinematics are pure, branch-free functions over an :class:`~.backend.ArrayOps` backend
-(:func:`~.backend.scalar_ops` for one player as Python floats, NumPy or torch for batches).
 Figures (sources in the SoccerZoo reference notes): UT Austin Villa's 2011 walk reached
 0.71 m/s, FC Portugal's learned run 1.55 m/s, magma's straight walk 0.84 m/s; FC Portugal's
 get-ups take 0.8-1.0 s before the robot is stable again; kick motions take 0.3 s or more
@@ -21,8 +20,8 @@ import math
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
-from .backend import scalar_ops
 from .ball import BallModel
+from .humanoid import launch_velocity
 from .validation import check_bounds, check_fields, excerpt
 
 __all__ = [
@@ -34,11 +33,6 @@ __all__ = [
     "NAO",
     "SHORT_KICK",
     "CONTROLLED_KICK",
-    "wrap_angle",
-    "advance_player",
-    "walk_to_command",
-    "run_fall_probability",
-    "launch_velocity",
     "kick_velocity",
 ]
 
@@ -128,7 +122,9 @@ class KickSpec:
         direction_sigma, distance_sigma, elevation_sigma: error scales (rad, fraction, rad).
         elevation: mean launch angle, rad.
         fall_probability: chance that the kick motion makes the player fall (after the contact).
-        reach: the ball must lie within this distance of the body's centre, in front of it.
+        reach: a kick may start on a ball within this distance of the body's centre, in front
+            of it (and meets it, when the setup ends, within 0.1 m more): the rule book's
+            :func:`~.humanoid.kick_may_start` and :func:`~.humanoid.kick_meets_ball`.
 
     Valid ranges (:attr:`BOUNDS`, checked at construction; ``ValueError`` naming the field):
     setup time 0-5 s (the league's kick motions take 0.3 s and more, FACTS A.8-A.9); range
@@ -228,100 +224,6 @@ CONTROLLED_KICK = KickSpec(
 )
 
 
-def wrap_angle(ops: Any, a: Any) -> Any:
-    """Angle ``a`` wrapped into (-pi, pi] (a modulo: three times cheaper than atan2(sin, cos))."""
-    return math.pi - (math.pi - a) % (2.0 * math.pi)
-
-
-def advance_player(
-    ops: Any, x: Any, y: Any, h: Any, vx: Any, vy: Any, forward: Any, side: Any, turn: Any, spec: PlayerSpec, dt: float
-) -> tuple[Any, Any, Any, Any, Any]:
-    """One step of the walk: ``(x, y, heading, vx, vy)`` after ``dt`` seconds.
-
-    ``forward``, ``side`` (m/s, in the body frame) and ``turn`` (rad/s) are the commanded
-    velocity; it is scaled into the gait's speed ellipse, and the world velocity moves toward
-    it by at most ``acceleration * dt``.
-    """
-    fmax = ops.positive(forward) * (spec.run_speed - spec.back_speed) + spec.back_speed
-    norm = ops.sqrt((forward / fmax) ** 2 + (side / spec.side_speed) ** 2)
-    scale = 1.0 / ops.clamp_min(norm, 1.0)
-    forward, side = forward * scale, side * scale
-    c, s = ops.cos(h), ops.sin(h)
-    dvx = c * forward - s * side - vx
-    dvy = s * forward + c * side - vy
-    dv = ops.sqrt(dvx * dvx + dvy * dvy)
-    step = ops.clamp_max(spec.acceleration * dt / ops.clamp_min(dv, 1e-9), 1.0)
-    vx = vx + dvx * step
-    vy = vy + dvy * step
-    h = wrap_angle(ops, h + ops.clip(turn, -spec.turn_rate, spec.turn_rate) * dt)
-    return x + vx * dt, y + vy * dt, h, vx, vy
-
-
-def walk_to_command(
-    ops: Any,
-    x: Any,
-    y: Any,
-    h: Any,
-    tx: Any,
-    ty: Any,
-    th: Any,
-    spec: PlayerSpec,
-    speed: Any,
-    face_distance: float = 0.5,
-) -> tuple[Any, Any, Any]:
-    """Body-frame command ``(forward, side, turn)`` that walks to ``(tx, ty)`` and turns to ``th``.
-
-    Far from the target (beyond ``face_distance``) the player faces where it goes, so that it
-    walks forward at up to ``speed``; closer in it turns to ``th`` while it side-steps the
-    rest. It slows down so as to stop on the target with the gait's acceleration.
-    """
-    dx, dy = tx - x, ty - y
-    dist = ops.sqrt(dx * dx + dy * dy)
-    far = ops.positive(dist - face_distance)
-    bearing = ops.atan2(dy, dx)
-    goal_heading = bearing * far + th * (1.0 - far)  # far is exactly 0 or 1: one of the two
-    turn_err = wrap_angle(ops, goal_heading - h)
-    turn = ops.clip(4.0 * turn_err, -spec.turn_rate, spec.turn_rate)
-    want = ops.minimum(speed, ops.sqrt(2.0 * 0.8 * spec.acceleration * dist))
-    inv = want / ops.clamp_min(dist, 1e-9)
-    wx, wy = dx * inv, dy * inv
-    c, s = ops.cos(h), ops.sin(h)
-    return c * wx + s * wy, -s * wx + c * wy, turn
-
-
-def run_fall_probability(speed: Any, spec: PlayerSpec, dt: float, ops: Any) -> Any:
-    """Chance of falling within ``dt`` seconds while moving at ``speed`` (see :class:`PlayerSpec`)."""
-    span = ops.clamp_min(spec.run_speed - spec.walk_speed, 1e-9)
-    excess = ops.clip((speed - spec.walk_speed) / span, 0.0, 1.0)
-    return spec.run_fall_rate * dt * excess * excess
-
-
-def launch_velocity(
-    ops: Any, direction: Any, distance: Any, normals: tuple[Any, Any, Any], kick: Any, ball: BallModel
-) -> tuple[Any, Any, Any, Any, Any]:
-    """Ball velocity of kicks toward ``direction`` (rad) meant to roll ``distance`` m, over ``ops``.
-
-    ``normals`` are three standard-normal draws (direction, distance, elevation errors; zeros
-    give the planned kick). ``kick`` has :class:`KickSpec`'s error and range fields, as
-    numbers or as arrays (one kick kind per element). Returns ``(vx, vy, vz, distance,
-    elevation)``: the velocity and the executed roll distance and launch angle.
-    """
-    d_err, r_err, e_err = normals
-    planned = ops.clamp_max(ops.clamp_min(distance, 0.0) + kick.overshoot, kick.max_distance)
-    executed_dir = direction + kick.direction_sigma * d_err
-    executed = ops.clamp_max(ops.clamp_min(planned * (1.0 + kick.distance_sigma * r_err), 0.0), kick.max_distance)
-    elevation = ops.clip(kick.elevation + kick.elevation_sigma * e_err, 0.0, math.radians(60.0))
-    speed = ball.launch_speed(executed, ops)
-    ground = speed * ops.cos(elevation)
-    return (
-        ground * ops.cos(executed_dir),
-        ground * ops.sin(executed_dir),
-        speed * ops.sin(elevation),
-        executed,
-        elevation,
-    )
-
-
 def kick_velocity(
     direction: float,
     distance: float,
@@ -331,16 +233,23 @@ def kick_velocity(
 ) -> tuple[tuple[float, float, float], dict[str, float]]:
     """Ball velocity ``(vx, vy, vz)`` of one kick toward ``direction`` (rad) meant to roll ``distance`` m.
 
-    ``rng`` (a NumPy ``Generator``) draws the kick's errors; ``None`` gives the planned kick.
-    Returns the velocity and a summary (planned and executed direction, distance, elevation).
-    The arithmetic is :func:`launch_velocity`'s, which the batched full match calls directly.
+    ``rng`` (a NumPy ``Generator``) draws the kick's three errors (direction, distance,
+    elevation: one ``standard_normal(3)``); ``None`` gives the planned kick. Returns the velocity
+    and a summary (planned and executed direction, distance, elevation, launch speed). The
+    arithmetic is the rule book's :func:`~.humanoid.launch_velocity`, which the compiled full
+    match calls directly.
     """
-    normals = (0.0, 0.0, 0.0) if rng is None else tuple(float(v) for v in rng.standard_normal(3))
-    ops = scalar_ops()
-    vx, vy, vz, executed, elevation = launch_velocity(ops, direction, distance, normals, kick, ball)
+    if rng is None:
+        n_dir = n_dist = n_elev = 0.0
+    else:
+        n_dir, n_dist, n_elev = (float(v) for v in rng.standard_normal(3))
+    vx, vy, vz, executed, elevation = launch_velocity(
+        direction, distance, n_dir, n_dist, n_elev, kick.overshoot, kick.max_distance, kick.direction_sigma,
+        kick.distance_sigma, kick.elevation, kick.elevation_sigma, ball.roll_linear, ball.roll_quadratic,
+    )  # fmt: skip
     summary = {
         "planned_direction": direction,
-        "direction": direction + kick.direction_sigma * normals[0],
+        "direction": direction + kick.direction_sigma * n_dir,
         "planned_distance": min(max(distance, 0.0) + kick.overshoot, kick.max_distance),
         "distance": executed,
         "elevation": elevation,

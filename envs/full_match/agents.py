@@ -18,6 +18,7 @@ import math
 import numpy as np
 from numba.extending import register_jitable
 
+from ..engine.humanoid import kick_may_start
 from .config import ROLES, SKILLS, TEAM_SIZE
 from .observations import RELATIVE_MODES, STATE_SIZE, observation_size, relative_table
 from .state import (
@@ -27,6 +28,7 @@ from .state import (
     B_X,
     B_Y,
     B_Z,
+    F_BALL_RADIUS,
     F_HALF_GOAL,
     F_HALF_LENGTH,
     F_HALF_TIME,
@@ -243,22 +245,18 @@ def continuous_intents(players, intents, fp, ip, pp, kt, w, a, forward, side, tu
 
 @register_jitable
 def action_mask(players, ball, fp, ip, w, a, may_kick, low_ball, masks):
-    """Write agent ``a``'s action mask into ``masks[w, a, 0:16]`` (1 allowed, 0 not): the kick
-    skills need the ball within reach in front of the player and below ``low_ball``, the player
-    standing and not setting up a kick, and ``may_kick > 0``; every other skill is always allowed."""
+    """Write agent ``a``'s action mask into ``masks[w, a, 0:16]`` (1 allowed, 0 not): the ball
+    skills (dribble, the passes, the shot) exactly where a kick could start next cycle, as the
+    physics decides it: the player standing and not setting up a kick, ``may_kick > 0`` (the
+    referee), and the humanoid rule book's
+    :func:`~soccerzoo.envs.engine.humanoid.kick_may_start` on the ball (within reach, in front,
+    low, slower than 2 m/s); every other skill is always allowed. ``low_ball`` is not used (the
+    rule book's height rule decides; it is the same bound)."""
     p = ip[IP_AGENTS + a]
-    dbx = ball[w, B_X] - players[w, p, P_X]
-    dby = ball[w, B_Y] - players[w, p, P_Y]
-    h = players[w, p, P_H]
-    reach = fp[F_REACH]
-    near = (
-        dbx * dbx + dby * dby <= reach * reach
-        and players[w, p, P_DOWN] <= 0.0
-        and dbx * math.cos(h) + dby * math.sin(h) > 0.0
-        and players[w, p, P_KICK_LEFT] <= 0.0
-        and may_kick > 0.0
-        and ball[w, B_Z] < low_ball
-    )
+    ready = players[w, p, P_DOWN] <= 0.0 and players[w, p, P_KICK_LEFT] <= 0.0 and may_kick > 0.0
+    near = ready and kick_may_start(ball[w, B_X] - players[w, p, P_X], ball[w, B_Y] - players[w, p, P_Y], ball[w, B_Z],
+                                    ball[w, B_VX], ball[w, B_VY], ball[w, B_VZ], players[w, p, P_H], fp[F_REACH],
+                                    fp[F_BALL_RADIUS])  # fmt: skip
     for s in range(NUM_SKILLS):
         masks[w, a, s] = 1
     for s in range(KICK_SKILL_FIRST, KICK_SKILL_LAST + 1):

@@ -1,8 +1,8 @@
 """One 20 ms cycle of the full match's physics as kernel code, for one world ``w`` at a time.
 
-The port of :mod:`soccerzoo.envs.full_match.physics` (its docs describe the model): players
-walk, set up and fire kicks, fall and get up by the humanoid rules of
-:mod:`soccerzoo.envs.engine.humanoid`, push each other apart, and the ball rolls, flies,
+Players walk, dribble, set up and fire kicks, fall and get up by the humanoid rule book
+:mod:`soccerzoo.envs.engine.humanoid` (the rules the corner kick applies too; its docs give each
+rule and its source), push each other apart, and the ball rolls, flies,
 lands and bounces by the scalar ball model of :mod:`soccerzoo.envs.engine.ball` and off
 players, posts and crossbars. A driver calls, per world and cycle, in this order (as
 ``FullMatchSimulation._cycle`` does): :func:`move_players`, :func:`count_kick`,
@@ -22,7 +22,23 @@ import math
 from numba.extending import register_jitable
 
 from ..engine.ball import ball_step, roll_factor
-from ..engine.humanoid import advance_player, launch_velocity, run_fall_probability, walk_to_command
+from ..engine.humanoid import (
+    DRIBBLE_LOW,
+    FACE_DISTANCE,
+    KICK_CLEARANCE,
+    TIMER_DONE,
+    advance_player,
+    dribble_carries,
+    dribble_velocity,
+    dribble_walk_speed,
+    fall_probability,
+    kick_may_start,
+    kick_meets_ball,
+    launch_velocity,
+    lie_down,
+    timer_over,
+    walk_to_command,
+)
 from .state import (
     B_VX,
     B_VY,
@@ -108,15 +124,11 @@ __all__ = ["move_players", "move_ball", "count_kick", "DT", "LOW_BALL_CLEARANCE"
            "BALL_SUBSTEPS", "SCRATCH_FIELDS"]  # fmt: skip
 
 DT = 0.02
-LOW_BALL_CLEARANCE = 0.15  # m: a kick meets a ball whose centre is at most this above rolling height
+LOW_BALL_CLEARANCE = KICK_CLEARANCE  # m: a kick meets a ball whose centre is at most this above rolling height
 PITCH_MARGIN = 1.0  # m players may stand beyond the touch and goal lines
-KICK_DONE = 1e-4  # s: a setup counted down to this is over
+KICK_DONE = TIMER_DONE  # s: a setup counted down to this is over (the rule book's timers)
 BALL_SUBSTEPS = 2  # the ball moves in 10 ms steps, as in the pybullet corner kick
-FACE_DISTANCE = 0.5  # m: closer to its target a player turns to the target heading (walk_to_command's default)
 LYING_HEIGHT = 0.15  # m: a lying player's body stops only balls lower than this
-DRIBBLE_REACH = 0.4  # m: a dribbler carries a ball at most this far from its centre
-DRIBBLE_LOW = 0.05  # m: ... and at most this above rolling height
-DRIBBLE_FOOT = 0.22  # m: where it carries the ball, ahead of its centre
 GOAL_ZONE = 0.5  # m: the goal frames are tested when the ball ends within this of a goal line (or beyond)
 _MARGIN = 1e-6  # m: bounding-box rejections keep this much room for rounding
 # scratch[w, p, field]: the contacts' work space (see move_players)
@@ -258,7 +270,10 @@ def move_players(players, intents, ball, fp, pp, kt, draws, scratch, w, free, ma
     reach = fp[F_REACH]
     bx = ball[w, B_X]
     by = ball[w, B_Y]
-    low_ball = ball[w, B_Z] < r + LOW_BALL_CLEARANCE
+    bz = ball[w, B_Z]
+    bvx = ball[w, B_VX]
+    bvy = ball[w, B_VY]
+    bvz = ball[w, B_VZ]
     hl = fp[F_HALF_LENGTH]
     hw = fp[F_HALF_WIDTH]
     dribble_speed = fp[F_DRIBBLE_SPEED]
@@ -271,41 +286,43 @@ def move_players(players, intents, ball, fp, pp, kt, draws, scratch, w, free, ma
         h = players[w, p, P_H]
         standing = players[w, p, P_DOWN] <= 0.0
         kick_left = players[w, p, P_KICK_LEFT]
-        kicking = kick_left > 0.0
-        # a new kick starts where asked, allowed, the player free and the ball within reach in front
-        may_kick = may_kick_left if p < 11 else may_kick_right
-        kick = intents[w, p, IT_KICK]
-        if kick > 0.0 and standing and not kicking and may_kick > 0.0 and low_ball:
-            dbx = bx - x
-            dby = by - y
-            if dbx * math.cos(h) + dby * math.sin(h) > 0.0 and math.sqrt(dbx * dbx + dby * dby) <= reach:
-                kick_left = kick_left + kt[int(kick), K_SETUP] * pp[p, PP_KICK_SETUP]
-                players[w, p, P_KICK_LEFT] = kick_left
-                players[w, p, P_KICK_KIND] = kick
-                players[w, p, P_KICK_DIR] = intents[w, p, IT_KICK_DIR]
-                players[w, p, P_KICK_DIST] = intents[w, p, IT_KICK_DIST]
-                kicking = kick_left > 0.0
-        # a kick whose setup ends this cycle meets the ball if it is still within reach (the nearest)
+        kicking = kick_left > 0.0  # a setup under way since an earlier cycle
         if kicking:
+            # the setup runs down; when it is over the kick meets the ball if the rule book says it
+            # still can (where several do, the nearest kicker's)
             left = kick_left - DT
-            fires = left <= KICK_DONE
-            if fires:
+            if timer_over(left):
                 players[w, p, P_KICK_LEFT] = 0.0
-                if free > 0.0 and low_ball:
+                if free > 0.0 and kick_meets_ball(bx - x, by - y, bz, h, reach, r):
                     dbx = bx - x
                     dby = by - y
                     dist = math.sqrt(dbx * dbx + dby * dby)
-                    if dist <= 1.5 * reach and dist < best:
+                    if dist < best:
                         best = dist
                         kicker = p
                         kicker_kind = players[w, p, P_KICK_KIND]
                 players[w, p, P_KICK_KIND] = 0.0
             else:
-                players[w, p, P_KICK_LEFT] = max(left, 0.0)
+                players[w, p, P_KICK_LEFT] = left
         else:
-            players[w, p, P_KICK_KIND] = 0.0
-            if kick_left < 0.0:
-                players[w, p, P_KICK_LEFT] = 0.0
+            # a new kick starts where asked and allowed, the player free, and the rule book lets it
+            # (the ball within reach, in front, low, slow); the player stands still for the setup,
+            # which runs down from the next cycle (at least one cycle, as a kick of no setup takes)
+            may_kick = may_kick_left if p < 11 else may_kick_right
+            kick = intents[w, p, IT_KICK]
+            if (kick > 0.0 and standing and may_kick > 0.0
+                    and kick_may_start(bx - x, by - y, bz, bvx, bvy, bvz, h, reach, r)):  # fmt: skip
+                players[w, p, P_KICK_LEFT] = max(kt[int(kick), K_SETUP] * pp[p, PP_KICK_SETUP], DT)
+                players[w, p, P_KICK_KIND] = kick
+                players[w, p, P_KICK_DIR] = intents[w, p, IT_KICK_DIR]
+                players[w, p, P_KICK_DIST] = intents[w, p, IT_KICK_DIST]
+                players[w, p, P_VX] = 0.0
+                players[w, p, P_VY] = 0.0
+                kicking = True
+            else:
+                players[w, p, P_KICK_KIND] = 0.0
+                if kick_left < 0.0:
+                    players[w, p, P_KICK_LEFT] = 0.0
 
         # walking: to the target, or by a direct command; none while down or setting up a kick
         fwd = 0.0
@@ -318,8 +335,8 @@ def move_players(players, intents, ball, fp, pp, kt, draws, scratch, w, free, ma
                 turn = intents[w, p, IT_TURN]
             else:
                 # a dribbler walks at most dribble_speed times its walk speed
-                speed = intents[w, p, IT_SPEED]
-                speed = speed - intents[w, p, IT_DRIBBLE] * max(speed - dribble_speed * pp[p, PP_WALK], 0.0)
+                speed = dribble_walk_speed(intents[w, p, IT_SPEED], intents[w, p, IT_DRIBBLE], dribble_speed,
+                                           pp[p, PP_WALK])  # fmt: skip
                 fwd, side, turn = walk_to_command(x, y, h, intents[w, p, IT_TX], intents[w, p, IT_TY],
                                                   intents[w, p, IT_TH], speed, pp[p, PP_ACCELERATION],
                                                   pp[p, PP_TURN_RATE], FACE_DISTANCE)  # fmt: skip
@@ -351,32 +368,29 @@ def move_players(players, intents, ball, fp, pp, kt, draws, scratch, w, free, ma
 
     contacts = _player_contacts(players, fp, w, scratch)
 
-    # falls: running too fast, the kick motion, hard contacts (one uniform draw per player);
-    # getting up: the timer runs down, a failed attempt (same draw) starts it again
+    # the rule book's falls: running too fast, the kick motion, hard contacts (one uniform draw per
+    # player); and get-ups: the time runs down, a failed attempt (same draw) lies another get-up time
     collision_fall = fp[F_COLLISION_FALL]
     for p in range(NUM_PLAYERS):
         u = draws[w, p]
-        down_old = players[w, p, P_DOWN]
-        down = max(down_old - DT, 0.0)
-        if down_old <= 0.0:  # standing
+        down = players[w, p, P_DOWN]
+        if down <= 0.0:  # standing
             vx = players[w, p, P_VX]
             vy = players[w, p, P_VY]
-            speed = math.sqrt(vx * vx + vy * vy)
-            p_fall = run_fall_probability(speed, pp[p, PP_WALK], pp[p, PP_RUN], pp[p, PP_RUN_FALL_RATE], DT)
-            if p == kicker:
-                p_fall = p_fall + fell_kick
-            if contacts and scratch[w, p, SCRATCH_HARD] > 0.0:
-                p_fall = p_fall + collision_fall * pp[p, PP_FALL]
-            if u < p_fall:
-                down = down + pp[p, PP_GET_UP_TIME]
-        elif down <= 0.0 and u < pp[p, PP_GET_UP_FAILURE]:
-            down = down + pp[p, PP_GET_UP_TIME]
+            kick_fall = fell_kick if p == kicker else 0.0
+            contact_fall = collision_fall * pp[p, PP_FALL] if contacts and scratch[w, p, SCRATCH_HARD] > 0.0 else 0.0
+            p_fall = fall_probability(math.sqrt(vx * vx + vy * vy), pp[p, PP_WALK], pp[p, PP_RUN],
+                                      pp[p, PP_RUN_FALL_RATE], DT, kick_fall, contact_fall)  # fmt: skip
+            down = max(pp[p, PP_GET_UP_TIME], DT) if u < p_fall else 0.0  # a fall lies at least one cycle
+        else:
+            down = lie_down(down, DT, u, pp[p, PP_GET_UP_FAILURE], pp[p, PP_GET_UP_TIME])
         players[w, p, P_DOWN] = down
         if down > 0.0:
             players[w, p, P_DOWN_TIME] = players[w, p, P_DOWN_TIME] + DT
             players[w, p, P_VX] = 0.0
             players[w, p, P_VY] = 0.0
             players[w, p, P_KICK_LEFT] = 0.0  # a fall ends a kick setup
+            players[w, p, P_KICK_KIND] = 0.0
         else:
             players[w, p, P_DOWN_TIME] = 0.0
 
@@ -505,7 +519,7 @@ def move_ball(players, intents, ball, fp, w, kicker, kvx, kvy, kvz, fired, free)
     x0 = ball[w, B_X]
     y0 = ball[w, B_Y]
     z0 = ball[w, B_Z]
-    # dribbling: the nearest dribbler within reach carries a ball on the ground
+    # dribbling (the rule book's carry): the nearest dribbler within reach carries a ball on the ground
     if free > 0.0 and not fired > 0.0 and z0 < r + DRIBBLE_LOW:
         idx = -1
         best = 1e300
@@ -518,12 +532,11 @@ def move_ball(players, intents, ball, fp, w, kicker, kvx, kvy, kvz, fired, free)
                 if score < best:
                     best = score
                     idx = p
-        if idx >= 0 and best < DRIBBLE_REACH:
-            h = players[w, idx, P_H]
-            fx = players[w, idx, P_X] + math.cos(h) * DRIBBLE_FOOT
-            fy = players[w, idx, P_Y] + math.sin(h) * DRIBBLE_FOOT
-            ball[w, B_VX] = players[w, idx, P_VX] + clip((fx - x0) * 5.0, -1.5, 1.5)
-            ball[w, B_VY] = players[w, idx, P_VY] + clip((fy - y0) * 5.0, -1.5, 1.5)
+        if idx >= 0 and dribble_carries(best, z0, r):
+            bvx, bvy = dribble_velocity(players[w, idx, P_X], players[w, idx, P_Y], players[w, idx, P_H],
+                                        players[w, idx, P_VX], players[w, idx, P_VY], x0, y0)  # fmt: skip
+            ball[w, B_VX] = bvx
+            ball[w, B_VY] = bvy
             toucher = idx
 
     _fly_and_roll(ball, fp, w)
