@@ -5,8 +5,9 @@ step one call into Numba kernels that serve one world or thousands, on CPU threa
 
 * :mod:`.discs`: 2-D physics of differential-drive discs and a ball in a walled pitch, as
   functions that compile for the CPU and CUDA and run as plain Python,
-* :mod:`.humanoid`: the humanoid's rules (walk, turn, falls, kick launch) as scalar functions
-  that the full match compiles and the corner kick calls,
+* :mod:`.humanoid`: the humanoid rule book (walking, turning, dribbling, kick conditions, kick
+  errors, falls and get-ups) as scalar functions that the full match compiles and the corner
+  kick calls,
 * :mod:`.rng`: counter-based random numbers, one stream per world (Philox4x32-10),
 * :mod:`.launch`: CPU threads for the kernels and which loop to call.
 
@@ -21,7 +22,7 @@ Shared by every environment:
 * :mod:`.geometry`: pitch definitions (VSSS 3v3, RoboCup 3D),
 * :mod:`.league`: RoboCup 3D Soccer Simulation rules as predicates (corner spot, goal, out),
 * :mod:`.ball`: the league's ball and its rolling model,
-* :mod:`.skills`: humanoid players at skill level (walk, kicks, falls),
+* :mod:`.skills`: the humanoid's parameters at skill level (the NAO, its kicks),
 * :mod:`.render`: dependency-free rasteriser and the optional pygame window,
 * :mod:`.validation`: checks of actions and parameters with clear errors,
 * :mod:`.batched`, :mod:`.parallel`: the batched and PettingZoo environments' common plumbing.

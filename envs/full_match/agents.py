@@ -290,7 +290,10 @@ def observe(players, ball, match, fp, ip, w, a, out):
     out[w, a, 7] = 1.0 if players[w, p, P_KICK_LEFT] > 0.0 else 0.0
     # ball
     reach = fp[F_REACH]
-    kickable = rbx * rbx + rby * rby <= reach * reach and rbx * cos_h + rby * sin_h > 0.0
+    # the rule book's kick condition on the ball (the mask's, without the player's own state)
+    kickable = kick_may_start(ball[w, B_X] - players[w, p, P_X], ball[w, B_Y] - players[w, p, P_Y], ball[w, B_Z],
+                              ball[w, B_VX], ball[w, B_VY], ball[w, B_VZ], players[w, p, P_H], reach,
+                              fp[F_BALL_RADIUS])  # fmt: skip
     out[w, a, 8] = clip(rbx / 30.0, -1.0, 1.0)
     out[w, a, 9] = clip(rby / 20.0, -1.0, 1.0)
     out[w, a, 10] = clip(bx / 15.0, -1.0, 1.0)

@@ -26,17 +26,19 @@ football; rcssserver3d keeps them on their sides, which on the symmetric pitch d
 in the picture). Players stay within 1 m of the touch and goal lines.
 
 Players are modelled at skill level, as a RoboCup team's behaviour layer sees them (the
-same parameters and functions as `corner_kick_v0`, in `soccerzoo.envs.engine.skills`): an
+same parameters as `corner_kick_v0`, `soccerzoo.envs.engine.skills`, and the same rules, the
+humanoid rule book `soccerzoo.envs.engine.humanoid`): an
 omnidirectional walk (NAO: 0.7 m/s forward without risk, runs up to 1.2 m/s with a growing
 chance of falling, 0.4 m/s sideways and backward, 1.5 m/s^2, 2 rad/s; each level scales the
 speeds), a dribble that keeps the ball at the feet at up to 60% of the walk speed, kicks of a
-ball within reach in front of the player, with a setup time and errors that grow with distance
+ball within reach in front of the player, low and slower than 2 m/s, set up standing still
+for a setup time, with errors that grow with distance
 (short pass along the ground, lofted long pass, shot; at most 14 m), falls from kicks, runs
 and hard contacts (1.5 s on the ground, a get-up may fail), contacts between players (pushed
 apart) and between players and the ball (restitution 0.8). The ball is 2.5-D: on the ground
 it follows the league's rolling law (FC Portugal's measured `dv/dt = -(v + 0.01 v^2)`); kicked
 up it flies with drag, lands and bounces (restitution 0.8, friction on the skid); it moves in
-two 10 ms steps per cycle of `BallModel.step`, the same step the pybullet corner kick gives
+two 10 ms steps per cycle of the rule book's ball step (`engine.ball`), the same step the pybullet corner kick gives
 its ball, so the same kick ends in the same place in both (tested: within 5 mm along the
 ground, 2 cm for lofted kicks after all their bounces). It bounces off posts, crossbars and
 players, tested along its path so that a fast ball cannot pass through them.

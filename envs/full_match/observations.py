@@ -11,7 +11,8 @@ block                 floats  contents
 self                  8       x / 15, y / 10, cos and sin of the heading, vx and vy / 1.5 m/s,
                               standing (1/0), setting up a kick (1/0)
 ball                  8       relative x / 30 and y / 20, x / 15, y / 10, height / 2,
-                              velocity x and y / 15 m/s, kickable (within reach, in front; 1/0)
+                              velocity x and y / 15 m/s, kickable (within reach, in front, low,
+                              slower than 2 m/s: the rule book's kick condition; 1/0)
 teammates             3k      the k nearest: relative x / 30, y / 20, standing (1/0)
 opponents             3k      the k nearest, as teammates
 play mode             15      one-hot: before kick-off, play on, then ours/theirs for kick-off,
