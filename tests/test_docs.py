@@ -95,13 +95,22 @@ def test_cli_page_has_every_subcommands_help(site):
 
 def test_performance_page_renders_the_committed_benchmark_output(site):
     text = _text((site / "performance/index.html").read_text(encoding="utf-8"))
-    files = sorted((ROOT / "benchmark" / "results").glob("*.json"))
+    files = sorted((ROOT / "benchmark" / "results").glob("throughput_*.json"))
     assert files, "no committed benchmark output in benchmark/results/"
     for file in files:
         data = json.loads(file.read_text(encoding="utf-8"))
         assert data["commit"] in text and data["date"] in text and data["machine"]["cpu"] in text
         for row in data["results"]:
             assert row["name"].strip() in text, row["name"]
+
+
+def test_full_match_page_renders_the_committed_levels_table(site):
+    page = _text((site / "environments/full_match_v0/index.html").read_text(encoding="utf-8"))
+    cells = re.sub(r"\s+", " ", re.sub(r"<[^>]+>", " ", page))  # the tables' cells as words
+    data = json.loads((ROOT / "benchmark" / "results" / "full_match_levels.json").read_text(encoding="utf-8"))
+    assert data["commit"] in page and data["date"] in page and "ITAndroids" in page
+    for row in data["results"]:
+        assert f" {row['opponent']} {row['wins']} {row['draws']} {row['losses']} {row['goals_scored']:.2f} " in cells
 
 
 def test_leaderboard_and_baselines_pages_carry_the_committed_readmes(site):

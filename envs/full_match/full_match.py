@@ -80,22 +80,15 @@ accuracy and setup time, reaction time (decisions every 10, 4 or 1 cycles), fall
 rates, shooting range and decisions (only the strong team passes in open play; every team
 passes from its set plays).
 
-Measured strength (`python -m soccerzoo.benchmark.full_match_levels`: 100 full matches of
-2 x 300 s per pairing, the medium team on the left, seed 1; bit-identical on rerun), next to
-the seed's Table 1 (BahiaRT before learning against a weaker, a similar and a stronger team):
-
-| medium against | W | D | L | goals for | goals against | seed's Table 1 |
-|---|---|---|---|---|---|---|
-| weak | 64 | 34 | 2 | 0.91 | 0.06 | WITS-FC: W59 D41 L0, 0.87 - 0.00 |
-| medium | 27 | 56 | 17 | 0.45 | 0.33 | ITAndroids: W16 D58 L26, 0.31 - 0.41 |
-| strong | 0 | 0 | 100 | 0.22 | 5.91 | magmaOffenburg: W0 D0 L100, 0.01 - 5.64 |
-
-The shape of the seed's table is reproduced (medium wins most matches against weak and
-concedes little, draws most against its equal with well under a goal a side, loses every
-match against strong by several goals); it concedes a little against weak (0.06 a match, 2
-losses, where BahiaRT conceded none) and scores a little more against strong (0.22) than
-BahiaRT did. Most goals come from long lofted kicks and clearances from 13-18 m rather than
-from close-range shots (under one shot a match per side between medium teams). The levels' parameters are in
+Measured strength: `python -m soccerzoo.benchmark.full_match_levels` plays 200 full matches of
+2 x 300 s per pairing, the medium team on the left (about a minute a pairing on one core); the
+committed table (`benchmark/results/full_match_levels.json`, with its commit and date) is on
+this environment's documentation page, next to the seed's Table 1 (BahiaRT before learning
+against a weaker, a similar and a stronger team). It reproduces the table's shape: medium wins
+most matches against weak and concedes almost nothing, draws about half against its equal with
+under half a goal a side, and loses nearly every match against strong by several goals. Most
+goals come from long lofted kicks and clearances rather than from close-range shots (about one
+shot a match per side between medium teams). The levels' parameters are in
 `soccerzoo.envs.full_match.config.LEVELS`: weak players move at 0.5 of NAO's speeds with
 3 x the kick errors and 3.6 x the kick setup time, decide every 10 cycles and do not pass;
 medium at 0.6, 3 x, 1.5 x, every 4 cycles, no open-play passes; strong at 1.4, 0.6 x, 0.6 x,
