@@ -38,9 +38,13 @@ from soccerzoo.envs.full_match.config import TEAM_SIZE, FullMatchConfig, PlayMod
 from soccerzoo.envs.full_match.full_match import FullMatchParallelEnv
 from soccerzoo.envs.full_match.selection import OBSERVATION_SIZE, SetplaySelectionEnv
 from soccerzoo.envs.full_match.setplays.artefact import SetplayClustering, save_clustering
-from soccerzoo.envs.full_match.setplays.casebase import CaseBase, CaseWeights, Decision
+from soccerzoo.envs.full_match.setplays.casebase import REACH, CaseBase, CaseWeights, Decision
 from soccerzoo.envs.full_match.setplays.executor import (
+    LOOSE_LIMIT_S,
     MAX_SETPLAY_S,
+    PASS_PATIENCE_S,
+    SETUP_LIMIT_S,
+    SETUP_RADIUS,
     SetplayExecutor,
     Situation,
     bind_roles,
@@ -820,8 +824,10 @@ def test_pass_to_a_role_that_is_never_placed():
 
 def test_a_back_pass_from_the_kick_off_spot_reaches_the_teammate():
     """The taker stands at the kick-off spot behind the ball (facing +x), the pivot 6 m behind it: the
-    taker walks round the ball before it kicks, so the ball goes back to the pivot."""
-    sim = make_sim(PM.PLAY_ON, (0.0, 0.0), ours={9: (-0.3, 0.0), 6: (-6.0, 0.0)}, last_team=1.0)
+    taker walks round the ball before it kicks, so the ball goes back to the pivot (free: the
+    opponent that would stand on it is moved away, a pass is only played to a free receiver)."""
+    sim = make_sim(PM.PLAY_ON, (0.0, 0.0), ours={9: (-0.3, 0.0), 6: (-6.0, 0.0)}, theirs={5: (6.0, 0.0)},
+                   last_team=1.0)  # fmt: skip
     sim.state.h[9, 0] = 0.0
     s0 = step(
         0, {"taker": (-0.3, 0.0), "pivot": (-6.0, 0.0)}, [("taker", "pass_to", {"target": "pivot"})], owner("pivot")
@@ -948,6 +954,26 @@ def test_ties_go_to_the_earlier_play_whatever_the_members_order():
     assert cb.choose(Decision("offensive", "corner"), corner_situation(), members=[2, 1]).index == 1
 
 
+def test_available_plays_are_applicable_and_within_reach():
+    """With a ``reach`` a play is chosen only if every player it would take stands near its role's
+    first position (the environment's REACH: 6 m at restarts, 3 m in open play)."""
+    near, far = corner_variant((12.5, 3.5), "near"), corner_variant((8.0, -4.0), "far")
+    dec = Decision("offensive", "corner")
+    sit = corner_situation((12.5, 3.5))  # nobody of ours within 6 m of (8, -4)
+    assert CaseBase([near, far]).available(dec, sit).tolist() == [True, True]  # no reach: every applicable play
+    cb = CaseBase([near, far], reach=REACH)
+    assert cb.available(dec, sit).tolist() == [True, False]
+    assert cb.available(Decision("defensive", "corner"), sit).tolist() == [False, False]
+    assert cb.choose(dec, sit).index == 0 and cb.choose(dec, sit, members=[1]) is None
+    assert cb.within_reach(orient(near, SPOT), sit) and not cb.within_reach(orient(far, SPOT), sit)
+    # the receiver 5.9 m from its place: within a restart's reach, not within open play's
+    moved = corner_situation((12.5, 3.5 - 5.9))
+    assert cb.within_reach(orient(near, SPOT), moved)
+    open_play = dataclasses.replace(near, play_mode="play_on", name="open")
+    assert not cb.within_reach(orient(open_play, SPOT), moved)
+    assert CaseBase([open_play], reach={"play_on": 6.0}).within_reach(orient(open_play, SPOT), moved)
+
+
 def test_case_weights_validation():
     assert CaseWeights(0.5, 0.5, 0.0, 0.0).zone == 0.5
     for bad in ((0.5, 0.5, 0.5, -0.5), (0.3, 0.3, 0.3, 0.3), (float("nan"), 0.5, 0.5, 0.0), (0.25, 0.25, 0.25, 0.2)):
@@ -967,8 +993,8 @@ def test_case_weights_validation():
 # ================================================================================================
 @pytest.fixture(scope="module")
 def selfplay_match():
-    """One self-play match (2 x 20 s, random valid clusters, ``reward_dx_scale`` 0.5)."""
-    env = make_env(self_play=True, half_time_s=20.0, reward_dx_scale=0.5)
+    """One self-play match (2 x 30 s, random valid clusters, ``reward_dx_scale`` 0.5)."""
+    env = make_env(self_play=True, half_time_s=30.0, reward_dx_scale=0.5)
     return env, play_match(env, seed=4)
 
 
@@ -1016,14 +1042,15 @@ def test_observations_masks_and_decisions(selfplay_match):
                 assert mask.any() and info["decision"]["kind"] in ("offensive", "defensive")
                 kind_bits = obs[a][69:71]
                 assert kind_bits.tolist() == ([1.0, 0.0] if info["decision"]["kind"] == "offensive" else [0.0, 1.0])
-                # the mask holds exactly the clusters with a play of that kind and mode
+                # the mask holds clusters with a play of that kind and mode (those within reach:
+                # test_available_plays_are_applicable_and_within_reach)
                 lib = idea_library()
                 want = {
                     c
                     for sp, c in zip(lib.setplays, lib.clusters)
                     if sp.kind == info["decision"]["kind"] and sp.play_mode == info["decision"]["mode"]
                 }
-                assert set(np.flatnonzero(mask)) == want
+                assert set(np.flatnonzero(mask)) <= want
             else:
                 assert not mask.any() and info["decision"] is None and obs[a][69:71].tolist() == [0.0, 0.0]
     assert decisions >= 3
@@ -1409,11 +1436,13 @@ def test_the_goalkeeper_stays_in_its_area_during_a_play():
 
 def test_at_its_own_kick_off_the_team_keeps_to_its_half():
     """A sideways kick-off pass: the taker gets behind the ball without crossing into the other
-    half (the referee would move it back), then passes to the teammate beside it."""
+    half (the referee would move it back), then passes to the teammate beside it (the opponents
+    stand in their half, away from it: a pass is only played to a free receiver)."""
     s0 = step(0, {"taker": (-0.35, 0.0), "pivot": (-0.5, 2.5)}, [("taker", "pass_to", {"target": "pivot"})],
               owner("pivot"), wait=0.3)  # fmt: skip
     sp = play([s0], ["taker", "pivot"], mode="kick_off")
-    sim = make_sim(PM.KICK_OFF_LEFT, (0.0, 0.0), ours={9: (-0.35, 0.0), 7: (-0.5, 2.5)})
+    theirs = {k: (4.0, -8.0 + 1.6 * k) for k in range(TEAM_SIZE)}
+    sim = make_sim(PM.KICK_OFF_LEFT, (0.0, 0.0), ours={9: (-0.35, 0.0), 7: (-0.5, 2.5)}, theirs=theirs)
     ex = start(sim, sp)
     out = None
     for _ in range(600):
@@ -1483,6 +1512,8 @@ def test_a_ball_won_in_play_is_decided_once_controlled():
     winning team has the ball at its feet, not while the ball is still flying."""
     env = make_env(half_time_s=60.0)
     env.reset(seed=0)
+    for cases in env._case_bases.values():
+        cases.reach = None  # the players stand in the kick-off formation: every play counts as within reach
     s = env._sim.state
     for sel in env._selectors:
         sel.running, sel.decision, sel.last_end_cycle = None, None, -(10**9)
@@ -1498,3 +1529,120 @@ def test_a_ball_won_in_play_is_decided_once_controlled():
     assert env._detect_decisions()
     left = env._selectors[0]
     assert left.decision is not None and left.decision.kind == "offensive" and left.decision.mode == "play_on"
+
+
+# ================================================================================================
+# 6. Competent execution: setting up, passes that are on, plays abandoned when they stop making sense
+# ================================================================================================
+def test_at_our_restart_the_first_step_waits_for_its_participants():
+    """The receiver starts 3 m from its place: the step's wait and abort times count from when it
+    has walked there (the taker does not pass before)."""
+    sim = make_sim(PM.CORNER_KICK_LEFT, SPOT, ours={9: (14.5, 5.9), 8: (12.3, 0.6)}, last_team=-1.0)
+    ex = start(sim, corner_play())
+    assert ex.run.roles == {"taker": 9, "receiver": 8} and not ex.run.ready
+    kicked_before_ready = False
+    for _ in range(round(SETUP_LIMIT_S / CYCLE)):
+        sim.step()
+        ex.update()
+        if ex.run is None or ex.run.ready:
+            break
+        kicked_before_ready |= float(sim.state.kick_left[9, 0]) > 0.0 or float(sim.state.bx[0]) < SPOT[0] - 0.2
+    assert ex.run is not None and ex.run.ready and not kicked_before_ready
+    assert ex.run.step_began == sim.cycle  # the wait (0.5 s) and the abort time (12 s) count from now
+    x, y = situation(sim.state, 1).ours[8]
+    assert math.hypot(x - 12.5, y - 3.5) <= SETUP_RADIUS
+    # a play in open play, and the other team's restart, start at once
+    assert start(make_sim(), one_step_play({"a": (5.0, 5.0)})).run.ready
+    their = make_sim(PM.CORNER_KICK_RIGHT, (-SPOT[0], SPOT[1]), last_team=1.0)
+    assert start(their, one_step_play({"a": (-13.0, 2.0)}, kind="defensive", mode="corner")).run.ready
+
+
+def test_a_pass_waits_for_a_free_receiver_and_is_abandoned_when_it_never_is():
+    """An opponent next to the receiver: the passer waits behind the ball without kicking; the
+    pass stays off, and the play is interrupted (``no_pass``) after the patience, ball kept."""
+    s0 = step(0, {"a": (0.0, 0.0), "b": (6.0, 0.0)}, [("a", "pass_to", {"target": "b"})], owner("b"))
+    sp = play([s0], ["a", "b"])
+    sim = make_sim(ours={9: (-0.2, 0.0), 8: (6.0, 0.0)}, theirs={5: (6.8, 0.5)}, last_team=1.0)
+    sim.state.h[9, 0] = 0.0
+    ex = start(sim, sp)
+    b = sp.steps[0].behaviours[0]
+    assert not ex._pass_on(b, situation(sim.state, 1))
+    out = None
+    for _ in range(round((PASS_PATIENCE_S + 1.0) / CYCLE)):
+        sim.step()
+        assert float(sim.state.kick_left[9, 0]) == 0.0 and float(sim.intents_view.kick[9, 0]) == 0.0
+        out = ex.update()
+        if out is not None:
+            break
+    assert (out.result, out.reason) == ("interrupted", "no_pass") and not out.failed
+    assert PASS_PATIENCE_S <= out.duration_s <= PASS_PATIENCE_S + 0.2
+    # with the opponent gone the same pass is on (free receiver, free lane, 6 m along the ground)
+    sim = make_sim(ours={9: (-0.2, 0.0), 8: (6.0, 0.0)}, last_team=1.0)
+    ex = start(sim, sp)
+    assert ex._pass_on(b, situation(sim.state, 1))
+    place(sim, 4, 3.0, 0.5, theirs=True)  # in the lane
+    assert not ex._pass_on(b, situation(sim.state, 1))
+
+
+def test_a_pass_to_a_teammate_on_its_way_goes_into_its_path():
+    """The receiver runs to a point: until it is there the pass goes where it is going, when it is
+    near enough and nearer to it than any opponent."""
+    s0 = step(0, {"a": (0.0, 0.0), "b": (4.0, 3.0)}, [("a", "pass_to", {"target": "b"}), ("b", "move_to",
+              {"point": (7.0, 3.0)})], owner("b"))  # fmt: skip
+    sp = play([s0], ["a", "b"])
+    sim = make_sim(ours={9: (-0.2, 0.0), 8: (4.0, 3.0)}, last_team=1.0)
+    ex = start(sim, sp)
+    b = sp.steps[0].behaviours[0]
+    sit = situation(sim.state, 1)
+    assert ex._pass_point(b, sit) == ((7.0, 3.0), 8, True) and ex._pass_on(b, sit)
+    place(sim, 4, 7.5, 5.0, theirs=True)  # an opponent as near the point as the receiver
+    assert not ex._pass_on(b, situation(sim.state, 1))
+    place(sim, 8, 6.8, 3.1)  # arrived: the pass goes to its feet
+    assert ex._pass_point(b, situation(sim.state, 1))[1:] == (8, False)
+
+
+def test_an_offensive_play_keeps_the_team_off_the_ball_only_while_it_has_it():
+    """``hands_off`` while a player of the play owns the ball; once the other team wins it the play
+    fails (``ball_lost``) and the team's players go for the ball again."""
+    sim = make_sim(ball=(2.0, 0.0), ours={9: (1.8, 0.0), 5: (4.0, 3.0)}, last_team=1.0)
+    ex = start(sim, one_step_play({"a": (1.8, 0.0)}))
+    sim.step()
+    assert ex.update() is None and float(ex.team.hands_off[0]) == 1.0
+    place(sim, 9, -3.0, 0.0)  # the carrier is gone; an opponent has the ball
+    place(sim, 4, 2.2, 0.0, theirs=True)
+    out = ex.update()
+    assert (out.result, out.reason) == ("failed", "ball_lost")
+    assert float(ex.team.hands_off[0]) == 0.0 and float(np.asarray(ex.team.reserved).sum()) == 0.0
+    # a loose ball nobody of the play collects: over after LOOSE_LIMIT_S, the team may chase meanwhile
+    sim = make_sim(ball=(2.0, 0.0), ours={9: (-3.0, 0.0)}, last_team=1.0)
+    ex = start(sim, one_step_play({"a": (-3.0, 0.0)}))
+    advance(sim, 1)
+    assert ex.update() is None and float(ex.team.hands_off[0]) == 0.0
+    advance(sim, round(LOOSE_LIMIT_S / CYCLE))
+    assert (ex.update().reason, ex.run) == ("ball_lost", None)
+
+
+def test_a_pressed_carrier_hands_the_ball_back_in_open_play():
+    """The play's carrier holds the ball (no pass, no shot) and an opponent closes in: interrupted
+    (``pressed``), the team's own play takes over."""
+    s0 = step(0, {"a": (1.8, 0.0)}, [("a", "hold", {})], FALSE)
+    sim = make_sim(ball=(2.0, 0.0), ours={9: (1.8, 0.0)}, last_team=1.0)
+    ex = start(sim, play([s0], ["a"], ball=(2.0, 0.0)))
+    advance(sim, 1)
+    assert ex.update() is None
+    place(sim, 4, 3.0, 0.5, theirs=True)  # 1.1 m from the ball: pressing
+    advance(sim, 1)
+    out = ex.update()
+    assert (out.result, out.reason) == ("interrupted", "pressed")
+
+
+def test_a_defensive_play_the_ball_escapes_fails():
+    """A pressing play whose ball the other team plays far past its players fails (``ball_escaped``)."""
+    sim = make_sim(ball=(6.0, 2.0), ours={9: (4.0, 2.0)}, theirs={7: (6.3, 2.0)}, last_team=-1.0)
+    ex = start(sim, one_step_play({"presser": (4.0, 2.0)}, kind="defensive", ball=(6.0, 2.0)))
+    advance(sim, 1)
+    assert ex.update() is None
+    sim.state.bx[:], sim.state.by[:] = -3.0, 2.0  # cleared 9 m, 7 m past the presser
+    advance(sim, 1)
+    out = ex.update()
+    assert (out.result, out.reason) == ("failed", "ball_escaped")

@@ -40,8 +40,10 @@ A selector decides when its team, with no set play of its own running:
   `play_on` play; both at least `min_decision_interval_s` (3 s) after its last play ended or
   its last decision;
 
-and only where some cluster holds an applicable play (of that kind and play mode): the
-cluster ids that do are `infos[agent]["action_mask"]`. A step of the environment runs
+and only where some cluster holds an applicable play (of that kind and play mode) within
+reach (every player the play would take stands near its role's first position:
+`setplays.casebase.REACH`, 6 m at restarts, 3 m in open play): the cluster ids that do are
+`infos[agent]["action_mask"]`. A step of the environment runs
 from one decision of any selector to the next (or the end of the match).
 
 ### Actions
@@ -80,8 +82,12 @@ each step one decision, so a discount of 0 reproduces the seed's setting.
 
 A play *succeeds* when its last step's transition fires, its team scores or (defensive) its
 team wins a restart; it *fails* on its abort condition, a step's abort time, 30 s, a goal
-against or a new restart for the other team; half time, the end of the match and (an
-offensive play) a new restart of its own team interrupt it (neither flag). `dx` is taken
+against or a new restart for the other team, and when it has lost the ball (an offensive
+play whose ball the other team won or that has not had it for 1 s; a defensive play the ball
+has escaped); half time, the end of the match and (an offensive play) a new restart of its
+own team interrupt it (neither flag), and so does the executor abandoning a play that keeps
+the ball but can no longer go on (its pass not on, its carrier pressed): the team plays on
+without it. `dx` is taken
 where play left the ball in the cycle the play ended, before the referee placed it for a
 restart. See `soccerzoo.envs.full_match.setplays.executor`.
 
@@ -100,7 +106,8 @@ ended in the step, and how many of them succeeded).
 play mode, or None), `play_mode`, `score` and `setplays`: the plays of that selector that
 ended in the step, each a dict with `decision_step` (the step whose action chose it: in
 self-play a play can end in a later step than the one it was chosen in), `name`, `idea`,
-`cluster`, `outcome` (`succeeded`, `failed`, `interrupted`), `reason`, `duration_s`,
+`cluster`, `similarity` (case-based reasoning's match of the play to the situation it started
+in), `outcome` (`succeeded`, `failed`, `interrupted`), `reason`, `duration_s`,
 `steps_done`, `delta_x`, `goal_scored`, `goal_conceded` and `reward`. At the end (or the
 truncation), `match` holds the full match's statistics (goals, possession, shots, passes,
 events, ball positions every 0.1 s for the seed's Figure 6 heat maps), the `result` (win,
@@ -109,25 +116,34 @@ uses per cluster).
 
 ### Reference policies, measured
 
-`python -m soccerzoo.benchmark.setplay_selection --matches 20` (2 x 300 s, the medium team
-with its selector on the left, the shipped library, seeds 0-19, a 2-core AMD EPYC,
-2026-12-14), next to the medium team without set plays (`full_match_levels`, 100 matches)
-and the seed's Table 1 (BahiaRT before learning):
+`python -m soccerzoo.benchmark.setplay_selection --seed 1000 --matches 150 --ideas` (2 x 300
+s, the medium team with its selector on the left, the shipped library, seeds 1000-1149; 60
+matches for the random cluster, 40 against strong; a 2-core AMD EPYC, shared), next to the
+medium team without set plays (`full_match_levels --matches 200`, seed 1; `--policies
+builtin` gives the same matches with standard errors) and the seed's Table 1 (BahiaRT before
+learning):
 
 | medium against | random cluster | case-based, whole library | no set plays | seed's Table 1 |
 |---|---|---|---|---|
-| weak | W5 D12 L3, 0.35 - 0.30 | W9 D10 L1, 0.65 - 0.15 | W64 D34 L2, 0.91 - 0.06 | W59 D41 L0, 0.87 - 0.00 |
-| medium | W1 D13 L6, 0.10 - 0.35 | W1 D12 L7, 0.15 - 0.50 | W27 D56 L17, 0.45 - 0.33 | W16 D58 L26, 0.31 - 0.41 |
-| strong | W0 D0 L20, 0.15 - 10.20 | W0 D0 L20, 0.20 - 9.75 | W0 D0 L100, 0.22 - 5.91 | W0 D0 L100, 0.01 - 5.64 |
+| weak | W32 D26 L2, 0.97 - 0.13 | W102 D46 L2, 1.11 - 0.08 | W134 D61 L5, 1.14 - 0.10 | W59 D41 L0, 0.87 - 0.00 |
+| medium | W7 D36 L17, 0.42 - 0.58 | W26 D86 L38, 0.32 - 0.42 | W56 D104 L40, 0.43 - 0.39 | W16 D58 L26, 0.31 - 0.41 |
+| strong | | W0 D0 L40, 0.10 - 7.90 | W0 D0 L100, 0.20 - 6.75 (seed 1000) | W0 D0 L100, 0.01 - 5.64 |
 
-About 30 (weak, medium) to 56 (strong) plays a match start; 12-35% succeed, 63-86% fail. With
-the shipped synthetic library and the medium team's players (0.6 of NAO's speed, 3 x the kick
-errors) most offensive open-play and corner plays are lost before their last step, while the
-defensive ones (pressing, man marking, zonal block) mostly succeed; chosen at random, or by
-case-based reasoning alone, set plays make the team weaker than its built-in play. A
-selector has to learn which clusters help where: there is room between the reference rows
-and the built-in team. 20 matches per row: the counts are rough (a goal a match is about
-+-0.2 at this size).
+Mean goal difference a match and its standard error: against weak +0.83 +- 0.13 (random),
++1.03 +- 0.08 (case-based), +1.03 +- 0.07 (no set plays); against medium -0.17 +- 0.11,
+-0.10 +- 0.07, +0.04 +- 0.07; against strong -7.80 +- 0.37 (case-based), -6.55 +- 0.23 (no
+set plays, 100 matches).
+
+About 19 (weak) to 23 (medium) plays a match start. Against the weak team case-based choice
+over the whole library is as strong as the team without set plays; against the medium team
+it is still weaker (by 0.14 +- 0.10 goals a match; 0.19 +- 0.09 against another 200 matches
+without set plays, seed 0), against the strong one clearly. The defensive plays mostly
+succeed (pressing 74-88%, zonal block 29-59%); the offensive ones rarely reach their last
+step (0-3%): with the medium team's players (0.6 of NAO's speed, 3 x the kick errors) the
+synthetic plays' later passes go to receivers that are still far from where the play wants
+them or into space an opponent covers, so the executor hands the ball back to the team
+(`no_pass`, `pressed`) instead of losing it. A selector has to learn which clusters help
+where: there is room between the reference rows and the built-in team.
 
 ### Speed
 
@@ -170,7 +186,7 @@ from .agents import STATE_SIZE
 from .config import TEAM_SIZE, FullMatchConfig, PlayMode
 from .full_match import BALL_SAMPLE_CYCLES, MODE_NAMES, MatchViews, trace_capacity
 from .setplays.artefact import SetplayClustering, load_clustering
-from .setplays.casebase import CaseBase, Decision
+from .setplays.casebase import REACH, CaseBase, Decision
 from .setplays.executor import OWNER_RADIUS, Outcome, SetplayExecutor, mode_name, situation
 from .setplays.language import HORIZONTAL_ZONES, VERTICAL_ZONES, field_zone
 from .setplays.reward import setplay_reward
@@ -253,7 +269,8 @@ class SetplaySelectionEnv(MatchViews, SoccerParallelEnv):
         self._members = self.clustering.all_members()  # one pass: members(c) for every c is C x n
         self._labels = np.asarray(self.clustering.clusters)
         self._selectors = [_Selector(1, "left_selector"), _Selector(-1, "right_selector" if self_play else None)]
-        self._case_bases = {sel.side: CaseBase(self.clustering.setplays) for sel in self._selectors if sel.agent}
+        self._case_bases = {sel.side: CaseBase(self.clustering.setplays, reach=REACH)
+                            for sel in self._selectors if sel.agent}  # fmt: skip
         self._executors = {side: SetplayExecutor(self._sim, side).attach() for side in self._case_bases}
         self.possible_agents = [sel.agent for sel in self._selectors if sel.agent]
         self.agents: list[str] = []
@@ -400,6 +417,7 @@ class SetplaySelectionEnv(MatchViews, SoccerParallelEnv):
             "name": run["name"],
             "idea": run["idea"],
             "cluster": run["cluster"],
+            "similarity": run["similarity"],
             "outcome": outcome.result,
             "reason": outcome.reason,
             "duration_s": outcome.duration_s,
@@ -448,7 +466,7 @@ class SetplaySelectionEnv(MatchViews, SoccerParallelEnv):
                 decision = Decision("offensive" if won_by == sel.side else "defensive", "play_on")
             if decision is None:
                 continue
-            applicable = self._case_bases[sel.side].applicable(decision)
+            applicable = self._case_bases[sel.side].available(decision, situation(s, sel.side))
             mask = np.zeros(self.num_clusters, dtype=np.int8)
             mask[np.unique(self._labels[applicable])] = 1
             if not mask.any():

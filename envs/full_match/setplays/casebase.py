@@ -23,20 +23,37 @@ distance in [0, 1] (weights :class:`CaseWeights`, summing to 1):
 A play is *applicable* when its kind and play mode are the decision's (an offensive corner
 play at our corner). Ties go to the earlier play in the library, so choices are
 deterministic.
+
+A play also has to be *within reach* when the case base is given ``reach`` (metres per play
+mode; the selection environment gives :data:`REACH`): every one of our players it would take
+stands at most that far from its role's first position, so that the play can be set up before
+the situation it was chosen for has gone (at a restart the referee gives the participants time
+to walk to their places; in open play they have to be nearly there), and an offensive play in
+open play needs the ball free (no opponent within :data:`FREE_CARRIER`: a carrier under
+pressure does better with the team's own play, which clears the ball). When no applicable
+play is within reach, none is chosen and the team plays on without one.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from .distances import points_distance
-from .executor import Oriented, Situation, bind_roles, orient
+from .executor import Oriented, Situation, bind_roles, first_places, orient
 from .language import Setplay, field_zone
 
-__all__ = ["CaseBase", "CaseWeights", "CaseRecord", "Choice", "Decision"]
+__all__ = ["CaseBase", "CaseWeights", "CaseRecord", "Choice", "Decision", "REACH", "FREE_CARRIER"]
+
+# m: how far a player may stand from its role's first position for a play of each mode to be
+# chosen (restarts: the walk the executor waits for, about 8 s at the medium team's run speed;
+# open play: the play has to start nearly at once)
+REACH = {"kick_off": 6.0, "kick_in": 6.0, "corner": 6.0, "goal_kick": 6.0, "free_kick": 6.0, "play_on": 3.0}
+# m: an offensive play in open play starts only with no opponent this close to the ball (a
+# carrier under pressure does better with the team's own play: it clears the ball)
+FREE_CARRIER = 2.0
 
 
 @dataclass(frozen=True)
@@ -78,9 +95,11 @@ class Choice:
 class CaseBase:
     """The library's set plays with their success histories (see the module docs)."""
 
-    def __init__(self, library: Sequence[Setplay], weights: CaseWeights = CaseWeights()):
+    def __init__(self, library: Sequence[Setplay], weights: CaseWeights = CaseWeights(),
+                 reach: Mapping[str, float] | None = None):  # fmt: skip
         self.library = list(library)
         self.weights = weights
+        self.reach = dict(reach) if reach is not None else None
         self.history = [CaseRecord() for _ in self.library]
         self._kind = np.asarray([sp.kind for sp in self.library])
         self._mode = np.asarray([sp.play_mode for sp in self.library])
@@ -121,9 +140,32 @@ class CaseBase:
         actual = np.asarray([players[bound[r]] - np.asarray(sit.ball) for r in first])
         return float(points_distance(planned, actual))
 
+    def available(self, decision: Decision, sit: Situation) -> np.ndarray:
+        """``(len(library),)`` bool: the applicable plays within reach in ``sit``."""
+        ok = self.applicable(decision)
+        for i in np.flatnonzero(ok):
+            ok[i] = self.within_reach(orient(self.library[i], sit.ball), sit)
+        return ok
+
+    def within_reach(self, oriented: Oriented, sit: Situation) -> bool:
+        """Whether every one of our players the play would take stands within the case base's
+        ``reach`` of its role's first position, and for an offensive play in open play the ball
+        has no opponent within :data:`FREE_CARRIER` (always, without a ``reach``)."""
+        sp = oriented.setplay
+        limit = None if self.reach is None else self.reach.get(sp.play_mode)
+        if limit is None:
+            return True
+        if sp.kind == "offensive" and sp.play_mode == "play_on":
+            d = np.hypot(sit.theirs[:, 0] - sit.ball[0], sit.theirs[:, 1] - sit.ball[1])
+            if bool(np.any((d < FREE_CARRIER) & sit.theirs_standing)):
+                return False
+        places = first_places(oriented, ours=True)
+        bound = bind_roles(places, sit.ours, sit.ours_standing, keeper_only_in_area=True)
+        return all(float(np.hypot(*(sit.ours[bound[r]] - np.asarray(p)))) <= limit for r, p in places.items())
+
     def choose(self, decision: Decision, sit: Situation, members: Sequence[int] | None = None) -> Choice | None:
-        """The best applicable play among ``members`` (library indices; ``None``: all), or
-        ``None`` when none applies."""
+        """The best applicable play within reach among ``members`` (library indices; ``None``:
+        all), or ``None`` when none applies."""
         ok = self.applicable(decision)
         candidates = range(len(self.library)) if members is None else sorted(members)  # ties: library order
         best: Choice | None = None
@@ -131,6 +173,8 @@ class CaseBase:
             if not ok[i]:
                 continue
             oriented = orient(self.library[i], sit.ball)
+            if not self.within_reach(oriented, sit):
+                continue
             sim = self.similarity(oriented, sit)
             h = self.history[i]
             score = sim * (h.successes + 1) / (h.uses + 2)
