@@ -296,7 +296,10 @@ class FullMatchSimulation:
         if self._gpu is not None:  # hooks bound to intent_hooks by assignment
             raise _no_hooks_on(self.device)
         if self.autoreset:
-            raise NotImplementedError("intent hooks run without automatic restarts")
+            raise ValueError(
+                "intent hooks need a simulation without automatic restarts (autoreset=False): a hook follows one "
+                "match, and a restart inside a step would hand it the next match's players mid-play"
+            )
         total = np.zeros(self.num_worlds)
         progress = np.zeros(self.num_worlds)
         for _ in range(self.cfg.cycles_per_step):
