@@ -6,8 +6,17 @@ target, the entropy temperature learned toward ``-|A|``), the target update (``S
 the collector and the buffer; the loop is :meth:`~soccerzoo.baselines.common.run.Run.train_off_policy`.
 
 Defaults are the VSSS seed's Table II (learning rate 2.5e-5, batch 256, replay 5e5, discount
-0.99, soft update 0.999, i.e. ``target <- 0.999 target + 0.001 online``); each environment's
-config file (``configs/<env>_sac.toml``) holds its own values.
+0.99, soft update 0.999, i.e. ``target <- 0.999 target + 0.001 online``) for the networks; each
+environment's config file (``configs/<env>_sac.toml``) holds its own values.
+
+**The temperature has a learning rate of its own** (``alpha_lr``). Table II gives one rate, for
+the networks; learned at that rate (2.5e-5) the temperature cannot do its job: from
+``alpha_init = 1`` it was still 0.91 after 17k frames, the policy's entropy at that of a uniform
+action, and over a 200k-frame budget ``log alpha`` can move by at most ``lr`` per update
+(Adam's step), so alpha cannot fall below about 0.3 and the entropy bonus outweighs the task
+reward. The seed is silent on the temperature, so SoccerZoo takes SAC's standard values
+(Haarnoja et al., 2018, "Soft Actor-Critic Algorithms and Applications"; Stable-Baselines3's
+defaults): ``alpha_init = 1``, ``alpha_lr = 3e-4``, target entropy ``-|A|``.
 """
 
 from __future__ import annotations
@@ -31,7 +40,8 @@ __all__ = ["Config", "build_policy", "train"]
 class Config:
     """SAC's hyperparameters (the ``[sac]`` table of a config file)."""
 
-    lr: float = 2.5e-5  # actor, critic and temperature (seed's Table II)
+    lr: float = 2.5e-5  # actor and critics (seed's Table II)
+    alpha_lr: float = 3e-4  # the temperature's (SAC's standard value; the seed gives none, see the module docs)
     batch_size: int = 256
     buffer_size: int = 500_000
     gamma: float = 0.99
@@ -81,7 +91,7 @@ def train(run: Run) -> dict[str, Any]:
     optimisers = {
         "actor": torch.optim.Adam(loss.actor_network_params.flatten_keys().values(), lr=cfg.lr, fused=True),
         "qvalue": torch.optim.Adam(loss.qvalue_network_params.flatten_keys().values(), lr=cfg.lr, fused=True),
-        "alpha": torch.optim.Adam([loss.log_alpha], lr=cfg.lr, fused=True),
+        "alpha": torch.optim.Adam([loss.log_alpha], lr=cfg.alpha_lr, fused=True),
     }
 
     # -- collector and replay buffer -------------------------------------------------------
