@@ -1,8 +1,9 @@
 """Scripts that measure SoccerZoo: throughput benchmarks and the command-line entry point.
 
 * ``python -m soccerzoo.benchmark.throughput vsss``: steps per second of the environments;
-* ``python -m soccerzoo.benchmark.scripted_returns``: returns and goal rates of the scripted
-  attacker per difficulty (the basis of the curriculum's default lambda);
+* ``python -m soccerzoo.benchmark.curriculum_calibration``: returns, goal rates and reward
+  terms of the scripted, random and standing VSSS attackers per difficulty, and how each
+  climbs the curriculum (the basis of its lambda and window);
 * ``python -m soccerzoo.benchmark.contact_overlap``: how far bodies overlap in contact (the
   documented tolerance);
 * ``python -m soccerzoo.benchmark.training``: frames/s and updates/s of the SAC and PPO

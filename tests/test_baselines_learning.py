@@ -33,6 +33,8 @@ slow (``pytest -m slow``) to keep the default run within its budget.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 import torch
@@ -46,10 +48,13 @@ from soccerzoo.baselines.common.evaluation import evaluate, random_policy
 from soccerzoo.baselines.common.policy import load_policy
 from soccerzoo.baselines.train import train
 from soccerzoo.envs.full_match.setplays.reward import setplay_reward
+from soccerzoo.envs.vsss.config import RewardWeights
 
 pytestmark = pytest.mark.filterwarnings("ignore::FutureWarning", "ignore::UserWarning")
 
-VSSS_EASY = ["difficulty=0.0", "max_cycles=400"]
+# rSoccer's reward weights: the figures of the module docs (and so the margins) were measured with them
+RSOCCER_WEIGHTS = "{ball_potential = 0.8, move = 0.2, energy = 2e-4, goal = 10.0}"
+VSSS_EASY = ["difficulty=0.0", "max_cycles=400", f"reward_weights={RSOCCER_WEIGHTS}"]
 # (train.seed, train.threads) of the runs of each off-policy test: two seeds and two thread
 # counts, so the test itself goes down two float-kernel paths (see the module docs)
 RUNS = ((0, 1), (1, 2))
@@ -80,7 +85,7 @@ def _seed_and_threads(seed: int, threads: int) -> list[str]:
 
 
 def _random_return(episodes: int = EVAL_EPISODES) -> float:
-    args = {"difficulty": 0.0, "max_cycles": 400}
+    args = {"difficulty": 0.0, "max_cycles": 400, "reward_weights": dataclasses.asdict(RewardWeights.rsoccer())}
     return evaluate("vsss", args, random_policy, episodes=episodes, seed=1_000_000)["return_mean"]
 
 

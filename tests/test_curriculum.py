@@ -8,9 +8,10 @@ import numpy as np
 import pytest
 import torch
 
+from soccerzoo.benchmark.curriculum_calibration import climb, returns_per_difficulty
 from soccerzoo.envs import vsss_v0
 from soccerzoo.envs.vsss import Curriculum
-from soccerzoo.envs.vsss.curriculum import DEFAULT_LAMBDA, difficulty_for
+from soccerzoo.envs.vsss.curriculum import DEFAULT_LAMBDA, DEFAULT_WINDOW, LEVELS, THRESHOLDS, difficulty_for
 from soccerzoo.envs.vsss.world import FIXED_LAYOUT
 
 
@@ -88,8 +89,24 @@ def test_scheduler_rejects_bad_returns():
     assert cur.episodes == 0
 
 
-def test_default_lambda_is_a_measured_positive_number():
-    assert DEFAULT_LAMBDA > 10.0  # a scripted attacker's best 100-episode mean (see curriculum.py)
+def test_default_lambda_is_the_scripted_attackers_return_at_the_first_level():
+    row = returns_per_difficulty("scripted", LEVELS[0], episodes=200, seed=3)
+    # rounded to 10 from 1,000 episodes (curriculum.py): 200 others agree within their noise
+    assert abs(row["return_mean"] - DEFAULT_LAMBDA) < 5.0 + 3 * row["return_se"], row
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_the_scripted_attacker_climbs_to_the_top_and_random_and_still_policies_do_not(seed):
+    """The calibration's claim (curriculum.py), with the default lambda and window, as training
+    feeds the schedule: episodes of 16 autoresetting worlds, in the order they end."""
+    episodes = 2 * DEFAULT_WINDOW
+    scripted = climb("scripted", episodes, worlds=16, seed=seed)
+    assert scripted["final_difficulty"] == LEVELS[-1], scripted
+    assert scripted["first_episode_at_level"][str(LEVELS[-1])] <= episodes, scripted
+    for policy in ("random", "still"):
+        stays = climb(policy, episodes, worlds=16, seed=seed)
+        assert stays["final_difficulty"] == LEVELS[0], stays
+        assert stays["best_window_mean"] < THRESHOLDS[0] * DEFAULT_LAMBDA / 2, stays  # far below the first step
 
 
 # -- what the difficulty does ------------------------------------------------------------------

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from soccerzoo.envs import vsss_v0
+from soccerzoo.envs.vsss.config import RewardWeights
 from soccerzoo.envs.vsss.observations import EGO
 
 SIM = vsss_v0.VSSSParallelEnv().simulation
@@ -66,8 +67,8 @@ def test_energy_term_is_the_commanded_wheel_speed():
     env.reset(seed=0)
     info = env.step({"blue_0": np.array([1.0, -0.5])})[4]["blue_0"]
     max_w = env.config.robot.max_wheel_angular_speed
-    assert info["energy"] == pytest.approx(-2e-4 * 1.5 * max_w)
-    assert -2e-4 * 2 * max_w == pytest.approx(-0.0184, abs=1e-4)  # rSoccer's weighted minimum
+    assert info["energy"] == pytest.approx(-RewardWeights().energy * 1.5 * max_w)
+    assert -RewardWeights.rsoccer().energy * 2 * max_w == pytest.approx(-0.0184, abs=1e-4)  # rSoccer's minimum
 
 
 def test_move_and_potential_terms_reward_going_for_the_ball_and_pushing_it_forward():
@@ -79,7 +80,7 @@ def test_move_and_potential_terms_reward_going_for_the_ball_and_pushing_it_forwa
     s.hc[0, 0], s.hs[0, 0] = 0.4 / 0.72111, -0.6 / 0.72111
     s.wl[0, 0] = s.wr[0, 0] = env.config.robot.max_wheel_speed
     info = env.step({"blue_0": np.ones(2)})[4]["blue_0"]
-    assert info["move"] == pytest.approx(0.2 * env.config.robot.max_wheel_speed / 0.4, rel=0.01)
+    assert info["move"] == pytest.approx(RewardWeights().move * env.config.robot.max_wheel_speed / 0.4, rel=0.01)
     # a ball rolling toward yellow's goal pays blue; the same ball pays yellow's agent negatively
     for agent, sign in (("blue_0", 1.0), ("yellow_0", -1.0)):
         e = vsss_v0.parallel_env(controlled=(agent,), difficulty=0.0)
@@ -93,7 +94,7 @@ def test_move_and_potential_terms_reward_going_for_the_ball_and_pushing_it_forwa
         assert sign * info["ball_potential"] > 0.5
 
 
-@pytest.mark.parametrize("agent, expected", [("blue_0", 10.0), ("yellow_0", -10.0)])
+@pytest.mark.parametrize("agent, expected", [("blue_0", 100.0), ("yellow_0", -100.0)])
 def test_goal_rewards_and_terminates(agent, expected):
     env = vsss_v0.parallel_env(controlled=(agent,), difficulty=0.0)
     env.reset(seed=0)

@@ -9,7 +9,7 @@ import sys
 import pytest
 
 from soccerzoo import cli
-from soccerzoo.benchmark import corner_kick_reference, full_match_levels, scripted_returns, throughput
+from soccerzoo.benchmark import corner_kick_reference, curriculum_calibration, full_match_levels, throughput
 
 
 def test_demo_prints_goal_rates(capsys):
@@ -80,10 +80,16 @@ def test_corner_kick_reference_rates(tmp_path, capsys):
         assert sum(r["outcomes"].values()) == pytest.approx(1.0)
 
 
-def test_scripted_returns_prints_a_row_per_difficulty(capsys):
-    assert scripted_returns.main(["--episodes", "100", "--difficulties", "0", "1"]) == 0
-    rows = [line for line in capsys.readouterr().out.splitlines() if line.strip().startswith(("0.00", "1.00"))]
-    assert len(rows) == 2
+def test_curriculum_calibration_prints_levels_and_climbs(capsys, tmp_path):
+    argv = ["--episodes", "8", "--difficulties", "0", "1", "--climb-episodes", "4", "--worlds", "4",
+            "--json", str(tmp_path / "c.json")]  # fmt: skip
+    assert curriculum_calibration.main(argv) == 0
+    out = capsys.readouterr().out
+    rows = [line for line in out.splitlines() if line.split()[:1] in (["scripted"], ["random"], ["still"])]
+    assert len(rows) == 3 * 2 + 3  # a row per policy and difficulty, then a climb per policy
+    doc = json.loads((tmp_path / "c.json").read_text())
+    assert {c["policy"] for c in doc["climbs"]} == set(curriculum_calibration.POLICIES)
+    assert all(c["episodes"] >= 4 for c in doc["climbs"])
 
 
 def test_console_script_is_installed():

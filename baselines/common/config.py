@@ -122,11 +122,12 @@ class MultiAgentSettings:
 
 @dataclass
 class CurriculumSettings:
-    """The VSSS seed's curriculum (Eq. 5): difficulty from the best 100-episode mean return."""
+    """The VSSS seed's curriculum (Eq. 5): difficulty from the best windowed mean return
+    (:mod:`soccerzoo.envs.vsss.curriculum` says how lambda and the window were calibrated)."""
 
     enabled: bool = False  # training starts at difficulty 0.1 and rises with Eq. 5
-    lam: float = 90.0  # the return counted as full performance (vsss_v0's DEFAULT_LAMBDA)
-    window: int = 100  # episodes in the running mean
+    lam: float = 180.0  # the return counted as full performance (the curriculum's DEFAULT_LAMBDA)
+    window: int = 20  # episodes in the running mean (its DEFAULT_WINDOW; the seed's is 100)
     eval_difficulty: float = 1.0  # difficulty evaluation episodes are played at (the full task)
 
 

@@ -164,7 +164,19 @@ MAX_REWARD_WEIGHT = 1e3
 
 @dataclass(frozen=True)
 class RewardWeights:
-    """Weights of the reward terms (the seed's Eq. 4; defaults are rSoccer's).
+    """Weights of the reward terms (the seed's Eq. 4).
+
+    The defaults are SoccerZoo's choice, in the seed's direction: the seed raised the goal,
+    ball-gradient and energy weights over rSoccer's (0.8, 0.2, 2e-4, 10) and does not give its
+    values. With rSoccer's, the shaping outweighs the goal: the scripted attacker's return is
+    half ball gradient, a third move-to-ball and a tenth goal, about the same at every
+    difficulty, and a policy that chases the ball collects the move term without scoring.
+    SoccerZoo raises the goal tenfold (100), the ball gradient by a quarter (1.0) and the
+    energy penalty twofold (4e-4), and keeps the move weight (0.2): a goal is then the largest
+    term of the scripted attacker's return, and its return falls as the opponents strengthen,
+    which gives the curriculum something to measure (the terms per policy and difficulty:
+    ``python -m soccerzoo.benchmark.curriculum_calibration``, committed output
+    ``benchmark/results/vsss_curriculum.json``). :meth:`rsoccer` gives rSoccer's weights.
 
     Each weight lies in [0, 1000] (:data:`MAX_REWARD_WEIGHT`, 100 times rSoccer's goal
     reward). The unweighted terms are bounded (gradient and move clipped to +-5, energy at
@@ -175,10 +187,15 @@ class RewardWeights:
 
     BOUNDS: ClassVar[Bounds] = dict.fromkeys(("ball_potential", "move", "energy", "goal"), (0.0, MAX_REWARD_WEIGHT))
 
-    ball_potential: float = 0.8  # W_b
-    move: float = 0.2  # W_m
-    energy: float = 2e-4  # W_e
-    goal: float = 10.0  # G_p
+    ball_potential: float = 1.0  # W_b (rSoccer 0.8)
+    move: float = 0.2  # W_m (rSoccer's)
+    energy: float = 4e-4  # W_e (rSoccer 2e-4)
+    goal: float = 100.0  # G_p (rSoccer 10)
+
+    @classmethod
+    def rsoccer(cls) -> RewardWeights:
+        """rSoccer VSS-v0's weights (0.8, 0.2, 2e-4, 10), the seed's starting point."""
+        return cls(ball_potential=0.8, move=0.2, energy=2e-4, goal=10.0)
 
     def check(self) -> None:
         """``ValueError`` naming the first field out of its range (:class:`VSSSConfig` calls it)."""

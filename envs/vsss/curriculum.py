@@ -1,15 +1,27 @@
-"""The seed's curriculum (Eq. 5): difficulty from the best 100-episode mean return.
+"""The seed's curriculum (Eq. 5): difficulty from the best windowed mean return.
 
-    r_m = max over training of (mean return of the last 100 episodes) / lambda
+    r_m = max over training of (mean return of the last ``window`` episodes) / lambda
 
     D_a = 0.1 if r_m <= 0.6;  0.25 if r_m <= 0.7;  0.55 if r_m <= 0.8;  1 otherwise
 
-Because ``r_m`` is a running maximum, the difficulty never goes down. ``lambda`` stands for
-the best return the reward allows; the seed's 450 belonged to its own reward weights. The
-default here, :data:`DEFAULT_LAMBDA`, is the best 100-episode mean return that
-:func:`~soccerzoo.envs.vsss.control.scripted_attacker` reaches with the default weights
-(measured by ``python -m soccerzoo.benchmark.scripted_returns``), so the top level is
-reached once a learner does at least 80% as well as the scripted attacker.
+Because ``r_m`` is a running maximum, the difficulty never goes down. Eq. 5's form is the
+seed's; its constants are SoccerZoo's, calibrated on SoccerZoo's reward
+(``python -m soccerzoo.benchmark.curriculum_calibration``, committed output in
+``benchmark/results/vsss_curriculum.json``):
+
+* ``lambda`` stands for full performance. The seed's 450 belonged to its own reward weights;
+  :data:`DEFAULT_LAMBDA` is the scripted attacker's mean return at the first level (0.1)
+  with the default weights, rounded to 10. A learner reaches the top level once its windowed
+  mean is 80% of the scripted attacker's, which it cannot do without scoring in most
+  episodes (a goal is worth 100 of the scripted attacker's 180).
+* ``window``: the seed averages 100 episodes. With 16 worlds, a learner's early episodes
+  last the full 1,200 steps, so a 100-episode window would first close after some 120k
+  frames, most of a 200k-frame budget, and always hold the learning ramp. SoccerZoo's
+  :data:`DEFAULT_WINDOW` of 20 episodes closes after about 25k frames at worst.
+
+With these, the scripted attacker reaches the top level when its first window closes (episode
+20) and a random or standing policy never leaves the first level (``tests/test_curriculum.py``
+and the calibration benchmark).
 
 Usage from any training loop::
 
@@ -34,16 +46,12 @@ from typing import Any
 
 from ..engine.validation import check_finite_number
 
-__all__ = ["Curriculum", "difficulty_for", "DEFAULT_LAMBDA", "LEVELS", "THRESHOLDS"]
+__all__ = ["Curriculum", "difficulty_for", "DEFAULT_LAMBDA", "DEFAULT_WINDOW", "LEVELS", "THRESHOLDS"]
 
 LEVELS = (0.1, 0.25, 0.55, 1.0)
 THRESHOLDS = (0.6, 0.7, 0.8)
-# Best 100-episode mean return of the scripted attacker with the default reward weights at
-# difficulty 0: 91.4 over 1,000 episodes (python -m soccerzoo.benchmark.scripted_returns,
-# seed 0), rounded to 90. Returns hardly depend on the difficulty (91-97 for the best
-# window at every level): rSoccer's move-to-ball term pays for every step spent chasing,
-# which longer episodes at higher difficulty make up for with fewer goals.
-DEFAULT_LAMBDA = 90.0
+DEFAULT_LAMBDA = 180.0  # the scripted attacker's mean return at difficulty 0.1, rounded (see the module docs)
+DEFAULT_WINDOW = 20  # episodes (the seed's 100 cannot close early enough in a 200k-frame budget)
 
 
 def difficulty_for(r_m: float, levels: tuple[float, ...] = LEVELS, thresholds: tuple[float, ...] = THRESHOLDS) -> float:
@@ -60,14 +68,14 @@ class Curriculum:
 
     Args:
         lam: lambda, the return that counts as full performance (> 0).
-        window: number of episodes averaged (the seed's 100).
+        window: number of episodes averaged (the seed's 100; SoccerZoo's 20, see the module docs).
         levels, thresholds: Eq. 5's difficulties and the r_m bounds between them
             (``len(levels) == len(thresholds) + 1``, both increasing, levels in [0, 1]).
         initial: difficulty until the first full window; the seed's minimum level by default.
     """
 
     lam: float = DEFAULT_LAMBDA
-    window: int = 100
+    window: int = DEFAULT_WINDOW
     levels: tuple[float, ...] = LEVELS
     thresholds: tuple[float, ...] = THRESHOLDS
     initial: float | None = None

@@ -1,4 +1,5 @@
-"""The attacker reward of the seed (Eqs. 1-4) with rSoccer's constants.
+"""The attacker reward of the seed (Eqs. 1-4) in rSoccer's form, weighted by
+:class:`~soccerzoo.envs.vsss.config.RewardWeights` (SoccerZoo's weights, in the seed's direction).
 
     R = W_b * R_p + W_m * M_r + W_e * E_r  (+ G_p on a goal, - G_p on a goal conceded)
 
@@ -10,7 +11,7 @@
   rad/s.
 
 The step kernel computes them (:func:`soccerzoo.envs.vsss.kernels.step_world`); this module
-names them. Unlike rSoccer, which pays only +-10 on the step of a goal, the goal step also carries the
+names them. Unlike rSoccer, which pays only +-G_p on the step of a goal, the goal step also carries the
 shaping terms, as Eq. 4 writes it; and the first step's gradient is measured from the start
 position instead of being 0.
 """

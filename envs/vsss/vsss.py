@@ -83,7 +83,10 @@ unknown or finished agent raise `ValueError`. Seeds are `None` or integers in 0.
 Per agent, the seed's Eqs. 1-4 with rSoccer's constants
 (:mod:`soccerzoo.envs.vsss.rewards`): `W_b` x ball-potential gradient (team frame) + `W_m` x
 move-to-ball + `W_e` x energy, + `G_p` on a goal of the agent's team and - `G_p` on a goal
-against it. Defaults (0.8, 0.2, 2e-4, 10) are rSoccer's. `infos[agent]` holds the four
+against it. Defaults (1.0, 0.2, 4e-4, 100) are SoccerZoo's, in the seed's direction: the seed
+raised the goal, ball-gradient and energy weights over rSoccer's (0.8, 0.2, 2e-4, 10,
+`RewardWeights.rsoccer()`) so that goals come first, and does not give its values
+(:class:`~soccerzoo.envs.vsss.config.RewardWeights` says why these). `infos[agent]` holds the four
 weighted terms of the step (`ball_potential`, `move`, `energy`, `goal`; they sum to the
 reward), `scored` (+1 the agent's team scored this step, -1 it conceded, 0 otherwise) and the
 episode's `difficulty`: floats only, the same keys at `reset` (terms 0) and at every step, so
@@ -136,7 +139,8 @@ vsss_v0.parallel_env(controlled=("blue_0",), difficulty=1.0, obs="egocentric",
 
 `max_cycles`: steps after which an episode is truncated.
 
-`reward_weights`: dict with any of `ball_potential`, `move`, `energy`, `goal` (non-negative).
+`reward_weights`: dict with any of `ball_potential`, `move`, `energy`, `goal` (non-negative),
+or a :class:`~soccerzoo.envs.vsss.config.RewardWeights` (`RewardWeights.rsoccer()` for rSoccer's).
 
 `render_mode`: `None`, `"rgb_array"` (an image of the field) or `"human"` (a window; needs
 pygame).
@@ -150,7 +154,10 @@ pygame).
 
 * v0: Initial release (SoccerZoo 0.1.0). Before the release the simulation moved to compiled
   kernels: the physics and rewards are unchanged, the random streams are new (per-world
-  Philox), and `batched_env` takes `num_threads` instead of the NumPy/torch `backend`.
+  Philox), and `batched_env` takes `num_threads` instead of the NumPy/torch `backend`. Then
+  the default reward weights moved from rSoccer's (0.8, 0.2, 2e-4, 10) to SoccerZoo's (1.0,
+  0.2, 4e-4, 100), and the curriculum's lambda and window from 90 and 100 episodes to 180
+  and 20 (:mod:`soccerzoo.envs.vsss.curriculum`).
 """
 
 from __future__ import annotations
