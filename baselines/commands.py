@@ -4,14 +4,19 @@
                     [--set SECTION.KEY=VALUE ...] [--seed N] [--steps N] [--device cpu|cuda]
                     [--out DIR] [--resume] [--print-config] [--no-progress]
                     [--logger csv|tensorboard|wandb|mlflow ...]
-    soccerzoo evaluate CHECKPOINT [--episodes N] [--opponent LEVEL] [--seed N] [--json] [--no-progress]
-    soccerzoo evaluate --policy random|scripted --env ENV [--env-arg KEY=VALUE ...] [--episodes N] ...
+    soccerzoo evaluate CHECKPOINT [--track TRACK] [--episodes N] [--opponent LEVEL] [--seed N] [--json]
+                       [--no-progress]
+    soccerzoo evaluate --policy random|scripted (--env ENV | --track TRACK) [--env-arg KEY=VALUE ...] ...
 
 ``train`` reads the shipped config of (ENV, ALGO) unless ``--config`` names another, applies
 the overrides (``--seed``, ``--steps`` and ``--device`` are shorthands for ``--set
 train.seed=...`` and so on) and trains into ``--out`` (default ``runs/<env>_<algo>_seed<N>``).
 ``evaluate`` plays held-out episodes (seeds from 1,000,000 unless ``--seed``) and prints the
-standard metrics.
+standard metrics, after a line on standard error naming the environment arguments it plays.
+A checkpoint plays what its run evaluated on (training's arguments with the curriculum's
+evaluation difficulty); ``--track`` plays the leaderboard track's evaluation arguments for
+the checkpoint's algorithm (or the reference policy) instead, with the standard suite's
+number of episodes unless ``--episodes``; ``--env-arg`` goes on top of either.
 """
 
 from __future__ import annotations
@@ -61,7 +66,12 @@ def add_parsers(commands: Any) -> None:
     evaluate.add_argument("--policy", choices=("random", "scripted"), help="a reference policy instead of a checkpoint")
     evaluate.add_argument("--env", choices=catalog.NAMES, help="with --policy: the environment")
     evaluate.add_argument("--env-arg", action="append", default=[], metavar="KEY=VALUE")
-    evaluate.add_argument("--episodes", type=int, default=10)
+    evaluate.add_argument(
+        "--track", help="play a leaderboard track's evaluation arguments (soccerzoo leaderboard tracks lists them)"
+    )
+    evaluate.add_argument(
+        "--episodes", type=int, default=None, help="episodes (default 10; with --track the standard suite's)"
+    )
     evaluate.add_argument("--opponent", help=f"{', '.join(OPPONENT_ENVS)}: the opponent's level ({OPPONENT_LEVELS})")
     evaluate.add_argument("--seed", type=int, default=1_000_000, help="seed of the first episode (held out)")
     evaluate.add_argument("--json", action="store_true", help="print the metrics as JSON")
@@ -133,27 +143,53 @@ def _evaluate(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     from .common.config import parse_env_args
     from .common.evaluation import evaluate, resolve_policy
 
-    if args.episodes < 1:
+    if args.episodes is not None and args.episodes < 1:
         parser.error("--episodes must be at least 1")
     if (args.checkpoint is None) == (args.policy is None):
         parser.error("evaluate takes a CHECKPOINT or --policy random|scripted (one of them)")
-    if args.policy is not None and args.env is None:
-        parser.error("--policy needs --env")
-    source = resolve_policy(args.env, checkpoint=args.checkpoint, policy=args.policy,
-                            env_args=parse_env_args(args.env_arg))  # fmt: skip
+    track = _track(args.track, parser) if args.track is not None else None
+    env = args.env if track is None or args.env is not None else track.env
+    if args.policy is not None and env is None:
+        parser.error("--policy needs --env or --track")
+    cli_args = parse_env_args(args.env_arg)
+    source = resolve_policy(env, checkpoint=args.checkpoint, policy=args.policy, env_args=cli_args)
     env_args = dict(source.env_args)
+    episodes = args.episodes or 10
+    if track is not None:
+        if track.env != source.env:
+            parser.error(f"--track {track.name} is a {track.env} track; the policy plays {source.env}")
+        method = source.method
+        env_args = {**track.env_args_for(method, evaluation=True), **cli_args}
+        episodes = args.episodes or _standard_episodes(track)
     if args.opponent is not None:
         if source.env not in OPPONENT_ENVS:
             parser.error(f"--opponent applies to {', '.join(OPPONENT_ENVS)} only")
         env_args["opponent"] = args.opponent
+    print(f"soccerzoo evaluate: {source.label}: {episodes} episodes of {source.env} with env args "
+          f"{json.dumps(env_args, sort_keys=True)}", file=sys.stderr)  # fmt: skip
     try:
-        metrics = evaluate(source.env, env_args, source.make_policy, episodes=args.episodes, seed=args.seed,
+        metrics = evaluate(source.env, env_args, source.make_policy, episodes=episodes, seed=args.seed,
                            progress=None if args.no_progress else f"evaluate {source.label}")  # fmt: skip
     except (TypeError, ValueError) as err:
         print(f"soccerzoo evaluate: error: {err}", file=sys.stderr)
         return 2
     print(json.dumps(metrics, indent=2) if args.json else _format(metrics, source.label))
     return 0
+
+
+def _track(name: str, parser: argparse.ArgumentParser) -> Any:
+    from soccerzoo.leaderboards.tracks import get_track
+
+    try:
+        return get_track(name)
+    except ValueError as err:
+        parser.error(str(err))
+
+
+def _standard_episodes(track: Any) -> int:
+    from soccerzoo.leaderboards.suites import get_suite
+
+    return get_suite("standard").episodes(track)
 
 
 def _format(metrics: dict[str, Any], title: str) -> str:

@@ -260,3 +260,48 @@ def test_evaluate_a_checkpoint_on_another_env_is_refused(tmp_path, capsys):
     checkpoint = str(out / "checkpoints" / "final.pt")
     assert main(["evaluate", checkpoint, "--env", "corner_kick", "--episodes", "1"]) == 2
     assert "trained on 'vsss'" in capsys.readouterr().err
+
+
+def test_a_curriculum_checkpoint_evaluates_where_its_run_evaluated_and_says_so(tmp_path, capsys):
+    """Training starts at difficulty 0 and evaluates at the curriculum's evaluation difficulty:
+    ``evaluate`` plays the latter by default, ``--track`` the track's, and names the arguments."""
+    out = tmp_path / "run"
+    argv = ["train", "--env", "vsss", "--algo", "td3", *TINY, "--set", "curriculum.enabled=true",
+            "--set", "curriculum.eval_difficulty=0.55", "--env-arg", "difficulty=0.0",
+            "--out", str(out), "--no-progress"]  # fmt: skip
+    assert main(argv) == 0
+    capsys.readouterr()
+    from soccerzoo.baselines.common.checkpoint import load_checkpoint
+
+    # the training curve: the windowed mean of finished episodes' returns (30-step episodes) and the difficulty
+    training = json.loads((out / "result.json").read_text())["training_curve"]
+    assert any("return_window_mean" in p for p in training) and all(p["difficulty"] == 0.1 for p in training)
+    checkpoint = str(out / "checkpoints" / "final.pt")
+    meta = load_checkpoint(checkpoint)["metadata"]
+    assert meta["env_args"]["difficulty"] == 0.0 and meta["eval_env_args"]["difficulty"] == 0.55
+    assert main(["evaluate", checkpoint, "--episodes", "1", "--json"]) == 0
+    captured = capsys.readouterr()
+    assert '"difficulty": 0.55' in captured.err and '"max_cycles": 30' in captured.err
+    assert json_out(captured.out)["episodes"] == 1
+    # a track: its evaluation arguments (difficulty 1, full-length episodes) and the standard suite's episodes,
+    # --env-arg on top
+    argv = ["evaluate", checkpoint, "--track", "vsss/attacker", "--env-arg", "max_cycles=5", "--json"]
+    assert main(argv) == 0
+    captured = capsys.readouterr()
+    assert '"difficulty": 1.0' in captured.err and '"max_cycles": 5' in captured.err
+    assert json_out(captured.out)["episodes"] == 50
+    # a track of another environment
+    assert main(["evaluate", checkpoint, "--track", "corner_kick/macro"]) == 2
+    assert "was trained on 'vsss', not 'corner_kick'" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["evaluate", "--policy", "random", "--env", "vsss", "--track", "corner_kick/macro"])
+    assert "is a corner_kick track" in capsys.readouterr().err
+
+
+def test_a_budget_that_makes_no_update_is_warned_about(tmp_path, capsys):
+    argv = ["train", "--env", "vsss", "--algo", "td3", *TINY, "--set", "train.init_random_frames=1000",
+            "--out", str(tmp_path / "run"), "--no-progress"]  # fmt: skip
+    with pytest.warns(UserWarning, match=r"budget of 128 steps makes no gradient update"):
+        assert main(argv) == 0
+    result = json.loads((tmp_path / "run" / "result.json").read_text())
+    assert result["updates"] == 0

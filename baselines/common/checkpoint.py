@@ -211,6 +211,10 @@ def _metadata_problem(meta: dict[str, Any]) -> str | None:
     problem = _env_args_problem(meta["env"], meta["env_args"])
     if problem is None and meta["config"].get("env_args", meta["env_args"]) != meta["env_args"]:
         return "metadata 'env_args' differ from its config's env_args"
+    if problem is None and "eval_env_args" in meta:  # optional: checkpoints before it was recorded lack it
+        if not isinstance(meta["eval_env_args"], dict):
+            return f"metadata 'eval_env_args' must be a table, got {type(meta['eval_env_args']).__name__}"
+        problem = _env_args_problem(meta["env"], meta["eval_env_args"])
     return problem
 
 

@@ -220,19 +220,23 @@ def reference_policy(name: str) -> Callable[[Any], Policy]:
 
 @dataclass(frozen=True)
 class PolicySource:
-    """A policy to play with: the environment (a baselines name), its arguments, ``make_policy``."""
+    """A policy to play with: the environment (a baselines name), its arguments, ``make_policy``,
+    and the method it is (a checkpoint's algorithm or the reference policy's name)."""
 
     env: str
     env_args: dict[str, Any]
     make_policy: Callable[[Any], Any]
     label: str
+    method: str
 
 
 def resolve_policy(
     env: str | None, *, checkpoint: str | None = None, policy: str | None = None, env_args: dict | None = None
 ) -> PolicySource:
-    """The policy of a checkpoint (its environment and arguments, ``env_args`` on top) or a
-    reference policy (``"random"``, ``"scripted"``) on ``env``, as ``soccerzoo evaluate`` builds them.
+    """The policy of a checkpoint or a reference policy (``"random"``, ``"scripted"``) on ``env``,
+    as ``soccerzoo evaluate`` builds them. A checkpoint plays the environment arguments its run
+    evaluated on (``eval_env_args`` in its metadata: training's, with the curriculum's
+    evaluation difficulty; checkpoints from before that record, training's), ``env_args`` on top.
 
     Raises ``ValueError`` naming what is missing or contradictory (and the baselines'
     ``CheckpointError`` for a checkpoint that cannot be loaded).
@@ -246,8 +250,10 @@ def resolve_policy(
         from .policy import load_policy
 
         loaded, meta = load_policy(checkpoint, env=env)  # env, if given, must be the checkpoint's
-        return PolicySource(meta["env"], {**meta["env_args"], **env_args}, lambda e: loaded,
-                            f"{Path(checkpoint).name} ({meta['config']['algo']} on {meta['env']})")  # fmt: skip
+        played = meta.get("eval_env_args", meta["env_args"])
+        return PolicySource(meta["env"], {**played, **env_args}, lambda e: loaded,
+                            f"{Path(checkpoint).name} ({meta['config']['algo']} on {meta['env']})",
+                            meta["config"]["algo"])  # fmt: skip
     policy = policy or "scripted"
     if env is None:
         raise ValueError(f"the {policy} policy needs an environment (--env {'|'.join(ENVS)})")
@@ -255,4 +261,4 @@ def resolve_policy(
         raise ValueError(f"env must be one of {list(ENVS)}, got {env!r}")
     if policy == "scripted":
         env_args = scripted_env_args(env, env_args)
-    return PolicySource(env, env_args, reference_policy(policy), f"{policy} policy on {env}")
+    return PolicySource(env, env_args, reference_policy(policy), f"{policy} policy on {env}", policy)

@@ -30,6 +30,8 @@ import os
 import platform
 import random
 import time
+import warnings
+from collections import deque
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -67,6 +69,11 @@ from .torchrl_env import GROUP, BatchedTorchRLEnv
 __all__ = ["Run", "Interrupted", "RESULT_VERSION", "ResumeError", "rng_state", "set_rng_state"]
 
 RESULT_VERSION = 1
+RETURN_WINDOW = 100  # training episodes in the logged moving average without a curriculum (the seed's Figs. 5-6)
+TRAINING_POINTS = 200  # at most this many points of the training curve in result.json
+# what the training curve keeps of a batch's scalars, under the names it keeps them by
+TRAINING_CURVE_KEYS = {"train/return_window_mean": "return_window_mean", "train/difficulty": "difficulty",
+                       "loss/alpha": "alpha", "loss/entropy": "entropy"}  # fmt: skip
 
 
 class Interrupted(RuntimeError):
@@ -151,6 +158,12 @@ class Run:
         self.log = RunLog(self.out, self.total_steps, resume_step=self.progress.steps, progress=progress,
                           loggers=loggers, label=f"train {config.algo} on {config.env}")  # fmt: skip
         self.curve: list[dict[str, Any]] = list(self.resume_state["curve"]) if self.resume_state else []
+        # the training curve: the windowed mean of training returns, the difficulty and the
+        # algorithm's own trajectories (SAC's temperature) at up to TRAINING_POINTS steps
+        saved = self.resume_state or {}
+        self.training_curve: list[dict[str, Any]] = list(saved.get("training_curve", []))
+        window = config.curriculum.window if config.curriculum.enabled else RETURN_WINDOW
+        self._recent_returns: deque[float] = deque(saved.get("recent_returns", []), maxlen=window)
         self.wall = float(self.resume_state["wall"]) if self.resume_state else 0.0  # training seconds so far
         self._clock: float | None = None  # when the running piece of training started
 
@@ -219,6 +232,7 @@ class Run:
         exploration schedules); ``policy`` is the deterministic policy evaluation plays.
         """
         train, progress = self.config.train, self.progress
+        self._warn_if_no_updates(buffer.batch_size)
         if self.resume_state is not None:
             self._load_resume(modules, buffer)
         self.start_clock()
@@ -252,6 +266,23 @@ class Run:
             collector.shutdown()
         return self.finish(policy, modules)
 
+    def _warn_if_no_updates(self, batch_size: int) -> None:
+        """Warn when the budget ends before the first update: the random frames that come
+        first fill it (``soccerzoo train --steps 3000`` with 10,000 random frames trains nothing)."""
+        train = self.config.train
+        batch = train.frames_per_batch
+        first_update = max(-(-train.init_random_frames // batch) * batch, -(-batch_size // batch) * batch, batch)
+        if self.total_steps < first_update or train.updates_per_batch < 1:
+            warnings.warn(
+                f"{self.config.algo} on {self.config.env}: the budget of {self.total_steps} steps makes no "
+                f"gradient update (updates start after {first_update} frames: train.init_random_frames="
+                f"{train.init_random_frames}, batch size {batch_size}, train.updates_per_batch="
+                f"{train.updates_per_batch}); the result is the untrained policy's. Raise train.steps or lower "
+                "train.init_random_frames.",
+                UserWarning,
+                stacklevel=3,
+            )
+
     # -- shared by every algorithm -------------------------------------------------------------
     def start_clock(self) -> None:
         """Training (this piece of it) starts: its seconds count into :attr:`elapsed`."""
@@ -276,6 +307,7 @@ class Run:
             scalars.update(self.evaluate(policy))
             while progress.next_eval <= progress.steps:  # an interval shorter than a batch: once per batch
                 progress.next_eval += train.eval_every or self.total_steps
+        self._record_training(scalars)
         if progress.batches % train.log_every == 0 or any(k.startswith("eval/") for k in scalars):
             self.log.log(progress.steps, scalars)
         else:
@@ -287,6 +319,21 @@ class Run:
         if self.stop_after is not None and progress.steps >= self.stop_after:
             raise Interrupted(f"stopped after {progress.steps} steps (stop_after)")
 
+    def _record_training(self, scalars: dict[str, float]) -> None:
+        """Add this batch to the training curve, at most every ``total_steps / TRAINING_POINTS`` steps."""
+        step = self.progress.steps
+        if self.training_curve and step - self.training_curve[-1]["step"] < self.total_steps // TRAINING_POINTS:
+            return
+        point: dict[str, Any] = {"step": step}
+        if self._recent_returns:
+            point["return_window_mean"] = float(np.mean(self._recent_returns))
+        if self.curriculum is not None:
+            point["difficulty"] = float(self.curriculum.difficulty)
+        point.update({name: float(scalars[key]) for key, name in TRAINING_CURVE_KEYS.items()
+                      if key in scalars and name not in point})  # fmt: skip
+        if len(point) > 1:
+            self.training_curve.append(point)
+
     def _episode_scalars(self, batch: Any) -> dict[str, float]:
         """Returns of the episodes that ended in ``batch``; feeds the curriculum."""
         done = batch.get(("next", "done")).reshape(-1)
@@ -294,7 +341,9 @@ class Run:
             return {}
         returns = batch.get(("next", GROUP, "episode_reward")).reshape(done.shape[0], -1)[done].mean(-1)
         values = [float(r) for r in returns]
-        scalars = {"train/episode_return": float(np.mean(values)), "train/episodes": len(values)}
+        self._recent_returns.extend(values)
+        scalars = {"train/episode_return": float(np.mean(values)), "train/episodes": len(values),
+                   "train/return_window_mean": float(np.mean(self._recent_returns))}  # fmt: skip
         if self.curriculum is not None:
             for value in values:
                 difficulty = self.curriculum.update(value)
@@ -308,14 +357,11 @@ class Run:
         With the progress bar on, the evaluation has its own labelled bar under training's (the
         final one stays; the periodic ones disappear when done)."""
         train = self.config.train
-        env_args = dict(self.config.env_args)
-        if self.curriculum is not None:
-            env_args["difficulty"] = self.config.curriculum.eval_difficulty
         policy.eval()
         try:
             metrics = evaluate(
                 self.config.env,
-                env_args,
+                self.eval_env_args,
                 lambda env: TorchPolicy(policy, self.spaces, self.device),
                 episodes=train.eval_episodes,
                 seed=train.eval_seed,
@@ -329,6 +375,15 @@ class Run:
         self.curve.append(entry)
         return {f"eval/{k}": v for k, v in metrics.items() if isinstance(v, (int, float)) and not isinstance(v, bool)}
 
+    @property
+    def eval_env_args(self) -> dict[str, Any]:
+        """The environment's arguments of the evaluation episodes: training's, with the
+        curriculum's evaluation difficulty where a curriculum runs."""
+        env_args = dict(self.config.env_args)
+        if self.config.curriculum.enabled:
+            env_args["difficulty"] = self.config.curriculum.eval_difficulty
+        return env_args
+
     def _evaluation_label(self, final: bool) -> str:
         what = "final evaluation" if final else f"evaluation at step {self.progress.steps}"
         return f"{what} ({plural(self.config.train.eval_episodes, 'held-out episode')})"
@@ -337,7 +392,8 @@ class Run:
         return {
             "env": self.config.env,
             "env_id": self.info.env_id,
-            "env_args": self.config.env_args,
+            "env_args": self.config.env_args,  # training's
+            "eval_env_args": self.eval_env_args,  # what the run's evaluations played (soccerzoo evaluate's default)
             "config": self.config.to_dict(),
             "spaces": self.spaces.to_dict(),
             "steps": self.progress.steps,
@@ -356,6 +412,8 @@ class Run:
             "rng": rng_state(),
             "curriculum": self.curriculum.state_dict() if self.curriculum is not None else None,
             "curve": list(self.curve),
+            "training_curve": list(self.training_curve),
+            "recent_returns": list(self._recent_returns),
             "wall": self.elapsed,  # with this piece's time so far: a resumed run keeps its whole wall time
             **loop_state,
         }
@@ -398,6 +456,7 @@ class Run:
             "config": self.config.to_dict(),
             "metrics": self.curve[-1],
             "learning_curve": self.curve,
+            "training_curve": self.training_curve,
             "wall_time_s": round(self.wall, 3),
             "hardware": {"machine": platform.machine(), "processor": cpu_model(),
                          "cpus": os.cpu_count(), "device": str(self.device), "threads": self.config.train.threads},
