@@ -9,6 +9,10 @@
   protocol's episodes) as a cross at the curve's end, and the ``random`` and ``scripted``
   references' table returns as dashed lines; a note says that the curves' evaluations use
   fewer episodes than the table's (:func:`curve_data` holds the numbers);
+* ``<track slug>-training.png`` (:func:`training_curves`), where a run has a training curve: per
+  trained method, the mean over seeds (min-max band) against environment steps of the moving
+  average of its training returns at the difficulty of the moment (the VSSS seed's Figures 5
+  and 6), and, where recorded, of the curriculum's difficulty and SAC's temperature alpha;
 * ``<track slug>-wdl.png`` (:func:`wdl_bars`), on match tracks: each method's wins, draws and
   losses as stacked fractions of its matches;
 * ``<track slug>-heatmap.png`` (:func:`heatmaps`), on match tracks with ball heat maps: the
@@ -37,7 +41,14 @@ from soccerzoo.envs.engine.atomic import atomic_write_bytes
 from .tables import curve_on_grid, planned_plots, plot_path, rank, summarise
 from .tracks import TRACKS, Track
 
-__all__ = ["curve_data", "learning_curves", "wdl_bars", "heatmaps", "write_plots"]
+__all__ = ["curve_data", "learning_curves", "training_curves", "wdl_bars", "heatmaps", "write_plots"]
+
+# the training curve's panels: (key in training_curve points, axis label)
+TRAINING_PANELS = (
+    ("return_window_mean", "training return\n(moving average)"),
+    ("difficulty", "curriculum difficulty"),
+    ("alpha", "SAC temperature alpha"),
+)
 
 _REFERENCE_STYLE = {"random": "0.45", "scripted": "black"}
 
@@ -172,6 +183,42 @@ def learning_curves(results_of_track: Sequence[dict[str, Any]], path: str | os.P
     return _save(fig, path)
 
 
+def training_curves(results_of_track: Sequence[dict[str, Any]], path: str | os.PathLike[str]) -> Path:
+    """Plot the track's training curves (see the module docstring) to the PNG ``path``: one panel
+    per recorded quantity, one line per trained method (mean over seeds, min-max band).
+
+    ``ValueError`` if the results are not of one track or no run has a training curve.
+    """
+    track = _one_track(results_of_track)
+    methods = {m: runs for m, runs in _by_method(results_of_track).items()
+               if any(r.get("training_curve") for r in runs)}  # fmt: skip
+    panels = [(key, label) for key, label in TRAINING_PANELS
+              if any(curve_on_grid(runs, key, "training_curve") is not None for runs in methods.values())]  # fmt: skip
+    if not panels:
+        raise ValueError(f"{track.name}: no run has a training curve")
+    fig = _figure(6.4, 1.2 + 2.0 * len(panels))
+    axes = np.atleast_1d(fig.subplots(len(panels), 1, sharex=True))
+    for ax, (key, label) in zip(axes, panels):
+        for method, runs in methods.items():
+            grid = curve_on_grid(runs, key, "training_curve")
+            if grid is None:
+                continue
+            steps, values = grid
+            n = values.shape[0]
+            (line,) = ax.plot(steps, values.mean(axis=0), label=f"{method} ({n} seed{'s' if n != 1 else ''})")
+            ax.fill_between(steps, values.min(axis=0), values.max(axis=0), color=line.get_color(), alpha=0.2,
+                            linewidth=0)  # fmt: skip
+        if key == "alpha":
+            ax.set_yscale("log")
+        ax.set_ylabel(label, fontsize=8)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8)
+    axes[0].set_title(f"{track.name}: training (mean over seeds, band min-max)", fontsize=9)
+    axes[-1].set_xlabel("environment steps")
+    fig.tight_layout()
+    return _save(fig, path)
+
+
 def wdl_bars(results_of_track: Sequence[dict[str, Any]], path: str | os.PathLike[str]) -> Path:
     """Plot each method's wins, draws and losses as stacked fractions of its matches (a match track) to ``path``.
 
@@ -247,7 +294,7 @@ def write_plots(results: Sequence[dict[str, Any]], out_dir: str | os.PathLike[st
     for r in results:
         grouped.setdefault(r["track"], []).append(r)
     written = []
-    draw = {"curves": learning_curves, "wdl": wdl_bars, "heatmap": heatmaps}
+    draw = {"curves": learning_curves, "training": training_curves, "wdl": wdl_bars, "heatmap": heatmaps}
     for name in sorted(grouped):
         runs = grouped[name]
         for kind in planned_plots(runs):  # the plots the track pages link

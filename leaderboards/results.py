@@ -19,6 +19,7 @@ A result file (``<out>/results/<track-slug>/<method>/seed<N>.json``) holds::
       "episode_returns": [...],               # one per evaluation episode
       "ball_heatmap": [[...], ...] | null,    # match tracks: share of ball samples per 2 m cell (15 x 10)
       "learning_curve": [{"step": 0, "return_mean": ..., ...}, ...],   # [] for reference policies
+      "training_curve": [{"step": 256, "return_window_mean": ..., "difficulty": ..., "alpha": ...}, ...],  # optional
       "env_steps": 200000,                    # environment steps of training (0 for references)
       "wall_time_s": 512.3,
       "hardware": {"machine": "x86_64", "processor": "...", "cpus": 2, "device": "cpu", "threads": 1},
@@ -133,7 +134,7 @@ REQUIRED = {
     "created": str,
 }
 MATCH_METRICS = ("wins", "draws", "losses", "goals_for_mean", "goals_against_mean", "goal_difference")
-OPTIONAL = {"commit": (str, type(None)), "ball_heatmap": (list, type(None))}
+OPTIONAL = {"commit": (str, type(None)), "ball_heatmap": (list, type(None)), "training_curve": list}
 PROTOCOL = {"env": str, "env_args": dict, "episodes": int, "eval_seed": int}
 SCHEMA_PATH = Path(__file__).with_name("result.schema.json")
 
@@ -233,6 +234,18 @@ def result_schema() -> dict[str, Any]:
                 "additionalProperties": value,
             },
             "description": "evaluations during training, steps in order within env_steps; [] for references",
+        },
+        "training_curve": {
+            "type": "array",
+            "items": {
+                "type": "object",
+                "required": ["step"],
+                "propertyNames": {"type": "string"},
+                "properties": {"step": {"type": "number", "minimum": 0}},
+                "additionalProperties": number,
+            },
+            "description": "training's own trajectories (the moving average of training returns, the "
+            "curriculum's difficulty, SAC's temperature), steps in order within env_steps; optional",
         },
         "env_steps": {**integer(0), "description": "environment steps of training (0 for references)"},
         "wall_time_s": {"type": "number", "minimum": 0},
@@ -365,6 +378,7 @@ def validate_result(data: Any, source: str = "<result>", *, protocol: dict[str, 
         raise fail("episode_returns", f"{len(returns)} returns for {episodes} episodes of the protocol")
     _check_metrics(data["metrics"], track, returns, fail)
     _check_curve(data["learning_curve"], data["env_steps"], kind, fail)
+    _check_curve(data.get("training_curve", []), data["env_steps"], kind, fail, "training_curve")
     heat = data.get("ball_heatmap")
     if heat is not None:
         if len({len(row) for row in heat}) != 1:  # the schema: a list of lists of non-negative numbers
@@ -539,14 +553,14 @@ def _check_metrics(metrics: dict[str, Any], track: Track, returns: list[float], 
         raise fail("metrics.score", f"must be the track's {track.score} ({track_score(track, metrics)})")
 
 
-def _check_curve(curve: list[Any], env_steps: int, kind: str, fail) -> None:
+def _check_curve(curve: list[Any], env_steps: int, kind: str, fail, name: str = "learning_curve") -> None:
     last = -1
-    for i, point in enumerate(curve):  # each an object with numbers step and return_mean: the schema's
+    for i, point in enumerate(curve):  # each an object with a number step: the schema's
         if point["step"] < last or point["step"] > env_steps:
-            raise fail(f"learning_curve[{i}].step", f"{point['step']} is not in order within 0..{env_steps}")
+            raise fail(f"{name}[{i}].step", f"{point['step']} is not in order within 0..{env_steps}")
         last = point["step"]
     if kind == "reference" and (curve or env_steps):
-        raise fail("learning_curve", "a reference policy is not trained: no curve, env_steps 0")
+        raise fail(name, "a reference policy is not trained: no curve, env_steps 0")
 
 
 def result_path(out: str | os.PathLike[str], track: str, method: str, seed: int) -> Path:

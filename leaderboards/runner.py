@@ -290,7 +290,9 @@ def _run_baseline(spec: RunSpec, progress: bool) -> dict[str, Any]:
     # training's own wall time (summed over resumed pieces) plus this final evaluation
     wall = float(trained["wall_time_s"]) + time.perf_counter() - evaluation_started
     steps = int(trained["steps"])
-    return _result(spec, trained["config"], protocol, evaluated, curve=curve, env_steps=steps, wall=wall)
+    result = _result(spec, trained["config"], protocol, evaluated, curve=curve, env_steps=steps, wall=wall)
+    result["training_curve"] = list(trained.get("training_curve", []))
+    return result
 
 
 def _same_config(run_dir: Path, config: Any) -> bool:

@@ -66,7 +66,7 @@ __all__ = [
 ]
 
 MISSING = "–"
-PLOT_KINDS = ("curves", "wdl", "heatmap")
+PLOT_KINDS = ("curves", "training", "wdl", "heatmap")
 _AGENT_RETURN = re.compile(r"return_(.+)_mean")  # fullmatch
 _MD_SPECIAL = re.compile(r"[\\`*_\[\]|<>&]")
 _MD_ENTITIES = {"<": "&lt;", ">": "&gt;", "&": "&amp;"}
@@ -227,8 +227,11 @@ def rank(methods: Mapping[str, MethodSummary]) -> list[MethodSummary]:
 # --------------------------------------------------------------------------------------------------------------------
 
 
-def curve_on_grid(runs: Sequence[dict[str, Any]], key: str = "return_mean") -> tuple[np.ndarray, np.ndarray] | None:
-    """The runs' ``learning_curve[*][key]`` interpolated on one step grid: ``(steps (G,), values (seeds, G))``.
+def curve_on_grid(
+    runs: Sequence[dict[str, Any]], key: str = "return_mean", curve: str = "learning_curve"
+) -> tuple[np.ndarray, np.ndarray] | None:
+    """The runs' ``<curve>[*][key]`` (``curve``: ``learning_curve``, the evaluations, or
+    ``training_curve``) interpolated on one step grid: ``(steps (G,), values (seeds, G))``.
 
     The grid is every step any run evaluated at, within the range all runs cover (no run is
     extrapolated). Points without a number for ``key`` are skipped, and so are runs without any;
@@ -237,7 +240,7 @@ def curve_on_grid(runs: Sequence[dict[str, Any]], key: str = "return_mean") -> t
     curves = []
     for r in runs:
         points: dict[float, float] = {}
-        for p in r["learning_curve"]:
+        for p in r.get(curve, []):
             value = p.get(key)
             if isinstance(value, (int, float)) and not isinstance(value, bool):
                 points[float(p["step"])] = float(value)  # a repeated step keeps its last value
@@ -257,7 +260,9 @@ def curve_on_grid(runs: Sequence[dict[str, Any]], key: str = "return_mean") -> t
 def planned_plots(results_of_track: Sequence[dict[str, Any]]) -> tuple[str, ...]:
     """The plots :func:`soccerzoo.leaderboards.plots.write_plots` draws for one track's results, in PLOT_KINDS order.
 
-    ``curves`` where a run has a learning curve; ``wdl`` on match tracks; ``heatmap`` on match
+    ``curves`` where a run has a learning curve; ``training`` where a run has a training curve
+    (the moving average of training returns, the curriculum's difficulty, SAC's temperature);
+    ``wdl`` on match tracks; ``heatmap`` on match
     tracks where a reference and a baseline have ball heat maps. The track pages link exactly
     these, so the links do not depend on whether the plots were written before or after the tables.
     """
@@ -268,6 +273,8 @@ def planned_plots(results_of_track: Sequence[dict[str, Any]]) -> tuple[str, ...]
     kinds = []
     if any(r["learning_curve"] for r in results_of_track):
         kinds.append("curves")
+    if any(r.get("training_curve") for r in results_of_track):
+        kinds.append("training")
     if track.kind == "match":
         kinds.append("wdl")
         heat = {r["kind"] for r in results_of_track if r.get("ball_heatmap") is not None}
@@ -277,7 +284,7 @@ def planned_plots(results_of_track: Sequence[dict[str, Any]]) -> tuple[str, ...]
 
 
 def plot_path(out_dir: str | os.PathLike[str], track: Track | str, kind: str) -> Path:
-    """``out_dir/plots/<track slug>-<kind>.png`` (kind: curves | wdl | heatmap)."""
+    """``out_dir/plots/<track slug>-<kind>.png`` (kind: curves | training | wdl | heatmap)."""
     if kind not in PLOT_KINDS:
         raise ValueError(f"unknown plot kind {kind!r}; kinds are {list(PLOT_KINDS)}")
     track = TRACKS[track] if isinstance(track, str) else track
@@ -745,7 +752,8 @@ def _track_page(
     if apart:
         lines += ["", *_apart_section(apart)[:-1]]
     plots = []
-    titles = {"curves": "Learning curves", "wdl": "Wins, draws and losses", "heatmap": "Ball position heat maps"}
+    titles = {"curves": "Learning curves", "training": "Training: returns, difficulty, temperature",
+              "wdl": "Wins, draws and losses", "heatmap": "Ball position heat maps"}  # fmt: skip
     # without matplotlib write_plots cannot draw anything, so link nothing rather than missing files
     drawable = importlib.util.find_spec("matplotlib") is not None
     for kind in planned_plots(runs) if drawable else ():

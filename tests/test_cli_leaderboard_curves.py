@@ -66,3 +66,19 @@ def test_plot_numbers_agree_with_the_table(smoke_board):
     assert f"({protocol} held-out episodes)" in data["note"]
     assert "evaluations during training" in data["note"]
     assert Path(out / "plots").is_dir() and any((out / "plots").glob("*curves.png"))
+
+
+def test_a_curriculum_run_records_its_training_curve_and_plots_it(tmp_path):
+    """The VSSS seed's Figures 5-6 (the moving average of training returns at the difficulty of
+    the moment) and SAC's temperature, from the result file to the training plot."""
+    code = main(["leaderboard", "--suite", "smoke", "--tracks", "vsss/attacker", "--algos", "sac",
+                 "--workers", "1", "--out", str(tmp_path), "--no-progress"])  # fmt: skip
+    assert code == 0
+    result = json.loads((tmp_path / "results" / "vsss-attacker" / "sac" / "seed0.json").read_text())
+    curve = result["training_curve"]
+    assert curve and [p["step"] for p in curve] == sorted(p["step"] for p in curve)
+    assert all(0 < p["step"] <= result["env_steps"] for p in curve)
+    assert {p["difficulty"] for p in curve} <= {0.1, 0.25, 0.55, 1.0}
+    assert any("alpha" in p for p in curve) and all(p["alpha"] > 0 for p in curve if "alpha" in p)
+    assert (tmp_path / "plots" / "vsss-attacker-training.png").stat().st_size > 0
+    assert "vsss-attacker-training.png" in (tmp_path / "vsss" / "attacker.md").read_text()
