@@ -278,9 +278,9 @@ def vsss_kernel_shares(num_worlds: int, seconds: float) -> list[dict[str, Any]]:
                 scratch[w, i, 7], scratch[w, i, 8] = kernels.builtin_wheels(robots, ball, world, fp, i, w)
 
     @njit
-    def physics(robots, ball, scratch, fp, ip):
+    def physics(robots, ball, world, scratch, fp, ip):
         for w in range(robots.shape[0]):
-            kernels.world_physics(robots, ball, scratch, fp, ip, w)
+            kernels.world_physics(robots, ball, world, scratch, fp, ip, w)
 
     @njit
     def observations(robots, ball, fp, ip, out):
@@ -306,7 +306,7 @@ def vsss_kernel_shares(num_worlds: int, seconds: float) -> list[dict[str, Any]]:
     whole = ns_per_world(sim.step_arrays, actions)
     parts = {
         "built-in team": ns_per_world(decisions, sim.robots, sim.ball, sim.world, sim.fp, sim.scratch),
-        "physics (2 sub-steps)": ns_per_world(physics, sim.robots, sim.ball, sim.scratch, sim.fp, sim.ip),
+        "physics (2 sub-steps)": ns_per_world(physics, sim.robots, sim.ball, sim.world, sim.scratch, sim.fp, sim.ip),
         "observations": ns_per_world(observations, sim.robots, sim.ball, sim.fp, sim.ip, out),
     }
     parts["rewards, episode ends, resets, call"] = max(whole - sum(parts.values()), 0.0)

@@ -13,6 +13,7 @@ import sys
 
 import numpy as np
 
+from soccerzoo.envs.vsss import kernels as K
 from soccerzoo.envs.vsss.config import VSSSConfig
 from soccerzoo.envs.vsss.simulation import VSSSSimulation
 
@@ -21,20 +22,32 @@ STEPS = 40
 AGENTS = ("blue_0", "yellow_1", "yellow_2")
 
 
+def chase(obs: np.ndarray, noise: np.ndarray) -> np.ndarray:
+    """Wheels that turn each agent toward the ball (egocentric bearing ``obs[..., 1]``, over pi)
+    while driving forward, plus ``noise``: agents that touch the ball, some of the time."""
+    turn = np.clip(3.0 * obs[..., 1], -1.0, 1.0)
+    return np.clip(np.stack([0.6 - turn, 0.6 + turn], axis=-1) + noise, -1.0, 1.0).astype(np.float32)
+
+
 def run(device: str = "cpu") -> dict[str, np.ndarray]:
-    """Every output of ``STEPS`` steps of ``WORLDS`` worlds (episodes of 25 steps restart on their own)."""
+    """Every output of ``STEPS`` steps of ``WORLDS`` worlds (episodes of 25 steps restart on their
+    own), the agents chasing the ball: ``touched`` is the step's ``O_TOUCHED`` column."""
     cfg = VSSSConfig(controlled=AGENTS, difficulty=1.0, max_cycles=25)
     sim = VSSSSimulation(cfg, WORLDS, autoreset=True, device=device)
     sim.seed(123)
-    trace = {"reset": np.asarray(sim.reset())}
-    actions = np.random.default_rng(0).uniform(-1, 1, (STEPS, WORLDS, len(AGENTS), 2)).astype(np.float32)
+    obs = np.asarray(sim.reset())
+    trace = {"reset": obs}
+    noise = np.random.default_rng(0).uniform(-0.4, 0.4, (STEPS, WORLDS, len(AGENTS), 2))
     outs, flags = [], []
     for t in range(STEPS):
-        out, flag, _ = sim.step_arrays(actions[t])
-        outs.append(np.asarray(out))
+        out, flag, _ = sim.step_arrays(chase(obs, noise[t]))
+        out = np.asarray(out)
+        obs = out[..., : sim.observation_size]
+        outs.append(out)
         flags.append(np.asarray(flag))
     trace["out"] = np.stack(outs)
     trace["flags"] = np.stack(flags)
+    trace["touched"] = trace["out"][..., int(sim.ip[K.I_REWARD_COLUMN]) + K.O_TOUCHED]
     trace["robots"] = np.asarray(sim.robots)
     trace["state"] = np.asarray(sim.global_state())
     return trace

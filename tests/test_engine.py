@@ -54,6 +54,7 @@ def test_the_cuda_kernels_on_the_simulator_give_the_cpu_result(tmp_path, compile
     pytest.importorskip("numba.cuda", reason="this Numba has no CUDA target (pip install 'soccerzoo[cuda]')")
     simulated = run_elsewhere(tmp_path, {"NUMBA_ENABLE_CUDASIM": "1"}, "cuda")
     assert simulated.pop("how").tolist() == [0, 1]
+    assert set(np.unique(compiled["touched"])) == {0.0, 1.0}  # touches of the ball, and their absence, compared
     assert_same_trace(compiled, simulated, atol=1e-9)
 
 

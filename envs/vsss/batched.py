@@ -12,6 +12,10 @@ Shapes, with A learning agents (``controlled``): observations ``(num_envs, A, D)
 ``(num_envs, A, 2)``, rewards ``(num_envs, A)``, terminated/truncated ``(num_envs,)``.
 ``info`` holds ``final_obs`` ``(num_envs, A, D)`` (the observation each world ended the step
 in, before any reset), ``goal`` ``(num_envs,)`` (+1 blue scored, -1 yellow scored, 0),
+``touched`` ``(num_envs, A)`` float32 (1 where the agent's robot has touched the ball in the
+episode, as of the end of the step: of the finished episode where a world is done, the new
+episode's from its first step on; SoccerZoo's evaluation counts a goal for an agent only where
+it is 1),
 ``reward_terms`` (each term ``(num_envs, A)``, as in the PettingZoo infos), and
 ``episode_return`` ``(num_envs, A)`` and ``episode_length`` ``(num_envs,)`` (int64) of the
 episode so far (of the finished episode where a world is done).
@@ -108,6 +112,7 @@ class VSSSBatchedEnv(BatchedEnvBase):
         info = {
             "final_obs": tensor(res.final_obs),
             "goal": tensor(res.goal),
+            "touched": tensor(res.touched),
             "reward_terms": {name: tensor(res.terms[..., k]) for k, name in enumerate(TERMS)},
             "episode_return": tensor(res.episode_return),
             "episode_length": tensor(res.episode_length),

@@ -14,8 +14,10 @@ The world arrays (batch first, see :mod:`soccerzoo.envs.engine.discs`):
 * ``robots`` ``(B, 6, 9)`` float64: x, y, vx, vy, heading cos, sin, angular velocity,
   wheel rim speeds (left, right), robots in :data:`~.config.ROBOT_NAMES` order;
 * ``ball`` ``(B, 4)`` float64: x, y, vx, vy;
-* ``world`` ``(B, 3)`` float64: ball potential after the last step, the episode's
-  difficulty, the difficulty the next episode starts with;
+* ``world`` ``(B, 4)`` float64: ball potential after the last step, the episode's
+  difficulty, the difficulty the next episode starts with, and the robots that have touched
+  the ball in the episode (a bitmask of robot indices, bit ``i`` for robot ``i``: exact in a
+  float64; see :func:`note_touches`);
 * ``steps`` ``(B,)`` int64, ``returns`` ``(B, A)`` float32 (the episode's return so far,
   summed in float32 as a training loop would), ``rng`` ``(B, 3)`` int64, the generators
   (:mod:`soccerzoo.envs.engine.rng`);
@@ -23,7 +25,8 @@ The world arrays (batch first, see :mod:`soccerzoo.envs.engine.discs`):
 
 A step writes three fresh arrays: ``out`` ``(B, A, C)`` float32 (each agent's observation,
 the observation the step ended on where worlds reset automatically, then reward, the four
-reward terms, the episode's return and the goal signal at the ``O_*`` columns), ``flags``
+reward terms, the episode's return, the goal signal and whether the agent's robot touched
+the ball in the episode at the ``O_*`` columns), ``flags``
 ``(B, 2)`` bool (terminated, truncated) and ``lengths`` ``(B,)`` int64.
 
 Constants come in two vectors built by :func:`~.simulation.kernel_parameters` (``fp``, float64,
@@ -53,6 +56,7 @@ from ..engine.discs import (
     SPIN,
     WL,
     WR,
+    _to_ball,
     confine_ball,
     confine_disc,
     diff_drive_motion,
@@ -71,8 +75,8 @@ N_BODIES = N_ROBOTS + 1  # the ball is body 6 of a start layout
 START_ATTEMPTS = 16
 
 # world[world, field]
-POTENTIAL, DIFFICULTY, NEXT_DIFFICULTY = range(3)
-WORLD_FIELDS = ("potential", "difficulty", "next_difficulty")
+POTENTIAL, DIFFICULTY, NEXT_DIFFICULTY, TOUCHED = range(4)
+WORLD_FIELDS = ("potential", "difficulty", "next_difficulty", "touched")
 # scratch[world, robot, field]
 _MOVE_X, _MOVE_Y, _X0, _Y0, _XS, _YS, _TURNED, _CMD_L, _CMD_R = range(9)
 SCRATCH_FIELDS = 9
@@ -98,9 +102,10 @@ N_FLOAT_PARAMETERS = F_FIXED + 3 * N_ROBOTS
 I_CONTROLLED = I_AGENTS + N_ROBOTS  # ip[I_AGENTS + a]: robot of agent a; ip[I_CONTROLLED + i]: 1 if robot i learns
 N_INT_PARAMETERS = I_CONTROLLED + N_ROBOTS
 # the step's float32 output out[world, agent, column]: the observation, the observation the step
-# ended on (automatic resets only), then these columns from ip[I_REWARD_COLUMN] on
-O_REWARD, O_TERMS, O_RETURN, O_GOAL = 0, 1, 5, 6
-N_OUTPUT_COLUMNS = 7
+# ended on (automatic resets only), then these columns from ip[I_REWARD_COLUMN] on; O_TOUCHED is 1 where
+# the agent's robot touched the ball in the episode, as of the end of the step (before any automatic reset)
+O_REWARD, O_TERMS, O_RETURN, O_GOAL, O_TOUCHED = 0, 1, 5, 6, 7
+N_OUTPUT_COLUMNS = 8
 # the step's flags[world, k]
 TERMINATED, TRUNCATED = 0, 1
 
@@ -244,8 +249,32 @@ def ball_potential(bx, by, fp):
 
 
 @register_jitable
-def world_physics(robots, ball, scratch, fp, ip, w):
-    """Advance world ``w`` by one control step with the wheel commands in ``scratch``.
+def note_touches(robots, ball, world, w, contact_distance):
+    """Add the robots of world ``w`` that touch its ball to the episode's ``world[w, TOUCHED]``.
+
+    A robot touches the ball where :func:`~soccerzoo.envs.engine.discs.push_ball` finds a
+    contact, so this runs just before it, on the same positions, with the same test.
+    """
+    touched = int(world[w, TOUCHED])
+    for i in range(N_ROBOTS):
+        bit = 1 << i
+        if touched & bit:  # already counted: no distance to measure
+            continue
+        if _to_ball(robots, w, i, ball[w, BX], ball[w, BY], contact_distance)[2] >= 0.0:
+            touched |= bit
+    world[w, TOUCHED] = float(touched)
+
+
+@register_jitable
+def touched_ball(world, w, robot):
+    """1.0 where ``robot`` of world ``w`` has touched the ball in the episode, else 0.0."""
+    return 1.0 if int(world[w, TOUCHED]) & (1 << robot) else 0.0
+
+
+@register_jitable
+def world_physics(robots, ball, world, scratch, fp, ip, w):
+    """Advance world ``w`` by one control step with the wheel commands in ``scratch``, noting
+    in ``world[w, TOUCHED]`` the robots that touch the ball in any sub-step.
 
     Returns the goal signal: +1 where the ball is in yellow's goal (blue scored), -1 in
     blue's, else 0.
@@ -286,6 +315,7 @@ def world_physics(robots, ball, scratch, fp, ip, w):
         ball[w, BY] += bvy * dt
         # contacts: robots kick the ball, the walls hold it; then robots separate from each
         # other, from the (now placed) ball and from the walls, in a few Jacobi passes
+        note_touches(robots, ball, world, w, fp[F_CONTACT])
         push_ball(robots, ball, w, n, fp[F_CONTACT], fp[F_BALL_SHARE], fp[F_RESTITUTION_ROBOT])
         bx, by, bvx, bvy = confine_ball(
             ball[w, BX], ball[w, BY], ball[w, BVX], ball[w, BVY], fp[F_BALL_RADIUS], fp[F_RESTITUTION_WALL],
@@ -510,7 +540,8 @@ def start_layout(robots, ball, scratch, rng, fp, ip, difficulty, w):
 
 @register_jitable
 def reset_world(robots, ball, world, steps, returns, rng, scratch, fp, ip, w):
-    """Start a new episode in world ``w`` at its next difficulty: everything at rest."""
+    """Start a new episode in world ``w`` at its next difficulty: everything at rest, no robot
+    has touched the ball."""
     difficulty = world[w, NEXT_DIFFICULTY]
     start_layout(robots, ball, scratch, rng, fp, ip, difficulty, w)
     for i in range(N_ROBOTS):
@@ -522,6 +553,7 @@ def reset_world(robots, ball, world, steps, returns, rng, scratch, fp, ip, w):
     ball[w, BVX] = 0.0
     ball[w, BVY] = 0.0
     world[w, DIFFICULTY] = difficulty
+    world[w, TOUCHED] = 0.0
     world[w, POTENTIAL] = ball_potential(ball[w, BX], ball[w, BY], fp)
     steps[w] = 0
     for a in range(returns.shape[1]):
@@ -545,7 +577,7 @@ def step_world(robots, ball, world, steps, returns, rng, scratch, fp, ip, action
         scratch[w, ip[I_AGENTS + a], _CMD_R] = wheel_command(actions[w, a, 1], fp)
 
     potential_before = world[w, POTENTIAL]
-    scored = world_physics(robots, ball, scratch, fp, ip, w)
+    scored = world_physics(robots, ball, world, scratch, fp, ip, w)
     potential = ball_potential(ball[w, BX], ball[w, BY], fp)
     world[w, POTENTIAL] = potential
     steps[w] += 1
@@ -576,6 +608,7 @@ def step_world(robots, ball, world, steps, returns, rng, scratch, fp, ip, action
         returns[w, a] = total
         out[w, a, c + O_RETURN] = total
         out[w, a, c + O_GOAL] = scored
+        out[w, a, c + O_TOUCHED] = touched_ball(world, w, i)
     flags[w, TERMINATED] = ended
     flags[w, TRUNCATED] = cut
     lengths[w] = steps[w]

@@ -37,6 +37,7 @@ class StepResult:
     reward: np.ndarray  # (B, A) float32
     terms: np.ndarray  # (B, A, 4) float32: weighted reward terms in TERMS order; they sum to reward
     goal: np.ndarray  # (B,) float32: +1 blue scored, -1 yellow scored, 0 none
+    touched: np.ndarray  # (B, A) float32: 1 where the agent's robot touched the ball this episode (the finished one's)
     terminated: np.ndarray  # (B,) bool
     truncated: np.ndarray  # (B,) bool
     episode_return: np.ndarray  # (B, A) float32: the episode's return so far (the finished one's where done)
@@ -51,6 +52,7 @@ class StepResult:
             reward=out[..., c + K.O_REWARD],
             terms=out[..., c + K.O_TERMS : c + K.O_TERMS + 4],
             goal=out[:, 0, c + K.O_GOAL],
+            touched=out[..., c + K.O_TOUCHED],
             terminated=flags[:, K.TERMINATED],
             truncated=flags[:, K.TRUNCATED],
             episode_return=out[..., c + K.O_RETURN],

@@ -85,9 +85,12 @@ Per agent, the seed's Eqs. 1-4 with rSoccer's constants
 move-to-ball + `W_e` x energy, + `G_p` on a goal of the agent's team and - `G_p` on a goal
 against it. Defaults (0.8, 0.2, 2e-4, 10) are rSoccer's. `infos[agent]` holds the four
 weighted terms of the step (`ball_potential`, `move`, `energy`, `goal`; they sum to the
-reward), `scored` (+1 the agent's team scored this step, -1 it conceded, 0 otherwise) and the
-episode's `difficulty`: floats only, the same keys at `reset` (terms 0) and at every step, so
-that clients which build specs from the first infos (TorchRL's `PettingZooWrapper`) work.
+reward), `scored` (+1 the agent's team scored this step, -1 it conceded, 0 otherwise),
+`touched` (1 once the agent's robot has touched the ball in the episode, in any physics
+sub-step, else 0: SoccerZoo's evaluation counts a goal as the agent's success only where it is
+1, since built-in teammates score too) and the episode's `difficulty`: floats only, the same
+keys at `reset` (terms and `touched` 0) and at every step, so that clients which build specs
+from the first infos (TorchRL's `PettingZooWrapper`) work.
 `env.details` holds the same (the other environments put their non-numeric details there).
 
 ### Seeding
@@ -172,7 +175,7 @@ __all__ = ["VSSSParallelEnv", "parallel_env", "raw_env", "env", "make_config", "
 
 RENDER_FPS = 40  # one frame per 25 ms control step
 # infos hold the same keys at reset and at every step (TorchRL's PettingZooWrapper builds its specs from reset's)
-_NO_REWARD_TERMS = {"ball_potential": 0.0, "move": 0.0, "energy": 0.0, "goal": 0.0, "scored": 0.0}
+_NO_REWARD_TERMS = {"ball_potential": 0.0, "move": 0.0, "energy": 0.0, "goal": 0.0, "scored": 0.0, "touched": 0.0}
 
 
 def make_config(
@@ -300,10 +303,10 @@ class VSSSParallelEnv(SoccerParallelEnv):
         observations, rewards, infos = {}, {}, {}
         for i, a in enumerate(agents):
             observations[a] = out[0, i, :size]
-            reward, ball, move, energy, goal, _, scored = out[0, i, c:].tolist()  # the kernels' O_* columns
+            reward, ball, move, energy, goal, _, scored, touched = out[0, i, c:].tolist()  # the kernels' O_* columns
             rewards[a] = reward
             infos[a] = {"difficulty": difficulty, "ball_potential": ball, "move": move, "energy": energy,
-                        "goal": goal, "scored": scored * self._team_sign[i]}  # fmt: skip
+                        "goal": goal, "scored": scored * self._team_sign[i], "touched": touched}  # fmt: skip
         self._infos = infos
         terminations = dict.fromkeys(agents, terminated)
         truncations = dict.fromkeys(agents, truncated)

@@ -41,7 +41,8 @@ class VSSSState:
 
     ROBOT_FIELDS = ROBOT_FIELDS  # (6, B): x, y, vx, vy, heading cos, sin, angular velocity, wheel rim speeds
     BALL_FIELDS = BALL_FIELDS  # (B,): ball x, y, vx, vy
-    # (B,): ball potential in blue's frame, the episode's difficulty, the next episode's
+    # (B,): ball potential in blue's frame, the episode's difficulty, the next episode's, the robots
+    # that touched the ball in the episode (a bitmask: bit i for robot i)
     WORLD_FIELDS = WORLD_FIELDS
     FIELDS = (*ROBOT_FIELDS, *BALL_FIELDS, *WORLD_FIELDS, "steps")
 
