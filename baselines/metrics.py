@@ -12,9 +12,12 @@ flat, JSON-serialisable ``dict``:
   run, it is defined for a single episode (0.0), and it matches ``numpy.std``'s default.
 * ``length_mean``: mean episode length in steps.
 * ``success_rate``: ``#success / #episodes that define success`` (``None`` if no record defines it).
-* ``time_to_goal_mean``: mean simulated seconds to the first goal, over the episodes that scored only (``None`` if
-  none did). Episodes without a goal are left out rather than counted as the time limit, so read it next to
-  ``success_rate``.
+* ``team_goal_rate``: ``#team_goal / #episodes that define team_goal`` (``None`` if no record defines it): how often
+  the learner's team scored, whoever scored. Where built-in teammates score too (VSSS) it is at least
+  ``success_rate``, and the gap is the goals that the learners had no part in.
+* ``time_to_goal_mean``: mean ``time_to_goal`` (simulated seconds to the first goal; for VSSS to a goal that counts
+  as success only), over the episodes that have one only (``None`` if none do). Episodes without one are left out
+  rather than counted as the time limit, so read it next to ``success_rate``.
 * For matches (records with ``goals_for``/``goals_against``): ``wins``, ``draws``, ``losses`` (goals for >, ==, <
   goals against) and ``goals_for_mean``, ``goals_against_mean``, over the match records only.
 
@@ -105,8 +108,10 @@ class EpisodeRecord:
     """What one episode produced.
 
     ``success`` is whether the goal was scored / the task succeeded (``None`` where that is undefined, e.g. a full
-    match). ``time_to_goal`` is simulated seconds to the first goal (``None`` if there was none). ``goals_for`` and
-    ``goals_against`` are set, both of them, for matches only. ``extra`` carries any further per-episode numbers.
+    match). ``team_goal`` is whether the learners' team scored, whoever scored (``None`` where the environment does
+    not tell it apart from ``success``). ``time_to_goal`` is simulated seconds to the first goal (``None`` if there
+    was none, or where the record's environment counts only a successful goal). ``goals_for`` and ``goals_against``
+    are set, both of them, for matches only. ``extra`` carries any further per-episode numbers.
     """
 
     ret: float
@@ -116,6 +121,7 @@ class EpisodeRecord:
     goals_for: int | None = None
     goals_against: int | None = None
     extra: dict[str, float] = field(default_factory=dict)
+    team_goal: bool | None = None  # last, so that records made with positional arguments keep their meaning
 
     def __post_init__(self) -> None:
         # Validate here, once, so that a bad record fails where it is made rather than inside a summary later.
@@ -123,8 +129,10 @@ class EpisodeRecord:
             raise ValueError(f"EpisodeRecord.ret must be a finite number, got {self.ret!r}")
         if not _is_int(self.length) or self.length < 0:
             raise ValueError(f"EpisodeRecord.length must be a non-negative int, got {self.length!r}")
-        if self.success is not None and not isinstance(self.success, bool | np.bool_):
-            raise ValueError(f"EpisodeRecord.success must be a bool or None, got {self.success!r}")
+        for name in ("success", "team_goal"):
+            value = getattr(self, name)
+            if value is not None and not isinstance(value, bool | np.bool_):
+                raise ValueError(f"EpisodeRecord.{name} must be a bool or None, got {value!r}")
         if self.time_to_goal is not None and (
             not _is_real(self.time_to_goal) or not math.isfinite(self.time_to_goal) or self.time_to_goal < 0
         ):
@@ -150,8 +158,8 @@ def summarise_episodes(
     """Reduce episode records to a flat dict of plain Python numbers (see the module docstring for each key).
 
     Keys: ``episodes``, ``return_mean``, ``return_std`` (population, ddof=0), ``return_min``, ``return_max``,
-    ``length_mean``, ``success_rate``, ``time_to_goal_mean``; with any match record also ``wins``, ``draws``,
-    ``losses``, ``goals_for_mean``, ``goals_against_mean``; and ``final_difficulty`` when given.
+    ``length_mean``, ``success_rate``, ``team_goal_rate``, ``time_to_goal_mean``; with any match record also
+    ``wins``, ``draws``, ``losses``, ``goals_for_mean``, ``goals_against_mean``; and ``final_difficulty`` when given.
     """
     records = list(records)
     if not records:
@@ -174,8 +182,10 @@ def summarise_episodes(
     # Success is averaged over the records that define it only; None means "not applicable", not "failed".
     defined = [bool(r.success) for r in records if r.success is not None]
     summary["success_rate"] = float(np.mean(defined)) if defined else None
+    team_goals = [bool(r.team_goal) for r in records if r.team_goal is not None]
+    summary["team_goal_rate"] = float(np.mean(team_goals)) if team_goals else None
 
-    # Over scoring episodes only: an episode without a goal has no time to goal (not the time limit).
+    # Over the episodes with a time to goal only: one without has none (not the time limit).
     times = [float(r.time_to_goal) for r in records if r.time_to_goal is not None]
     summary["time_to_goal_mean"] = float(np.mean(times)) if times else None
 

@@ -50,10 +50,22 @@ def test_summarise_matches_by_hand():
 def test_summarise_without_goals_or_success():
     records = [EpisodeRecord(ret=2.0, length=5), EpisodeRecord(ret=4.0, length=7, extra={"energy": 1.5})]
     s = m.summarise_episodes(records)
-    assert s["success_rate"] is None and s["time_to_goal_mean"] is None
+    assert s["success_rate"] is None and s["team_goal_rate"] is None and s["time_to_goal_mean"] is None
     assert s["return_std"] == pytest.approx(1.0)  # deviations -1, 1 -> population variance 1
     assert s["length_mean"] == pytest.approx(6.0)
     assert not {"wins", "draws", "losses", "goals_for_mean", "goals_against_mean", "final_difficulty"} & set(s)
+
+
+def test_team_goal_rate_over_the_records_that_define_it():
+    records = [
+        EpisodeRecord(ret=0.0, length=1, success=True, team_goal=True, time_to_goal=1.0),
+        EpisodeRecord(ret=0.0, length=1, success=False, team_goal=True),  # teammates scored alone
+        EpisodeRecord(ret=0.0, length=1, success=False, team_goal=False),
+        EpisodeRecord(ret=0.0, length=1, success=False),  # no team goal defined: left out
+    ]
+    s = m.summarise_episodes(records)
+    assert s["team_goal_rate"] == pytest.approx(2 / 3) and s["success_rate"] == pytest.approx(1 / 4)
+    assert m.summarise_episodes(MATCHES)["team_goal_rate"] is None
 
 
 def test_summarise_single_episode_and_generator():
@@ -417,6 +429,7 @@ def test_bad_statistic():
         ({"ret": 0.0, "length": -1}, "length must be a non-negative int"),
         ({"ret": 0.0, "length": 1.5}, "length must be a non-negative int"),
         ({"ret": 0.0, "length": 1, "success": 1}, "success must be a bool or None"),
+        ({"ret": 0.0, "length": 1, "team_goal": 1.0}, "team_goal must be a bool or None"),
         ({"ret": 0.0, "length": 1, "time_to_goal": -1.0}, "time_to_goal must be a finite number >= 0"),
         ({"ret": 0.0, "length": 1, "time_to_goal": float("inf")}, "time_to_goal must be a finite number >= 0"),
         ({"ret": 0.0, "length": 1, "goals_for": 1}, "must both be set"),

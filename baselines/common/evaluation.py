@@ -8,12 +8,18 @@ default).
 
 What an episode's record holds (:class:`~soccerzoo.baselines.metrics.EpisodeRecord`):
 
-| env | return | success | time to goal | goals |
-|---|---|---|---|---|
-| vsss | mean over learning robots | their team scored | s to that goal | |
-| corner_kick | kicker + crosser (each also in `extra`) | a goal | s from the start | |
-| full_match players | mean over learning players | won the match | s to the first goal for | for, against |
-| full_match setplay | the selector's | won the match | | for, against |
+| env | return | success | team goal | time to goal | goals |
+|---|---|---|---|---|---|
+| vsss | mean over learning robots | their team scored, one of them touched the ball | their team scored | s to it | |
+| corner_kick | kicker + crosser (each also in `extra`) | a goal | | s from the start | |
+| full_match players | mean over learning players | won the match | | s to the first goal for | for, against |
+| full_match setplay | the selector's | won the match | | | for, against |
+
+A VSSS goal is a success only where a learning robot of the scoring team touched the ball in
+the episode (``infos[agent]["touched"]``): built-in teammates score on their own, so a policy
+that does nothing would otherwise "succeed" on some seeds. The team's goals, whoever scored
+them, are ``team_goal`` (summarised as ``team_goal_rate``); ``time_to_goal`` is kept for the
+successes only, so that ``time_to_goal_mean`` describes the learners' goals.
 """
 
 from __future__ import annotations
@@ -167,7 +173,12 @@ def _record(
         )
     mean_return = float(np.mean([returns[a] for a in agents]))
     if kind == "attacker":
-        return EpisodeRecord(ret=mean_return, length=steps, success=goal_time is not None, time_to_goal=goal_time)
+        team_goal = goal_time is not None
+        # the goal ended the episode, so the last infos are the goal's: the scoring team's learners
+        # have "scored" > 0, and "touched" covers the whole episode
+        success = team_goal and any(infos[a]["scored"] > 0 and infos[a]["touched"] > 0 for a in agents)
+        return EpisodeRecord(ret=mean_return, length=steps, success=success, team_goal=team_goal,
+                             time_to_goal=goal_time if success else None)  # fmt: skip
     ours, theirs = first.get("score", (0, 0))
     if keep_ball_positions and "match" in first:
         extra["ball_positions"] = first["match"]["ball_positions"]
