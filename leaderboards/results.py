@@ -13,7 +13,7 @@ A result file (``<out>/results/<track-slug>/<method>/seed<N>.json``) holds::
       "config": {...},                        # baseline: the resolved run config; reference: {"policy": ...}
       "protocol": {"env": "vsss", "env_args": {...}, "episodes": 50, "eval_seed": 1000000},
       "metrics": {"episodes": 50, "return_mean": ..., "return_std": ..., "success_rate": ...,
-                  "time_to_goal_mean": ..., "score": ...,         # score: the track's ranking metric
+                  "team_goal_rate": ..., "time_to_goal_mean": ..., "score": ...,  # score: the track's ranking metric
                   "wins": ..., "draws": ..., "losses": ..., "goals_for_mean": ..., "goals_against_mean": ...,
                   "goal_difference": ..., "final_difficulty": ..., "return_<agent>_mean": ...},
       "episode_returns": [...],               # one per evaluation episode
@@ -212,6 +212,7 @@ def result_schema() -> dict[str, Any]:
             "properties": {
                 "episodes": integer(1),
                 "success_rate": {**value, "minimum": 0, "maximum": 1},
+                "team_goal_rate": {**value, "minimum": 0, "maximum": 1},  # VSSS: the team scored, whoever did
             },
             "additionalProperties": value,
             "description": "score is the track's ranking metric; match tracks also have " + ", ".join(MATCH_METRICS),

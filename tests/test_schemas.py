@@ -313,6 +313,7 @@ RESULT_CASES = {
     "metric name": (lambda d: d["metrics"].update({"Bad-Name": 1.0}), "metrics", "is not a metric name"),
     "metric string": (lambda d: d["metrics"].update(return_min="x"), "metrics.return_min", "int or float or None"),
     "success rate": (lambda d: d["metrics"].update(success_rate=1.5), "metrics.success_rate", "within [0, 1]"),
+    "team goal rate": (lambda d: d["metrics"].update(team_goal_rate=-0.1), "metrics.team_goal_rate", "within [0, 1]"),
     "track": (lambda d: d.update(track="vsss/keeper"), "track", "unknown track"),
     "suite": (lambda d: d.update(suite="huge"), "suite", "must be one of"),
     "version": (lambda d: d.update(version=2), "version", "reads version 1"),
