@@ -3,6 +3,9 @@ evaluation's success, which counts a goal only where a learner of the scoring te
 
 from __future__ import annotations
 
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 import torch
@@ -11,6 +14,9 @@ from soccerzoo.baselines.common.evaluation import _record, run_episodes
 from soccerzoo.baselines.metrics import summarise_episodes
 from soccerzoo.envs import vsss_v0
 from soccerzoo.leaderboards.tracks import EVAL_SEED
+
+sys.path.insert(0, str(Path(__file__).parent))
+from engine_episode import chase  # noqa: E402
 
 AGENTS = ("blue_0", "blue_2", "yellow_1")
 FORWARD = np.ones(2, np.float32)
@@ -82,14 +88,6 @@ def test_touched_is_0_again_in_the_next_episode():
     assert not batch.step(torch.zeros(4, 1, 2))[4]["touched"].any()
 
 
-def chase(obs: np.ndarray, gen: np.random.Generator) -> np.ndarray:
-    """Wheels that turn each robot toward the ball (egocentric bearing ``obs[..., 1]``, over pi)
-    while driving forward, with noise: robots that touch the ball, and not always."""
-    turn = np.clip(3.0 * obs[..., 1], -1.0, 1.0)
-    wheels = np.stack([0.6 - turn, 0.6 + turn], axis=-1) + gen.uniform(-0.4, 0.4, obs.shape[:-1] + (2,))
-    return np.clip(wheels, -1.0, 1.0).astype(np.float32)
-
-
 @pytest.mark.parametrize("world", [0, 3])
 def test_world_i_of_a_batch_and_the_parallel_env_agree_on_touched(world):
     num, seed = 5, 41
@@ -100,7 +98,7 @@ def test_world_i_of_a_batch_and_the_parallel_env_agree_on_touched(world):
     gen = np.random.default_rng(4)
     seen = set()
     for _ in range(240):
-        act = chase(obs, gen)
+        act = chase(obs, gen.uniform(-0.4, 0.4, (num, 3, 2)))  # touches, and not always
         obs, _, _, _, info_b = batch.step(torch.as_tensor(act))
         obs = obs.numpy()
         infos = single.step(dict(zip(AGENTS, act[world])))[4]
