@@ -26,8 +26,8 @@ The world arrays (batch first, see :mod:`soccerzoo.envs.engine.discs`):
 A step writes three fresh arrays: ``out`` ``(B, A, C)`` float32 (each agent's observation,
 the observation the step ended on where worlds reset automatically, then reward, the four
 reward terms, the episode's return, the goal signal and whether the agent's robot touched
-the ball in the episode at the ``O_*`` columns), ``flags``
-``(B, 2)`` bool (terminated, truncated) and ``lengths`` ``(B,)`` int64.
+the ball in the episode at the ``O_*`` columns), ``flags`` ``(B, 2)`` bool (terminated,
+truncated) and ``lengths`` ``(B,)`` int64.
 
 Constants come in two vectors built by :func:`~.simulation.kernel_parameters` (``fp``, float64,
 indexed by the ``F_*`` names; ``ip``, int64, by the ``I_*`` names), so that one compiled
@@ -253,7 +253,8 @@ def note_touches(robots, ball, world, w, contact_distance):
     """Add the robots of world ``w`` that touch its ball to the episode's ``world[w, TOUCHED]``.
 
     A robot touches the ball where :func:`~soccerzoo.envs.engine.discs.push_ball` finds a
-    contact, so this runs just before it, on the same positions, with the same test.
+    contact, so this runs just before it, on the same positions, with the same test: a contact
+    whichever of the two moved (a ball rolling into a robot that stands still touches it too).
     """
     touched = int(world[w, TOUCHED])
     for i in range(N_ROBOTS):

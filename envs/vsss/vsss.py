@@ -86,11 +86,12 @@ move-to-ball + `W_e` x energy, + `G_p` on a goal of the agent's team and - `G_p`
 against it. Defaults (0.8, 0.2, 2e-4, 10) are rSoccer's. `infos[agent]` holds the four
 weighted terms of the step (`ball_potential`, `move`, `energy`, `goal`; they sum to the
 reward), `scored` (+1 the agent's team scored this step, -1 it conceded, 0 otherwise),
-`touched` (1 once the agent's robot has touched the ball in the episode, in any physics
-sub-step, else 0: SoccerZoo's evaluation counts a goal as the agent's success only where it is
-1, since built-in teammates score too) and the episode's `difficulty`: floats only, the same
-keys at `reset` (terms and `touched` 0) and at every step, so that clients which build specs
-from the first infos (TorchRL's `PettingZooWrapper`) work.
+`touched` (1 once the agent's robot has been in contact with the ball in the episode, in any
+physics sub-step and whichever of the two moved, else 0: SoccerZoo's evaluation counts a goal
+as the agent's success only where it is 1, since built-in teammates score too) and the
+episode's `difficulty`: floats only, the same keys at `reset` (terms and `touched` 0) and at
+every step, so that clients which build specs from the first infos (TorchRL's
+`PettingZooWrapper`) work.
 `env.details` holds the same (the other environments put their non-numeric details there).
 
 ### Seeding
