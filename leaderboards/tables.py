@@ -117,6 +117,7 @@ class MethodSummary:
     agent_returns: Mapping[str, float]
     normalised_scores: tuple[float, ...] | None = None
     normalised_iqm: Interval | None = None
+    team_goal_rate: float | None = None  # VSSS: the learner's team scored, touched or not (success needs a touch)
 
 
 def _iqm_ci(scores: Sequence[float]) -> Interval:
@@ -195,6 +196,7 @@ def _summarise_method(track: Track, method: str, runs: list[dict[str, Any]]) -> 
         env_steps=float(np.mean([r["env_steps"] for r in runs])),
         wall_time_s=float(np.mean([r["wall_time_s"] for r in runs])),
         agent_returns=agent_returns,
+        team_goal_rate=_mean_of([m.get("team_goal_rate") for m in metrics]),
     )
 
 
@@ -799,6 +801,73 @@ VSSS_CLAIMS = (
 )
 
 
+# Where SoccerZoo's experiments choose what the seeds do not say, or differ from what they say:
+# (what, the seed, SoccerZoo, where it is documented)
+SOCCERZOO_CHOICES = (
+    (
+        "set plays",
+        "382 human demonstrations collected with RoboViz and SPlanner over four months (seed 000, 3.1)",
+        "a synthetic library from a generator (situations, roles and steps drawn from rules), organised by the "
+        "seed's two-level fuzzy clustering",
+        "`soccerzoo.envs.full_match.setplays`",
+    ),
+    (
+        "DQN for set-play selection",
+        "no hyperparameters given (seed 000)",
+        "learning rate 1e-3, batch 64, replay 10,000, discount 0 (one set play per episode), double DQN, "
+        "128-128 network; Eq. 2's dx scaled by 0.2",
+        "`configs/full_match_setplay_dqn.toml`",
+    ),
+    (
+        "the opponents",
+        "WITS-FC, ITAndroids and magmaOffenburg in the RoboCup 3D simulator",
+        "SoccerZoo's weak, medium and strong built-in teams, calibrated to the seed's Table 1",
+        "`benchmark/results/full_match_levels.json`",
+    ),
+    (
+        "corner-kick posts bonus K",
+        "a K, positive for a goal and negative otherwise, value not given (seed 001, 3.1.5.1)",
+        "K = 0.5",
+        "`soccerzoo.envs.corner_kick` (`post_reward`)",
+    ),
+    (
+        "VSSS reward weights",
+        "raised over rSoccer's for the goal, the ball gradient and the energy; values lost "
+        "(seed 003, Table III is missing)",
+        "goal 100, ball gradient 1.0, energy 4e-4, move 0.2 (rSoccer 10, 0.8, 2e-4, 0.2)",
+        "`soccerzoo.envs.vsss.config.RewardWeights`",
+    ),
+    (
+        "VSSS curriculum constants",
+        "lambda 450 (its reward's maximum), a 100-episode window (seed 003, Eq. 5)",
+        "lambda 180 (the scripted attacker's mean return at the first level), a 20-episode window",
+        "`soccerzoo.envs.vsss.curriculum`, `benchmark/results/vsss_curriculum.json`",
+    ),
+    (
+        "SAC's temperature",
+        "not given (seed 003, Table II gives one learning rate)",
+        "alpha_init 1, alpha_lr 3e-4, target entropy -|A| (SAC's standard values)",
+        "`soccerzoo.baselines.sac`",
+    ),
+    (
+        "training budgets",
+        "not given (seed 003 plots its curves against training steps and prints no budget)",
+        "the suite's budgets (`soccerzoo.leaderboards.suites`)",
+        "`leaderboards/README.md`",
+    ),
+)
+
+
+def _choices_section() -> list[str]:
+    rows = [[what, seed, ours, where] for what, seed, ours, where in SOCCERZOO_CHOICES]
+    return [
+        "## SoccerZoo's choices where the seeds are silent or differ",
+        "",
+        *_table(["what", "the seed", "SoccerZoo", "where"], rows),
+        "",
+    ]
+
+
 def _by_track_method(results: Sequence[dict[str, Any]]) -> dict[str, dict[str, list[dict[str, Any]]]]:
     grouped: dict[str, dict[str, list[dict[str, Any]]]] = {}
     for data in sorted(results, key=lambda d: (d["track"], d["method"], d["seed"])):
@@ -849,6 +918,7 @@ def write_seeds_table(
     lines += _setplay_section(summaries, smoke)
     lines += _corner_section(summaries, runs, smoke)
     lines += _vsss_section(summaries, runs, smoke)
+    lines += _choices_section()
     path = Path(path)
     atomic_write_text(path, "\n".join(lines).rstrip("\n") + "\n")
     return path
@@ -1065,7 +1135,8 @@ def _vsss_section(
         "",
         "SoccerZoo: `sac` and `ddpg` on `vsss/attacker` (the seed's curriculum, Eq. 5, evaluated at difficulty 1) "
         "and `vsss/attacker-hard` (difficulty 1 throughout). Evaluation episodes are always played at difficulty "
-        "1; final difficulty is where the curriculum ended.",
+        "1; final difficulty is where the curriculum ended. Success is a goal of the learner's team after the "
+        "learner touched the ball; the team goal rate counts its team's goals, touched or not.",
         "",
     ]
     rows = []
@@ -1074,12 +1145,13 @@ def _vsss_section(
         for method in ("sac", "ddpg"):
             s = methods.get(method)
             if s is None:
-                rows.append([f"`{name}`", method, "not run", *[MISSING] * 5])
+                rows.append([f"`{name}`", method, "not run", *[MISSING] * 6])
                 continue
             rows.append([f"`{name}`", method, str(s.seeds), _interval(s.iqm), _pm(s.score_mean, s.score_std),
-                         _f(s.success_rate), _f(s.final_difficulty), _count(s.env_steps)])  # fmt: skip
+                         _f(s.success_rate), _f(s.team_goal_rate), _f(s.final_difficulty),
+                         _count(s.env_steps)])  # fmt: skip
     header = ["track", "method", "seeds", "IQM return [95% CI]", "return mean ± std over seeds", "success rate",
-              "final difficulty", "env steps"]  # fmt: skip
+              "team goal rate", "final difficulty", "env steps"]  # fmt: skip
     lines += [*_table(header, rows), "", *_agreement_header(smoke)]
     for name in ("vsss/attacker", "vsss/attacker-hard"):
         methods = summaries.get(name, {})
@@ -1109,12 +1181,74 @@ def _vsss_section(
                 who = "neither scored" if len(rates) == 2 else f"{rates[0][0]} did not score"
                 text += f" Success rates: {shown}; {who} in every evaluation episode, as in the seed."
         lines.append(text)
-    trend = _curve_trend(runs.get("vsss/attacker", {}).get("ddpg", []))
-    if trend is None:
-        lines.append("- DDPG under the curriculum (`vsss/attacker`): no learning curve, so its trend cannot be seen.")
-    else:
+    curriculum_runs = runs.get("vsss/attacker", {})
+    for method, claim in (("ddpg", "decline"), ("sac", "stabilise")):
+        lines.append(_difficulty_claim(method, curriculum_runs.get(method, []), claim))
+    trend = _curve_trend(curriculum_runs.get("ddpg", []))
+    if trend is not None:
         lines.append(
-            f"- DDPG under the curriculum (`vsss/attacker`), mean over seeds: {trend}. (SoccerZoo's curve is the "
-            "evaluation return at difficulty 1, the seed's the training reward at the difficulty of the moment.)"
+            f"- DDPG's evaluations during training (`vsss/attacker`, at difficulty 1), mean over seeds: {trend}."
         )
     return [*lines, ""]
+
+
+def training_return_by_level(run: dict[str, Any]) -> dict[float, float]:
+    """One run's training curve as the seed's Figures 5-6 read: per curriculum difficulty, the
+    mean of the moving average of training returns over the points spent at it."""
+    by_level: dict[float, list[float]] = {}
+    for point in run.get("training_curve", []):
+        if "difficulty" in point and "return_window_mean" in point:
+            by_level.setdefault(float(point["difficulty"]), []).append(float(point["return_window_mean"]))
+    return {level: float(np.mean(values)) for level, values in sorted(by_level.items())}
+
+
+def _mean_ci(values: Sequence[float]) -> str:
+    """``mean [low, high]``: a normal-approximation 95% interval over seeds (the value alone for one)."""
+    mean = float(np.mean(values))
+    if len(values) < 2:
+        return _f(mean)
+    half = 1.96 * float(np.std(values, ddof=1)) / math.sqrt(len(values))
+    return f"{_f(mean)} [{_f(mean - half)}, {_f(mean + half)}]"
+
+
+def _difficulty_claim(method: str, runs: Sequence[dict[str, Any]], claim: str) -> str:
+    """The seed's claim about ``method``'s training return as the curriculum's difficulty rises
+    (``decline``: DDPG's falls; ``stabilise``: SAC's does not), from the runs' training curves:
+    per seed, the moving average at the last level reached minus its best at the levels before."""
+    name = method.upper()
+    seed_claim = ("DDPG's training return falls as the difficulty rises" if claim == "decline"
+                  else "SAC's training return stabilises as the difficulty rises")  # fmt: skip
+    levels = [training_return_by_level(r) for r in runs]
+    levels = [lv for lv in levels if lv]
+    if not levels:
+        return (f"- {name} under the curriculum (`vsss/attacker`): no training curve, so the seed's claim "
+                f"({seed_claim}) cannot be tested.")  # fmt: skip
+    climbed = [lv for lv in levels if len(lv) > 1]
+    per_level: dict[float, list[float]] = {}
+    for lv in levels:
+        for level, value in lv.items():
+            per_level.setdefault(level, []).append(value)
+    shown = "; ".join(f"at {_f(level)}: {_mean_ci(v)} ({plural(len(v), 'seed')})"
+                      for level, v in sorted(per_level.items()))  # fmt: skip
+    text = (f"- {name} under the curriculum (`vsss/attacker`), the moving average of training returns "
+            f"over the curriculum's window, the seed's Figures 5-6) per difficulty reached, mean [95% CI] over "
+            f"seeds: {shown}.")  # fmt: skip
+    if not climbed:
+        return text + f" No seed left the first level, so the seed's claim ({seed_claim}) cannot be tested."
+    changes = [list(lv.values())[-1] - max(list(lv.values())[:-1]) for lv in climbed]
+    mean = float(np.mean(changes))
+    half = 1.96 * float(np.std(changes, ddof=1)) / math.sqrt(len(changes)) if len(changes) > 1 else None
+    interval = _mean_ci(changes)
+    text += (f" {plural(len(climbed), 'seed')} of {len(levels)} climbed; at its last level a climbing seed's average "
+             f"is {interval} from its best before.")  # fmt: skip
+    falls = half is not None and mean + half < 0
+    rises_or_holds = half is not None and mean - half >= 0
+    if claim == "decline":
+        verdict = ("it falls as the difficulty rises, as the seed's DDPG does" if falls
+                   else "it does not fall, unlike the seed's DDPG" if rises_or_holds
+                   else "the interval does not settle whether it falls (the seed's DDPG falls)")  # fmt: skip
+    else:
+        verdict = ("it falls as the difficulty rises, unlike the seed's SAC" if falls
+                   else "it does not fall, as the seed's SAC stabilises" if rises_or_holds
+                   else "the interval does not settle whether it falls (the seed's SAC stabilises)")  # fmt: skip
+    return f"{text} So {verdict}."

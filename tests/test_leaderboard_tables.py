@@ -421,3 +421,29 @@ def test_the_readme_names_the_commit_of_its_results():
     assert code_line([{"commit": "abc"}, {"commit": "abc"}]) == "Code: every result comes from SoccerZoo commit `abc`."
     mixed = code_line([{"commit": "abc"}, {"commit": "def"}, {"commit": None}])
     assert "3 different commits" in mixed and "`abc` (1 result)" in mixed and "`unknown` (1 result)" in mixed
+
+
+def _training_run(points: list[tuple[int, float, float]]) -> dict[str, Any]:
+    return {"training_curve": [{"step": s, "difficulty": d, "return_window_mean": r} for s, d, r in points]}
+
+
+def test_the_seeds_difficulty_claims_read_the_training_curves() -> None:
+    """Figures 5-6: per difficulty the mean of the moving average; the verdict from the change
+    between the last level and the best before it, with a 95% interval over seeds."""
+    from soccerzoo.leaderboards.tables import _difficulty_claim, training_return_by_level
+
+    run = _training_run([(10, 0.1, 50.0), (20, 0.1, 150.0), (30, 1.0, 20.0)])
+    assert training_return_by_level(run) == {0.1: 100.0, 1.0: 20.0}
+    falling = [_training_run([(10, 0.1, 100.0 + k), (20, 1.0, 20.0 + k)]) for k in range(3)]
+    text = _difficulty_claim("ddpg", falling, "decline")
+    assert "3 seeds of 3 climbed" in text and "-80.0 [-80.0, -80.0]" in text
+    assert text.endswith("So it falls as the difficulty rises, as the seed's DDPG does.")
+    assert _difficulty_claim("sac", falling, "stabilise").endswith("unlike the seed's SAC.")
+    holding = [_training_run([(10, 0.1, 100.0), (20, 1.0, 110.0 + 10 * k)]) for k in range(3)]
+    assert _difficulty_claim("sac", holding, "stabilise").endswith("as the seed's SAC stabilises.")
+    assert _difficulty_claim("ddpg", holding, "decline").endswith("unlike the seed's DDPG.")
+    mixed = [_training_run([(10, 0.1, 100.0), (20, 1.0, 100.0 + d)]) for d in (-50.0, 40.0)]
+    assert "does not settle whether it falls" in _difficulty_claim("ddpg", mixed, "decline")
+    stuck = [_training_run([(10, 0.1, -30.0)])]
+    assert "No seed left the first level" in _difficulty_claim("ddpg", stuck, "decline")
+    assert "no training curve" in _difficulty_claim("ddpg", [{}], "decline")
