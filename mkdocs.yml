@@ -50,6 +50,5 @@ nav:
   - Baselines: baselines.md
   - Leaderboard:
       - Smoke suite: leaderboard/README.md
-      - Standard suite (partial): leaderboard/standard/README.md
   - Command line: cli.md
   - Measured performance: performance.md
