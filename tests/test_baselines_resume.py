@@ -97,6 +97,8 @@ def test_batched_resume_is_exact(tmp_path, case):
     assert csv_steps(a) == csv_steps(b)
     assert [e["step"] for e in result_a["learning_curve"]] == [e["step"] for e in result_b["learning_curve"]]
     assert result_a["metrics"] == result_b["metrics"]
+    # the training curve goes on where it was saved: the same points, the windowed returns of the same episodes
+    assert result_a["training_curve"] == result_b["training_curve"] and result_a["training_curve"]
     assert json.loads((b / "result.json").read_text())["steps"] == steps
 
 

@@ -167,8 +167,11 @@ def saved_state(killed_run) -> dict:
         (lambda s: s.update(wall=-1.0), "'wall' must be a finite number"),
         (lambda s: s.update(curve="steep"), "'curve' must be a list"),
         (lambda s: s.update(config=[1]), "'config' must be a dict"),
+        (lambda s: s.update(training_curve=[{"step": -1}]), "'training_curve' must be a list of tables with a step"),
+        (lambda s: s.update(recent_returns=[1.0, float("nan")]), "'recent_returns' must be a list of finite"),
     ],
-    ids=["format", "version", "progress-type", "progress-key", "progress-beyond", "wall", "curve", "config"],
+    ids=["format", "version", "progress-type", "progress-key", "progress-beyond", "wall", "curve", "config",
+         "training-curve", "recent-returns"],  # fmt: skip
 )
 def test_resume_pt_with_bad_run_fields_names_the_file(tmp_path, killed_run, edit, message):
     out = copy_run(killed_run, tmp_path / "run")

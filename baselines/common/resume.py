@@ -65,7 +65,7 @@ def write_resume(path: str | Path, state: dict[str, Any]) -> None:
 
 def read_resume(path: str | Path) -> dict[str, Any]:
     """The state in ``path``, read with ``weights_only=True``; its header and the run's own
-    fields (config, progress, random generators, curriculum, curve, wall time) checked.
+    fields (config, progress, random generators, curriculum, curves, recent returns, wall time) checked.
 
     Raises :class:`ResumeError` naming the file for an empty, truncated or damaged file, one
     that holds anything but plain data (refused unread: it could run code), another format or
@@ -105,6 +105,13 @@ def _run_fields_problem(state: dict[str, Any]) -> str | None:
         return f"'wall' must be a finite number of seconds >= 0, got {excerpt(wall)}"
     if not all(isinstance(point, dict) for point in state["curve"]):
         return "'curve' must be a list of tables"
+    training = state.get("training_curve", [])  # optional: resume files from before it was kept lack both
+    if not isinstance(training, list) or not all(isinstance(point, dict) and _count(point.get("step"))
+                                                 for point in training):  # fmt: skip
+        return f"'training_curve' must be a list of tables with a step, got {excerpt(training)}"
+    recent = state.get("recent_returns", [])
+    if not isinstance(recent, list) or not all(_finite(v) for v in recent):
+        return f"'recent_returns' must be a list of finite numbers, got {excerpt(recent)}"
     curriculum = state.get("curriculum")
     if curriculum is not None and not _is_curriculum_state(curriculum):
         return f"'curriculum' must be None or {{'returns': [numbers], 'best': number, 'episodes': int}}, " \
@@ -114,6 +121,10 @@ def _run_fields_problem(state: dict[str, Any]) -> str | None:
 
 def _count(value: Any) -> bool:
     return not isinstance(value, bool) and isinstance(value, int) and value >= 0
+
+
+def _finite(value: Any) -> bool:
+    return not isinstance(value, bool) and isinstance(value, (int, float)) and math.isfinite(value)
 
 
 def _is_curriculum_state(value: Any) -> bool:
