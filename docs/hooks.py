@@ -268,9 +268,36 @@ def levels_table(path: str) -> str:
     return "\n".join(lines) + "\n"
 
 
+def curriculum_table(path: str) -> str:
+    """The committed ``curriculum_calibration`` report: returns per policy and difficulty, and the climbs."""
+    file = ROOT / path
+    data = json.loads(file.read_text(encoding="utf-8"))
+    weights = ", ".join(f"{k} {v:g}" for k, v in data["reward_weights"].items())
+    facts = [("file", f"`{path}`"), ("command", f"`{data['command'].strip()}`"), ("commit", f"`{data['commit']}`"),
+             ("machine", data["machine"]), ("reward weights", weights),
+             ("lambda, window", f"{data['lam']:g}, {data['window']} episodes")]  # fmt: skip
+    lines = [f"* {k}: {v}" for k, v in facts]
+    lines += ["", "| policy | difficulty | episodes | team scored | conceded | return (mean ± s.e.) | "
+              "ball gradient | move | energy | goal |",
+              "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]  # fmt: skip
+    for r in data["levels"]:
+        t = r["terms"]
+        lines.append(
+            f"| {r['policy']} | {r['difficulty']:g} | {r['episodes']} | {r['scored']:.1%} | {r['conceded']:.1%} | "
+            f"{r['return_mean']:.1f} ± {r['return_se']:.1f} | {t['ball_potential']:.1f} | {t['move']:.1f} | "
+            f"{t['energy']:.1f} | {t['goal']:.1f} |"
+        )
+    lines += ["", "| policy | episodes (worlds) | final difficulty | first episode at each level |",
+              "|---|---:|---:|---|"]  # fmt: skip
+    for c in data["climbs"]:
+        reached = ", ".join(f"{level}: {episode}" for level, episode in c["first_episode_at_level"].items())
+        lines.append(f"| {c['policy']} | {c['episodes']} ({c['worlds']}) | {c['final_difficulty']:g} | {reached} |")
+    return "\n".join(lines) + "\n"
+
+
 # -- the hooks -----------------------------------------------------------------------------------
 DIRECTIVES = {"docstring": docstring, "include": include, "cli_help": cli_help, "benchmark_results": benchmark_results,
-              "levels_table": levels_table}  # fmt: skip
+              "levels_table": levels_table, "curriculum_table": curriculum_table}  # fmt: skip
 
 
 def _call(source: str, page: Any, files: Any) -> str:

@@ -113,6 +113,17 @@ def test_full_match_page_renders_the_committed_levels_table(site):
         assert f" {row['opponent']} {row['wins']} {row['draws']} {row['losses']} {row['goals_scored']:.2f} " in cells
 
 
+def test_vsss_page_renders_the_committed_curriculum_calibration(site):
+    page = _text((site / "environments/vsss_v0/index.html").read_text(encoding="utf-8"))
+    cells = re.sub(r"\s+", " ", re.sub(r"<[^>]+>", " ", page))
+    data = json.loads((ROOT / "benchmark" / "results" / "vsss_curriculum.json").read_text(encoding="utf-8"))
+    assert data["commit"] in page
+    for row in data["levels"]:
+        assert f" {row['policy']} {row['difficulty']:g} {row['episodes']} {row['scored']:.1%} " in cells, row
+    for climb in data["climbs"]:
+        assert f" {climb['policy']} {climb['episodes']} ({climb['worlds']}) {climb['final_difficulty']:g} " in cells
+
+
 def test_leaderboard_and_baselines_pages_carry_the_committed_readmes(site):
     board = _text((site / "leaderboard/index.html").read_text(encoding="utf-8"))
     assert "SoccerZoo leaderboard" in board and "vsss/attacker" in board
