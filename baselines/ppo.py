@@ -151,6 +151,7 @@ def train(run: Run) -> dict[str, Any]:
     # -- the loop: learning iterations in chunks, evaluation and checkpoints between them ------
     train_cfg, progress = run.config.train, run.progress
     per_iteration = vec_env.num_worlds * cfg.num_steps_per_env
+    per_update = cfg.num_learning_epochs * cfg.num_mini_batches  # gradient steps per iteration
     total_iterations = math.ceil(run.total_steps / per_iteration)
     chunk = max(1, min(train_cfg.eval_every or 10**12, train_cfg.checkpoint_every or 10**12) // per_iteration)
     run.start_clock()
@@ -165,6 +166,9 @@ def train(run: Run) -> dict[str, Any]:
             scalars = {
                 **iterations.scalars(),
                 "speed/frames_per_s": n * per_iteration / max(time.perf_counter() - chunk_start, 1e-9),
+                # mini-batch gradient steps per second of rsl-rl's learning time (returns included),
+                # the off-policy loop's speed/updates_per_s for PPO
+                "speed/updates_per_s": n * per_update / max(iterations.pop_learn_s(), 1e-9),
                 "train/updates": progress.updates,
             }
             run.after_batch(scalars, policy, lambda: _resume_state(runner, vec_env))
@@ -175,16 +179,24 @@ def train(run: Run) -> dict[str, Any]:
 
 class _IterationLog:
     """Stands in for rsl-rl's ``Logger.log``: keeps each iteration's losses, learning rate and
-    action std; :meth:`scalars` gives their means since the last call, as the run logs them."""
+    action std; :meth:`scalars` gives their means since the last call, as the run logs them, and
+    :meth:`pop_learn_s` the seconds rsl-rl spent learning (not collecting) since its last call."""
 
     def __init__(self) -> None:
         self._rows: list[dict[str, float]] = []
+        self._learn_s = 0.0
 
-    def __call__(self, *, loss_dict: dict[str, Any], learning_rate: float, action_std: Any, **_: Any) -> None:
+    def __call__(self, *, loss_dict: dict[str, Any], learning_rate: float, action_std: Any, learn_time: float = 0.0,
+                 **_: Any) -> None:  # fmt: skip
         row = {f"loss/{k}": float(v) for k, v in loss_dict.items()}
         row["train/learning_rate"] = float(learning_rate)
         row["train/action_std"] = float(torch.as_tensor(action_std).detach().float().mean())
         self._rows.append(row)
+        self._learn_s += float(learn_time)
+
+    def pop_learn_s(self) -> float:
+        seconds, self._learn_s = self._learn_s, 0.0
+        return seconds
 
     def scalars(self) -> dict[str, float]:
         rows, self._rows = self._rows, []

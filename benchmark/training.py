@@ -1,75 +1,99 @@
-"""Training throughput: SoccerZoo's SAC and PPO against Stable-Baselines3's SAC, side by side.
+"""Training throughput: frames/s and updates/s of every SoccerZoo baseline, at several scales,
+beside Stable-Baselines3's SAC.
 
     python -m soccerzoo.benchmark.training [--steps 4096] [--ppo-steps 24576]
-                                           [--updates-per-frame 0.25] [--random-frames 10000]
-                                           [--rows soccerzoo-sac sb3-sac ...] [--json [FILE]]
+                                           [--updates-per-frame U] [--random-frames N]
+                                           [--env-threads {row,default}]
+                                           [--rows sac sb3-sac ...] [--json FILE]
 
-Every row trains on the VSSS attacker at ``difficulty=0.0`` (no curriculum) on the CPU, in a
-fresh process of its own (so torch's thread setting of one row cannot leak into the next):
+Every row trains on the CPU through ``soccerzoo.baselines.train.train`` (SoccerZoo's rows) or
+Stable-Baselines3 (``sb3-*``), in a fresh process of its own (so torch's thread setting of one
+row cannot leak into the next). SoccerZoo's rows train the shipped ``configs/ENV_ALGO.toml``
+on the batched environment (``BatchedTorchRLEnv``; PPO through rsl-rl's ``VecEnv``), with
+evaluation, checkpoints and the curriculum switched off (the VSSS attacker at
+``difficulty=0.0``) and the worlds of the row:
 
-| row | what trains | threads |
-|---|---|---|
-| ``soccerzoo-sac`` | SoccerZoo's SAC (TorchRL ``SACLoss``) via ``train()``, batched env, 16 worlds [1] | 1 |
-| ``soccerzoo-sac-2threads`` | the same with ``--set train.threads=2`` | 2 |
-| ``ppo`` | SoccerZoo's PPO through rsl-rl-lib via ``train()``, 64 worlds x 24 steps [2] | 1 |
-| ``sb3-sac`` | Stable-Baselines3's SAC on ``gymnasium.make(GYM_ID, difficulty=0.0)``, one env [3] | 1 |
-| ``sb3-sac-vec16`` | the same on a ``DummyVecEnv`` of 16 such envs | 1 |
+| row | what trains | worlds | threads |
+|---|---|---|---|
+| ``dqn`` | DQN on the full match [1], ``configs/full_match_dqn.toml`` | 16 | 1 |
+| ``dqn-256worlds`` | the same | 256 | 1 |
+| ``ddpg`` | DDPG on the VSSS attacker, ``configs/vsss_ddpg.toml`` | 16 | 1 |
+| ``ddpg-256worlds`` | the same | 256 | 1 |
+| ``td3`` | TD3 on the VSSS attacker, ``configs/vsss_td3.toml`` | 16 | 1 |
+| ``td3-256worlds`` | the same | 256 | 1 |
+| ``sac`` | SAC (TorchRL ``SACLoss``) on the VSSS attacker, ``configs/vsss_sac.toml`` | 16 | 1 |
+| ``sac-2threads`` | the same with ``--set train.threads=2`` | 16 | 2 |
+| ``sac-256worlds`` | the same as ``sac`` | 256 | 1 |
+| ``ppo`` | PPO through rsl-rl-lib on the VSSS attacker, ``configs/vsss_ppo.toml`` [2] | 64 | 1 |
+| ``ppo-4096worlds`` | the same (rsl-rl's usual scale: 98,304 frames per iteration) | 4096 | 1 |
+| ``sb3-sac`` | Stable-Baselines3's SAC on ``gymnasium.make(GYM_ID, difficulty=0.0)`` [3] | 1 env | 1 |
+| ``sb3-sac-vec16`` | the same on a ``DummyVecEnv`` of 16 such envs | 16 envs | 1 |
 
-[1] ``soccerzoo.baselines.train.train`` on ``BatchedTorchRLEnv``, ``configs/vsss_sac.toml``.
-[2] ``configs/vsss_ppo.toml``: 1536 frames per iteration, 5 epochs x 4 mini-batches.
+[1] ``full_match`` with ``control="players"``, ``action_type="discrete"``: the 11 left players
+(one shared Q-network) against the medium team.
+[2] 24 steps per world and iteration, 5 epochs x 4 mini-batches.
 [3] ``GYM_ID = "soccerzoo/VSSSAttacker-v0"``; one env is what the seeds trained with.
+
+**Scale.** The off-policy rows keep their config's batch at every scale: 256 frames and the
+config's updates after each (64 for DDPG, TD3 and SAC, 16 for DQN), so the learner's schedule
+and updates per frame are the same at 16 worlds (16 steps of each world per batch) and at 256
+(one step of each); only where the frames come from changes. PPO's iteration is
+``num_steps_per_env`` (24) steps of every world (``train.frames_per_batch`` set to worlds x
+24): 1,536 frames at 64 worlds, 98,304 at 4096, each learned on for the same 5 epochs x 4
+mini-batches (so 64 times the samples per gradient step at 4096 worlds, and 1/64 the
+updates per frame).
+
+**Threads.** A row's ``threads`` are torch's (``train.threads``) and, by default
+(``--env-threads row``), the batched environment's kernels' too. ``train()`` leaves the
+environment at its own default, every core, once it has 64 worlds or more (below that it
+steps on one thread); Numba's OpenMP workers then wait for the next step spinning on the cores
+torch's updates need. ``--env-threads default`` measures that, as ``soccerzoo train`` runs
+today; each row records the environment's threads as ``env_threads``.
 
 Both SACs have the same networks (two hidden layers of 256, ReLU, for the actor and each of
 the two Q-networks), batch 256, replay 5e5, learning rate 2.5e-5, discount 0.99, soft update
 0.001, a learned temperature starting at 1 with target entropy -2, the same number of random
 frames before learning starts (``learning_starts`` = SoccerZoo's ``init_random_frames``) and
-the same gradient updates per frame (``--updates-per-frame``, by default SoccerZoo's 64
-updates per 256-frame batch = 0.25; SB3 gets ``gradient_steps / train_freq`` equal to it:
-``train_freq=4, gradient_steps=1`` with one env, ``train_freq=1, gradient_steps=4`` with 16).
+the same gradient updates per frame (SoccerZoo's 64 updates per 256-frame batch = 0.25; SB3
+gets ``gradient_steps / train_freq`` equal to it: ``train_freq=4, gradient_steps=1`` with one
+env, ``train_freq=1, gradient_steps=4`` with 16). ``--updates-per-frame`` and
+``--random-frames`` set every off-policy row's (default: each row's config; SB3's rows take
+SoccerZoo SAC's).
 
 **What is timed.** Only the steady state: the random-action phase and a warm-up are
-excluded (the first batch followed by updates, 256 frames and 64 updates, in SoccerZoo's
-SAC; the first 256 frames after ``learning_starts`` in SB3's; PPO's first iteration). A *frame* is
-one environment step of one world (agents not multiplied), the same unit in every row.
-SoccerZoo rows: the run's own ``speed/frames_per_s`` and ``speed/updates_per_s`` records in
-``OUT/log.jsonl`` (a temporary folder), each batch's collection, storage and updates, summed
-over the timed batches. SB3 rows: a callback takes the clock, frames and update count at
-the start of the first rollout past the warm-up (just after the previous rollout's updates)
-and at the end of training, so whole rollouts are timed; ``SAC.train`` is timed on its own
-for ms/update (the time inside gradient updates, replay sampling included, in both SACs).
-PPO's updates are its mini-batch gradient steps (epochs x mini-batches per iteration, of
-1536 / 4 = 384 samples each), not comparable one for one with SAC's updates of 256.
+excluded (the first batch followed by updates, 256 frames, in SoccerZoo's off-policy rows;
+the first 256 frames after ``learning_starts`` in SB3's; PPO's first iteration). A
+*frame* is one environment step of one world (agents not multiplied: a DQN frame is a step
+of a match, with 11 players' transitions), the same unit in every row. SoccerZoo rows: the
+run's own ``speed/frames_per_s`` and ``speed/updates_per_s`` records in ``OUT/log.jsonl``
+(a temporary folder), summed over the timed batches: ``frames_per_s`` over each batch's
+collection, storage and updates, ``ms_per_update`` over the updates alone (replay sampling
+included; PPO: rsl-rl's learning time, returns and advantages included), and
+``collect_frames_per_s`` over what is left (stepping the worlds, the policy's actions,
+storing). SB3 rows: a callback takes the clock, frames and update count at the start of the
+first rollout past the warm-up (just after the previous rollout's updates) and at the end of
+training, so whole rollouts are timed; ``SAC.train`` is timed on its own for ms/update. PPO's
+updates are its mini-batch gradient steps (epochs x mini-batches per iteration, of a quarter
+of the iteration's frames each), not comparable one for one with the off-policy updates of
+a fixed batch (128 for DQN, 256 otherwise).
 
-**The target** (the project's issue): SoccerZoo's SAC on one thread at least twice the
-frames/s of SB3's SAC with one env (row ``sb3-sac``, what the seeds trained with), at equal
-updates per frame. ``sb3-sac-vec16`` is shown as the fairer comparison for collection (16
-envs per step, like SoccerZoo's 16 worlds); the verdict line names the target's ratio.
-Where updates per frame are as high as 0.25, both SACs spend almost all their time in
-gradient updates, so frames/s is close to ``1 / (updates/frame x s/update)``.
+**The report.** ``comparison``: SoccerZoo's SAC against SB3's at equal updates per frame,
+and **the target** (the project's issue): SoccerZoo's SAC on one thread at least twice the
+frames/s of SB3's SAC with one env (row ``sb3-sac``, what the seeds trained with).
+``sb3-sac-vec16`` is shown as the fairer comparison for collection (16 envs per step, like
+SoccerZoo's 16 worlds). ``scaling``: each large-scale row against its config's scale
+(``ALGO-256worlds / ALGO``, ``ppo-4096worlds / ppo``), the ratios of frames/s, updates/s and
+collection frames/s. Where updates per frame are as high as 0.25, the off-policy learners
+spend almost all their time in gradient updates, so frames/s is close to
+``1 / (updates/frame x s/update)`` whatever the number of worlds.
 
-Measure on an otherwise idle machine: the start prints ``os.cpu_count()`` and the load
-average, and warns when the machine is busy. Stable-Baselines3 is optional
-(``pip install 'soccerzoo[bench]'``); without it its rows are skipped.
-
-Measured on a 2-core AMD EPYC VM (torch 2.14.1 CPU, torchrl 0.15.0, rsl-rl-lib 5.5.2,
-stable-baselines3 2.9.2), 2026-12-21, ``python -m soccerzoo.benchmark.training`` (defaults),
-twice in a row after vsss moved to its compiled engine (1-minute load 0.6 and 1.0 at the
-starts, from the shared host):
-
-| row | threads | updates/frame | frames/s | updates/s | ms/update |
-|---|---|---|---|---|---|
-| soccerzoo-sac | 1 | 0.25 | 131 / 146 | 32.8 / 36.5 | 29.7 / 26.8 |
-| soccerzoo-sac-2threads | 2 | 0.25 | 161 / 170 | 40.3 / 42.4 | 24.2 / 22.9 |
-| ppo | 1 | 0.013 | 2,445 / 3,380 | 31.8 / 44.0 | - |
-| sb3-sac | 1 | 0.25 | 146 / 182 | 36.6 / 45.5 | 23.5 / 18.9 |
-| sb3-sac-vec16 | 1 | 0.25 | 143 / 195 | 35.7 / 48.6 | 27.4 / 20.1 |
-
-SoccerZoo SAC / SB3 SAC frames/s: 0.90x and 0.80x on one thread (1.10x and 0.93x with two):
-the 2x target is **not met** (on 2026-12-15, before the engine, the same benchmark gave 1.06x).
-At 0.25 updates per frame both SACs spend almost all their time in gradient updates, and
-TorchRL's ``SACLoss`` update (27-30 ms here at batch 256 and 256 x 256 networks, one thread) is
-slower than SB3's (19-24 ms) by its fixed overhead (tensordict parameter swapping and ``vmap``
-over the two Q-networks); collection, which the engine made cheaper, is a small part of a frame.
+**Measured figures** are not kept here: ``--json FILE`` writes the report (machine, cores,
+load average at the start, versions, date, commit, the command, settings, every row) and the
+committed one is ``benchmark/results/training.json``, which the documentation's *Measured
+performance* page renders. Measure on an otherwise idle machine: the start prints
+``os.cpu_count()`` and the load average, and warns when the machine is busy.
+Stable-Baselines3 is optional (``pip install 'soccerzoo[bench]'``); without it its rows are
+skipped.
 """
 
 from __future__ import annotations
@@ -81,6 +105,7 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import argparse  # noqa: E402
 import contextlib  # noqa: E402
+import datetime  # noqa: E402
 import importlib.util  # noqa: E402
 import io  # noqa: E402
 import json  # noqa: E402
@@ -91,8 +116,9 @@ import sys  # noqa: E402
 import tempfile  # noqa: E402
 import time  # noqa: E402
 import warnings  # noqa: E402
-from collections.abc import Callable  # noqa: E402
+from collections.abc import Callable, Iterator  # noqa: E402
 from concurrent.futures import ProcessPoolExecutor  # noqa: E402
+from dataclasses import dataclass  # noqa: E402
 from fractions import Fraction  # noqa: E402
 from pathlib import Path  # noqa: E402
 from typing import Any  # noqa: E402
@@ -100,6 +126,7 @@ from typing import Any  # noqa: E402
 __all__ = [
     "ROWS",
     "SB3_MISSING",
+    "ENV_THREADS",
     "sac_settings",
     "sb3_schedule",
     "run_row",
@@ -110,19 +137,55 @@ __all__ = [
 ]
 
 ROWS = {
-    "soccerzoo-sac": "SoccerZoo SAC, batched env (16 worlds)",
-    "soccerzoo-sac-2threads": "SoccerZoo SAC, batched env (16 worlds)",
-    "ppo": "SoccerZoo PPO (rsl-rl), 64 worlds x 24 steps",
+    "dqn": "SoccerZoo DQN, full match (11 players, discrete), 16 worlds",
+    "dqn-256worlds": "SoccerZoo DQN, full match (11 players, discrete), 256 worlds",
+    "ddpg": "SoccerZoo DDPG, VSSS attacker, 16 worlds",
+    "ddpg-256worlds": "SoccerZoo DDPG, VSSS attacker, 256 worlds",
+    "td3": "SoccerZoo TD3, VSSS attacker, 16 worlds",
+    "td3-256worlds": "SoccerZoo TD3, VSSS attacker, 256 worlds",
+    "sac": "SoccerZoo SAC, VSSS attacker, 16 worlds",
+    "sac-2threads": "SoccerZoo SAC, VSSS attacker, 16 worlds",
+    "sac-256worlds": "SoccerZoo SAC, VSSS attacker, 256 worlds",
+    "ppo": "SoccerZoo PPO (rsl-rl), VSSS attacker, 64 worlds x 24 steps",
+    "ppo-4096worlds": "SoccerZoo PPO (rsl-rl), VSSS attacker, 4096 worlds x 24 steps",
     "sb3-sac": "SB3 SAC, gymnasium.make, 1 env",
     "sb3-sac-vec16": "SB3 SAC, DummyVecEnv of 16",
 }
-THREADS = {"soccerzoo-sac-2threads": 2}  # every other row: one torch thread
+
+
+@dataclass(frozen=True)
+class _Spec:
+    """What a SoccerZoo row trains: ``configs/{env}_{algo}.toml`` at ``worlds`` (``None``: the config's)."""
+
+    env: str
+    algo: str
+    worlds: int | None = None
+    threads: int = 1
+
+
+SPECS = {
+    "dqn": _Spec("full_match", "dqn"),
+    "dqn-256worlds": _Spec("full_match", "dqn", 256),
+    "ddpg": _Spec("vsss", "ddpg"),
+    "ddpg-256worlds": _Spec("vsss", "ddpg", 256),
+    "td3": _Spec("vsss", "td3"),
+    "td3-256worlds": _Spec("vsss", "td3", 256),
+    "sac": _Spec("vsss", "sac"),
+    "sac-2threads": _Spec("vsss", "sac", threads=2),
+    "sac-256worlds": _Spec("vsss", "sac", 256),
+    "ppo": _Spec("vsss", "ppo"),
+    "ppo-4096worlds": _Spec("vsss", "ppo", 4096),
+}
 SB3_ROWS = ("sb3-sac", "sb3-sac-vec16")
 SB3_MISSING = "stable-baselines3 is not installed: pip install 'soccerzoo[bench]' to add its rows"
+ENV_THREADS = ("row", "default")  # the batched env's kernels on the row's threads, or on the env's default
 GYM_ID = "soccerzoo/VSSSAttacker-v0"
 DIFFICULTY = 0.0
 TARGET = 2.0  # SoccerZoo SAC (1 thread) / SB3 SAC (1 env) frames/s, at equal updates per frame
-_UNTIMED = ("train.eval_every=0", "train.eval_episodes=1", "curriculum.enabled=false", "env_args.difficulty=0.0")
+# each large-scale row against its config's scale
+SCALING = (("dqn-256worlds", "dqn"), ("ddpg-256worlds", "ddpg"), ("td3-256worlds", "td3"),
+           ("sac-256worlds", "sac"), ("ppo-4096worlds", "ppo"))  # fmt: skip
+_UNTIMED = ("train.eval_every=0", "train.eval_episodes=1", "curriculum.enabled=false", "train.checkpoint_every=0")
 
 
 def sac_settings() -> dict[str, Any]:
@@ -158,6 +221,44 @@ def sb3_schedule(updates_per_frame: float, num_envs: int = 1) -> tuple[int, int]
     return ratio.denominator, ratio.numerator
 
 
+def _check_updates_per_frame(name: str, upf: float) -> None:
+    """``ValueError`` unless ``upf`` makes whole updates per batch of row ``name``'s config."""
+    from soccerzoo.baselines.common.config import load_config
+
+    spec = SPECS.get(name, SPECS["sac"])  # SB3's rows follow SoccerZoo's SAC batch
+    fpb = load_config(env=spec.env, algo=spec.algo).train.frames_per_batch
+    upb = upf * fpb
+    if not upf > 0 or abs(upb - round(upb)) > 1e-9:
+        raise ValueError(f"{name}: updates per frame must be a positive multiple of 1/{fpb} "
+                         f"(whole updates per batch of {fpb} frames), got {upf}")  # fmt: skip
+
+
+@contextlib.contextmanager
+def _env_threads(threads: int | None) -> Iterator[None]:
+    """Batched environments built inside default to ``threads`` kernel threads (``None``: their
+    own default). ``train()`` has no setting for them: this replaces the default that
+    ``check_num_threads`` reads (``soccerzoo.envs.engine.launch.default_num_threads``)."""
+    from soccerzoo.envs.engine import launch
+
+    if threads is None:
+        yield
+        return
+    saved = launch.default_num_threads
+    launch.default_num_threads = lambda: threads
+    try:
+        yield
+    finally:
+        launch.default_num_threads = saved
+
+
+def _kernel_threads(worlds: int, env_threads: int | None) -> int:
+    """The threads a batched environment of ``worlds`` worlds steps on (see ``engine.launch``)."""
+    from soccerzoo.envs.engine import launch
+
+    threads = launch.default_num_threads() if env_threads is None else env_threads
+    return 1 if worlds < launch.PARALLEL_MIN_WORLDS else threads
+
+
 # -- one row, in this process ----------------------------------------------------------------
 def run_row(
     name: str,
@@ -166,57 +267,74 @@ def run_row(
     ppo_steps: int = 24_576,
     updates_per_frame: float | None = None,
     random_frames: int | None = None,
+    env_threads: str = "row",
 ) -> dict[str, Any]:
     """Train row ``name`` (see :data:`ROWS`) in this process and return its steady-state figures.
 
-    ``steps``: frames timed after learning starts and one warm-up batch (SAC rows);
-    ``ppo_steps``: frames timed after one warm-up iteration (PPO, whole iterations);
-    ``updates_per_frame`` (default: SoccerZoo's config, 0.25) and ``random_frames`` (random
-    actions before learning, default SoccerZoo's ``init_random_frames``) apply to both SACs.
-    Sets torch's thread count for the row and puts the previous one back afterwards.
+    ``steps``: frames timed after learning starts and one warm-up batch (off-policy rows);
+    ``ppo_steps``: frames timed after one warm-up iteration (PPO rows, whole iterations);
+    ``updates_per_frame`` and ``random_frames`` (random actions before learning) apply to every
+    off-policy row (default: the row's config; SB3's rows: SoccerZoo SAC's); ``env_threads``
+    (:data:`ENV_THREADS`): ``"row"`` steps the batched environment on the row's threads,
+    ``"default"`` on its own default. Sets torch's thread count for the row and puts the
+    previous one back afterwards.
     """
     import torch
 
     if name not in ROWS:
         raise ValueError(f"unknown row {name!r}; rows are {list(ROWS)}")
-    defaults = sac_settings()
-    upf = defaults["updates_per_frame"] if updates_per_frame is None else float(updates_per_frame)
-    random = defaults["init_random_frames"] if random_frames is None else int(random_frames)
-    if steps < 1 or ppo_steps < 1 or random < 0 or not upf > 0:
-        raise ValueError("steps and ppo_steps must be positive, random_frames not negative, updates_per_frame > 0")
-    threads = THREADS.get(name, 1)
+    if env_threads not in ENV_THREADS:
+        raise ValueError(f"env_threads must be one of {ENV_THREADS}, got {env_threads!r}")
+    if steps < 1 or ppo_steps < 1 or (random_frames is not None and random_frames < 0):
+        raise ValueError("steps and ppo_steps must be positive, random_frames not negative")
+    spec = SPECS.get(name)
+    if updates_per_frame is not None and (spec is None or spec.algo != "ppo"):
+        _check_updates_per_frame(name, float(updates_per_frame))
+    threads = spec.threads if spec is not None else 1
+    kernel = threads if env_threads == "row" else None
     previous = torch.get_num_threads()
     torch.set_num_threads(threads)
     quiet = io.StringIO()  # rsl-rl prints a report per iteration
     try:
-        with warnings.catch_warnings(), contextlib.redirect_stdout(quiet):
+        with warnings.catch_warnings(), contextlib.redirect_stdout(quiet), _env_threads(kernel):
             warnings.simplefilter("ignore")
-            if name == "ppo":
-                result = _ppo(ppo_steps, threads)
-            elif name in SB3_ROWS:
+            if spec is None:
+                defaults = sac_settings()
+                upf = defaults["updates_per_frame"] if updates_per_frame is None else float(updates_per_frame)
+                random = defaults["init_random_frames"] if random_frames is None else int(random_frames)
                 result = _sb3_sac(defaults, steps, upf, random, num_envs=16 if name == "sb3-sac-vec16" else 1)
+            elif spec.algo == "ppo":
+                result = _ppo(spec, ppo_steps, kernel)
             else:
-                result = _soccerzoo_sac(defaults, steps, upf, random, threads)
+                result = _off_policy(spec, steps, updates_per_frame, random_frames, kernel)
     finally:
         torch.set_num_threads(previous)
     return {"name": name, "what": ROWS[name], "threads": threads, **result}
 
 
-def _soccerzoo_sac(defaults: dict[str, Any], steps: int, upf: float, random: int, threads: int) -> dict[str, Any]:
+def _overrides(spec: _Spec, worlds: int) -> list[str]:
+    vsss = ["env_args.difficulty=0.0"] if spec.env == "vsss" else []
+    return [*_UNTIMED, *vsss, f"train.threads={spec.threads}", f"train.num_envs={worlds}"]
+
+
+def _off_policy(spec: _Spec, steps: int, updates_per_frame: float | None, random_frames: int | None,
+                env_threads: int | None) -> dict[str, Any]:  # fmt: skip
     from soccerzoo.baselines.common.config import load_config
     from soccerzoo.baselines.train import train
 
-    fpb = defaults["frames_per_batch"]
-    upb = upf * fpb
-    if abs(upb - round(upb)) > 1e-9:
-        raise ValueError(f"updates per frame {upf} x {fpb} frames per batch is not a whole number of updates")
-    upb = round(upb)
-    first = math.ceil(max(random, defaults["batch_size"]) / fpb)  # the first batch followed by updates
+    base = load_config(env=spec.env, algo=spec.algo)
+    fpb, worlds = base.train.frames_per_batch, spec.worlds or base.train.num_envs
+    if fpb % worlds:
+        raise ValueError(f"{spec.algo}: {worlds} worlds do not divide the batch of {fpb} frames")
+    upf = base.train.updates_per_batch / fpb if updates_per_frame is None else float(updates_per_frame)
+    random = base.train.init_random_frames if random_frames is None else int(random_frames)
+    upb = round(upf * fpb)
+    first = math.ceil(max(random, base.algo_config.batch_size) / fpb)  # the first batch followed by updates
     warmup, timed = 1, math.ceil(steps / fpb)
     total = (first + warmup + timed - 1) * fpb
-    overrides = [*_UNTIMED, f"train.steps={total}", f"train.threads={threads}", f"train.init_random_frames={random}",
-                 f"train.updates_per_batch={upb}", "train.checkpoint_every=0"]  # fmt: skip
-    config = load_config(env="vsss", algo="sac", overrides=overrides)
+    overrides = [*_overrides(spec, worlds), f"train.steps={total}", f"train.init_random_frames={random}",
+                 f"train.updates_per_batch={upb}"]  # fmt: skip
+    config = load_config(env=spec.env, algo=spec.algo, overrides=overrides)
     with tempfile.TemporaryDirectory(prefix="soccerzoo-bench-") as out:
         train(config, out, progress=False)
         records = _records(Path(out))
@@ -227,23 +345,26 @@ def _soccerzoo_sac(defaults: dict[str, Any], steps: int, upf: float, random: int
         seconds += fpb / r["speed/frames_per_s"]
         updates += upb
         update_seconds += upb / r["speed/updates_per_s"]
-    return _figures(frames, seconds, updates, update_seconds, config={"frames_per_batch": fpb, "updates_per_batch": upb,
-                    "num_envs": config.train.num_envs, "init_random_frames": random})  # fmt: skip
+    return _figures(frames, seconds, updates, update_seconds,
+                    config={"env": spec.env, "algo": spec.algo, "num_envs": worlds, "frames_per_batch": fpb,
+                            "updates_per_batch": upb, "batch_size": base.algo_config.batch_size,
+                            "init_random_frames": random,
+                            "env_threads": _kernel_threads(worlds, env_threads)})  # fmt: skip
 
 
-def _ppo(steps: int, threads: int) -> dict[str, Any]:
+def _ppo(spec: _Spec, steps: int, env_threads: int | None) -> dict[str, Any]:
     from soccerzoo.baselines.common.config import load_config
     from soccerzoo.baselines.train import train
 
-    base = load_config(env="vsss", algo="ppo")
-    ppo = base.algo_config
-    per_iteration = base.train.num_envs * ppo.num_steps_per_env
+    base = load_config(env=spec.env, algo=spec.algo)
+    ppo, worlds = base.algo_config, spec.worlds or base.train.num_envs
+    per_iteration = worlds * ppo.num_steps_per_env  # rsl-rl's rollout: every world, num_steps_per_env steps
     warmup, timed = 1, math.ceil(steps / per_iteration)
     total = (warmup + timed) * per_iteration
     # a checkpoint after every iteration makes PPO log every iteration (checkpoints are not timed)
-    overrides = [*_UNTIMED, f"train.steps={total}", f"train.threads={threads}",
+    overrides = [*_overrides(spec, worlds), f"train.steps={total}", f"train.frames_per_batch={per_iteration}",
                  f"train.checkpoint_every={per_iteration}"]  # fmt: skip
-    config = load_config(env="vsss", algo="ppo", overrides=overrides)
+    config = load_config(env=spec.env, algo=spec.algo, overrides=overrides)
     with tempfile.TemporaryDirectory(prefix="soccerzoo-bench-") as out:
         train(config, out, progress=False)
         records = _records(Path(out))
@@ -251,9 +372,12 @@ def _ppo(steps: int, threads: int) -> dict[str, Any]:
     per_update = ppo.num_learning_epochs * ppo.num_mini_batches
     frames = per_iteration * len(iterations)
     seconds = sum(per_iteration / r["speed/frames_per_s"] for r in iterations)
-    return _figures(frames, seconds, per_update * len(iterations), None,
-                    config={"num_envs": config.train.num_envs, "frames_per_iteration": per_iteration,
-                            "updates_per_iteration": per_update})  # fmt: skip
+    update_seconds = sum(per_update / r["speed/updates_per_s"] for r in iterations)
+    return _figures(frames, seconds, per_update * len(iterations), update_seconds,
+                    config={"env": spec.env, "algo": spec.algo, "num_envs": worlds,
+                            "frames_per_iteration": per_iteration, "updates_per_iteration": per_update,
+                            "mini_batch": per_iteration // ppo.num_mini_batches,
+                            "env_threads": _kernel_threads(worlds, env_threads)})  # fmt: skip
 
 
 def _sb3_sac(defaults: dict[str, Any], steps: int, upf: float, random: int, num_envs: int) -> dict[str, Any]:
@@ -341,6 +465,7 @@ def _figures(frames: float, seconds: float, updates: float, update_seconds: floa
              config: dict[str, Any]) -> dict[str, Any]:  # fmt: skip
     if frames <= 0 or seconds <= 0:
         raise RuntimeError("nothing was timed: give more --steps")
+    collect = seconds - update_seconds if update_seconds else None  # what the batches spent besides updating
     return {
         "frames": int(frames),
         "seconds": seconds,
@@ -349,6 +474,7 @@ def _figures(frames: float, seconds: float, updates: float, update_seconds: floa
         "updates_per_s": updates / seconds,
         "updates_per_frame": updates / frames,
         "ms_per_update": 1e3 * update_seconds / updates if update_seconds and updates else None,
+        "collect_frames_per_s": frames / collect if collect and collect > 0 else None,
         "config": config,
     }
 
@@ -372,15 +498,16 @@ def _child(name: str, kwargs: dict[str, Any]) -> dict[str, Any]:
 
 
 def machine_info() -> dict[str, Any]:
-    """CPU, cores, load average and the versions of what is measured."""
+    """CPU, cores, platform, load average and the versions of what is measured."""
     from importlib import metadata
 
     from soccerzoo.baselines.common.machine import cpu_model
 
-    info: dict[str, Any] = {"cpu": cpu_model(), "cores": os.cpu_count(), "python": platform.python_version()}
+    info: dict[str, Any] = {"cpu": cpu_model(), "cores": os.cpu_count(), "platform": platform.platform(),
+                            "python": platform.python_version()}  # fmt: skip
     with contextlib.suppress(OSError, AttributeError):
         info["load_average"] = [round(x, 2) for x in os.getloadavg()]
-    for package in ("torch", "torchrl", "tensordict", "rsl-rl-lib", "stable-baselines3", "gymnasium"):
+    for package in ("numpy", "numba", "torch", "torchrl", "tensordict", "rsl-rl-lib", "stable-baselines3", "gymnasium"):
         with contextlib.suppress(metadata.PackageNotFoundError):
             info[package] = metadata.version(package)
     return info
@@ -393,27 +520,31 @@ def run_benchmark(
     ppo_steps: int = 24_576,
     updates_per_frame: float | None = None,
     random_frames: int | None = None,
+    env_threads: str = "row",
     isolate: bool = True,
     log: Callable[[str], None] = print,
 ) -> dict[str, Any]:
-    """Run ``rows`` (default: all) and return the report: machine, settings, rows, comparison.
+    """Run ``rows`` (default: all) and return the report: settings, rows, comparison, scaling.
 
     ``isolate``: each row in a fresh spawned process (the command does this); ``False`` runs
     them here one after another, torch's thread count put back after each. SB3's rows are
-    skipped, with :data:`SB3_MISSING`, when Stable-Baselines3 is not installed.
+    skipped, with :data:`SB3_MISSING`, when Stable-Baselines3 is not installed. The other
+    arguments are :func:`run_row`'s; bad ones raise ``ValueError`` before any row runs.
     """
     rows = list(ROWS) if rows is None else list(rows)
     unknown = [r for r in rows if r not in ROWS]
     if unknown:
         raise ValueError(f"unknown rows {unknown}; rows are {list(ROWS)}")
-    defaults = sac_settings()
-    upf = defaults["updates_per_frame"] if updates_per_frame is None else float(updates_per_frame)
-    random = defaults["init_random_frames"] if random_frames is None else int(random_frames)
-    upb = upf * defaults["frames_per_batch"]
-    if not upf > 0 or abs(upb - round(upb)) > 1e-9:
-        raise ValueError(f"updates per frame must be a positive multiple of 1/{defaults['frames_per_batch']} "
-                         f"(whole updates per SoccerZoo batch), got {upf}")  # fmt: skip
-    kwargs = {"steps": steps, "ppo_steps": ppo_steps, "updates_per_frame": upf, "random_frames": random}
+    if env_threads not in ENV_THREADS:
+        raise ValueError(f"env_threads must be one of {ENV_THREADS}, got {env_threads!r}")
+    if steps < 1 or ppo_steps < 1 or (random_frames is not None and random_frames < 0):
+        raise ValueError("steps and ppo_steps must be positive, random_frames not negative")
+    if updates_per_frame is not None:
+        for name in rows:
+            if name not in SPECS or SPECS[name].algo != "ppo":
+                _check_updates_per_frame(name, float(updates_per_frame))
+    kwargs = {"steps": steps, "ppo_steps": ppo_steps, "updates_per_frame": updates_per_frame,
+              "random_frames": random_frames, "env_threads": env_threads}  # fmt: skip
     have_sb3 = importlib.util.find_spec("stable_baselines3") is not None
     if not have_sb3 and any(r in SB3_ROWS for r in rows):
         log(SB3_MISSING)
@@ -427,38 +558,61 @@ def run_benchmark(
         result = _isolated(name, kwargs) if isolate else run_row(name, **kwargs)
         result["row_wall_s"] = time.perf_counter() - started
         results.append(result)
-    return {"settings": {**kwargs, "sac": defaults}, "results": results, "comparison": _compare(results)}
+    return {"settings": {**kwargs, "sac": sac_settings()}, "results": results, "comparison": _compare(results),
+            "scaling": _scaling(results)}  # fmt: skip
 
 
 def _compare(results: list[dict[str, Any]]) -> dict[str, Any]:
     done = {r["name"]: r for r in results if "frames_per_s" in r}
     out: dict[str, Any] = {"target": TARGET}
-    for ours, theirs in (("soccerzoo-sac", "sb3-sac"), ("soccerzoo-sac", "sb3-sac-vec16"),
-                         ("soccerzoo-sac-2threads", "sb3-sac")):  # fmt: skip
+    for ours, theirs in (("sac", "sb3-sac"), ("sac", "sb3-sac-vec16"), ("sac-2threads", "sb3-sac")):
         if ours in done and theirs in done:
             a, b = done[ours], done[theirs]
             out[f"{ours} / {theirs}"] = {
                 "frames_per_s": a["frames_per_s"] / b["frames_per_s"],
                 "equal_updates_per_frame": math.isclose(a["updates_per_frame"], b["updates_per_frame"], rel_tol=0.02),
             }
-    key = "soccerzoo-sac / sb3-sac"
+    key = "sac / sb3-sac"
     if key in out:
         out["target_met"] = out[key]["frames_per_s"] >= TARGET and out[key]["equal_updates_per_frame"]
     return out
 
 
+def _scaling(results: list[dict[str, Any]]) -> dict[str, Any]:
+    """Each large-scale row's figures over its config-scale row's (both measured)."""
+    done = {r["name"]: r for r in results if "frames_per_s" in r}
+    out: dict[str, Any] = {}
+    for large, small in SCALING:
+        if large in done and small in done:
+            a, b = done[large], done[small]
+            ratio = {k: a[k] / b[k] if a.get(k) and b.get(k) else None
+                     for k in ("frames_per_s", "updates_per_s", "collect_frames_per_s")}  # fmt: skip
+            out[f"{large} / {small}"] = {
+                **ratio,
+                "worlds": [a["config"]["num_envs"], b["config"]["num_envs"]],
+                "updates_per_frame": [a["updates_per_frame"], b["updates_per_frame"]],
+                "equal_updates_per_frame": math.isclose(a["updates_per_frame"], b["updates_per_frame"], rel_tol=0.02),
+            }
+    return out
+
+
+def _cell(value: float | None, digits: int = 1) -> str:
+    return "-" if value is None else f"{value:,.{digits}f}"
+
+
 def format_table(report: dict[str, Any]) -> str:
-    """The report as the printed table and the verdict line."""
-    head = ("row", "what", "threads", "frames", "updates/frame", "frames/s", "updates/s", "ms/update")
+    """The report as the printed table, the comparisons and the verdict line."""
+    head = ("row", "what", "threads", "worlds", "frames", "updates/frame", "frames/s", "updates/s", "ms/update",
+            "collect frames/s")  # fmt: skip
     lines = []
     body = []
     for r in report["results"]:
         if "skipped" in r:
-            body.append((r["name"], r["what"], str(r["threads"]), "skipped", "", "", "", ""))
+            body.append((r["name"], r["what"], str(r["threads"]), "", "skipped", *[""] * 5))
             continue
-        ms = f"{r['ms_per_update']:.1f}" if r.get("ms_per_update") else "-"
-        body.append((r["name"], r["what"], str(r["threads"]), str(r["frames"]), f"{r['updates_per_frame']:.3f}",
-                     f"{r['frames_per_s']:,.1f}", f"{r['updates_per_s']:,.1f}", ms))  # fmt: skip
+        body.append((r["name"], r["what"], str(r["threads"]), str(r["config"]["num_envs"]), str(r["frames"]),
+                     f"{r['updates_per_frame']:.4f}", _cell(r["frames_per_s"]), _cell(r["updates_per_s"]),
+                     _cell(r.get("ms_per_update")), _cell(r.get("collect_frames_per_s"), 0)))  # fmt: skip
     widths = [max(len(row[i]) for row in [head, *body]) for i in range(len(head))]
     for row in [head, *body]:
         lines.append("  ".join(c.ljust(w) if i < 2 else c.rjust(w) for i, (c, w) in enumerate(zip(row, widths))))
@@ -467,35 +621,58 @@ def format_table(report: dict[str, Any]) -> str:
         if isinstance(value, dict):
             note = "" if value["equal_updates_per_frame"] else "  (updates per frame differ: not comparable)"
             lines.append(f"{key}: {value['frames_per_s']:.2f}x frames/s{note}")
+    for key, value in report.get("scaling", {}).items():
+        labels = (("frames_per_s", "frames/s"), ("updates_per_s", "updates/s"),
+                  ("collect_frames_per_s", "collection frames/s"))  # fmt: skip
+        words = [f"{value[k]:.2f}x {label}" for k, label in labels if value[k] is not None]
+        upf = "equal updates per frame" if value["equal_updates_per_frame"] else \
+            "updates per frame {:.4f} v {:.4f}".format(*value["updates_per_frame"])  # fmt: skip
+        lines.append(f"{key} ({value['worlds'][0]} v {value['worlds'][1]} worlds, {upf}): {', '.join(words)}")
     if "target_met" in comparison:
-        ratio = comparison["soccerzoo-sac / sb3-sac"]["frames_per_s"]
+        ratio = comparison["sac / sb3-sac"]["frames_per_s"]
         verdict = "met" if comparison["target_met"] else "NOT met"
         lines.append(f"target: SoccerZoo SAC (1 thread) >= {TARGET:g}x SB3 SAC (1 env) frames/s at equal "
                      f"updates per frame: {verdict} ({ratio:.2f}x)")  # fmt: skip
     else:
-        lines.append("target: not evaluated (needs rows soccerzoo-sac and sb3-sac)")
+        lines.append("target: not evaluated (needs rows sac and sb3-sac)")
     return "\n".join(lines)
+
+
+def _commit() -> str:
+    """The commit of the code that ran: HEAD of the repository whose top level is the package
+    folder (``+dirty`` with local changes; a checkout or worktree), else the installed one's."""
+    from soccerzoo.baselines.common import provenance
+
+    here = provenance._git_commit(Path(__file__).resolve().parents[1])
+    return here if here != provenance.UNKNOWN else provenance.commit()
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m soccerzoo.benchmark.training", description=__doc__.splitlines()[0])
     parser.add_argument(
-        "--steps", type=int, default=4096, help="SAC rows: frames timed after learning starts and a 256-frame warm-up"
+        "--steps", type=int, default=4096, help="off-policy rows: frames timed after learning starts and one batch"
     )
     parser.add_argument(
-        "--ppo-steps", type=int, default=24_576, help="PPO: frames timed after one warm-up iteration (whole iterations)"
-    )
+        "--ppo-steps", type=int, default=24_576, help="PPO rows: frames timed after one warm-up iteration "
+        "(whole iterations: at least one)"
+    )  # fmt: skip
     parser.add_argument(
         "--updates-per-frame",
         type=float,
         default=None,
-        help="gradient updates per frame of both SACs (default: SoccerZoo's config, 64 / 256 = 0.25)",
+        help="gradient updates per frame of every off-policy row (default: each row's config; SB3: SAC's 0.25)",
     )
     parser.add_argument(
         "--random-frames",
         type=int,
         default=None,
-        help="random-action frames before learning starts, both SACs (default: SoccerZoo's 10000)",
+        help="random-action frames before learning starts, every off-policy row (default: each row's config)",
+    )
+    parser.add_argument(
+        "--env-threads",
+        choices=ENV_THREADS,
+        default="row",
+        help="the batched environment's kernel threads: the row's (default) or the environment's default",
     )
     parser.add_argument("--rows", nargs="+", choices=list(ROWS), default=list(ROWS), help="rows to run (default all)")
     parser.add_argument(
@@ -503,7 +680,7 @@ def main(argv: list[str] | None = None) -> int:
         nargs="?",
         const="-",
         metavar="FILE",
-        help="machine-readable results: written to FILE, or with no FILE printed instead of the table",
+        help="machine-readable report: written to FILE (atomically), or with no FILE printed instead of the table",
     )
     parser.add_argument(
         "--in-process", action="store_true", help="run the rows in this process instead of a fresh process each"
@@ -519,6 +696,7 @@ def main(argv: list[str] | None = None) -> int:
     say = (lambda text: print(text, file=sys.stderr, flush=True)) if to_stdout else (lambda t: print(t, flush=True))
 
     machine = machine_info()
+    started, commit = datetime.datetime.now(datetime.UTC), _commit()  # the code as the rows start
     say(f"machine: {machine}")
     load = machine.get("load_average")
     say(f"cores: {os.cpu_count()}, load average (1, 5, 15 min): {load}")
@@ -527,20 +705,27 @@ def main(argv: list[str] | None = None) -> int:
     try:
         report = run_benchmark(args.rows, steps=args.steps, ppo_steps=args.ppo_steps,
                                updates_per_frame=args.updates_per_frame, random_frames=args.random_frames,
-                               isolate=not args.in_process, log=say)  # fmt: skip
+                               env_threads=args.env_threads, isolate=not args.in_process, log=say)  # fmt: skip
     except ValueError as err:
         parser.error(str(err))
-    report = {"machine": machine, **report}
+    report = {
+        "benchmark": "soccerzoo.benchmark.training",
+        "date": started.isoformat(timespec="seconds"),
+        "took_s": round((datetime.datetime.now(datetime.UTC) - started).total_seconds(), 1),
+        "commit": commit,
+        "command": " ".join(["python -m soccerzoo.benchmark.training", *(sys.argv[1:] if argv is None else argv)]),
+        "machine": machine,
+        **report,
+    }
     if to_stdout:
         print(format_table(report), file=sys.stderr)
         print(json.dumps(report, indent=2))
     else:
         print(format_table(report))
         if args.json:
-            path = Path(args.json)
-            tmp = path.with_suffix(path.suffix + ".tmp")
-            tmp.write_text(json.dumps(report, indent=2))
-            tmp.replace(path)  # atomic: a crash never leaves half a file
+            from soccerzoo.envs.engine.atomic import atomic_write_text
+
+            atomic_write_text(args.json, json.dumps(report, indent=2) + "\n")  # a crash never leaves half a file
     return 0
 
 
