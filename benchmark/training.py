@@ -48,7 +48,7 @@ updates per frame).
 environment at its own default, every core, once it has 64 worlds or more (below that it
 steps on one thread); Numba's OpenMP workers then wait for the next step spinning on the cores
 torch's updates need. ``--env-threads default`` measures that, as ``soccerzoo train`` runs
-today; each row records the environment's threads as ``env_threads``.
+it; each row records the environment's threads as ``env_threads``.
 
 Both SACs have the same networks (two hidden layers of 256, ReLU, for the actor and each of
 the two Q-networks), batch 256, replay 5e5, learning rate 2.5e-5, discount 0.99, soft update
@@ -132,6 +132,7 @@ __all__ = [
     "run_row",
     "run_benchmark",
     "format_table",
+    "check_report",
     "machine_info",
     "main",
 ]
@@ -477,6 +478,62 @@ def _figures(frames: float, seconds: float, updates: float, update_seconds: floa
         "collect_frames_per_s": frames / collect if collect and collect > 0 else None,
         "config": config,
     }
+
+
+def check_report(report: Any) -> None:
+    """``ValueError`` naming the place unless ``report`` is a whole report as ``--json`` writes it:
+    its provenance (benchmark, date, commit, command, machine with cores and load average),
+    settings, and rows of :data:`ROWS` with finite positive figures (or a ``skipped`` reason)."""
+
+    def fail(where: str, what: str) -> None:
+        raise ValueError(f"training report: {where}: {what}")
+
+    def positive(where: str, value: Any, kind: type = float) -> None:
+        if isinstance(value, bool) or not isinstance(value, (int, float) if kind is float else int):
+            fail(where, f"must be a {kind.__name__}, got {value!r}")
+        if not (math.isfinite(value) and value > 0):
+            fail(where, f"must be finite and positive, got {value!r}")
+
+    if not isinstance(report, dict):
+        fail("the report", f"must be an object, got {type(report).__name__}")
+    for key, kind in (("benchmark", str), ("date", str), ("commit", str), ("command", str), ("machine", dict),
+                      ("settings", dict), ("results", list), ("comparison", dict), ("scaling", dict)):  # fmt: skip
+        if not isinstance(report.get(key), kind):
+            fail(key, f"must be a {kind.__name__}, got {report.get(key)!r}")
+    if report["benchmark"] != "soccerzoo.benchmark.training":
+        fail("benchmark", f"is {report['benchmark']!r}, not soccerzoo.benchmark.training")
+    datetime.datetime.fromisoformat(report["date"])  # ValueError names the bad date
+    positive("took_s", report.get("took_s"))
+    machine = report["machine"]
+    positive("machine.cores", machine.get("cores"), int)
+    load = machine.get("load_average")
+    if not (isinstance(load, list) and len(load) == 3 and all(isinstance(x, (int, float)) and x >= 0 for x in load)):
+        fail("machine.load_average", f"must be three loads (1, 5, 15 min), got {load!r}")
+    if not report["results"]:
+        fail("results", "no rows")
+    for i, row in enumerate(report["results"]):
+        where = f"results[{i}]"
+        if not isinstance(row, dict) or row.get("name") not in ROWS:
+            fail(where, f"must be a row of {list(ROWS)}, got {row!r}"[:300])
+        where = f"results[{i}] ({row['name']})"
+        positive(f"{where}.threads", row.get("threads"), int)
+        if "skipped" in row:
+            if not isinstance(row["skipped"], str):
+                fail(f"{where}.skipped", "must be the reason, a string")
+            continue
+        positive(f"{where}.frames", row.get("frames"), int)
+        positive(f"{where}.updates", row.get("updates"), int)
+        for key in ("seconds", "frames_per_s", "updates_per_s", "updates_per_frame"):
+            positive(f"{where}.{key}", row.get(key))
+        for key in ("ms_per_update", "collect_frames_per_s"):
+            if row.get(key) is not None:
+                positive(f"{where}.{key}", row[key])
+        config = row.get("config")
+        if not isinstance(config, dict):
+            fail(f"{where}.config", "must be an object")
+        positive(f"{where}.config.num_envs", config.get("num_envs"), int)
+        if row["name"] in SPECS:
+            positive(f"{where}.config.env_threads", config.get("env_threads"), int)
 
 
 # -- the whole benchmark ---------------------------------------------------------------------

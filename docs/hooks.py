@@ -14,7 +14,10 @@ A page asks for generated text with a directive alone on its line:
   folder (``throughput_*.json``) as tables, with the machine, date, commit and command that
   produced it;
 * ``{{ levels_table("benchmark/results/full_match_levels.json") }}``: the built-in teams'
-  measured strength (``benchmark.full_match_levels``) next to the seed's Table 1.
+  measured strength (``benchmark.full_match_levels``) next to the seed's Table 1;
+* ``{{ training_results("benchmark/results/training.json") }}``: the committed training
+  benchmark (``benchmark.training``): frames/s and updates/s of every baseline row, its
+  comparisons and scaling ratios, with the machine, date, commit and command.
 
 The leaderboard's committed tables (``leaderboards/**/*.md`` and their plots) are added to the
 site under ``leaderboard/`` as they are, so that their links between pages work; their links to
@@ -196,7 +199,8 @@ def _machine_line(machine: dict[str, Any]) -> str:
     words = [f"{machine.get('cpu', 'unknown CPU')}, {machine.get('cores', '?')} cores"]
     if machine.get("platform"):
         words.append(machine["platform"])
-    versions = ", ".join(f"{k} {machine[k]}" for k in ("python", "numpy", "numba", "torch", "pybullet") if k in machine)
+    packages = ("python", "numpy", "numba", "torch", "pybullet", "torchrl", "rsl-rl-lib", "stable-baselines3")
+    versions = ", ".join(f"{k} {machine[k]}" for k in packages if k in machine)
     if versions:
         words.append(versions)
     if machine.get("load_average"):
@@ -248,6 +252,48 @@ def benchmark_results(folder: str, shift_headings: int = 0) -> str:
     return "\n".join(parts)
 
 
+def _facts(path: str, data: dict[str, Any]) -> list[str]:
+    """The provenance lines of a committed report: file, command, date, commit, machine."""
+    took = f" (took {data['took_s']:.0f} s)" if "took_s" in data else ""
+    facts = [("file", f"`{path}`"), ("command", f"`{data['command']}`"), ("date", data["date"] + took),
+             ("commit", f"`{data['commit']}`"), ("machine", _machine_line(data["machine"]))]  # fmt: skip
+    return [f"* {k}: {v}" for k, v in facts]
+
+
+def training_results(path: str) -> str:
+    """The committed training benchmark: a row per baseline and scale, then its ratios."""
+    data = json.loads((ROOT / path).read_text(encoding="utf-8"))
+    lines = _facts(path, data)
+    lines += ["", "| row | what | threads | worlds | updates/frame | frames/s | updates/s | ms/update | "
+              "collection frames/s |", "|---|---|---:|---:|---:|---:|---:|---:|---:|"]  # fmt: skip
+    for r in data["results"]:
+        if "skipped" in r:
+            lines.append(f"| {r['name']} | {r['what']} | {r['threads']} | | | skipped | | | |")
+            continue
+        ms, collect = r.get("ms_per_update"), r.get("collect_frames_per_s")
+        lines.append(
+            f"| {r['name']} | {r['what']} | {r['threads']} | {r['config']['num_envs']:,} "
+            f"| {r['updates_per_frame']:.4f} | {r['frames_per_s']:,.1f} | {r['updates_per_s']:,.1f} "
+            f"| {'-' if ms is None else f'{ms:,.1f}'} | {'-' if collect is None else f'{collect:,.0f}'} |"
+        )
+    ratios = []
+    for key, value in data["comparison"].items():
+        if isinstance(value, dict):
+            same = "equal updates per frame" if value["equal_updates_per_frame"] else "updates per frame differ"
+            ratios.append(f"* {key}: {value['frames_per_s']:.2f}x frames/s ({same})")
+    if "target_met" in data["comparison"]:
+        verdict = "met" if data["comparison"]["target_met"] else "not met"
+        ratios.append(f"* target (SoccerZoo SAC on one thread >= {data['comparison']['target']:g}x SB3 SAC with one "
+                      f"env, frames/s): {verdict}")  # fmt: skip
+    for key, value in data["scaling"].items():
+        labels = (("frames_per_s", "frames/s"), ("updates_per_s", "updates/s"),
+                  ("collect_frames_per_s", "collection frames/s"))  # fmt: skip
+        words = [f"{value[k]:.2f}x {label}" for k, label in labels if value.get(k) is not None]
+        worlds = " v ".join(f"{w:,}" for w in value["worlds"])
+        ratios.append(f"* {key} ({worlds} worlds): {', '.join(words)}")
+    return "\n".join([*lines, "", *ratios]) + "\n"
+
+
 def levels_table(path: str) -> str:
     """The committed ``full_match_levels`` report as the seed's Table 1 comparison, with its provenance."""
     file = ROOT / path
@@ -270,7 +316,7 @@ def levels_table(path: str) -> str:
 
 # -- the hooks -----------------------------------------------------------------------------------
 DIRECTIVES = {"docstring": docstring, "include": include, "cli_help": cli_help, "benchmark_results": benchmark_results,
-              "levels_table": levels_table}  # fmt: skip
+              "levels_table": levels_table, "training_results": training_results}  # fmt: skip
 
 
 def _call(source: str, page: Any, files: Any) -> str:

@@ -104,6 +104,16 @@ def test_performance_page_renders_the_committed_benchmark_output(site):
             assert row["name"].strip() in text, row["name"]
 
 
+def test_performance_page_renders_the_committed_training_benchmark(site):
+    text = _text((site / "performance/index.html").read_text(encoding="utf-8"))
+    data = json.loads((ROOT / "benchmark" / "results" / "training.json").read_text(encoding="utf-8"))
+    assert data["commit"] in text and data["date"] in text and data["command"] in text
+    for row in data["results"]:
+        assert row["name"] in text and row["what"] in text, row["name"]
+    for key in data["scaling"]:
+        assert key in text, key
+
+
 def test_full_match_page_renders_the_committed_levels_table(site):
     page = _text((site / "environments/full_match_v0/index.html").read_text(encoding="utf-8"))
     cells = re.sub(r"\s+", " ", re.sub(r"<[^>]+>", " ", page))  # the tables' cells as words
