@@ -48,7 +48,8 @@ updates per frame).
 environment at its own default, every core, once it has 64 worlds or more (below that it
 steps on one thread); Numba's OpenMP workers then wait for the next step spinning on the cores
 torch's updates need. ``--env-threads default`` measures that, as ``soccerzoo train`` runs
-it; each row records the environment's threads as ``env_threads``.
+it (``benchmark/results/training_env_threads_default.json`` is such a run of the rows it
+affects); each row records the environment's threads as ``env_threads``.
 
 Both SACs have the same networks (two hidden layers of 256, ReLU, for the actor and each of
 the two Q-networks), batch 256, replay 5e5, learning rate 2.5e-5, discount 0.99, soft update
@@ -90,10 +91,10 @@ spend almost all their time in gradient updates, so frames/s is close to
 **Measured figures** are not kept here: ``--json FILE`` writes the report (machine, cores,
 load average at the start, versions, date, commit, the command, settings, every row) and the
 committed one is ``benchmark/results/training.json``, which the documentation's *Measured
-performance* page renders. Measure on an otherwise idle machine: the start prints
-``os.cpu_count()`` and the load average, and warns when the machine is busy.
-Stable-Baselines3 is optional (``pip install 'soccerzoo[bench]'``); without it its rows are
-skipped.
+performance* page renders (``docs/hooks.py``, ``training_results``). Measure on an otherwise
+idle machine: the start prints ``os.cpu_count()`` and the load average, and warns when the
+machine is busy. Stable-Baselines3 is optional (``pip install 'soccerzoo[bench]'``); without
+it its rows are skipped.
 """
 
 from __future__ import annotations

@@ -148,11 +148,14 @@ def test_check_report_refuses_what_is_not_a_whole_report():
             training.check_report(bad)
 
 
-def test_the_committed_report_has_every_row():
+def test_the_committed_reports_validate_and_the_main_one_has_every_row():
+    files = sorted((ROOT / "benchmark" / "results").glob("training*.json"))
+    for file in files:
+        training.check_report(json.loads(file.read_text()))
     report = json.loads((ROOT / "benchmark" / "results" / "training.json").read_text())
-    training.check_report(report)
     assert [r["name"] for r in report["results"]] == list(training.ROWS)
     assert set(report["scaling"]) == {f"{large} / {small}" for large, small in training.SCALING}
+    assert {r["config"]["env_threads"] for r in report["results"] if r["name"] in training.SPECS} == {1}
 
 
 def test_missing_sb3_skips_its_rows(monkeypatch):

@@ -106,12 +106,15 @@ def test_performance_page_renders_the_committed_benchmark_output(site):
 
 def test_performance_page_renders_the_committed_training_benchmark(site):
     text = _text((site / "performance/index.html").read_text(encoding="utf-8"))
-    data = json.loads((ROOT / "benchmark" / "results" / "training.json").read_text(encoding="utf-8"))
-    assert data["commit"] in text and data["date"] in text and data["command"] in text
-    for row in data["results"]:
-        assert row["name"] in text and row["what"] in text, row["name"]
-    for key in data["scaling"]:
-        assert key in text, key
+    files = sorted((ROOT / "benchmark" / "results").glob("training*.json"))
+    assert [f.name for f in files][:1] == ["training.json"]
+    for file in files:
+        data = json.loads(file.read_text(encoding="utf-8"))
+        assert data["commit"] in text and data["date"] in text and data["command"] in text, file.name
+        for row in data["results"]:
+            assert row["name"] in text and row["what"] in text, (file.name, row["name"])
+        for key in data["scaling"]:
+            assert key in text, (file.name, key)
 
 
 def test_full_match_page_renders_the_committed_levels_table(site):
