@@ -43,13 +43,14 @@ and updates per frame are the same at 16 worlds (16 steps of each world per batc
 mini-batches (so 64 times the samples per gradient step at 4096 worlds, and 1/64 the
 updates per frame).
 
-**Threads.** A row's ``threads`` are torch's (``train.threads``) and, by default
-(``--env-threads row``), the batched environment's kernels' too. ``train()`` leaves the
-environment at its own default, every core, once it has 64 worlds or more (below that it
-steps on one thread); Numba's OpenMP workers then wait for the next step spinning on the cores
-torch's updates need. ``--env-threads default`` measures that, as ``soccerzoo train`` runs
-it (``benchmark/results/training_env_threads_default.json`` is such a run of the rows it
-affects); each row records the environment's threads as ``env_threads``.
+**Threads.** A row's ``threads`` are torch's (``train.threads``) and the batched
+environment's kernels', as ``soccerzoo train`` runs them (``--env-threads row``, the default).
+``--env-threads default`` leaves the environment on its own default instead, every core once it
+has 64 worlds or more, as ``soccerzoo train`` did before it passed ``train.threads`` on: Numba's
+OpenMP workers then wait for the next step spinning on the cores torch's updates need
+(``benchmark/results/training_env_threads_default.json`` is such a run of the rows it affects,
+2.5-8 times slower on a busy machine). Each row records the environment's threads as
+``env_threads``.
 
 Both SACs have the same networks (two hidden layers of 256, ReLU, for the actor and each of
 the two Q-networks), batch 256, replay 5e5, learning rate 2.5e-5, discount 0.99, soft update
@@ -237,20 +238,20 @@ def _check_updates_per_frame(name: str, upf: float) -> None:
 
 @contextlib.contextmanager
 def _env_threads(threads: int | None) -> Iterator[None]:
-    """Batched environments built inside default to ``threads`` kernel threads (``None``: their
-    own default). ``train()`` has no setting for them: this replaces the default that
-    ``check_num_threads`` reads (``soccerzoo.envs.engine.launch.default_num_threads``)."""
-    from soccerzoo.envs.engine import launch
+    """With ``threads`` ``None``, batched environments built inside step on their own default
+    (every core from 64 worlds on) instead of the run's ``train.threads``, as ``soccerzoo train``
+    ran them before it passed its threads on; with a number, as ``soccerzoo train`` does."""
+    from soccerzoo.baselines.common import envs
 
-    if threads is None:
+    if threads is not None:
         yield
         return
-    saved = launch.default_num_threads
-    launch.default_num_threads = lambda: threads
+    saved = envs._kernel_threads
+    envs._kernel_threads = lambda device, threads: {}  # the environment's own default
     try:
         yield
     finally:
-        launch.default_num_threads = saved
+        envs._kernel_threads = saved
 
 
 def _kernel_threads(worlds: int, env_threads: int | None) -> int:

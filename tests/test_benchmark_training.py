@@ -44,13 +44,17 @@ def test_every_soccerzoo_row_has_a_spec_and_every_baseline_a_row():
                                                           algo=training.SPECS[small].algo).train.num_envs  # fmt: skip
 
 
-def test_env_threads_sets_the_batched_envs_default():
-    from soccerzoo.envs import vsss_v0
+def test_training_envs_step_on_the_runs_threads_unless_the_benchmark_says_default():
+    from soccerzoo.baselines.common.envs import make_train_env
     from soccerzoo.envs.engine import launch
 
-    with training._env_threads(1):
-        assert vsss_v0.batched_env(4).num_threads == 1
-    assert vsss_v0.batched_env(4).num_threads == launch.default_num_threads()  # put back
+    def threads() -> int:
+        return make_train_env("vsss", {}, num_envs=4, device="cpu", seed=0, threads=1).batched.num_threads
+
+    assert threads() == 1  # soccerzoo train's: train.threads
+    with training._env_threads(None):
+        assert threads() == launch.default_num_threads()  # the environment's own default
+    assert threads() == 1  # put back
     assert training._kernel_threads(16, None) == 1  # below PARALLEL_MIN_WORLDS: one thread whatever the setting
     assert training._kernel_threads(256, 1) == 1
     assert training._kernel_threads(256, None) == launch.default_num_threads()

@@ -104,10 +104,20 @@ def make_parallel_env(env: str, env_args: dict[str, Any], **extra: Any) -> Paral
         raise ConfigError(f"{env}: {err}") from None
 
 
-def make_train_env(env: str, env_args: dict[str, Any], *, num_envs: int, device: str, seed: int) -> Any:
+def _kernel_threads(device: str, threads: int) -> dict[str, int]:
+    """The batched environment's ``num_threads`` on the CPU (a GPU's kernels take none)."""
+    return {"num_threads": threads} if str(device).startswith("cpu") else {}
+
+
+def make_train_env(
+    env: str, env_args: dict[str, Any], *, num_envs: int, device: str, seed: int, threads: int = 1
+) -> Any:
     """The TorchRL environment a baseline collects from, seeded with ``seed``.
 
-    Batched environments become a :class:`BatchedTorchRLEnv` of ``num_envs`` worlds; the
+    Batched environments become a :class:`BatchedTorchRLEnv` of ``num_envs`` worlds whose
+    kernels run on ``threads`` CPU threads (the run's ``train.threads``, torch's too: on every
+    core instead, Numba's waiting workers take the cores the gradient updates need, 2.5-8 times
+    slower on a busy machine, ``benchmark/results/training_env_threads_default.json``); the
     others a ``PettingZooWrapper`` over :class:`TrainingView` (``num_envs`` copies in a
     ``SerialEnv`` when more than one). Both give the group ``"agents"`` and an
     ``("agents", "episode_reward")`` running return.
@@ -121,7 +131,7 @@ def make_train_env(env: str, env_args: dict[str, Any], *, num_envs: int, device:
     if info.batched:
         module = importlib.import_module(info.module)
         try:
-            batched = module.batched_env(num_envs, device, **env_args)
+            batched = module.batched_env(num_envs, device, **{**_kernel_threads(device, threads), **env_args})
         except TypeError as err:
             raise ConfigError(f"bad --env-arg for {env}: {err}") from None
         except ValueError as err:  # a value the environment refuses (it names it), as make_parallel_env

@@ -143,7 +143,8 @@ class Run:
         if self.curriculum_enabled:
             env_args.setdefault("difficulty", 0.0)
         reseed = train.seed + (self.progress.steps if self.resume_state is not None else 0)
-        self.env = make_train_env(config.env, env_args, num_envs=train.num_envs, device=train.device, seed=reseed)
+        self.env = make_train_env(config.env, env_args, num_envs=train.num_envs, device=train.device, seed=reseed,
+                                  threads=train.threads)  # fmt: skip
         probe = make_parallel_env(config.env, config.env_args)
         self.spaces = spaces_of(self.env, probe)
         probe.close()
