@@ -3,13 +3,16 @@
 | suite | seeds | baseline budget | evaluation | purpose |
 |---|---|---|---|---|
 | `smoke` | 1 | a few batches, tiny networks, short episodes | 1-2 episodes | the machinery runs (CI) |
-| `standard` | 5 | 200k steps; 20k corner kicks; 2k set-play decisions | 50-100 episodes, 4-10 matches | results |
+| `standard` | 5 | 150k steps VSSS, 200k match; 20k corners; 2k set plays | 50-100 episodes, 4-10 matches | results |
 | `full` | 10 | the shipped configs' budgets (the seeds' experiment sizes) | 100 episodes, 10-20 matches | the seeds |
 
 A baseline run takes its shipped config (``soccerzoo/baselines/configs/<env>_<algo>.toml``),
 then the track's overrides, then the suite's. The smoke suite also shortens episodes
 (``env_overrides``: 100-cycle VSSS episodes, 2 x 2 s and 2 x 20 s matches), so its numbers
-check the machinery and say nothing about the methods; its tables say so.
+check the machinery and say nothing about the methods; its tables say so. On VSSS the standard
+suite gives SAC, DDPG and TD3 the same settings that learn within its budget, SoccerZoo's choice
+(learning rates 1e-3, soft update 0.995, 64-64 networks; ``_VSSS_FAST`` says why); the full
+suite keeps the shipped configs, the seed's Table II.
 """
 
 from __future__ import annotations
@@ -111,8 +114,22 @@ _SMOKE_BUDGETS: dict[str, tuple[str, ...]] = {
     "full_match/setplay": (*_tiny(8, 1, 4), *_small_buffer("dqn")),
 }
 
+# The VSSS off-policy learners in the standard suite: the seed's Table II rates (2.5e-5, soft
+# update 0.999, 256-256 networks) do not learn within a budget of this size (SAC, seed 0, 150k
+# frames: training returns never reach the curriculum's first threshold, evaluation return -54
+# at difficulty 1), so the standard suite gives all three the same faster settings, SoccerZoo's
+# choice: learning rates 1e-3, soft update 0.995, 64-64 networks (SAC with them climbs from
+# difficulty 0.1 to 1 between 81k and 85k frames). The full suite keeps the shipped configs.
+_VSSS_BUDGET = ("train.steps=150000", "train.eval_every=50000", "train.checkpoint_every=50000",
+                "network.hidden=[64, 64]")  # fmt: skip
+_VSSS_FAST = {
+    "sac": ("sac.lr=1e-3", "sac.target_update=0.995"),
+    "ddpg": ("ddpg.actor_lr=1e-3", "ddpg.critic_lr=1e-3", "ddpg.target_update=0.995"),
+    "td3": ("td3.actor_lr=1e-3", "td3.critic_lr=1e-3", "td3.target_update=0.995"),
+}
+
 _STANDARD_BUDGETS: dict[str, tuple[str, ...]] = {
-    "vsss": ("train.steps=200000", "train.eval_every=50000", "train.checkpoint_every=50000"),
+    **{f"vsss/{algo}": (*_VSSS_BUDGET, *fast) for algo, fast in _VSSS_FAST.items()},
     "vsss/ppo": ("train.steps=1000000", "train.eval_every=250000", "train.checkpoint_every=250000"),
     "corner_kick": ("train.steps=20000", "train.eval_every=5000", "train.checkpoint_every=5000"),
     "full_match": ("train.steps=200000", "train.eval_every=50000", "train.checkpoint_every=50000"),
@@ -138,8 +155,8 @@ SUITES: dict[str, Suite] = {
     "standard": Suite(
         "standard",
         seeds=5,
-        description="budgets that separate the methods: 200k environment steps on VSSS and full-match control, "
-        "20k corner kicks, 2k set-play decisions; 5 seeds",
+        description="budgets that separate the methods: 150k environment steps on VSSS (1M for PPO), 200k on "
+        "full-match control, 20k corner kicks, 2k set-play decisions; 5 seeds",
         budgets=_STANDARD_BUDGETS,
         eval_episodes={"attacker": 50, "corner": 100, "full_match/setplay": 10, "match": 4},
         expected_wall_time="measured per run on a 2-core Intel Xeon with two runs at once (2026-12-15): "
