@@ -126,7 +126,7 @@ ENVIRONMENTS: tuple[Environment, ...] = (
                 algorithms=("dqn",),
                 when=_frozen({"control": "setplay"}),
                 config_stem="full_match_setplay",
-                scripted_env_args=_frozen({"selection": "case_based"}),
+                scripted_env_args=_frozen({"selection": "builtin"}),  # the team before learning
             ),
             TrainingVariant(
                 "match",

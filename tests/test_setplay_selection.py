@@ -1646,3 +1646,104 @@ def test_a_defensive_play_the_ball_escapes_fails():
     advance(sim, 1)
     out = ex.update()
     assert (out.result, out.reason) == ("failed", "ball_escaped")
+
+
+# -- the seed's experiment: the team before learning, one network against three opponents in turn --------------------
+ROTATION = ("weak", "medium", "strong")
+
+
+def test_the_opponent_rotation_alternates_match_by_match_and_follows_the_seed():
+    """Match k is against opponent[k % 3]: reset(seed=s) makes it match s, reset() the next; the
+    opponent is in infos (its index), details (its name) and the match's statistics."""
+    env = make_env(opponent=ROTATION, half_time_s=2.0, selection="builtin")
+    assert env.opponents == ROTATION
+    seen = []
+    for seed in (0, None, None, None, 7, None):
+        _, infos = env.reset(seed=seed)
+        assert env.details["left_selector"]["opponent"] == env.opponent == ROTATION[infos["left_selector"]["opponent"]]
+        assert env.config.opponent == env.opponent
+        seen.append(env.opponent)
+        env.step({"left_selector": 0})
+        assert env.details["left_selector"]["match"]["opponent"] == env.opponent
+    assert seen == ["weak", "medium", "strong", "weak", "medium", "strong"]  # 7 % 3 = 1: medium, then strong
+    one = make_env(opponent=["strong", "strong", "weak"], half_time_s=2.0, selection="builtin")
+    met = []
+    for s in range(4):
+        one.reset(seed=s)
+        met.append(one.opponent)
+    assert met == ["strong", "strong", "weak", "strong"]  # a level may come more than once a round
+    assert make_env().opponents == ("medium",) and make_env().opponent == "medium"  # one level: every match
+
+
+def test_a_rotation_replays_exactly_and_its_first_level_is_the_single_opponent_s_match():
+    def match(env, seed):
+        env.reset(seed=seed)
+        env.step({"left_selector": 0})
+        m = env.details["left_selector"]["match"]
+        return env.opponent, m["goals"], np.asarray(m["ball_positions"]).tolist()
+
+    rotation = make_env(opponent=ROTATION, half_time_s=3.0, selection="builtin")
+    first = [match(rotation, s) for s in (4, 5, 6)]
+    assert [o for o, *_ in first] == ["medium", "strong", "weak"]
+    assert [match(rotation, s) for s in (4, 5, 6)] == first  # the seed decides the opponent and the match
+    # each level has its own simulation seeded as world j of the batch: the first level's is the plain env's
+    assert match(make_env(opponent="weak", half_time_s=3.0, selection="builtin"), 6) == first[2]
+
+
+@pytest.mark.parametrize(
+    "opponent, message",
+    [
+        ("hard", r"opponent must be one of \['weak', 'medium', 'strong'\], got 'hard'"),
+        ([], "opponent must be a level name or a non-empty list of them, got"),
+        ((), "opponent must be a level name or a non-empty list of them"),
+        (["weak", "nope"], r"opponent\[1\] must be one of \['weak', 'medium', 'strong'\], got 'nope'"),
+        (("weak", 3), r"opponent\[1\] must be a level name"),
+        (None, "opponent must be a level name or a non-empty list of them, got None"),
+        ({"weak": 1}, "opponent must be a level name or a non-empty list of them"),
+    ],
+)
+def test_a_bad_opponent_schedule_is_refused_naming_it(opponent, message):
+    with pytest.raises(ValueError, match=message):
+        make_env(opponent=opponent)
+
+
+def test_builtin_selection_is_the_plain_full_match():
+    """``selection="builtin"`` (the team before learning): no decisions, no set plays, one step of
+    reward 0; the match is the full match's compiled simulation with the same seed, cycle for cycle."""
+    from soccerzoo.envs.full_match.config import FullMatchConfig, PlayMode
+    from soccerzoo.envs.full_match.simulation import FullMatchSimulation
+
+    env = make_env(selection="builtin", opponent="weak", half_time_s=20.0)
+    _, infos = env.reset(seed=11)
+    assert not infos["left_selector"]["deciding"] and not infos["left_selector"]["action_mask"].any()
+    _, rew, term, _, _ = env.step({"left_selector": 3})
+    assert rew == {"left_selector": 0.0} and term == {"left_selector": True} and not env.agents
+    match = env.details["left_selector"]["match"]
+    assert match["setplay_stats"]["decisions"] == match["setplay_stats"]["started"] == 0
+    sim = FullMatchSimulation(FullMatchConfig(controlled=(), opponent="weak", half_time_s=20.0), 1)
+    sim.seed(11)
+    sim.reset()
+    while int(sim.state.mode[0]) != int(PlayMode.GAME_OVER):
+        sim.advance_cycle()
+    assert (match["goals"]["left"], match["goals"]["right"]) == (int(sim.state.score_left[0]),
+                                                                 int(sim.state.score_right[0]))  # fmt: skip
+    assert float(env._sim.state.bx[0]) == float(sim.state.bx[0]) and env._sim.cycle == sim.cycle
+
+
+def test_evaluation_records_each_match_s_opponent():
+    from soccerzoo.baselines.common.evaluation import reference_policy, run_episodes
+    from soccerzoo.baselines.common.scripted import reference_env_args
+
+    args = {"control": "setplay", "opponent": list(ROTATION), "half_time_s": 2.0}
+    assert reference_env_args("full_match", "scripted", args)["selection"] == "builtin"
+    assert reference_env_args("full_match", "casebased", args)["selection"] == "case_based"
+    assert reference_env_args("full_match", "random", args) == args
+    with pytest.raises(ValueError, match="casebased reference is set-play selection's"):
+        reference_env_args("corner_kick", "casebased", {})
+    with pytest.raises(ValueError, match="'random', 'scripted' or 'casebased', got 'greedy'"):
+        reference_env_args("full_match", "greedy", args)
+    played = reference_env_args("full_match", "scripted", args)
+    records = run_episodes("full_match", played, reference_policy("scripted"), episodes=4, seed=1_000_000)
+    # 1,000,000 % 3 = 1: medium first
+    assert [r.extra["opponent"] for r in records] == ["medium", "strong", "weak", "medium"]
+    assert all(r.length == 1 for r in records)  # the plain team: the match is one step

@@ -171,6 +171,8 @@ def _record(
     ours, theirs = first.get("score", (0, 0))
     if keep_ball_positions and "match" in first:
         extra["ball_positions"] = first["match"]["ball_positions"]
+    if "opponent" in first:  # set-play selection: which level of a rotation the match was against
+        extra["opponent"] = first["opponent"]
     return EpisodeRecord(
         ret=mean_return,
         length=steps,
@@ -210,12 +212,13 @@ def scripted_policy(env: Any) -> Policy:
 
 
 def reference_policy(name: str) -> Callable[[Any], Policy]:
-    """``make_policy`` for ``"random"`` or ``"scripted"``."""
+    """``make_policy`` for ``"random"``, ``"scripted"`` or ``"casebased"`` (set-play selection's
+    case-based choice over the whole library: an environment option, the actions are ignored)."""
     if name == "random":
         return random_policy
-    if name == "scripted":
+    if name in ("scripted", "casebased"):
         return scripted_policy
-    raise ValueError(f"reference policy must be 'random' or 'scripted', got {name!r}")
+    raise ValueError(f"reference policy must be 'random', 'scripted' or 'casebased', got {name!r}")
 
 
 @dataclass(frozen=True)
@@ -237,7 +240,7 @@ def resolve_policy(
     Raises ``ValueError`` naming what is missing or contradictory (and the baselines'
     ``CheckpointError`` for a checkpoint that cannot be loaded).
     """
-    from .scripted import scripted_env_args
+    from .scripted import reference_env_args
 
     env_args = dict(env_args or {})
     if checkpoint is not None and policy is not None:
@@ -253,6 +256,6 @@ def resolve_policy(
         raise ValueError(f"the {policy} policy needs an environment (--env {'|'.join(ENVS)})")
     if env not in ENVS:
         raise ValueError(f"env must be one of {list(ENVS)}, got {env!r}")
-    if policy == "scripted":
-        env_args = scripted_env_args(env, env_args)
+    if policy != "random":
+        env_args = reference_env_args(env, policy, env_args)
     return PolicySource(env, env_args, reference_policy(policy), f"{policy} policy on {env}")

@@ -6,7 +6,10 @@
 | corner_kick macro | `corner_kick_v0.scripted_actions`: the FC Portugal set play |
 | corner_kick continuous | `corner_kick_v0.scripted_continuous_actions`, the same plan cycle by cycle |
 | full_match players, discrete | :func:`skill_policy` below, from the observations and action masks |
-| full_match setplay | case-based reasoning over the library (`selection="case_based"`): the seed's team untrained |
+| full_match setplay | the team before learning: the medium built-in team without set plays (`selection="builtin"`) |
+
+On set-play selection a third reference, `casebased`, chooses by case-based reasoning over
+the whole library (`selection="case_based"`); both ignore the selector's actions.
 
 Continuous full-match control has no scripted reference (the built-in team decides in terms
 of intents, not of the continuous action box); asking for one is an error.
@@ -20,12 +23,27 @@ import numpy as np
 
 from soccerzoo.envs import catalog
 
-__all__ = ["for_env", "skill_policy", "scripted_env_args"]
+__all__ = ["for_env", "skill_policy", "scripted_env_args", "reference_env_args"]
 
 
 def scripted_env_args(env_name: str, env_args: dict[str, Any]) -> dict[str, Any]:
-    """Environment arguments the scripted reference needs (the catalogue's: set-play selection is case-based)."""
+    """Environment arguments the scripted reference needs (the catalogue's: set-play selection plays the
+    built-in team)."""
     return {**env_args, **catalog.get(env_name).variant(env_args).scripted_env_args}
+
+
+def reference_env_args(env_name: str, method: str, env_args: dict[str, Any]) -> dict[str, Any]:
+    """Environment arguments the reference ``method`` plays with: ``scripted``'s (:func:`scripted_env_args`),
+    ``casebased``'s (set-play selection only: ``selection="case_based"``), ``random``'s (``env_args``)."""
+    if method == "random":
+        return dict(env_args)
+    if method == "scripted":
+        return scripted_env_args(env_name, env_args)
+    if method == "casebased":
+        if env_name != "full_match" or env_args.get("control") != "setplay":
+            raise ValueError("the casebased reference is set-play selection's (full_match with control='setplay')")
+        return {**env_args, "selection": "case_based"}
+    raise ValueError(f"reference policy must be 'random', 'scripted' or 'casebased', got {method!r}")
 
 
 def for_env(env: Any) -> Any:
@@ -47,8 +65,9 @@ def for_env(env: Any) -> Any:
             return lambda obs, infos: scripted_actions(obs, config)
         return lambda obs, infos: scripted_continuous_actions(obs, config)
     if name.startswith("full_match") and hasattr(base, "num_clusters"):
-        if getattr(base, "selection", None) != "case_based":
-            raise ValueError("the scripted set-play reference runs with selection='case_based' (scripted_env_args)")
+        if getattr(base, "selection", None) not in ("builtin", "case_based"):
+            raise ValueError("the set-play references run with selection='builtin' (scripted) or 'case_based' "
+                             "(casebased): reference_env_args")  # fmt: skip
         return lambda obs, infos: {a: int(np.argmax(infos[a]["action_mask"])) for a in obs}  # ignored by the env
     if name.startswith("full_match"):
         if base.config.action_type != "discrete":

@@ -52,10 +52,30 @@ from one decision of any selector to the next (or the end of the match).
 `ValueError`. A masked-out cluster (none of its plays applies) runs no play: the team plays
 on built in and the step's reward is 0. With `self_play=True` both teams have a selector;
 an agent that is not at a decision point in a step (`infos[agent]["deciding"]` False, an
-all-zero `action_mask`) must still send a valid id, which is ignored. With
-`selection="case_based"` the actions are ignored and case-based reasoning chooses among the
-whole library (the seed's team before learning), a reference for the leaderboards (the other
-reference is a uniformly random valid cluster).
+all-zero `action_mask`) must still send a valid id, which is ignored. Two references ignore
+the actions: with `selection="builtin"` the team plays the plain full match, without set plays
+and without decisions (a match is then one step); with `selection="case_based"` case-based
+reasoning chooses among the whole library, without clusters.
+
+*The team before learning.* The seed compares BahiaRT after training with "the original team
+before training" (*BahiaRT'old*, its Table 1): the team as it played before the learned
+selection policy existed. SoccerZoo reads that as its medium built-in team playing without
+learned set-play selection: `selection="builtin"`, the plain team whose strength was
+calibrated on Table 1 (`benchmark/results/full_match_levels.json`). That is the leaderboards'
+`scripted` reference on the set-play track; case-based choice over the whole library is kept
+beside it as the `casebased` reference.
+
+### Opponents
+
+`opponent` is a level name (every match against it) or a list or tuple of them, a rotation:
+the seed trains one Q-network on 100 matches against each of three opponents, "alternating
+the opponents to avoid overfitting", and evaluates it on 100 matches against each. Match `k`
+is against `opponent[k % len(opponent)]`, where `reset(seed=s)` makes the match number `s`
+and `reset()` without a seed the next one: seeds `s, s + 1, ...` (evaluation) and one seed
+then plain resets (training) both alternate, and the opponent is a function of the seed. Each
+level has its own simulation (its own random stream: world `j` of a batch seeded `s` for the
+`j`-th level of the rotation). An unknown level, an empty list or a non-string raises
+`ValueError`. `env.opponent` is the current match's level, `env.opponents` the rotation.
 
 ### Observations
 
@@ -99,11 +119,12 @@ limit on steps) truncates it after N decisions' steps. Every step (and at `reset
 agent's action of this step is used), `decision_kind` (-1 none, else the index in
 `DECISION_KINDS`: offensive, defensive), `decision_mode` (-1 none, else the index in
 `DECISION_MODES`: the restart, or `play_on`), `play_mode_id` (see `full_match_v0.MODE_NAMES`),
+`opponent` (the current match's index in `env.opponents`),
 `score` (ours, theirs), `setplays_ended` and `setplays_succeeded` (the selector's plays that
 ended in the step, and how many of them succeeded).
 
 `env.details[agent]` holds the same by name: `action_mask`, `deciding`, `decision` (kind and
-play mode, or None), `play_mode`, `score` and `setplays`: the plays of that selector that
+play mode, or None), `play_mode`, `opponent` (the level's name), `score` and `setplays`: the plays of that selector that
 ended in the step, each a dict with `decision_step` (the step whose action chose it: in
 self-play a play can end in a later step than the one it was chosen in), `name`, `idea`,
 `cluster`, `similarity` (case-based reasoning's match of the play to the situation it started
@@ -111,7 +132,7 @@ in), `outcome` (`succeeded`, `failed`, `interrupted`), `reason`, `duration_s`,
 `steps_done`, `delta_x`, `goal_scored`, `goal_conceded` and `reward`. At the end (or the
 truncation), `match` holds the full match's statistics (goals, possession, shots, passes,
 events, ball positions every 0.1 s for the seed's Figure 6 heat maps), the `result` (win,
-draw, loss) and `setplay_stats` (decisions, plays started, succeeded, failed, interrupted,
+draw, loss), the `opponent` level and `setplay_stats` (decisions, plays started, succeeded, failed, interrupted,
 uses per cluster).
 
 ### Reference policies, measured
@@ -120,8 +141,8 @@ uses per cluster).
 s, the medium team with its selector on the left, the shipped library, seeds 1000-1149; 60
 matches for the random cluster, 40 against strong; a 2-core AMD EPYC, shared), next to the
 medium team without set plays (`full_match_levels --matches 200`, seed 1; `--policies
-builtin` gives the same matches with standard errors) and the seed's Table 1 (BahiaRT before
-learning):
+builtin` gives the same matches with standard errors; the environment plays this team with
+`selection="builtin"`) and the seed's Table 1 (BahiaRT before learning):
 
 | medium against | random cluster | case-based, whole library | no set plays | seed's Table 1 |
 |---|---|---|---|---|
@@ -181,9 +202,16 @@ from gymnasium import spaces
 
 from ..engine.batched import check_keywords
 from ..engine.parallel import SoccerParallelEnv
-from ..engine.validation import check_action_keys, check_choice, check_finite_number, check_max_cycles, check_seed
+from ..engine.validation import (
+    check_action_keys,
+    check_choice,
+    check_finite_number,
+    check_max_cycles,
+    check_seed,
+    excerpt,
+)
 from .agents import STATE_SIZE
-from .config import TEAM_SIZE, FullMatchConfig, PlayMode
+from .config import LEVELS, TEAM_SIZE, FullMatchConfig, PlayMode
 from .full_match import BALL_SAMPLE_CYCLES, MODE_NAMES, MatchViews, trace_capacity
 from .setplays.artefact import SetplayClustering, load_clustering
 from .setplays.casebase import REACH, CaseBase, Decision
@@ -199,6 +227,8 @@ __all__ = [
     "OBSERVATION_SIZE",
     "DECISION_KINDS",
     "DECISION_MODES",
+    "SELECTIONS",
+    "opponent_schedule",
 ]
 
 _RESTARTS = ("kick_off", "kick_in", "corner", "goal_kick", "free_kick")
@@ -208,6 +238,22 @@ OBSERVATION_SIZE = 4 * TEAM_SIZE + 2 + 2 * len(_RESTARTS) + 1 + len(HORIZONTAL_Z
 _GAME_OVER = int(PlayMode.GAME_OVER)
 _PLAY_ON = int(PlayMode.PLAY_ON)
 WIN_WAIT_S = 2.0  # s: how long a team that won the ball in play has to bring it under control
+SELECTIONS = ("policy", "case_based", "builtin")
+
+
+def opponent_schedule(opponent: Any) -> tuple[str, ...]:
+    """The opponent levels ``opponent`` names, in the order the matches meet them: one level
+    name (``"medium"``: every match) or a non-empty list or tuple of them (a rotation).
+    ``ValueError`` naming the problem otherwise (an unknown level lists the known ones)."""
+    if isinstance(opponent, str):
+        return (check_choice("opponent", opponent, tuple(LEVELS)),)
+    if not isinstance(opponent, (list, tuple)) or not opponent:
+        raise ValueError(f"opponent must be a level name or a non-empty list of them, got {excerpt(opponent)}")
+    for i, level in enumerate(opponent):
+        if not isinstance(level, str):
+            raise ValueError(f"opponent[{i}] must be a level name (one of {list(LEVELS)}), got {excerpt(level)}")
+        check_choice(f"opponent[{i}]", level, tuple(LEVELS))
+    return tuple(opponent)
 
 
 @dataclass
@@ -235,7 +281,7 @@ class SetplaySelectionEnv(MatchViews, SoccerParallelEnv):
         *,
         control: str = "setplay",
         setplays: Any = None,
-        opponent: str = "medium",
+        opponent: str | tuple[str, ...] | list[str] = "medium",
         team: str = "medium",
         half_time_s: float = 300.0,
         selection: str = "policy",
@@ -248,7 +294,7 @@ class SetplaySelectionEnv(MatchViews, SoccerParallelEnv):
         super().__init__(render_mode)
         self.max_cycles = check_max_cycles(max_cycles)
         check_choice("control", control, ("setplay",))
-        check_choice("selection", selection, ("policy", "case_based"))
+        check_choice("selection", selection, SELECTIONS)
         for name, value in (("self_play", self_play), ("keep_case_history", keep_case_history)):
             if not isinstance(value, bool):
                 raise ValueError(f"{name} must be True or False, got {value!r}")
@@ -263,15 +309,27 @@ class SetplaySelectionEnv(MatchViews, SoccerParallelEnv):
             setplays if isinstance(setplays, SetplayClustering) else load_clustering(setplays)
         )
         self.num_clusters = self.clustering.num_clusters
-        self.config = FullMatchConfig(controlled=(), opponent=opponent, team=team, half_time_s=half_time_s)
-        self._sim = FullMatchSimulation(self.config, 1, trace_every=BALL_SAMPLE_CYCLES,
-                                        trace_capacity=trace_capacity(self.config))  # fmt: skip
+        self.opponents = opponent_schedule(opponent)
+        self._levels = tuple(dict.fromkeys(self.opponents))  # each level once: one simulation each
+        self._configs = {level: FullMatchConfig(controlled=(), opponent=level, team=team, half_time_s=half_time_s)
+                         for level in self._levels}  # fmt: skip
+        self._sims = {level: FullMatchSimulation(cfg, 1, trace_every=BALL_SAMPLE_CYCLES,
+                                                 trace_capacity=trace_capacity(cfg))
+                      for level, cfg in self._configs.items()}  # fmt: skip
+        self._match_index = 0  # which match of the rotation the current one is (reset(seed) sets it to seed)
+        self.opponent = self.opponents[0]  # the current match's opponent level
+        self.config = self._configs[self.opponent]
+        self._sim = self._sims[self.opponent]
         self._members = self.clustering.all_members()  # one pass: members(c) for every c is C x n
         self._labels = np.asarray(self.clustering.clusters)
         self._selectors = [_Selector(1, "left_selector"), _Selector(-1, "right_selector" if self_play else None)]
         self._case_bases = {sel.side: CaseBase(self.clustering.setplays, reach=REACH)
                             for sel in self._selectors if sel.agent}  # fmt: skip
-        self._executors = {side: SetplayExecutor(self._sim, side).attach() for side in self._case_bases}
+        # the built-in team plays without set plays: no executor hooks, exactly the plain full match
+        sides = () if selection == "builtin" else tuple(self._case_bases)
+        self._executors_of = {level: {side: SetplayExecutor(sim, side).attach() for side in sides}
+                              for level, sim in self._sims.items()}  # fmt: skip
+        self._executors = self._executors_of[self.opponent]
         self.possible_agents = [sel.agent for sel in self._selectors if sel.agent]
         self.agents: list[str] = []
         box = spaces.Box(-1.0, 1.0, (OBSERVATION_SIZE,), np.float32)
@@ -289,8 +347,17 @@ class SetplaySelectionEnv(MatchViews, SoccerParallelEnv):
     def reset(self, seed: int | None = None, options: dict | None = None):
         seed = check_seed(seed)
         self._reset_options(options, ())
+        if seed is not None:
+            self._match_index = seed
+        elif self._started:
+            self._match_index += 1
         if seed is not None or not self._started:
-            self._sim.seed(seed)
+            # every level's simulation: a later match without a seed continues its own stream
+            for j, sim in enumerate(self._sims.values()):
+                sim.seed(seed, first_world=j)
+        self.opponent = self.opponents[self._match_index % len(self.opponents)]
+        self.config, self._sim = self._configs[self.opponent], self._sims[self.opponent]
+        self._executors = self._executors_of[self.opponent]
         self._sim.reset()
         self._started = True
         for side, ex in self._executors.items():
@@ -434,6 +501,8 @@ class SetplaySelectionEnv(MatchViews, SoccerParallelEnv):
 
     def _detect_decisions(self) -> bool:
         """Mark the selectors at a decision point this cycle (see the module docs)."""
+        if self.selection == "builtin":  # the team before learning: no set plays, no decisions
+            return False
         s = self._sim.state
         mode = int(s.mode[0])
         last_team = float(s.last_team[0])
@@ -524,6 +593,7 @@ class SetplaySelectionEnv(MatchViews, SoccerParallelEnv):
                 "decision_kind": -1 if decision is None else DECISION_KINDS.index(decision.kind),
                 "decision_mode": -1 if decision is None else DECISION_MODES.index(decision.mode),
                 "play_mode_id": code,
+                "opponent": self._match_index % len(self.opponents),
                 "score": np.array((ours, theirs), np.int64),
                 "setplays_ended": len(sel.ended),
                 "setplays_succeeded": sum(e["outcome"] == "succeeded" for e in sel.ended),
@@ -533,6 +603,7 @@ class SetplaySelectionEnv(MatchViews, SoccerParallelEnv):
                 "deciding": decision is not None,
                 "decision": None if decision is None else {"kind": decision.kind, "mode": decision.mode},
                 "play_mode": MODE_NAMES[code],
+                "opponent": self.opponent,
                 "score": (ours, theirs),
                 "setplays": [dict(entry) for entry in sel.ended],
             }
@@ -540,6 +611,7 @@ class SetplaySelectionEnv(MatchViews, SoccerParallelEnv):
                 match = self._sim.statistics(0)
                 match["ball_positions"] = self._sim.ball_trace(0)
                 match["result"] = "win" if ours > theirs else ("loss" if ours < theirs else "draw")
+                match["opponent"] = self.opponent
                 match["setplay_stats"] = copy.deepcopy(self._stats[sel.agent])
                 detail["match"] = match
             self._details[sel.agent] = detail
