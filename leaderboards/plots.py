@@ -14,7 +14,9 @@
 * ``<track slug>-heatmap.png`` (:func:`heatmaps`), on match tracks with ball heat maps: the
   ball's position before learning (the ``random`` reference, else ``scripted``) beside after
   learning (the best baseline by IQM), each averaged over seeds, attack to the right: the
-  full-match seed's Figure 6.
+  full-match seed's Figure 6. On a track of several opponents in turn (``full_match/setplay``)
+  a row per opponent, from the results' ``per_opponent`` heat maps, before learning being the
+  ``scripted`` reference (the team before training, as the seed's BahiaRT'old).
 
 Which plots a track gets is :func:`soccerzoo.leaderboards.tables.planned_plots`, which the
 track pages of :mod:`soccerzoo.leaderboards.tables` link. matplotlib is
@@ -199,25 +201,42 @@ def wdl_bars(results_of_track: Sequence[dict[str, Any]], path: str | os.PathLike
     return _save(fig, path)
 
 
+def _opponent_heatmaps(runs: Sequence[dict[str, Any]], level: str) -> list[dict[str, Any]]:
+    """The runs' ``per_opponent[level]`` heat maps as runs of one heat map (for :func:`_average_heatmap`)."""
+    rows = [(r, (r.get("per_opponent") or {}).get(level)) for r in runs]
+    return [{"track": r["track"], "method": r["method"], "ball_heatmap": row["ball_heatmap"]}
+            for r, row in rows if row is not None]  # fmt: skip
+
+
 def _heatmap_pair(results_of_track: Sequence[dict[str, Any]]) -> dict[str, np.ndarray] | None:
-    """``{"before learning: <ref>": map, "after learning: <baseline>": map}``, or None if either is missing."""
+    """``{"before learning: <ref>": map, "after learning: <baseline>": map}``, or None if either is missing;
+    on a track of several opponents a pair per opponent (``"<level>: before learning: ..."``), in rotation order."""
     track = _one_track(results_of_track)
     methods = _by_method(results_of_track)
     before = None
-    # the seed's team before learning chose set plays by case-based reasoning: the scripted reference
+    # the seed's team before learning is the team before training: the scripted reference (the plain team)
     order = ("scripted", "random") if track.env_args.get("control") == "setplay" else ("random", "scripted")
     for ref in order:
-        if ref in methods and (m := _average_heatmap(methods[ref])) is not None:
-            before = (ref, m)
+        if ref in methods and _average_heatmap(methods[ref]) is not None:
+            before = ref
             break
     after = None
     for s in rank(summarise(results_of_track)[track.name]):
-        if s.kind == "baseline" and (m := _average_heatmap(methods[s.method])) is not None:
-            after = (s.method, m)
+        if s.kind == "baseline" and _average_heatmap(methods[s.method]) is not None:
+            after = s.method
             break
     if before is None or after is None:
         return None
-    return {f"before learning: {before[0]}": before[1], f"after learning: {after[0]} (best baseline)": after[1]}
+    plain = " (the plain team)" if track.env_args.get("control") == "setplay" and before == "scripted" else ""
+    labels = (f"before learning: {before}{plain}", f"after learning: {after} (best baseline)")
+    if not track.opponents:
+        return {labels[0]: _average_heatmap(methods[before]), labels[1]: _average_heatmap(methods[after])}
+    panels = {}
+    for level in track.opponents:
+        pair = [_average_heatmap(_opponent_heatmaps(methods[m], level)) for m in (before, after)]
+        if all(m is not None for m in pair):
+            panels |= {f"{level}: {labels[0]}": pair[0], f"{level}: {labels[1]}": pair[1]}
+    return panels or None
 
 
 def heatmaps(results_of_track: Sequence[dict[str, Any]], path: str | os.PathLike[str]) -> Path:
@@ -234,7 +253,9 @@ def heatmaps(results_of_track: Sequence[dict[str, Any]], path: str | os.PathLike
     pair = _heatmap_pair(results_of_track)
     if pair is None:
         raise ValueError(f"{track.name}: heat maps need a reference and a baseline with ball_heatmap data")
-    return save_heatmaps(pair, ROBOCUP_3D, path, title=f"{track.name}: ball position (attack to the right)")
+    per = " per opponent" if track.opponents else ""
+    return save_heatmaps(pair, ROBOCUP_3D, path, title=f"{track.name}: ball position{per} (attack to the right)",
+                         columns=2)  # fmt: skip
 
 
 def write_plots(results: Sequence[dict[str, Any]], out_dir: str | os.PathLike[str]) -> list[Path]:

@@ -18,6 +18,7 @@ A result file (``<out>/results/<track-slug>/<method>/seed<N>.json``) holds::
                   "goal_difference": ..., "final_difficulty": ..., "return_<agent>_mean": ...},
       "episode_returns": [...],               # one per evaluation episode
       "ball_heatmap": [[...], ...] | null,    # match tracks: share of ball samples per 2 m cell (15 x 10)
+      "per_opponent": {"weak": {...}, ...},   # tracks of several opponents in turn (full_match/setplay) only
       "learning_curve": [{"step": 0, "return_mean": ..., ...}, ...],   # [] for reference policies
       "env_steps": 200000,                    # environment steps of training (0 for references)
       "wall_time_s": 512.3,
@@ -52,6 +53,15 @@ track's metric, learning-curve steps increasing and within ``env_steps``). It ra
 ``MAX_FILE_BYTES`` of a regular file and refuses NaN, infinities and numbers that overflow a
 float. Files are written atomically (:func:`write_result`), so a crash leaves the old file or
 the new one.
+
+On a track that plays several opponents in turn (``Track.opponents``: ``full_match/setplay``)
+the result also holds ``per_opponent``, one entry per opponent level (the seed's Tables 1 and 2
+and Figure 6): ``episodes``, ``wins``, ``draws``, ``losses``, each match's ``goals_for`` and
+``goals_against`` (lists, for confidence intervals over matches), ``goals_for_mean``,
+``goals_against_mean``, ``goal_difference`` and ``ball_heatmap``. The validator checks that the
+entries are exactly the track's opponents, that their matches add up to the protocol's and
+their wins, draws and losses to the metrics', and that counts and means agree with the lists;
+other tracks' results have no ``per_opponent``.
 
 A result is *ranked* on a suite's tables only if :func:`protocol_problems` finds nothing: it
 is that suite's (or an external submission) and its protocol is that suite's for the track.
@@ -133,7 +143,10 @@ REQUIRED = {
     "created": str,
 }
 MATCH_METRICS = ("wins", "draws", "losses", "goals_for_mean", "goals_against_mean", "goal_difference")
-OPTIONAL = {"commit": (str, type(None)), "ball_heatmap": (list, type(None))}
+OPTIONAL = {"commit": (str, type(None)), "ball_heatmap": (list, type(None)), "per_opponent": dict}
+OPPONENT_COUNTS = ("episodes", "wins", "draws", "losses")  # a per_opponent entry's integers
+OPPONENT_MEANS = ("goals_for_mean", "goals_against_mean", "goal_difference")
+LEVEL_NAME = re.compile(r"[a-z][a-z0-9_]{0,63}")
 PROTOCOL = {"env": str, "env_args": dict, "episodes": int, "eval_seed": int}
 SCHEMA_PATH = Path(__file__).with_name("result.schema.json")
 
@@ -181,6 +194,26 @@ def result_schema() -> dict[str, Any]:
     integer = lambda low=-INT_LIMIT: {"type": "integer", "minimum": low, "maximum": INT_LIMIT - 1}
     number = {"type": "number"}
     value = {"type": ["number", "null"]}
+    heatmap = {
+        "type": ["array", "null"],
+        "minItems": 1,
+        "items": {"type": "array", "minItems": 1, "items": {"type": "number", "minimum": 0}},
+        "description": "match tracks: share of ball samples per 2 m cell; rectangular, summing to 1",
+    }
+    goals = {"type": "array", "minItems": 1, "items": integer(0), "description": "one per match"}
+    opponent_row = {
+        "type": "object",
+        "required": [*OPPONENT_COUNTS, "goals_for", "goals_against", *OPPONENT_MEANS, "ball_heatmap"],
+        "additionalProperties": False,
+        "properties": {
+            "episodes": integer(1),
+            **{name: integer(0) for name in OPPONENT_COUNTS[1:]},
+            "goals_for": goals,
+            "goals_against": goals,
+            **{name: number for name in OPPONENT_MEANS},
+            "ball_heatmap": heatmap,
+        },
+    }
     fields: dict[str, Any] = {name: _typed(kind) for name, kind in REQUIRED.items()}
     fields |= {name: _typed(kind) for name, kind in OPTIONAL.items()}
     fields |= {
@@ -217,11 +250,13 @@ def result_schema() -> dict[str, Any]:
             "description": "score is the track's ranking metric; match tracks also have " + ", ".join(MATCH_METRICS),
         },
         "episode_returns": {"type": "array", "minItems": 1, "items": number, "description": "one per episode"},
-        "ball_heatmap": {
-            "type": ["array", "null"],
-            "minItems": 1,
-            "items": {"type": "array", "minItems": 1, "items": {"type": "number", "minimum": 0}},
-            "description": "match tracks: share of ball samples per 2 m cell; rectangular, summing to 1",
+        "ball_heatmap": heatmap,
+        "per_opponent": {
+            "type": "object",
+            "minProperties": 1,
+            "propertyNames": _whole(LEVEL_NAME),
+            "additionalProperties": opponent_row,
+            "description": "tracks of several opponents in turn: each opponent level's matches (Tables 1-2, Fig. 6)",
         },
         "learning_curve": {
             "type": "array",
@@ -289,6 +324,8 @@ def _schema_problem(data: Any) -> tuple[str, str] | None:
                                    "array": "list", "boolean": "bool", "null": "None"}[x]
                                   for x in ([t] if isinstance(t, str) else t))  # fmt: skip
     if "propertyNames" in err.absolute_schema_path:
+        if path == "per_opponent":
+            return path, f"{excerpt(v)} is not a level name (lower case letters, digits and _; up to 64)"
         where = "metrics" if path == "metrics" else path
         return where, f"{excerpt(v)} is not a metric name (lower case letters, digits and _; up to 64)"
     if k == "required":
@@ -348,8 +385,8 @@ def validate_result(data: Any, source: str = "<result>", *, protocol: dict[str, 
     method, kind = data["method"], data["kind"]
     if not METHOD_NAME.fullmatch(method):  # the schema's pattern says the same; kept for file names
         raise fail("method", f"{excerpt(method)} is not a method name (lower case letters, digits, _ . + -; up to 64)")
-    if kind == "reference" and method not in ("random", "scripted"):
-        raise fail("method", f"a reference is 'random' or 'scripted', got {method!r}")
+    if kind == "reference" and method not in track.references:
+        raise fail("method", f"a reference on track {track.name!r} is one of {list(track.references)}, got {method!r}")
     if kind == "baseline" and method not in track.algos:
         raise fail("method", f"baseline {method!r} does not run on track {track.name!r} (its baselines: "
                    f"{list(track.algos)})")  # fmt: skip
@@ -365,13 +402,55 @@ def validate_result(data: Any, source: str = "<result>", *, protocol: dict[str, 
         raise fail("episode_returns", f"{len(returns)} returns for {episodes} episodes of the protocol")
     _check_metrics(data["metrics"], track, returns, fail)
     _check_curve(data["learning_curve"], data["env_steps"], kind, fail)
-    heat = data.get("ball_heatmap")
+    _check_heatmap(data.get("ball_heatmap"), "ball_heatmap", fail)
+    _check_per_opponent(data, track, fail)
+    return data
+
+
+def _check_heatmap(heat: list[list[float]] | None, where: str, fail) -> None:
     if heat is not None:
         if len({len(row) for row in heat}) != 1:  # the schema: a list of lists of non-negative numbers
-            raise fail("ball_heatmap", "must be rectangular: every row as long as the first")
+            raise fail(where, "must be rectangular: every row as long as the first")
         if not _close(sum(sum(row) for row in heat), 1.0) and any(v for row in heat for v in row):
-            raise fail("ball_heatmap", "shares must sum to 1")
-    return data
+            raise fail(where, "shares must sum to 1")
+
+
+def _check_per_opponent(data: dict[str, Any], track: Track, fail) -> None:
+    """``per_opponent`` (its structure is the schema's): present exactly on tracks of several
+    opponents, with their levels, and consistent with the protocol, the metrics and itself."""
+    rows = data.get("per_opponent")
+    if not track.opponents:
+        if rows is not None:
+            raise fail("per_opponent", f"track {track.name!r} plays one opponent: no per_opponent")
+        return
+    if rows is None:
+        raise fail("per_opponent", f"missing (track {track.name!r} plays {list(track.opponents)} in turn)")
+    if sorted(rows) != sorted(track.opponents):
+        raise fail("per_opponent", f"holds {sorted(rows)}, the track's opponents are {list(track.opponents)}")
+    totals = {name: sum(row[name] for row in rows.values()) for name in OPPONENT_COUNTS}
+    if totals["episodes"] != data["protocol"]["episodes"]:
+        episodes = data["protocol"]["episodes"]
+        raise fail("per_opponent", f"{totals['episodes']} matches in all, the protocol's {episodes}")
+    for name in OPPONENT_COUNTS[1:]:
+        if totals[name] != data["metrics"].get(name):
+            raise fail("per_opponent", f"its {name} add up to {totals[name]}, metrics.{name} is "
+                       f"{excerpt(data['metrics'].get(name))}")  # fmt: skip
+    for level, row in rows.items():
+        where = _field("per_opponent", level)
+        gf, ga = row["goals_for"], row["goals_against"]
+        if not len(gf) == len(ga) == row["episodes"]:
+            raise fail(where, f"{len(gf)} goals_for and {len(ga)} goals_against for {row['episodes']} episodes")
+        counted = {"wins": sum(f > a for f, a in zip(gf, ga)), "draws": sum(f == a for f, a in zip(gf, ga)),
+                   "losses": sum(f < a for f, a in zip(gf, ga))}  # fmt: skip
+        for name, count in counted.items():
+            if row[name] != count:
+                raise fail(f"{where}.{name}", f"{row[name]}, but the goals give {count}")
+        means = {"goals_for_mean": sum(gf) / len(gf), "goals_against_mean": sum(ga) / len(ga),
+                 "goal_difference": (sum(gf) - sum(ga)) / len(gf)}  # fmt: skip
+        for name, mean in means.items():
+            if not _close(row[name], mean):
+                raise fail(f"{where}.{name}", f"{row[name]} is not the goals' mean ({mean})")
+        _check_heatmap(row["ball_heatmap"], f"{where}.ball_heatmap", fail)
 
 
 def _check_protocol(data: dict[str, Any], track: Track, expected: dict[str, Any] | None, fail) -> None:

@@ -47,7 +47,7 @@ from typing import Any
 from .locks import FolderLockedError, folder_lock
 from .results import ResultError, load_result, result_path, track_score, write_result
 from .suites import Suite, get_suite
-from .tracks import EVAL_SEED, REFERENCES, TRACKS, Track, get_track
+from .tracks import EVAL_SEED, TRACKS, Track, get_track
 
 __all__ = [
     "RunSpec",
@@ -78,7 +78,7 @@ class RunSpec:
 
     @property
     def kind(self) -> str:
-        return "reference" if self.method in REFERENCES else "baseline"
+        return "reference" if self.method in get_track(self.track).references else "baseline"
 
     @property
     def label(self) -> str:
@@ -124,7 +124,7 @@ def plan(
         raise ValueError(f"seeds must be within 1..{MAX_SEEDS}, got {n_seeds}")
     specs = []
     for track in chosen:
-        specs += [RunSpec(suite.name, track.name, method, 0, str(out)) for method in REFERENCES]
+        specs += [RunSpec(suite.name, track.name, method, 0, str(out)) for method in track.references]
         for algo in track.algos:
             if wanted is None or algo in wanted:
                 specs += [RunSpec(suite.name, track.name, algo, seed, str(out)) for seed in range(n_seeds)]
@@ -215,24 +215,49 @@ def _evaluate(track: Track, protocol: dict[str, Any], make_policy: Callable[[Any
             if key.startswith("return_"):
                 metrics[f"{key}_mean"] = float(np.mean([r.extra[key] for r in records]))
     metrics["score"] = track_score(track, metrics)
-    heat = None
-    if track.kind == "match":
-        positions = [np.reshape(r.extra["ball_positions"], (-1, 2)) for r in records if "ball_positions" in r.extra]
-        if positions:
-            heat = ball_heatmap(np.concatenate(positions), ROBOCUP_3D).tolist()
-    return {"metrics": metrics, "episode_returns": [float(r.ret) for r in records], "ball_heatmap": heat}
+
+    def heat_of(some: list[Any]) -> list[list[float]] | None:
+        positions = [np.reshape(r.extra["ball_positions"], (-1, 2)) for r in some if "ball_positions" in r.extra]
+        return ball_heatmap(np.concatenate(positions), ROBOCUP_3D).tolist() if positions else None
+
+    heat = heat_of(records) if track.kind == "match" else None
+    evaluated = {"metrics": metrics, "episode_returns": [float(r.ret) for r in records], "ball_heatmap": heat}
+    if track.opponents:  # the seed's Tables 1 and 2 and Figure 6 are per opponent
+        evaluated["per_opponent"] = {level: _opponent_row([r for r in records if r.extra.get("opponent") == level],
+                                                          heat_of) for level in track.opponents}  # fmt: skip
+    return evaluated
+
+
+def _opponent_row(records: list[Any], heat_of: Callable[[list[Any]], Any]) -> dict[str, Any]:
+    """One opponent's matches: W/D/L, each match's goals, their means and the ball heat map."""
+    if not records:
+        raise ValueError("the protocol's matches met an opponent of the rotation not once: too few episodes")
+    gf = [int(r.goals_for) for r in records]
+    ga = [int(r.goals_against) for r in records]
+    return {
+        "episodes": len(records),
+        "wins": sum(f > a for f, a in zip(gf, ga)),
+        "draws": sum(f == a for f, a in zip(gf, ga)),
+        "losses": sum(f < a for f, a in zip(gf, ga)),
+        "goals_for": gf,
+        "goals_against": ga,
+        "goals_for_mean": sum(gf) / len(gf),
+        "goals_against_mean": sum(ga) / len(ga),
+        "goal_difference": (sum(gf) - sum(ga)) / len(gf),
+        "ball_heatmap": heat_of(records),
+    }
 
 
 def _run_reference(spec: RunSpec) -> dict[str, Any]:
     from soccerzoo.baselines.common.evaluation import reference_policy
-    from soccerzoo.baselines.common.scripted import scripted_env_args
+    from soccerzoo.baselines.common.scripted import reference_env_args
 
     suite, track = get_suite(spec.suite), get_track(spec.track)
     started = time.perf_counter()
     protocol = protocol_of(suite, track, spec.method)
     played = dict(protocol)
-    if spec.method == "scripted":  # e.g. case-based set-play choice is an environment option
-        played["env_args"] = scripted_env_args(track.env, protocol["env_args"])
+    if spec.method != "random":  # e.g. the team before learning is an environment option of set-play selection
+        played["env_args"] = reference_env_args(track.env, spec.method, protocol["env_args"])
     evaluated = _evaluate(track, played, reference_policy(spec.method))
     return _result(spec, {"policy": spec.method, "env_args": played["env_args"]}, protocol, evaluated,
                    curve=[], env_steps=0, wall=time.perf_counter() - started)  # fmt: skip
@@ -320,6 +345,7 @@ def _result(spec: RunSpec, config: dict[str, Any], protocol: dict[str, Any], eva
         "metrics": evaluated["metrics"],
         "episode_returns": evaluated["episode_returns"],
         "ball_heatmap": evaluated["ball_heatmap"],
+        **({"per_opponent": evaluated["per_opponent"]} if "per_opponent" in evaluated else {}),
         "learning_curve": curve,
         "env_steps": env_steps,
         "wall_time_s": round(wall, 3),

@@ -3,13 +3,21 @@
 | suite | seeds | baseline budget | evaluation | purpose |
 |---|---|---|---|---|
 | `smoke` | 1 | a few batches, tiny networks, short episodes | 1-2 episodes | the machinery runs (CI) |
-| `standard` | 5 | 200k steps; 20k corner kicks; 2k set-play decisions | 50-100 episodes, 4-10 matches | results |
-| `full` | 10 | the shipped configs' budgets (the seeds' experiment sizes) | 100 episodes, 10-20 matches | the seeds |
+| `standard` | 5 | 200k steps; 20k corner kicks; 100 set-play matches each | 50-100 episodes, 4-300 matches | results |
+| `full` | 10 | the shipped configs' budgets (the seeds' experiment sizes) | 100 episodes, 10-300 matches | the seeds |
 
 A baseline run takes its shipped config (``soccerzoo/baselines/configs/<env>_<algo>.toml``),
 then the track's overrides, then the suite's. The smoke suite also shortens episodes
 (``env_overrides``: 100-cycle VSSS episodes, 2 x 2 s and 2 x 20 s matches), so its numbers
 check the machinery and say nothing about the methods; its tables say so.
+
+Set-play selection (``full_match/setplay``) follows the seed's protocol: one network trained
+against the three opponents in turn, then ``eval_episodes["full_match/setplay"]`` matches
+*per opponent* (:meth:`Suite.episodes`). The standard suite trains 7,600 steps, about 100
+matches against each opponent as the seed did: a match of 2 x 300 s is 25.2 steps in the
+rotation with random choices (18.3 against weak, 23.5 medium, 33.8 strong; 78 matches) and
+27.0 with DQN exploring (28 training matches), so 280-300 matches; DQN trained at 1.67 s a
+match on a 2-core AMD EPYC shared with other jobs (load 2.4), about 8 minutes a seed.
 """
 
 from __future__ import annotations
@@ -50,11 +58,14 @@ class Suite:
         return [*track.train_overrides, *budget]
 
     def episodes(self, track: Track) -> int:
-        """Evaluation episodes per run on ``track``."""
+        """Evaluation episodes per run on ``track``: on a track of several opponents in turn
+        (``track.opponents``), the suite's number is per opponent and the run plays that many
+        rounds of the rotation (consecutive seeds alternate the opponents)."""
         found = self._lookup(self.eval_episodes, track)
         if found is None:
             raise ValueError(f"suite {self.name!r} gives no evaluation episodes for track {track.name!r}")
-        return int(found)
+        rotation = track.env_args.get("opponent") if track.opponents else None
+        return int(found) * (len(rotation) if rotation else 1)
 
     def env_args(self, track: Track, method: str, *, evaluation: bool = False) -> dict[str, Any]:
         """The track's environment arguments for ``method`` with the suite's overrides on top."""
@@ -111,13 +122,19 @@ _SMOKE_BUDGETS: dict[str, tuple[str, ...]] = {
     "full_match/setplay": (*_tiny(8, 1, 4), *_small_buffer("dqn")),
 }
 
+SETPLAY_STEPS = 7_600  # about 100 matches against each opponent of the rotation (see the module docs)
+
 _STANDARD_BUDGETS: dict[str, tuple[str, ...]] = {
     "vsss": ("train.steps=200000", "train.eval_every=50000", "train.checkpoint_every=50000"),
     "vsss/ppo": ("train.steps=1000000", "train.eval_every=250000", "train.checkpoint_every=250000"),
     "corner_kick": ("train.steps=20000", "train.eval_every=5000", "train.checkpoint_every=5000"),
     "full_match": ("train.steps=200000", "train.eval_every=50000", "train.checkpoint_every=50000"),
     "full_match/ppo": ("train.steps=1000000", "train.eval_every=250000", "train.checkpoint_every=250000"),
-    "full_match/setplay": ("train.steps=2000", "train.eval_every=1000", "train.checkpoint_every=500"),
+    "full_match/setplay": (
+        f"train.steps={SETPLAY_STEPS}",
+        f"train.eval_every={SETPLAY_STEPS // 2}",
+        "train.checkpoint_every=500",
+    ),
 }
 
 SUITES: dict[str, Suite] = {
@@ -127,7 +144,7 @@ SUITES: dict[str, Suite] = {
         description="every track and method with tiny budgets and shortened episodes: a check of the machinery, "
         "not a result",
         budgets=_SMOKE_BUDGETS,
-        eval_episodes={"attacker": 2, "corner": 2, "match": 1},
+        eval_episodes={"attacker": 2, "corner": 2, "match": 1},  # full_match/setplay: 1 per opponent
         env_overrides={
             "vsss": {"max_cycles": 100},
             "full_match": {"half_time_s": 2.0},
@@ -139,9 +156,10 @@ SUITES: dict[str, Suite] = {
         "standard",
         seeds=5,
         description="budgets that separate the methods: 200k environment steps on VSSS and full-match control, "
-        "20k corner kicks, 2k set-play decisions; 5 seeds",
+        "20k corner kicks, set-play selection on about 100 matches against each opponent (evaluated on 100 each); "
+        "5 seeds",
         budgets=_STANDARD_BUDGETS,
-        eval_episodes={"attacker": 50, "corner": 100, "full_match/setplay": 10, "match": 4},
+        eval_episodes={"attacker": 50, "corner": 100, "full_match/setplay": 100, "match": 4},  # set plays: per opponent
         expected_wall_time="measured per run on a 2-core Intel Xeon with two runs at once (2026-12-15): "
         "corner-kick TD3 11 min, SAC 17 min; VSSS SAC 14-17 min; the whole suite (200 runs) about 60 CPU-hours "
         "by that rate, set-play selection and full-match control not measured: spread it with --backend ray",
@@ -151,7 +169,7 @@ SUITES: dict[str, Suite] = {
         seeds=10,
         description="the shipped configs' budgets (the seeds' experiment sizes); 10 seeds",
         budgets={},
-        eval_episodes={"attacker": 100, "corner": 100, "full_match/setplay": 20, "match": 10},
+        eval_episodes={"attacker": 100, "corner": 100, "full_match/setplay": 100, "match": 10},  # set plays: each
         expected_wall_time="not measured: the configs' budgets are 10 times the standard suite's and more (2M "
         "steps on VSSS), weeks of CPU time; meant for a cluster",
     ),

@@ -501,7 +501,7 @@ def _suite_line(suite_name: str, description: str) -> list[str]:
 
 def _completeness(results: Sequence[dict[str, Any]], suite: Any) -> str:
     """Whether the results hold every run of the suite (references once, each baseline ``suite.seeds`` times)."""
-    expected = sum(2 + len(track.algos) * suite.seeds for track in TRACKS.values())
+    expected = sum(len(track.references) + len(track.algos) * suite.seeds for track in TRACKS.values())
     found = len({(r["track"], r["method"], r["seed"]) for r in results if r["kind"] != "external"})
     if found >= expected:
         return f"Complete: all {expected} runs of the suite."
@@ -699,6 +699,24 @@ def _protocol_lines(runs: Sequence[dict[str, Any]]) -> list[str]:
     return lines
 
 
+def _opponent_section(track: Track, methods: dict[str, MethodSummary], runs: Sequence[dict[str, Any]]) -> list[str]:
+    """A track of several opponents in turn: each method's matches against each, as the set-play seed's Tables 1-2."""
+    by_method = _by_track_method(runs).get(track.name, {})
+    rows = []
+    for s in rank(methods):
+        for level in track.opponents:
+            m = opponent_matches(by_method.get(s.method, []), level)
+            if m is None:
+                continue
+            wdl = f"{m.count('wins')} / {m.count('draws')} / {m.count('losses')}"
+            rows.append([md_text(s.method), level, str(m.matches), wdl, *m.cells()])
+    header = ["method", "opponent", "matches", "W / D / L", "goals for [95% CI]", "goals against [95% CI]",
+              "goal difference [95% CI]"]  # fmt: skip
+    about = ("Each method's matches against each opponent of the rotation, summed over seeds; goals per match with a "
+             "95% interval over matches (mean ± 1.96 SE, seeds pooled; goals clipped at 0).")  # fmt: skip
+    return ["", "## Per opponent", "", about, "", *_table(header, rows)]
+
+
 def _track_page(
     track: Track,
     methods: dict[str, MethodSummary],
@@ -739,6 +757,8 @@ def _track_page(
     lines += ["## Methods", "", "Best first (by IQM of the score, ties by mean). The std of the score is over seeds "
               "(population); the return's is the mean over seeds of each run's std over episodes. W / D / L are "
               "summed over seeds.", "", *_table(header, rows)]  # fmt: skip
+    if track.opponents:
+        lines += _opponent_section(track, methods, runs)
     not_run = [m for m in track.methods if m not in methods]
     if not_run:
         lines += ["", "Not run: " + ", ".join(not_run) + "."]
@@ -838,7 +858,7 @@ def write_seeds_table(
             "the experiments run end to end, not what they find.",
             "",
         ]
-    lines += _setplay_section(summaries, smoke)
+    lines += _setplay_section(summaries, runs, smoke)
     lines += _corner_section(summaries, runs, smoke)
     lines += _vsss_section(summaries, runs, smoke)
     path = Path(path)
@@ -860,72 +880,156 @@ def _poi_note(x: MethodSummary, y: MethodSummary, xname: str, yname: str) -> str
     return f" Over seeds, P({xname} > {yname}) = {_f(p)}."
 
 
-def _setplay_section(summaries: dict[str, dict[str, MethodSummary]], smoke: bool) -> list[str]:
+SETPLAY_TRACK = "full_match/setplay"
+
+
+@dataclass(frozen=True)
+class OpponentMatches:
+    """One method's matches against one opponent of a rotation track, all seeds pooled: W/D/L
+    summed, each match's goals (``per_opponent`` of the result files)."""
+
+    seeds: int
+    goals_for: tuple[int, ...]
+    goals_against: tuple[int, ...]
+
+    @property
+    def matches(self) -> int:
+        return len(self.goals_for)
+
+    def count(self, outcome: str) -> int:
+        sign = {"wins": 1, "draws": 0, "losses": -1}[outcome]
+        return sum(_sign(f, a) == sign for f, a in zip(self.goals_for, self.goals_against))
+
+    def goals_ci(self, goals: Sequence[int]) -> Interval:
+        """Goals per match: the mean over matches with a 95% normal interval (mean ± 1.96 SE, clipped at 0:
+        goals are not negative); the point alone for one match."""
+        i = _mean_interval(np.asarray(goals, dtype=np.float64))
+        return Interval(i.point, max(i.low, 0.0), i.high)
+
+    def cells(self) -> list[str]:
+        """Goals for, goals against and the goal difference per match, each with its 95% interval."""
+        shown = (self.goals_ci(self.goals_for), self.goals_ci(self.goals_against), _mean_interval(self.goal_difference))
+        return [_ci2(i, self.matches) for i in shown]
+
+    @property
+    def goal_difference(self) -> np.ndarray:
+        return np.asarray(self.goals_for, dtype=np.float64) - np.asarray(self.goals_against, dtype=np.float64)
+
+
+def _mean_interval(x: np.ndarray) -> Interval:
+    mean = float(x.mean())
+    if x.size < 2:
+        return Interval(mean, mean, mean)
+    half = 1.96 * float(x.std(ddof=1)) / math.sqrt(x.size)
+    return Interval(mean, mean - half, mean + half)
+
+
+def opponent_matches(runs: Sequence[dict[str, Any]], level: str) -> OpponentMatches | None:
+    """A method's matches against ``level``, its seeds' ``per_opponent[level]`` pooled; None if it has none."""
+    rows = [r["per_opponent"][level] for r in runs if level in (r.get("per_opponent") or {})]
+    if not rows:
+        return None
+    return OpponentMatches(len(rows), tuple(g for row in rows for g in row["goals_for"]),
+                           tuple(g for row in rows for g in row["goals_against"]))  # fmt: skip
+
+
+def _ci2(i: Interval, matches: int) -> str:
+    """Goals per match with two decimals (as the seed) and the 95% interval (none for a single match)."""
+    return _f2(i.point) if matches < 2 else f"{_f2(i.point)} [{_f2(i.low)}, {_f2(i.high)}]"
+
+
+def _setplay_section(
+    summaries: dict[str, dict[str, MethodSummary]], runs: dict[str, dict[str, list[dict[str, Any]]]], smoke: bool
+) -> list[str]:
+    methods = runs.get(SETPLAY_TRACK, {})
     lines = [
         "## Set-play selection",
         "",
-        f"Source: {SETPLAY_SOURCE}: BahiaRT in 100 matches against each opponent, before learning (case-based "
-        "reasoning over the whole set-play library) and after (DQN picks a cluster of set plays, case-based "
-        "reasoning picks within it). SoccerZoo: `full_match/setplay-<level>`, its `scripted` reference (case-based "
-        "choice over the whole library, the seed's team before learning) and the `dqn` baseline (after). Its "
-        "wins, draws and losses are summed over seeds; goals are means per match.",
+        f"Source: {SETPLAY_SOURCE}: BahiaRT's Q-network trained on 100 matches against each of three opponents, "
+        "alternating them, then 100 matches against each before learning (Table 1: the original team before "
+        "training, BahiaRT'old) and after (Table 2: the network picks a cluster of set plays, case-based reasoning "
+        f"the play within it). SoccerZoo: `{SETPLAY_TRACK}`, one DQN trained against the weak, medium and strong "
+        "teams in turn. Before learning is its `scripted` reference, the medium built-in team without learned "
+        "set-play selection (the plain team, whose strength was calibrated on Table 1); after learning is `dqn`. "
+        "Per opponent: wins, draws and losses summed over seeds; goals per match with a 95% confidence interval over "
+        "matches (mean ± 1.96 standard errors, clipped at 0; the matches of all seeds pooled, so it leaves out the "
+        "spread between training seeds).",
         "",
     ]
-    header = ["opponent", "team", "matches", "wins", "draws", "losses", "avg goals scored", "avg goals conceded"]
+    header = ["opponent", "team", "matches", "wins", "draws", "losses", "avg goals scored [95% CI]",
+              "avg goals conceded [95% CI]"]  # fmt: skip
     rows = []
     for level, (opponent, before, after) in SETPLAY_SEED.items():
-        for label, row in (("before learning", before), ("after learning", after)):
+        for label, row in (("seed, before learning (Table 1)", before), ("seed, after learning (Table 2)", after)):
             w, d, losses, gs, gc = row
-            rows.append([f"{opponent} (seed)", f"seed, {label}", str(SETPLAY_SEED_MATCHES), str(w), str(d),
-                         str(losses), _f2(gs), _f2(gc)])  # fmt: skip
-        methods = summaries.get(f"full_match/setplay-{level}", {})
-        for method, label in (("scripted", "before learning: `scripted`"), ("dqn", "after learning: `dqn`")):
-            s = methods.get(method)
+            rows.append([f"{level} (seed: {opponent})", label, str(SETPLAY_SEED_MATCHES), str(w), str(d), str(losses),
+                         _f2(gs), _f2(gc)])  # fmt: skip
+        for method, label in (("scripted", "before learning: `scripted`, the plain team"),
+                              ("dqn", "after learning: `dqn`")):  # fmt: skip
+            m = opponent_matches(methods.get(method, []), level)
             team = f"SoccerZoo, {label}"
-            if s is None:
+            if m is None:
                 rows.append([f"{level} (SoccerZoo)", team, "not run", *[MISSING] * 5])
-            else:
-                rows.append([f"{level} (SoccerZoo)", f"{team}, {plural(s.seeds, 'seed')}", _int(s.matches),
-                             _int(s.wins), _int(s.draws), _int(s.losses), _f2(s.goals_for_mean),
-                             _f2(s.goals_against_mean)])  # fmt: skip
+                continue
+            rows.append([f"{level} (SoccerZoo)", f"{team}, {plural(m.seeds, 'seed')}", str(m.matches),
+                         str(m.count("wins")), str(m.count("draws")), str(m.count("losses")),
+                         *m.cells()[:2]])  # fmt: skip
     lines += [*_table(header, rows), "", *_agreement_header(smoke)]
+    lines += [
+        "Per opponent: does learning improve wins and the goal difference per match? SoccerZoo's change in goal "
+        "difference (after minus before) comes with its 95% interval (over matches, normal approximation); a change "
+        "whose interval holds 0 is not told apart from none.",
+        "",
+    ]
     for level, (opponent, before, after) in SETPLAY_SEED.items():
-        gd_before, gd_after = before[3] - before[4], after[3] - after[4]
-        seed_gd = _sign(gd_after, gd_before)
-        seed_wins = _sign(after[0], before[0])
-        seed_text = (f"the goal difference goes from {_f2(gd_before)} before learning to {_f2(gd_after)} after "
-                     f"({'higher' if seed_gd > 0 else 'lower' if seed_gd < 0 else 'the same'}), wins from "
-                     f"{before[0]} to {after[0]} of {SETPLAY_SEED_MATCHES}")  # fmt: skip
-        text = f"- **{level}** (the seed's {opponent}). Seed: {seed_text}. "
-        methods = summaries.get(f"full_match/setplay-{level}", {})
-        s, q = methods.get("scripted"), methods.get("dqn")
-        if s is None or q is None:
-            missing = " and ".join(m for m, v in (("`scripted`", s), ("`dqn`", q)) if v is None)
-            lines.append(text + f"SoccerZoo: {missing} not run, so there is nothing to compare.")
-            continue
-        gd_s, gd_q = s.goals_for_mean - s.goals_against_mean, q.goals_for_mean - q.goals_against_mean
-        fq, fs = _pair(gd_q, gd_s)
-        ours = _sign(gd_q, gd_s)
-        text += (f"SoccerZoo ({plural(q.matches, 'match')} of `dqn`, {s.matches} of `scripted`): DQN's goal "
-                 f"difference is {fq} against the scripted reference's {fs}, ")  # fmt: skip
-        if ours == 0:
-            text += "the same, where the seed's improves"
-        elif ours == seed_gd:
-            text += f"{'higher' if ours > 0 else 'lower'}, as in the seed"
-        else:
-            text += f"{'higher' if ours > 0 else 'lower'}, unlike the seed"
-        share_q, share_s = q.wins / q.matches, s.wins / s.matches
-        wq, ws = _pair(100 * share_q, 100 * share_s)
-        win = _sign(share_q, share_s)
-        text += f"; DQN wins {wq}% of its matches and the scripted reference {ws}%"
-        if win == seed_wins:
-            text += ", as in the seed (" + ("more wins" if win > 0 else "fewer wins" if win < 0 else "no change") + ")"
-        else:
-            what = "more" if win > 0 else "fewer" if win < 0 else "as many"
-            seed_what = "more" if seed_wins > 0 else "fewer" if seed_wins < 0 else "the same number of"
-            text += f" ({what} wins, where the seed's team after learning has {seed_what} wins)"
-        lines.append(text + "." + _poi_note(q, s, "dqn", "scripted"))
+        lines.append(_setplay_verdict(level, opponent, before, after, methods))
     return [*lines, ""]
+
+
+def _setplay_verdict(level: str, opponent: str, before: tuple, after: tuple,
+                     methods: dict[str, list[dict[str, Any]]]) -> str:  # fmt: skip
+    gd_before, gd_after = before[3] - before[4], after[3] - after[4]
+    seed_gd, seed_wins = _sign(gd_after, gd_before), _sign(after[0], before[0])
+    seed_says = {1: "improves", -1: "worsens", 0: "does not change"}
+    text = (f"- **{level}** (the seed's {opponent}). Seed: wins {before[0]} → {after[0]} of {SETPLAY_SEED_MATCHES}, "
+            f"goal difference per match {_f2(gd_before)} → {_f2(gd_after)}: learning {seed_says[seed_gd]} the goal "
+            "difference. ")  # fmt: skip
+    s = opponent_matches(methods.get("scripted", []), level)
+    q = opponent_matches(methods.get("dqn", []), level)
+    if s is None or q is None:
+        missing = " and ".join(m for m, v in (("`scripted`", s), ("`dqn`", q)) if v is None)
+        return text + f"SoccerZoo: {missing} not run against {level}, so there is nothing to compare."
+    gd_s, gd_q = s.goal_difference, q.goal_difference
+    change = float(gd_q.mean() - gd_s.mean())
+    fq, fs = _f2(float(gd_q.mean())), _f2(float(gd_s.mean()))
+    text += (f"SoccerZoo ({plural(q.matches, 'match')} of `dqn` over {plural(q.seeds, 'seed')}, {s.matches} of "
+             f"`scripted`): goal difference per match {fs} → {fq}, ")  # fmt: skip
+    if q.matches < 2 or s.matches < 2:
+        text += f"a change of {_f2(change)} (too few matches for an interval)"
+        ours = None
+    else:
+        half = 1.96 * math.sqrt(gd_q.var(ddof=1) / q.matches + gd_s.var(ddof=1) / s.matches)
+        low, high = change - half, change + half
+        ours = 1 if low > 0 else -1 if high < 0 else 0
+        said = {1: "learning improves it", -1: "learning worsens it", 0: "no change told apart from none"}[ours]
+        text += f"a change of {_f2(change)} [{_f2(low)}, {_f2(high)}]: {said}"
+        if ours == seed_gd:
+            text += ", as in the seed"
+        elif ours == 0:
+            text += f", where the seed's {'improves' if seed_gd > 0 else 'worsens'}"
+        else:
+            text += ", unlike the seed"
+    share_q, share_s = q.count("wins") / q.matches, s.count("wins") / s.matches
+    wq, ws = _pair(100 * share_q, 100 * share_s)
+    win = _sign(share_q, share_s)
+    text += f"; wins {ws}% → {wq}% of the matches"
+    if win == seed_wins:
+        text += ", as in the seed (" + ("more wins" if win > 0 else "fewer wins" if win < 0 else "no change") + ")"
+    else:
+        what = "more" if win > 0 else "fewer" if win < 0 else "as many"
+        seed_what = "more" if seed_wins > 0 else "fewer" if seed_wins < 0 else "the same number of"
+        text += f" ({what} wins, where the seed's team after learning has {seed_what} wins)"
+    return text + "."
 
 
 def _corner_section(

@@ -12,17 +12,25 @@ baselines that fit the track's actions, and external submissions.
 | `corner_kick/macro` | one-decision set play, no defence | same | return (both agents) | td3 sac ddpg |
 | `corner_kick/macro-defended` | same, goalkeeper and two defenders | same | return | td3 sac ddpg |
 | `corner_kick/continuous` | cycle-by-cycle control, no defence | same | return | td3 sac ddpg |
-| `full_match/setplay-weak` | set-play selection against the weak team | same | goal difference | dqn |
-| `full_match/setplay-medium` | against the medium team | same | goal difference | dqn |
-| `full_match/setplay-strong` | against the strong team | same | goal difference | dqn |
+| `full_match/setplay` | set plays against weak, medium, strong in turn | N matches each | goal difference | dqn |
 | `full_match/players` | the left team's 11 players, medium opponent | same | goal difference | all five |
 
 The reference policies: ``random`` acts uniformly (over the allowed actions where there is
 an action mask); ``scripted`` is the environment's hand-written reference (the scripted
-attacker, the scripted corner set play, case-based set-play choice, the skill heuristic).
+attacker, the scripted corner set play, the team before learning, the skill heuristic).
 On ``full_match/players`` both references and DQN play with the discrete skills and the
 other baselines with continuous commands: the method picks its action interface, the
 match and its opponent are the same.
+
+``full_match/setplay`` is the set-play seed's experiment (000_d18919ae769b2d43, section 4.2):
+one Q-network trained against the three opponents in turn (``opponent=["weak", "medium",
+"strong"]``, alternating match by match), evaluated on the same number of matches against
+each, with W/D/L, goals per match and the ball heat map per opponent (the result files'
+``per_opponent``: the seed's Tables 1 and 2, Figure 6). Its ``scripted`` reference is the
+seed's "before learning" row, the original team before training: the medium built-in team
+without learned set-play selection (``selection="builtin"``, the plain team calibrated on
+Table 1); ``casebased`` is case-based choice over the whole set-play library
+(``selection="case_based"``), a third reference.
 """
 
 from __future__ import annotations
@@ -30,9 +38,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-__all__ = ["Track", "TRACKS", "get_track", "REFERENCES"]
+__all__ = ["Track", "TRACKS", "get_track", "REFERENCES", "SETPLAY_OPPONENTS"]
 
-REFERENCES = ("random", "scripted")
+REFERENCES = ("random", "scripted")  # every track's references
+SETPLAY_OPPONENTS = ("weak", "medium", "strong")  # full_match/setplay's rotation: one match against each in turn
 EVAL_SEED = 1_000_000  # evaluation episodes use seeds EVAL_SEED, EVAL_SEED + 1, ...: never trained on
 
 
@@ -43,7 +52,8 @@ class Track:
     ``env_args`` are the environment's arguments for every method; ``method_env_args`` adds
     arguments per method (the action interface on ``full_match/players``; ``"*"`` for any
     method not named). ``train_overrides`` are config overrides every baseline run of the
-    track gets (``--set`` strings: the curriculum switch of the VSSS tracks).
+    track gets (``--set`` strings: the curriculum switch of the VSSS tracks). ``references``
+    are the reference policies run on the track (``random`` and ``scripted`` first).
     """
 
     name: str
@@ -56,10 +66,18 @@ class Track:
     eval_env_args: dict[str, Any] = field(default_factory=dict)  # evaluation only (the curriculum track's difficulty)
     method_env_args: dict[str, dict[str, Any]] = field(default_factory=dict)
     train_overrides: tuple[str, ...] = ()
+    references: tuple[str, ...] = REFERENCES
 
     @property
     def methods(self) -> tuple[str, ...]:
-        return (*REFERENCES, *self.algos)
+        return (*self.references, *self.algos)
+
+    @property
+    def opponents(self) -> tuple[str, ...]:
+        """The opponent levels of a track that plays several in turn (its results hold a row per
+        opponent, ``per_opponent``), each once in rotation order; ``()`` for one opponent."""
+        value = self.env_args.get("opponent")
+        return tuple(dict.fromkeys(value)) if isinstance(value, (list, tuple)) else ()
 
     def env_args_for(self, method: str, *, evaluation: bool = False) -> dict[str, Any]:
         """The environment's arguments for ``method`` (training, or evaluation with ``evaluation=True``)."""
@@ -124,17 +142,16 @@ TRACKS: dict[str, Track] = {
             {"mode": "continuous"},
             ("td3", "sac", "ddpg"),
         ),
-        *(
-            Track(
-                f"full_match/setplay-{level}",
-                "full_match",
-                "match",
-                f"Set-play selection (the seed's Eq. 1 and 2) for the medium team against the {level} team",
-                {"control": "setplay", "opponent": level},
-                ("dqn",),
-                score="goal_difference",
-            )
-            for level in ("weak", "medium", "strong")
+        Track(
+            "full_match/setplay",
+            "full_match",
+            "match",
+            "Set-play selection (the seed's Eq. 1 and 2) for the medium team: one network trained against the weak, "
+            "medium and strong teams in turn, evaluated on as many matches against each",
+            {"control": "setplay", "opponent": list(SETPLAY_OPPONENTS)},  # a list: as JSON and TOML give it back
+            ("dqn",),
+            score="goal_difference",
+            references=(*REFERENCES, "casebased"),
         ),
         Track(
             "full_match/players",

@@ -87,10 +87,10 @@ def test_leaderboard_header_counts_in_words(monkeypatch, tmp_path, capsys):
     import soccerzoo.leaderboards.runner as runner
 
     monkeypatch.setattr(runner, "run_suite", lambda specs, **kwargs: None)  # plan and print, run nothing
-    main(["leaderboard", "--tracks", "full_match/setplay-weak", "--algos", "sac", "--out", str(tmp_path),
+    main(["leaderboard", "--tracks", "full_match/setplay", "--algos", "sac", "--out", str(tmp_path),
           "--no-progress"])  # fmt: skip
     out = capsys.readouterr().out
-    assert "2 runs on 1 track into" in out and "(local, 1 worker)" in out
+    assert "3 runs on 1 track into" in out and "(local, 1 worker)" in out
 
 
 def test_a_tiny_train_prints_its_summary_and_nothing_else(tmp_path, capfd, monkeypatch):

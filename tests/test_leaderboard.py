@@ -36,8 +36,7 @@ FAST_TRACK = "corner_kick/macro"  # its smoke runs take well under a second each
 def test_tracks_are_the_issue_s_and_each_has_references_and_baselines():
     assert set(TRACKS) == {
         "vsss/attacker", "vsss/attacker-hard", "corner_kick/macro", "corner_kick/macro-defended",
-        "corner_kick/continuous", "full_match/setplay-weak", "full_match/setplay-medium",
-        "full_match/setplay-strong", "full_match/players",
+        "corner_kick/continuous", "full_match/setplay", "full_match/players",
     }  # fmt: skip
     for track in TRACKS.values():
         assert track.methods[:2] == REFERENCES and track.algos
@@ -64,7 +63,7 @@ def test_every_shipped_config_accepts_every_suite_s_overrides():
                                      overrides=overrides + suite.train_overrides(track, algo))  # fmt: skip
                 assert config.env_args.items() >= suite.env_args(track, algo).items()
             assert suite.episodes(track) >= 1
-    setplay = TRACKS["full_match/setplay-weak"]
+    setplay = TRACKS["full_match/setplay"]
     assert "train.steps=8" in SMOKE.train_overrides(setplay, "dqn")  # set-play selection's own budget
     assert SMOKE.env_args(setplay, "dqn")["half_time_s"] == 20.0
     with pytest.raises(ValueError, match="unknown suite 'huge'"):
@@ -80,7 +79,7 @@ def test_plan_includes_references_and_filters_algorithms(tmp_path):
         (FAST_TRACK, "random", 0), (FAST_TRACK, "scripted", 0), *[(FAST_TRACK, "sac", seed) for seed in range(5)],
     ]  # fmt: skip
     assert all(Path(s.out).is_absolute() for s in specs)
-    assert len(plan(SMOKE, tmp_path)) == 9 * 2 + sum(len(t.algos) for t in TRACKS.values())
+    assert len(plan(SMOKE, tmp_path)) == sum(len(t.references) + len(t.algos) for t in TRACKS.values())
     assert {s.seed for s in plan(SMOKE, tmp_path, tracks=[FAST_TRACK], seeds=3) if s.method == "td3"} == {0, 1, 2}
     with pytest.raises(ValueError, match=r"unknown algorithm\(s\) \['a2c'\]"):
         plan(SMOKE, tmp_path, algos=["a2c"])
@@ -159,8 +158,8 @@ def test_validator_names_the_bad_field(good, change, field):
 
 def test_validator_checks_match_consistency(good):
     match = copy.deepcopy(good)
-    match.update(track="full_match/setplay-weak", method="dqn")
-    match["protocol"] = protocol_of(SMOKE, get_track("full_match/setplay-weak"), "dqn")  # one match
+    match.update(track="full_match/players", method="dqn")
+    match["protocol"] = protocol_of(SMOKE, get_track("full_match/players"), "dqn")  # one match
     match["episode_returns"] = [1.0]
     metrics = {"episodes": 1, "return_mean": 1.0, "return_std": 0.0, "wins": 1, "draws": 0, "losses": 0,
                "goals_for_mean": 1.5, "goals_against_mean": 0.5, "goal_difference": 1.0, "score": 1.0}  # fmt: skip

@@ -56,12 +56,15 @@ def make_result(
     heatmap: list[list[float]] | None = None,
     metrics: dict[str, Any] | None = None,
     wall_time_s: float = 10.0,
+    per_opponent: dict[str, list[tuple[int, int]]] | None = None,
 ) -> dict[str, Any]:
     """A result that passes validate_result: episode returns ``score -/+ spread`` (so return_mean is ``score``
     and return_std ``spread``) or, for a match track, one episode per ``(goals for, goals against)``; repeated
-    to the suite's number of evaluation episodes (which keeps the mean and the std), 2 for an external one."""
+    to the suite's number of evaluation episodes (which keeps the mean and the std), 2 for an external one.
+    On a track of several opponents, ``per_opponent`` gives each opponent's matches instead (each repeated to
+    its share of the episodes, played in rotation order), and ``heatmap`` is every opponent's too."""
     track = TRACKS[track_name]
-    kind = "reference" if method in ("random", "scripted") else "baseline" if method in track.algos else "external"
+    kind = "reference" if method in track.references else "baseline" if method in track.algos else "external"
     if kind == "external":
         suite = "external"
     env_args = track.env_args_for(method, evaluation=True)
@@ -70,6 +73,20 @@ def make_result(
         env_args = SUITES[suite].env_args(track, method, evaluation=True)
         episodes = SUITES[suite].episodes(track)
     m: dict[str, Any] = {}
+    rows = None
+    if track.opponents:
+        assert per_opponent is not None and sorted(per_opponent) == sorted(track.opponents)
+        share = episodes // len(track.opponents)
+        filled = {level: per_opponent[level] * (share // len(per_opponent[level])) for level in track.opponents}
+        matches = [filled[level][i] for i in range(share) for level in track.opponents]
+        rows = {}
+        for level, played in filled.items():
+            gf, ga = [g for g, _ in played], [g for _, g in played]
+            rows[level] = {"episodes": share, "wins": sum(a > b for a, b in played),
+                           "draws": sum(a == b for a, b in played), "losses": sum(a < b for a, b in played),
+                           "goals_for": gf, "goals_against": ga, "goals_for_mean": sum(gf) / share,
+                           "goals_against_mean": sum(ga) / share, "goal_difference": (sum(gf) - sum(ga)) / share,
+                           "ball_heatmap": heatmap}  # fmt: skip
     if track.kind == "match":
         assert matches and episodes % len(matches) == 0, "a match track needs matches that fill the protocol's"
         matches = matches * (episodes // len(matches))
@@ -114,6 +131,7 @@ def make_result(
         "metrics": m,
         "episode_returns": returns,
         "ball_heatmap": heatmap,
+        **({"per_opponent": rows} if rows is not None else {}),
         "learning_curve": learning_curve,
         "env_steps": env_steps,
         "wall_time_s": wall_time_s,
@@ -169,12 +187,22 @@ def synthetic_results(*, seeds_ddpg: int = 2, suite: str = "smoke") -> list[dict
         results.append(make("corner_kick/macro", "td3", s, score=a, metrics=agents))
         results.append(make("corner_kick/macro", "sac", s, score=b, metrics=agents))
     results.append(make("corner_kick/macro", "random", 0, score=-1.0, metrics={"return_kicker_mean": -0.5}))
-    # full_match/setplay-weak: dqn two seeds
-    results.append(make("full_match/setplay-weak", "dqn", 0, matches=[(2, 0), (1, 1)], heatmap=_heat(3.0)))
-    results.append(make("full_match/setplay-weak", "dqn", 1, matches=[(0, 1), (3, 0)], heatmap=_heat(2.0)))
-    results.append(make("full_match/setplay-weak", "scripted", 0, matches=[(1, 1), (0, 0)], heatmap=_heat(0.0)))
-    results.append(make("full_match/setplay-weak", "random", 0, matches=[(0, 2), (0, 1)], heatmap=_heat(-1.0)))
+    # full_match/setplay: dqn two seeds, two matches against each opponent a run
+    for method, seed, heat, weak, medium, strong in SETPLAY_MATCHES:
+        per_opponent = {"weak": weak, "medium": medium, "strong": strong}
+        results.append(make(SETPLAY, method, seed, per_opponent=per_opponent, heatmap=_heat(heat)))
     return results
+
+
+SETPLAY = "full_match/setplay"
+# (method, seed, heat map's attack, weak, medium and strong matches): against weak DQN wins more with no
+# interval-clear change in goal difference, against medium it is worse, against strong clearly better
+SETPLAY_MATCHES = (
+    ("dqn", 0, 3.0, [(2, 0), (1, 1)], [(0, 1), (0, 1)], [(0, 3), (0, 2)]),
+    ("dqn", 1, 2.0, [(0, 1), (3, 0)], [(0, 1), (0, 1)], [(0, 3), (0, 2)]),
+    ("scripted", 0, 0.0, [(1, 1), (0, 0)], [(1, 0), (1, 0)], [(0, 5), (0, 5)]),
+    ("random", 0, -1.0, [(0, 2), (0, 1)], [(0, 1), (0, 2)], [(0, 6), (0, 6)]),
+)
 
 
 def _table_rows(text: str, header_start: str) -> list[list[str]]:
@@ -219,12 +247,13 @@ def test_summary_matches_hand_computed_values() -> None:
 
 def test_match_sums_and_per_agent_returns() -> None:
     summary = summarise(synthetic_results())
-    dqn = summary["full_match/setplay-weak"]["dqn"]
-    assert (dqn.matches, dqn.wins, dqn.draws, dqn.losses) == (4, 2, 1, 1)
-    assert dqn.goals_for_mean == pytest.approx(1.5) and dqn.goals_against_mean == pytest.approx(0.5)
-    assert dqn.scores == pytest.approx((1.0, 1.0)) and dqn.success_rate is None
-    # random scores -1.5, scripted 0: dqn normalised (1 + 1.5) / 1.5
-    assert dqn.normalised_scores == pytest.approx((2.5 / 1.5, 2.5 / 1.5))
+    dqn = summary[SETPLAY]["dqn"]
+    # 6 matches a seed (2 against each opponent): seed 0 W1 D1 L4, seed 1 W1 D0 L5; 3 goals for, 8 against each
+    assert (dqn.matches, dqn.wins, dqn.draws, dqn.losses) == (12, 2, 1, 9)
+    assert dqn.goals_for_mean == pytest.approx(0.5) and dqn.goals_against_mean == pytest.approx(8 / 6)
+    assert dqn.scores == pytest.approx((-5 / 6, -5 / 6)) and dqn.success_rate is None
+    # random scores -3, scripted -8 / 6: dqn normalised (-5 / 6 + 3) / (3 - 8 / 6) = 1.3
+    assert dqn.normalised_scores == pytest.approx((1.3, 1.3))
     td3 = summary["corner_kick/macro"]["td3"]
     assert td3.agent_returns == {"crosser": pytest.approx(-2.5), "kicker": pytest.approx(1.25)}
     # hi == lo: no normalisation
@@ -244,7 +273,7 @@ def test_readme_track_pages_and_formatting(tmp_path: Path) -> None:
     assert names == [
         "README.md",
         "corner_kick/macro.md",
-        "full_match/setplay-weak.md",
+        "full_match/setplay.md",
         "seeds.md",
         "vsss/attacker.md",
     ]
@@ -257,7 +286,7 @@ def test_readme_track_pages_and_formatting(tmp_path: Path) -> None:
     assert rows["`vsss/attacker`"][2].startswith("2.50 [") and rows["`vsss/attacker`"][3].startswith("1.25 [")
     assert rows["`corner_kick/macro`"][1] == "sac"  # the IQM tie goes to the higher mean
     assert rows["`corner_kick/macro`"][3] == "–"  # no scripted reference: not normalised
-    assert rows["`full_match/setplay-weak`"][1] == "dqn"
+    assert rows["`full_match/setplay`"][1] == "dqn"
     assert rows["`vsss/attacker`"][4:] == ["4", "2–4", "[vsss/attacker](vsss/attacker.md)"]
     assert "No results for: " in readme and "`full_match/players`" in readme
     # across tracks: sac on vsss/attacker only; P(sac > ddpg) = (0.5 + 0 + 6) / 8
@@ -277,11 +306,17 @@ def test_readme_track_pages_and_formatting(tmp_path: Path) -> None:
     not_run = [m for m in TRACKS["vsss/attacker"].methods if m not in ("random", "scripted", "sac", "ddpg")]
     assert f"Not run: {', '.join(not_run)}." in page
 
-    match_page = (tmp_path / "full_match" / "setplay-weak.md").read_text()
+    match_page = (tmp_path / "full_match" / "setplay.md").read_text()
     header = next(line for line in match_page.splitlines() if line.startswith("| method"))
     assert "W / D / L" in header and "final difficulty" not in header
     dqn = _table_rows(match_page, "method")[0]
-    assert dqn[0] == "dqn" and dqn[7] == "–" and dqn[8] == "2 / 1 / 1" and dqn[9:11] == ["1.50", "0.500"]
+    assert dqn[0] == "dqn" and dqn[7] == "–" and dqn[8] == "2 / 1 / 9" and dqn[9:11] == ["0.500", "1.33"]
+    # a row per method and opponent, goals per match with 95% intervals over the matches of all seeds
+    per = {(r[0], r[1]): r[2:] for r in _table_rows(match_page, "method | opponent")}
+    assert per["dqn", "weak"] == ["4", "2 / 1 / 1", "1.50 [0.23, 2.77]", "0.50 [0.00, 1.07]", "1.00 [-0.79, 2.79]"]
+    assert per["scripted", "strong"] == ["2", "0 / 0 / 2", "0.00 [0.00, 0.00]", "5.00 [5.00, 5.00]",
+                                         "-5.00 [-5.00, -5.00]"]  # fmt: skip
+    assert len(per) == 9 and "Not run: casebased." in match_page
 
 
 def test_too_few_seeds_sentence_and_standard_suite(tmp_path: Path) -> None:
@@ -318,25 +353,25 @@ def test_plots_are_png_and_linked(tmp_path: Path) -> None:
     names = sorted(p.name for p in paths)
     assert names == [
         "corner_kick-macro-curves.png",
-        "full_match-setplay-weak-curves.png",
-        "full_match-setplay-weak-heatmap.png",
-        "full_match-setplay-weak-wdl.png",
+        "full_match-setplay-curves.png",
+        "full_match-setplay-heatmap.png",
+        "full_match-setplay-wdl.png",
         "vsss-attacker-curves.png",
     ]
     for p in paths:
         assert p.parent == tmp_path / "plots" and p.read_bytes()[:8] == PNG
-    page = (tmp_path / "full_match" / "setplay-weak.md").read_text()
+    page = (tmp_path / "full_match" / "setplay.md").read_text()
     for kind in ("curves", "wdl", "heatmap"):
-        assert f"](../plots/full_match-setplay-weak-{kind}.png)" in page
+        assert f"](../plots/full_match-setplay-{kind}.png)" in page
     assert "](../plots/vsss-attacker-curves.png)" in (tmp_path / "vsss" / "attacker.md").read_text()
     links = set(re.findall(r"\]\(\.\./plots/([^)]+)\)", "".join(p.read_text() for p in tmp_path.rglob("*.md"))))
     assert links == set(names)  # every plot linked, every link a plot
     # each function on its own; one seed gives a band of zero width
     one = [r for r in results if r["track"] == "vsss/attacker" and r["seed"] == 0]
     assert learning_curves(one, tmp_path / "one.png").read_bytes()[:8] == PNG
-    weak = [r for r in results if r["track"] == "full_match/setplay-weak"]
-    assert wdl_bars(weak, tmp_path / "w.png").read_bytes()[:8] == PNG
-    assert heatmaps(weak, tmp_path / "h.png").read_bytes()[:8] == PNG
+    setplay = [r for r in results if r["track"] == SETPLAY]
+    assert wdl_bars(setplay, tmp_path / "w.png").read_bytes()[:8] == PNG
+    assert heatmaps(setplay, tmp_path / "h.png").read_bytes()[:8] == PNG
     with pytest.raises(ValueError, match="not a match track"):
         wdl_bars(one, tmp_path / "x.png")
     with pytest.raises(ValueError, match="one track"):
@@ -358,24 +393,42 @@ def test_seeds_table(tmp_path: Path) -> None:
     # the seeds' constants with their sources
     for constant in ("000_d18919ae769b2d43.txt", "001_057721502ba603a0.txt", "003_54e0f95a499ec3e4.txt"):
         assert constant in text
-    assert "| WITS-FC (seed) | seed, before learning | 100 | 59 | 41 | 0 | 0.87 | 0.00 |" in text
-    assert "| WITS-FC (seed) | seed, after learning | 100 | 67 | 33 | 0 | 1.03 | 0.00 |" in text
-    assert "| ITAndroids (seed) | seed, before learning | 100 | 16 | 58 | 26 | 0.31 | 0.41 |" in text
-    assert "| magmaOffenburg (seed) | seed, after learning | 100 | 0 | 0 | 100 | 0.01 | 5.14 |" in text
+    assert "| weak (seed: WITS-FC) | seed, before learning (Table 1) | 100 | 59 | 41 | 0 | 0.87 | 0.00 |" in text
+    assert "| weak (seed: WITS-FC) | seed, after learning (Table 2) | 100 | 67 | 33 | 0 | 1.03 | 0.00 |" in text
+    assert "| medium (seed: ITAndroids) | seed, before learning (Table 1) | 100 | 16 | 58 | 26 | 0.31 | 0.41 |" in text
+    assert "| strong (seed: magmaOffenburg) | seed, after learning (Table 2) | 100 | 0 | 0 | 100 | 0.01 | 5.14 |" in (
+        text
+    )
     assert f"| {format_number(CORNER_KICKER_KICK)} |" in text and "1.16" in text and "about -3.30" in text
     assert CORNER_KICKER_KICK == 1.42 and CORNER_CROSSER == -3.3
     # SoccerZoo's numbers from the results
-    assert "| weak (SoccerZoo) | SoccerZoo, after learning: `dqn`, 2 seeds | 4 | 2 | 1 | 1 | 1.50 | 0.50 |" in text
-    assert "| weak (SoccerZoo) | SoccerZoo, before learning: `scripted`, 1 seed | 2 | 0 | 2 | 0 | 0.50 | 0.50 |" in text
-    assert "| medium (SoccerZoo) | SoccerZoo, before learning: `scripted` | not run |" in text
+    # per opponent, W/D/L summed over seeds, goals per match with 95% intervals over matches (clipped at 0)
+    assert ("| weak (SoccerZoo) | SoccerZoo, after learning: `dqn`, 2 seeds | 4 | 2 | 1 | 1 | 1.50 [0.23, 2.77] | "
+            "0.50 [0.00, 1.07] |") in text  # fmt: skip
+    assert ("| weak (SoccerZoo) | SoccerZoo, before learning: `scripted`, the plain team, 1 seed | 2 | 0 | 2 | 0 | "
+            "0.50 [0.00, 1.48] | 0.50 [0.00, 1.48] |") in text  # fmt: skip
+    assert ("| strong (SoccerZoo) | SoccerZoo, after learning: `dqn`, 2 seeds | 4 | 0 | 0 | 4 | 0.00 [0.00, 0.00] | "
+            "2.50 [1.93, 3.07] |") in text  # fmt: skip
     assert "| `corner_kick/macro` | td3 | 4 | 1.25 | -2.50 | 2.50 | – |" in text
     assert "| `corner_kick/macro-defended` | td3 | not run |" in text
     assert "| `vsss/attacker` | sac | 4 | 2.50 [" in text and "| `vsss/attacker-hard` | sac | not run |" in text
     # the generated comparison says what the numbers show
-    assert "DQN's goal difference is 1.00 against the scripted reference's 0, higher, as in the seed" in text
-    assert "SoccerZoo (4 matches of `dqn`, 2 of `scripted`)" in text
-    assert "DQN wins 50.0% of its matches and the scripted reference 0%, as in the seed (more wins)" in text
-    assert "**medium** (the seed's ITAndroids)" in text and "not run, so there is nothing to compare" in text
+    # the verdict per opponent: the change in goal difference with its 95% interval, wins, the seed's direction
+    assert "SoccerZoo (4 matches of `dqn` over 2 seeds, 2 of `scripted`)" in text
+    # weak: gd 0 -> 1, var 10/3 over 4 matches and 0 over 2: 1 +- 1.96 sqrt(10/12)
+    assert (
+        "goal difference per match 0.00 → 1.00, a change of 1.00 [-0.79, 2.79]: no change told apart from none, "
+        "where the seed's improves; wins 0% → 50.0% of the matches, as in the seed (more wins)"
+    ) in text
+    assert ("goal difference per match 1.00 → -1.00, a change of -2.00 [-2.00, -2.00]: learning worsens it, unlike "
+            "the seed; wins 100% → 0% of the matches (fewer wins, where the seed's team after learning has more "
+            "wins)") in text  # fmt: skip
+    assert ("goal difference per match -5.00 → -2.50, a change of 2.50 [1.93, 3.07]: learning improves it, as in "
+            "the seed; wins 0% → 0% of the matches, as in the seed (no change)") in text  # fmt: skip
+    assert "Seed: wins 16 → 26 of 100, goal difference per match -0.10 → 0.17: learning improves" in text
+    without = write_seeds_table([r for r in synthetic_results() if r["method"] != "dqn"], tmp_path / "b.md")
+    assert "| medium (SoccerZoo) | SoccerZoo, after learning: `dqn` | not run |" in without.read_text()
+    assert "SoccerZoo: `dqn` not run against medium, so there is nothing to compare." in without.read_text()
     assert "kicker 1.25 (below the seed's 1.42; positive, as in the seed; above `random`'s -0.500)" in text
     assert "crosser -2.50 (above the seed's -3.30; negative, as in the seed)" in text
     assert "IQM return of SAC 2.50, of DDPG 1.25: SAC is ahead, as in the seed" in text

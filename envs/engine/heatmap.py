@@ -50,9 +50,15 @@ def ball_heatmap(positions: np.ndarray, pitch: Pitch, bins: tuple[int, int] = DE
 
 
 def save_heatmaps(
-    maps: Mapping[str, np.ndarray], pitch: Pitch, path: str | os.PathLike[str], *, title: str | None = None
+    maps: Mapping[str, np.ndarray],
+    pitch: Pitch,
+    path: str | os.PathLike[str],
+    *,
+    title: str | None = None,
+    columns: int | None = None,
 ) -> Path:
-    """Draw each ``{panel title: heat map}`` side by side on one colour scale and write a PNG.
+    """Draw each ``{panel title: heat map}`` side by side on one colour scale and write a PNG;
+    ``columns`` panels a row (default all in one row), filled row by row.
 
     Needs matplotlib (``pip install soccerzoo[plots]``); the file is written atomically.
     """
@@ -71,17 +77,23 @@ def save_heatmaps(
     for name, m in arrays.items():
         if m.ndim != 2 or not np.all(np.isfinite(m)):
             raise ValueError(f"heat map {name!r} must be a finite 2-D array, got shape {m.shape}")
+    if columns is not None and (isinstance(columns, bool) or not isinstance(columns, int) or columns < 1):
+        raise ValueError(f"columns must be a positive integer or None, got {columns!r}")
     vmax = max(float(m.max()) for m in arrays.values()) or 1.0
     half_l, half_w = pitch.length / 2, pitch.width / 2
-    fig, axes = plt.subplots(1, len(arrays), figsize=(4.6 * len(arrays), 3.4), squeeze=False)
-    for ax, (name, m) in zip(axes[0], arrays.items()):
+    cols = min(columns or len(arrays), len(arrays))
+    rows = -(-len(arrays) // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(4.6 * cols, 3.4 * rows), squeeze=False)
+    for ax in axes.ravel()[len(arrays) :]:
+        ax.set_visible(False)
+    for ax, (name, m) in zip(axes.ravel(), arrays.items()):
         image = ax.imshow(m.T, origin="lower", extent=(-half_l, half_l, -half_w, half_w), cmap="hot_r",
                           vmin=0.0, vmax=vmax, aspect="equal")  # fmt: skip
         _pitch_lines(ax, pitch)
         ax.set_title(name, fontsize=10)
         ax.set_xticks([])
         ax.set_yticks([])
-    fig.colorbar(image, ax=axes[0].tolist(), fraction=0.025, label="share of samples")
+    fig.colorbar(image, ax=axes.ravel().tolist(), fraction=0.025, label="share of samples")
     fig.suptitle(title or "ball position (attack to the right)", fontsize=11)
     import io
 
