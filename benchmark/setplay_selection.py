@@ -9,9 +9,10 @@ Plays ``--matches`` matches of ``full_match_v0.parallel_env(control="setplay")``
 team on the left, its selector choosing set plays from the organised library) against each
 opponent level, for each reference policy: ``random`` (a uniformly random valid cluster at
 every decision) and ``case_based`` (case-based reasoning over the whole library, without
-clusters: the seed's team before learning). ``builtin`` plays the same medium team without set
-plays (the full match's compiled simulation, one world per match, seeded as
-``full_match_levels``): the team the set plays must not make weaker. Prints wins, draws and
+clusters). ``builtin`` plays the same medium team without set plays (the full match's compiled
+simulation, one world per match, seeded as ``full_match_levels``): the team the set plays must
+not make weaker, and the seed's team before learning (its Table 1; the environment's
+``selection="builtin"``, the leaderboard's ``scripted`` reference on ``full_match/setplay``). Prints wins, draws and
 losses, average goals scored and conceded (the seed's Tables 1 and 2) with the standard error
 of the mean goal difference, and the set plays' decisions, successes and failures and mean
 reward; ``--ideas`` adds a table per play idea: plays started, succeeded, failed and

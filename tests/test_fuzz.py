@@ -1148,7 +1148,8 @@ INVALID_ARGUMENTS: dict[str, dict[str, list[tuple[Any, str]]]] = {
     },
     "setplay": {
         "setplays": [(v, REFUSE) for v in ["/nonexistent/clusters.json", "clusters\x00.json", 5, [], b"\x00"]],
-        "opponent": [(v, REFUSE) for v in [*control_strings("medium"), None]],
+        "opponent": [(v, REFUSE) for v in [*control_strings("medium"), None, [], (), ["weak", "hard"], ("weak", 1),
+                                           ["medium\x00"], {"weak": 1}]],  # fmt: skip
         "team": [(v, REFUSE) for v in [*control_strings("strong"), 2]],
         "half_time_s": [(v, REFUSE) for v in [*NOT_A_NUMBER, 0.0, 3601.0, 1e308]],
         "selection": [(v, REFUSE) for v in [*control_strings("policy"), "random", None]],
