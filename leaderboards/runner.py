@@ -223,15 +223,15 @@ def _evaluate(track: Track, protocol: dict[str, Any], make_policy: Callable[[Any
     heat = heat_of(records) if track.kind == "match" else None
     evaluated = {"metrics": metrics, "episode_returns": [float(r.ret) for r in records], "ball_heatmap": heat}
     if track.opponents:  # the seed's Tables 1 and 2 and Figure 6 are per opponent
-        evaluated["per_opponent"] = {level: _opponent_row([r for r in records if r.extra.get("opponent") == level],
-                                                          heat_of) for level in track.opponents}  # fmt: skip
+        against = lambda level: [r for r in records if r.extra.get("opponent") == level]
+        evaluated["per_opponent"] = {level: _opponent_row(level, against(level), heat_of) for level in track.opponents}
     return evaluated
 
 
-def _opponent_row(records: list[Any], heat_of: Callable[[list[Any]], Any]) -> dict[str, Any]:
+def _opponent_row(level: str, records: list[Any], heat_of: Callable[[list[Any]], Any]) -> dict[str, Any]:
     """One opponent's matches: W/D/L, each match's goals, their means and the ball heat map."""
     if not records:
-        raise ValueError("the protocol's matches met an opponent of the rotation not once: too few episodes")
+        raise ValueError(f"no evaluation match was against {level!r}: the protocol's episodes must cover the rotation")
     gf = [int(r.goals_for) for r in records]
     ga = [int(r.goals_against) for r in records]
     return {

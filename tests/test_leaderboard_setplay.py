@@ -135,3 +135,13 @@ def test_other_tracks_hold_no_per_opponent_rows_and_no_casebased_reference(smoke
     refused = r"a reference on track 'full_match/players' is one of \['random', 'scripted'\]"
     with pytest.raises(ResultError, match=refused):
         validate_result(ref, "sub.json", protocol=protocol)
+
+
+def test_an_evaluation_that_misses_an_opponent_of_the_rotation_is_refused():
+    from soccerzoo.baselines.common.evaluation import reference_policy
+    from soccerzoo.leaderboards.runner import _evaluate
+
+    protocol = {**protocol_of(SMOKE, TRACK, "scripted"), "episodes": 2}  # seeds 1e6, 1e6 + 1: medium, strong
+    protocol["env_args"] = {**protocol["env_args"], "selection": "builtin"}
+    with pytest.raises(ValueError, match="no evaluation match was against 'weak'"):
+        _evaluate(TRACK, protocol, reference_policy("scripted"))
