@@ -16,8 +16,13 @@ against the three opponents in turn, then ``eval_episodes["full_match/setplay"]`
 *per opponent* (:meth:`Suite.episodes`). The standard suite trains 7,600 steps, about 100
 matches against each opponent as the seed did: a match of 2 x 300 s is 25.2 steps in the
 rotation with random choices (18.3 against weak, 23.5 medium, 33.8 strong; 78 matches) and
-27.0 with DQN exploring (28 training matches), so 280-300 matches; DQN trained at 1.67 s a
-match on a 2-core AMD EPYC shared with other jobs (load 2.4), about 8 minutes a seed.
+27.0 with DQN exploring (28 training matches), so 280-300 matches (the standard run below
+played 299). On a 2-core AMD EPYC shared with other jobs, DQN trained at 1.67 s a match (load
+2.4) and 3.3 s (load 6-9). The standard run of the track with one seed (``leaderboards/standard``,
+two runs at once, load 6-9): ``scripted`` 190 s, ``random`` 1,257 s, ``casebased`` 1,605 s (300
+matches each), ``dqn`` 1,637 s (299 training matches, two 75-match curve evaluations, the 300
+evaluation matches); with 5 seeds the track is about 3 CPU-hours, so it keeps the seed's 100
+evaluation matches per opponent.
 """
 
 from __future__ import annotations
@@ -162,7 +167,8 @@ SUITES: dict[str, Suite] = {
         eval_episodes={"attacker": 50, "corner": 100, "full_match/setplay": 100, "match": 4},  # set plays: per opponent
         expected_wall_time="measured per run on a 2-core Intel Xeon with two runs at once (2026-12-15): "
         "corner-kick TD3 11 min, SAC 17 min; VSSS SAC 14-17 min; the whole suite (200 runs) about 60 CPU-hours "
-        "by that rate, set-play selection and full-match control not measured: spread it with --backend ray",
+        "by that rate, full-match control not measured; set-play selection (2-core AMD EPYC, shared) about 27 min "
+        "a DQN seed and 50 min for the three references: spread it with --backend ray",
     ),
     "full": Suite(
         "full",

@@ -7,6 +7,7 @@ from __future__ import annotations
 import copy
 import json
 import os
+import re
 from pathlib import Path
 
 import pytest
@@ -389,9 +390,11 @@ def test_smoke_suite_produces_well_formed_tables(smoke_local):
     assert all(row.count("|") == header.count("|") for row in rows)  # every row fills every column
     for track in TRACKS.values():
         page = (out / f"{track.name}.md").read_text()
-        table = [line for line in page.splitlines() if line.startswith("| ")]
-        assert {line.split("|")[1].strip() for line in table[1:]} >= set(track.methods)
-        assert all(line.count("|") == table[0].count("|") for line in table)
+        tables = [t.splitlines() for t in re.findall(r"^\|.*(?:\n\|.*)*", page, flags=re.M)]  # runs of table lines
+        assert {line.split("|")[1].strip() for line in tables[0][2:]} >= set(track.methods)
+        for table in tables:  # the methods' table, and a track of several opponents' per-opponent table
+            assert all(line.count("|") == table[0].count("|") for line in table)
+        assert len(tables) == (2 if track.opponents else 1)
         curves = out / "plots" / f"{track.slug}-curves.png"
         assert curves.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
         if track.kind == "match":
