@@ -3,8 +3,8 @@
 | suite | seeds | baseline budget | evaluation | purpose |
 |---|---|---|---|---|
 | `smoke` | 1 | a few batches, tiny networks, short episodes | 1-2 episodes | the machinery runs (CI) |
-| `standard` | 5 | 150k steps VSSS, 200k match; 20k corners; 2k set plays | 50-100 episodes, 4-10 matches | results |
-| `full` | 10 | the shipped configs' budgets (the seeds' experiment sizes) | 100 episodes, 10-20 matches | the seeds |
+| `standard` | 5 | 150k steps VSSS, 200k match; 20k corners; 300 set plays | 50-100 episodes, 4-300 matches | results |
+| `full` | 10 | the shipped configs' budgets (the seeds' experiment sizes) | 100 episodes, 10-300 matches | the seeds |
 
 A baseline run takes its shipped config (``soccerzoo/baselines/configs/<env>_<algo>.toml``),
 then the track's overrides, then the suite's. The smoke suite also shortens episodes
@@ -13,6 +13,19 @@ check the machinery and say nothing about the methods; its tables say so. On VSS
 suite gives SAC, DDPG and TD3 the same settings that learn within its budget, SoccerZoo's choice
 (learning rates 1e-3, soft update 0.995, 64-64 networks; ``_VSSS_FAST`` says why); the full
 suite keeps the shipped configs, the seed's Table II.
+
+Set-play selection (``full_match/setplay``) follows the seed's protocol: one network trained
+against the three opponents in turn, then ``eval_episodes["full_match/setplay"]`` matches
+*per opponent* (:meth:`Suite.episodes`). The standard suite trains 7,600 steps, about 100
+matches against each opponent as the seed did: a match of 2 x 300 s is 25.2 steps in the
+rotation with random choices (18.3 against weak, 23.5 medium, 33.8 strong; 78 matches) and
+27.0 with DQN exploring (28 training matches), so 280-300 matches (the standard run below
+played 299). On a 2-core AMD EPYC shared with other jobs, DQN trained at 1.67 s a match (load
+2.4) and 3.3 s (load 6-9). The standard run of the track with one seed (at a5a112f, two runs
+at once, load 6-9): ``scripted`` 190 s, ``random`` 1,257 s, ``casebased`` 1,605 s (300
+matches each), ``dqn`` 1,637 s (299 training matches, two 75-match curve evaluations, the 300
+evaluation matches); with 5 seeds the track is about 3 CPU-hours, so it keeps the seed's 100
+evaluation matches per opponent.
 """
 
 from __future__ import annotations
@@ -53,11 +66,14 @@ class Suite:
         return [*track.train_overrides, *budget]
 
     def episodes(self, track: Track) -> int:
-        """Evaluation episodes per run on ``track``."""
+        """Evaluation episodes per run on ``track``: on a track of several opponents in turn
+        (``track.opponents``), the suite's number is per opponent and the run plays that many
+        rounds of the rotation (consecutive seeds alternate the opponents)."""
         found = self._lookup(self.eval_episodes, track)
         if found is None:
             raise ValueError(f"suite {self.name!r} gives no evaluation episodes for track {track.name!r}")
-        return int(found)
+        rotation = track.env_args.get("opponent") if track.opponents else None
+        return int(found) * (len(rotation) if rotation else 1)
 
     def env_args(self, track: Track, method: str, *, evaluation: bool = False) -> dict[str, Any]:
         """The track's environment arguments for ``method`` with the suite's overrides on top."""
@@ -127,6 +143,7 @@ _VSSS_FAST = {
     "ddpg": ("ddpg.actor_lr=1e-3", "ddpg.critic_lr=1e-3", "ddpg.target_update=0.995"),
     "td3": ("td3.actor_lr=1e-3", "td3.critic_lr=1e-3", "td3.target_update=0.995"),
 }
+SETPLAY_STEPS = 7_600  # about 100 matches against each opponent of the rotation (see the module docs)
 
 _STANDARD_BUDGETS: dict[str, tuple[str, ...]] = {
     **{f"vsss/{algo}": (*_VSSS_BUDGET, *fast) for algo, fast in _VSSS_FAST.items()},
@@ -134,7 +151,11 @@ _STANDARD_BUDGETS: dict[str, tuple[str, ...]] = {
     "corner_kick": ("train.steps=20000", "train.eval_every=5000", "train.checkpoint_every=5000"),
     "full_match": ("train.steps=200000", "train.eval_every=50000", "train.checkpoint_every=50000"),
     "full_match/ppo": ("train.steps=1000000", "train.eval_every=250000", "train.checkpoint_every=250000"),
-    "full_match/setplay": ("train.steps=2000", "train.eval_every=1000", "train.checkpoint_every=500"),
+    "full_match/setplay": (
+        f"train.steps={SETPLAY_STEPS}",
+        f"train.eval_every={SETPLAY_STEPS // 2}",
+        "train.checkpoint_every=500",
+    ),
 }
 
 SUITES: dict[str, Suite] = {
@@ -144,7 +165,7 @@ SUITES: dict[str, Suite] = {
         description="every track and method with tiny budgets and shortened episodes: a check of the machinery, "
         "not a result",
         budgets=_SMOKE_BUDGETS,
-        eval_episodes={"attacker": 2, "corner": 2, "match": 1},
+        eval_episodes={"attacker": 2, "corner": 2, "match": 1},  # full_match/setplay: 1 per opponent
         env_overrides={
             "vsss": {"max_cycles": 100},
             "full_match": {"half_time_s": 2.0},
@@ -156,19 +177,21 @@ SUITES: dict[str, Suite] = {
         "standard",
         seeds=5,
         description="budgets that separate the methods: 150k environment steps on VSSS (1M for PPO), 200k on "
-        "full-match control, 20k corner kicks, 2k set-play decisions; 5 seeds",
+        "full-match control, 20k corner kicks, set-play selection on about 100 matches against each opponent "
+        "(evaluated on 100 each); 5 seeds",
         budgets=_STANDARD_BUDGETS,
-        eval_episodes={"attacker": 50, "corner": 100, "full_match/setplay": 10, "match": 4},
-        expected_wall_time="measured per run on a 2-core Intel Xeon with two runs at once (2026-12-15): "
-        "corner-kick TD3 11 min, SAC 17 min; VSSS SAC 14-17 min; the whole suite (200 runs) about 60 CPU-hours "
-        "by that rate, set-play selection and full-match control not measured: spread it with --backend ray",
+        eval_episodes={"attacker": 50, "corner": 100, "full_match/setplay": 100, "match": 4},  # set plays: per opponent
+        expected_wall_time="not measured as a whole. Per run: corner-kick TD3 11 min, SAC 17 min (2-core Intel "
+        "Xeon, two runs at once, 2026-12-15, older code); VSSS SAC, DDPG, TD3 at these budgets 15-25 min on a "
+        "2-core AMD EPYC loaded by other jobs (2026-12-22), set-play selection about 27 min a DQN seed and 50 min "
+        "for the references (same machine); full-match control not measured: spread it with --backend ray",
     ),
     "full": Suite(
         "full",
         seeds=10,
         description="the shipped configs' budgets (the seeds' experiment sizes); 10 seeds",
         budgets={},
-        eval_episodes={"attacker": 100, "corner": 100, "full_match/setplay": 20, "match": 10},
+        eval_episodes={"attacker": 100, "corner": 100, "full_match/setplay": 100, "match": 10},  # set plays: each
         expected_wall_time="not measured: the configs' budgets are 10 times the standard suite's and more (2M "
         "steps on VSSS), weeks of CPU time; meant for a cluster",
     ),
