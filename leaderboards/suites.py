@@ -182,9 +182,10 @@ SUITES: dict[str, Suite] = {
         budgets=_STANDARD_BUDGETS,
         eval_episodes={"attacker": 50, "corner": 100, "full_match/setplay": 100, "match": 4},  # set plays: per opponent
         expected_wall_time="not measured as a whole. Per run: corner-kick TD3 11 min, SAC 17 min (2-core Intel "
-        "Xeon, two runs at once, 2026-12-15, older code); VSSS SAC, DDPG, TD3 at these budgets 15-25 min on a "
-        "2-core AMD EPYC loaded by other jobs (2026-12-22), set-play selection about 27 min a DQN seed and 50 min "
-        "for the references (same machine); full-match control not measured: spread it with --backend ray",
+        "Xeon, two runs at once, 2026-12-15, older code); VSSS at these budgets SAC 23 min (load 5-7), DDPG 7 min "
+        "(load 3-4) on a 2-core AMD EPYC shared with other jobs (2026-12-22), set-play selection about 27 min a "
+        "DQN seed and 50 min for the references (same machine); full-match control not measured: spread it with "
+        "--backend ray",
     ),
     "full": Suite(
         "full",
