@@ -141,6 +141,7 @@ def _quiet_torchrl() -> None:
 
 def _evaluate(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     from .common.config import parse_env_args
+    from .common.envs import make_parallel_env
     from .common.evaluation import evaluate, resolve_policy
 
     if args.episodes is not None and args.episodes < 1:
@@ -165,6 +166,7 @@ def _evaluate(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
         if source.env not in OPPONENT_ENVS:
             parser.error(f"--opponent applies to {', '.join(OPPONENT_ENVS)} only")
         env_args["opponent"] = args.opponent
+    make_parallel_env(source.env, env_args).close()  # arguments the environment refuses: their error, first
     print(f"soccerzoo evaluate: {source.label}: {episodes} episodes of {source.env} with env args "
           f"{json.dumps(env_args, sort_keys=True)}", file=sys.stderr)  # fmt: skip
     try:

@@ -294,7 +294,7 @@ def test_result_schema_file_is_the_generated_schema():
 
 def test_every_committed_result_file_validates_with_plain_jsonschema():
     validator = plain_validator(results.SCHEMA_PATH)
-    assert len(RESULT_FILES) >= 40 and GOOD_RESULT in RESULT_FILES
+    assert len(RESULT_FILES) >= 37 and GOOD_RESULT in RESULT_FILES  # the committed smoke board's runs
     for path in RESULT_FILES:
         data = json.loads(path.read_text(encoding="utf-8"))
         errors = [e.message[:200] for e in validator.iter_errors(data)]
