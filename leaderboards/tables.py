@@ -866,8 +866,15 @@ SOCCERZOO_CHOICES = (
     (
         "SAC's temperature",
         "not given (seed 003, Table II gives one learning rate)",
-        "alpha_init 1, alpha_lr 3e-4, target entropy -|A| (SAC's standard values)",
+        "alpha_init 1, alpha_lr 3e-4, target entropy minus the action size (SAC's standard values)",
         "`soccerzoo.baselines.sac`",
+    ),
+    (
+        "VSSS learners' rates in the standard suite",
+        "Table II: learning rate 2.5e-5, soft update 0.999 (seed 003); no network given",
+        "learning rates 1e-3, soft update 0.995, 64-64 networks for SAC, DDPG and TD3 (the full suite keeps "
+        "Table II): with Table II's, neither SAC nor DDPG climbs the curriculum within the budget",
+        "`soccerzoo.leaderboards.suites`",
     ),
     (
         "training budgets",
