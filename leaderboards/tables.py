@@ -1342,7 +1342,7 @@ def _difficulty_claim(method: str, runs: Sequence[dict[str, Any]], claim: str) -
     shown = "; ".join(f"at {_f(level)}: {_mean_ci(v)} ({plural(len(v), 'seed')})"
                       for level, v in sorted(per_level.items()))  # fmt: skip
     text = (f"- {name} under the curriculum (`vsss/attacker`), the moving average of training returns "
-            f"over the curriculum's window, the seed's Figures 5-6) per difficulty reached, mean [95% CI] over "
+            f"(over the curriculum's window; the seed's Figures 5-6) per difficulty reached, mean [95% CI] over "
             f"seeds: {shown}.")  # fmt: skip
     if not climbed:
         return text + f" No seed left the first level, so the seed's claim ({seed_claim}) cannot be tested."
