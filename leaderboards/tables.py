@@ -46,6 +46,8 @@ from soccerzoo.baselines.metrics import (
     probability_of_improvement_ci,
 )
 from soccerzoo.envs.engine.atomic import atomic_write_text
+from soccerzoo.envs.vsss.config import RewardWeights
+from soccerzoo.envs.vsss.curriculum import DEFAULT_LAMBDA, DEFAULT_WINDOW
 
 from .results import split_by_protocol, validate_result
 from .suites import SUITES, get_suite
@@ -821,6 +823,10 @@ VSSS_CLAIMS = (
 )
 
 
+def _weights_text(w: RewardWeights) -> str:
+    return f"goal {w.goal:g}, ball gradient {w.ball_potential:g}, energy {w.energy:g}, move {w.move:g}"
+
+
 # Where SoccerZoo's experiments choose what the seeds do not say, or differ from what they say:
 # (what, the seed, SoccerZoo, where it is documented)
 SOCCERZOO_CHOICES = (
@@ -854,13 +860,14 @@ SOCCERZOO_CHOICES = (
         "VSSS reward weights",
         "raised over rSoccer's for the goal, the ball gradient and the energy; values lost "
         "(seed 003, Table III is missing)",
-        "goal 100, ball gradient 1.0, energy 4e-4, move 0.2 (rSoccer 10, 0.8, 2e-4, 0.2)",
+        f"{_weights_text(RewardWeights())} (rSoccer {_weights_text(RewardWeights.rsoccer())})",
         "`soccerzoo.envs.vsss.config.RewardWeights`",
     ),
     (
         "VSSS curriculum constants",
         "lambda 450 (its reward's maximum), a 100-episode window (seed 003, Eq. 5)",
-        "lambda 180 (the scripted attacker's mean return at the first level), a 20-episode window",
+        f"lambda {DEFAULT_LAMBDA:g} (the scripted attacker's mean return at the first level), a "
+        f"{DEFAULT_WINDOW}-episode window",
         "`soccerzoo.envs.vsss.curriculum`, `benchmark/results/vsss_curriculum.json`",
     ),
     (
@@ -1313,15 +1320,6 @@ def training_return_by_level(run: dict[str, Any]) -> dict[float, float]:
     return {level: float(np.mean(values)) for level, values in sorted(by_level.items())}
 
 
-def _mean_ci(values: Sequence[float]) -> str:
-    """``mean [low, high]``: a normal-approximation 95% interval over seeds (the value alone for one)."""
-    mean = float(np.mean(values))
-    if len(values) < 2:
-        return _f(mean)
-    half = 1.96 * float(np.std(values, ddof=1)) / math.sqrt(len(values))
-    return f"{_f(mean)} [{_f(mean - half)}, {_f(mean + half)}]"
-
-
 def _difficulty_claim(method: str, runs: Sequence[dict[str, Any]], claim: str) -> str:
     """The seed's claim about ``method``'s training return as the curriculum's difficulty rises
     (``decline``: DDPG's falls; ``stabilise``: SAC's does not), from the runs' training curves:
@@ -1339,21 +1337,19 @@ def _difficulty_claim(method: str, runs: Sequence[dict[str, Any]], claim: str) -
     for lv in levels:
         for level, value in lv.items():
             per_level.setdefault(level, []).append(value)
-    shown = "; ".join(f"at {_f(level)}: {_mean_ci(v)} ({plural(len(v), 'seed')})"
+    shown = "; ".join(f"at {_f(level)}: {_interval(_mean_interval(np.asarray(v)))} ({plural(len(v), 'seed')})"
                       for level, v in sorted(per_level.items()))  # fmt: skip
     text = (f"- {name} under the curriculum (`vsss/attacker`), the moving average of training returns "
             f"(over the curriculum's window; the seed's Figures 5-6) per difficulty reached, mean [95% CI] over "
             f"seeds: {shown}.")  # fmt: skip
     if not climbed:
         return text + f" No seed left the first level, so the seed's claim ({seed_claim}) cannot be tested."
-    changes = [list(lv.values())[-1] - max(list(lv.values())[:-1]) for lv in climbed]
-    mean = float(np.mean(changes))
-    half = 1.96 * float(np.std(changes, ddof=1)) / math.sqrt(len(changes)) if len(changes) > 1 else None
-    interval = _mean_ci(changes)
+    changes = np.asarray([list(lv.values())[-1] - max(list(lv.values())[:-1]) for lv in climbed])
+    change = _mean_interval(changes)
     text += (f" {plural(len(climbed), 'seed')} of {len(levels)} climbed; at its last level a climbing seed's average "
-             f"is {interval} from its best before.")  # fmt: skip
-    falls = half is not None and mean + half < 0
-    rises_or_holds = half is not None and mean - half >= 0
+             f"is {_interval(change)} from its best before.")  # fmt: skip
+    falls = changes.size > 1 and change.high < 0  # one seed gives no interval: no verdict
+    rises_or_holds = changes.size > 1 and change.low >= 0
     if claim == "decline":
         verdict = ("it falls as the difficulty rises, as the seed's DDPG does" if falls
                    else "it does not fall, unlike the seed's DDPG" if rises_or_holds

@@ -53,7 +53,7 @@ from soccerzoo.envs.vsss.config import RewardWeights
 pytestmark = pytest.mark.filterwarnings("ignore::FutureWarning", "ignore::UserWarning")
 
 # rSoccer's reward weights: the figures of the module docs (and so the margins) were measured with them
-RSOCCER_WEIGHTS = "{ball_potential = 0.8, move = 0.2, energy = 2e-4, goal = 10.0}"
+RSOCCER_WEIGHTS = "{" + ", ".join(f"{k} = {v!r}" for k, v in dataclasses.asdict(RewardWeights.rsoccer()).items()) + "}"
 VSSS_EASY = ["difficulty=0.0", "max_cycles=400", f"reward_weights={RSOCCER_WEIGHTS}"]
 # (train.seed, train.threads) of the runs of each off-policy test: two seeds and two thread
 # counts, so the test itself goes down two float-kernel paths (see the module docs)
